@@ -230,12 +230,19 @@ impl DStarLite {
     /// The best next cell from the robot's cell (`None` at the goal or when
     /// no path). Ties go to the cell nearer the goal in a straight line.
     pub fn next(&self) -> Option<Cell> {
-        if self.start == self.goal {
+        self.next_from(self.start)
+    }
+
+    /// The best next cell from `from` on the current costs (`None` at the
+    /// goal or when no path): a lookahead along the plan, exact on the
+    /// cells the last [`DStarLite::compute`] made consistent.
+    pub fn next_from(&self, from: Cell) -> Option<Cell> {
+        if from == self.goal || !self.known.contains(from) {
             return None;
         }
         let mut best: Option<(ExactCost, u64, Cell)> = None;
-        for n in self.neighbours(self.start) {
-            let v = self.edge(self.start, n) + self.g[self.known.index(n)];
+        for n in self.neighbours(from) {
+            let v = self.edge(from, n) + self.g[self.known.index(n)];
             if !v.is_finite() {
                 continue;
             }

@@ -17,6 +17,7 @@ mod heuristic;
 mod navigate;
 mod online;
 mod open_list;
+mod pilot;
 mod radix_heap;
 mod scenario;
 mod sensing;
@@ -34,6 +35,7 @@ pub use self::dstar_lite::DStarLite;
 pub use self::heuristic::{Heuristic, HeuristicKind};
 pub use self::navigate::{Navigation, Replan, Replanner, follow_path, navigate};
 pub use self::online::{OnlineVariant, Walk, online_astar};
+pub use self::pilot::{Decision, Pilot, walk_pilot};
 pub use self::scenario::{
     Scenario, ScenarioOutcome, length_matches, parse_scenarios, solve_scenarios,
 };

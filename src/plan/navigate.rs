@@ -8,8 +8,8 @@
 //! map changes. Both follow the cheapest path on the known map, so their
 //! cost-to-go after every replan is the same; their effort is not.
 
-use super::{AStar, CostModel, DStarLite, Outcome, RunLimits, Truth, Walk, visible_cells};
-use crate::grid::{Cell, CellState, OccupancyGrid};
+use super::{CostModel, Outcome, Pilot, RunLimits, Truth, Walk, walk_pilot};
+use crate::grid::Cell;
 
 /// Which replanner drives the robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -60,16 +60,6 @@ impl Navigation {
     }
 }
 
-/// The replanner's state.
-enum Planner {
-    DStar(DStarLite),
-    AStar {
-        astar: AStar,
-        /// The rest of the current plan, next cell last.
-        path: Vec<Cell>,
-    },
-}
-
 /// Drives the robot from `start` to `goal` on `truth`, sensing
 /// `range_cells` cell sides around it, within `limits`.
 ///
@@ -93,68 +83,12 @@ pub fn navigate(
     range_cells: f64,
     limits: &RunLimits,
 ) -> Navigation {
-    let walk = Walk::begin(truth, start);
-    // What the robot knows: all free until sensed.
-    let mut known = truth.grid().clone();
-    for i in 0..known.len() {
-        let c = known.cell_at(i);
-        known.set(c, CellState::Free);
-    }
-    let mut run = Navigation {
+    let mut pilot = Pilot::sensing(truth.grid(), model, replanner, start, goal, range_cells);
+    let walk = walk_pilot(truth, &mut pilot, model, start, limits);
+    Navigation {
         walk,
-        replans: Vec::new(),
-    };
-    let mut planner = match replanner {
-        Replanner::DStarLite => Planner::DStar(DStarLite::new(&known, model, start, goal)),
-        Replanner::RepeatedAStar => Planner::AStar {
-            astar: AStar::new(&known, model),
-            path: Vec::new(),
-        },
-    };
-    let mut changed = sense(truth.grid(), &mut known, start, range_cells);
-    planner.learn(&changed);
-    let mut here = start;
-    let mut planned_next: Option<Cell> = None;
-    let mut first = true;
-    while here != goal {
-        if first || !changed.is_empty() {
-            let (expanded, cost_to_go, next) = planner.replan(model, here, goal);
-            run.replans.push(Replan {
-                step: run.walk.cells.len() - 1,
-                at: here,
-                changed: changed.len(),
-                expanded,
-                cost_to_go,
-                switched: !first && next != planned_next,
-            });
-            planned_next = next;
-            first = false;
-        }
-        if run.walk.cells.len() > limits.max_steps {
-            run.walk.outcome = Outcome::Stuck;
-            return run;
-        }
-        let Some(next) = planned_next else {
-            run.walk.outcome = Outcome::NoPath;
-            return run;
-        };
-        // The plan only uses moves legal on the known map, and the next
-        // cell and its neighbours are always sensed, so the move is legal
-        // on the truth too, unless the world changed under the robot.
-        let Some(step) = model.step_cost(truth.grid(), here, next) else {
-            run.walk.outcome = Outcome::Stuck;
-            return run;
-        };
-        if !run.walk.step(truth, limits, next, step) {
-            return run;
-        }
-        here = next;
-        planner.moved(here);
-        changed = sense(truth.grid(), &mut known, here, range_cells);
-        planner.learn(&changed);
-        planned_next = planner.next_after_move();
+        replans: pilot.take_replans(),
     }
-    run
 }
 
 /// Follows a fixed `path` (planned beforehand) on `truth` within `limits`:
@@ -177,81 +111,4 @@ pub fn follow_path(truth: &mut Truth, model: CostModel, path: &[Cell], limits: &
         }
     }
     walk
-}
-
-/// Copies what the robot at `at` senses of `truth` into `known`; returns the
-/// cells whose known state changed, with their new state.
-fn sense(
-    truth: &OccupancyGrid,
-    known: &mut OccupancyGrid,
-    at: Cell,
-    range: f64,
-) -> Vec<(Cell, CellState)> {
-    let mut changed = Vec::new();
-    for c in visible_cells(truth, at, range) {
-        let s = truth.state(c);
-        if known.state(c) != s {
-            known.set(c, s);
-            changed.push((c, s));
-        }
-    }
-    changed
-}
-
-impl Planner {
-    /// Copies newly known cells into the planner's map.
-    fn learn(&mut self, changed: &[(Cell, CellState)]) {
-        for &(c, s) in changed {
-            match self {
-                Planner::DStar(d) => {
-                    d.set_cell(c, s);
-                }
-                Planner::AStar { astar, .. } => astar.set_state(c, s),
-            }
-        }
-    }
-
-    /// Replans from `here`. Returns the cells expanded, the cost to go and
-    /// the next cell.
-    fn replan(
-        &mut self,
-        model: CostModel,
-        here: Cell,
-        goal: Cell,
-    ) -> (u64, Option<f64>, Option<Cell>) {
-        match self {
-            Planner::DStar(d) => {
-                let before = d.expanded();
-                d.compute();
-                (d.expanded() - before, d.cost(), d.next())
-            }
-            Planner::AStar { astar, path } => {
-                let (cost, stats) = astar.search(here, goal, model.default_heuristic());
-                astar.write_path(path);
-                path.reverse();
-                path.pop();
-                (stats.expanded, cost, path.last().copied())
-            }
-        }
-    }
-
-    /// Tells the planner the robot moved.
-    fn moved(&mut self, here: Cell) {
-        match self {
-            Planner::DStar(d) => d.move_to(here),
-            Planner::AStar { path, .. } => {
-                if path.last() == Some(&here) {
-                    path.pop();
-                }
-            }
-        }
-    }
-
-    /// The next cell of the current plan, before any replan.
-    fn next_after_move(&self) -> Option<Cell> {
-        match self {
-            Planner::DStar(d) => d.next(),
-            Planner::AStar { path, .. } => path.last().copied(),
-        }
-    }
 }

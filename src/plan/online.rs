@@ -13,7 +13,7 @@
 //! goal on a finite grid; a step limit (the loop guard) ends a run that does
 //! not, with the outcome `stuck`.
 
-use super::{CostModel, Heuristic, Outcome, RunLimits, Truth};
+use super::{CostModel, Heuristic, Outcome, Pilot, RunLimits, Truth, walk_pilot};
 use crate::grid::{Cell, CellState};
 
 /// Which online A* to run.
@@ -125,69 +125,9 @@ pub fn online_astar(
     variant: OnlineVariant,
     limits: &RunLimits,
 ) -> Walk {
-    let mut walk = Walk::begin(truth, start);
-    let grid = truth.grid();
-    let passable = |c: Cell| grid.get(c).is_some_and(|s| model.passable(s));
-    if !passable(start) || !passable(goal) {
-        walk.outcome = Outcome::NoPath;
-        return walk;
-    }
-    let n = grid.len();
-    let estimate = |c: Cell| h.estimate(c.ix.abs_diff(goal.ix), c.iy.abs_diff(goal.iy));
-    // Learned heuristic (Revisit) and visit marks, both over the grid.
-    let mut learned: Vec<f64> = Vec::new();
-    let mut visited = vec![false; n];
-    visited[truth.grid().index(start)] = true;
-    let mut here = start;
-    let mut steps = 0;
-    while here != goal {
-        if steps == limits.max_steps {
-            walk.outcome = Outcome::Stuck;
-            return walk;
-        }
-        let grid = truth.grid();
-        // Evaluate the sensed neighbours: (step cost + h, tie, cell, step cost).
-        let mut best: Option<(f64, u64, Cell, f64)> = None;
-        for next in grid.neighbours(here) {
-            let Some(step) = model.step_cost(grid, here, next) else {
-                continue;
-            };
-            if variant == OnlineVariant::NoRevisit && visited[grid.index(next)] {
-                continue;
-            }
-            walk.evaluated += 1;
-            let hn = match variant {
-                OnlineVariant::Revisit if !learned.is_empty() => learned[grid.index(next)],
-                _ => estimate(next),
-            }
-            .max(estimate(next));
-            let value = step + hn;
-            let (gx, gy) = (next.ix.abs_diff(goal.ix), next.iy.abs_diff(goal.iy));
-            let tie = u64::from(gx) * u64::from(gx) + u64::from(gy) * u64::from(gy);
-            let better =
-                best.is_none_or(|(v, t, _, _)| value.total_cmp(&v).then(tie.cmp(&t)).is_lt());
-            if better {
-                best = Some((value, tie, next, step));
-            }
-        }
-        let Some((value, _, next, step)) = best else {
-            walk.outcome = Outcome::Stuck;
-            return walk;
-        };
-        if variant == OnlineVariant::Revisit {
-            if learned.is_empty() {
-                learned = (0..n).map(|i| estimate(grid.cell_at(i))).collect();
-            }
-            let i = grid.index(here);
-            learned[i] = learned[i].max(value);
-        }
-        visited[grid.index(next)] = true;
-        if !walk.step(truth, limits, next, step) {
-            return walk;
-        }
-        here = next;
-        steps += 1;
-    }
+    let mut pilot = Pilot::online(truth.grid(), model, h, goal, variant);
+    let mut walk = walk_pilot(truth, &mut pilot, model, start, limits);
+    walk.evaluated = pilot.effort();
     walk
 }
 

@@ -1,0 +1,501 @@
+//! Cell-by-cell decisions: where the robot goes next from the cell it is
+//! on. Every planner is a [`Pilot`], so one loop walks a grid and another
+//! drives a body with any of them, and a robot that ends a move in a cell it
+//! was not sent to simply asks again from there.
+//!
+//! - [`Pilot::offline`]: A* once with full knowledge of the grid at the
+//!   start; it plans again (on the same knowledge) only when the robot is
+//!   off its path.
+//! - [`Pilot::online`]: the course's online A*, which evaluates only the 8
+//!   neighbours of the robot's cell (see [`online_astar`](super::online_astar)).
+//! - [`Pilot::sensing`]: sensing-limited navigation with D* Lite or repeated
+//!   A* (see [`navigate`](super::navigate)).
+
+use super::{
+    AStar, CostModel, DStarLite, Heuristic, OnlineVariant, Outcome, Replan, Replanner, RunLimits,
+    Truth, Walk, visible_cells,
+};
+use crate::grid::{Cell, CellState, OccupancyGrid};
+
+/// What a pilot decided.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Decision {
+    /// The robot is on the goal cell.
+    Arrived,
+    /// Go to this 8-adjacent cell.
+    Next(Cell),
+    /// No path on what the pilot knows.
+    NoPath,
+    /// Trapped: no neighbour the pilot may enter.
+    Stuck,
+}
+
+/// A planner that decides one move at a time.
+pub struct Pilot {
+    model: CostModel,
+    goal: Cell,
+    /// Where the robot was at the last decision.
+    last: Option<Cell>,
+    /// The cell the last decision chose.
+    chosen: Option<Cell>,
+    /// Moves decided so far.
+    moves: usize,
+    inner: Inner,
+}
+
+enum Inner {
+    Offline {
+        astar: AStar,
+        h: Heuristic,
+        /// The rest of the plan, next cell last.
+        path: Vec<Cell>,
+        /// Searches run (the first plan included).
+        searches: usize,
+        expanded: u64,
+    },
+    Online {
+        variant: OnlineVariant,
+        h: Heuristic,
+        visited: Vec<bool>,
+        /// LRTA*'s learned heuristic (Revisit), filled on first use.
+        learned: Vec<f64>,
+        evaluated: u64,
+    },
+    Sensing {
+        planner: Box<Replanning>,
+        known: OccupancyGrid,
+        range_cells: f64,
+        replans: Vec<Replan>,
+    },
+}
+
+/// The replanner's state.
+pub(super) enum Replanning {
+    DStar(DStarLite),
+    AStar {
+        astar: AStar,
+        /// The rest of the current plan, next cell last.
+        path: Vec<Cell>,
+    },
+}
+
+impl Pilot {
+    /// A* with full knowledge of `grid` (a snapshot: the pilot never senses).
+    pub fn offline(grid: &OccupancyGrid, model: CostModel, h: Heuristic, goal: Cell) -> Self {
+        Pilot::with(
+            model,
+            goal,
+            Inner::Offline {
+                astar: AStar::new(grid, model),
+                h,
+                path: Vec::new(),
+                searches: 0,
+                expanded: 0,
+            },
+        )
+    }
+
+    /// The course's online A* on a grid of `grid`'s size.
+    pub fn online(
+        grid: &OccupancyGrid,
+        model: CostModel,
+        h: Heuristic,
+        goal: Cell,
+        variant: OnlineVariant,
+    ) -> Self {
+        Pilot::with(
+            model,
+            goal,
+            Inner::Online {
+                variant,
+                h,
+                visited: vec![false; grid.len()],
+                learned: Vec::new(),
+                evaluated: 0,
+            },
+        )
+    }
+
+    /// Sensing-limited navigation on a grid shaped like `grid`: the robot
+    /// knows only what it has sensed within `range_cells` cell sides (unknown
+    /// cells are assumed free), and `replanner` repairs or redoes its plan.
+    pub fn sensing(
+        grid: &OccupancyGrid,
+        model: CostModel,
+        replanner: Replanner,
+        start: Cell,
+        goal: Cell,
+        range_cells: f64,
+    ) -> Self {
+        let mut known = grid.clone();
+        for i in 0..known.len() {
+            let c = known.cell_at(i);
+            known.set(c, CellState::Free);
+        }
+        let planner = match replanner {
+            Replanner::DStarLite => Replanning::DStar(DStarLite::new(&known, model, start, goal)),
+            Replanner::RepeatedAStar => Replanning::AStar {
+                astar: AStar::new(&known, model),
+                path: Vec::new(),
+            },
+        };
+        Pilot::with(
+            model,
+            goal,
+            Inner::Sensing {
+                planner: Box::new(planner),
+                known,
+                range_cells,
+                replans: Vec::new(),
+            },
+        )
+    }
+
+    fn with(model: CostModel, goal: Cell, inner: Inner) -> Self {
+        Pilot {
+            model,
+            goal,
+            last: None,
+            chosen: None,
+            moves: 0,
+            inner,
+        }
+    }
+
+    /// The goal cell.
+    pub fn goal(&self) -> Cell {
+        self.goal
+    }
+
+    /// Decides the next move of a robot on `here`, with the true grid now
+    /// `truth` (what the pilot may sense of it depends on the pilot).
+    pub fn decide(&mut self, truth: &OccupancyGrid, here: Cell) -> Decision {
+        let first = self.last.is_none();
+        let moved = self.last != Some(here);
+        let expected = self.chosen == Some(here);
+        if moved && !first {
+            self.moves += 1;
+        }
+        self.last = Some(here);
+        let model = self.model;
+        let goal = self.goal;
+        let steps = self.moves;
+        let decision = match &mut self.inner {
+            Inner::Offline {
+                astar,
+                h,
+                path,
+                searches,
+                expanded,
+            } => {
+                if here == goal {
+                    Decision::Arrived
+                } else {
+                    if path.last() == Some(&here) {
+                        path.pop();
+                    }
+                    if first || !expected || path.is_empty() {
+                        let (cost, stats) = astar.search(here, goal, *h);
+                        *searches += 1;
+                        *expanded += stats.expanded;
+                        path.clear();
+                        if cost.is_some() {
+                            astar.write_path(path);
+                            path.reverse();
+                            path.pop();
+                        }
+                    }
+                    path.last().map_or(Decision::NoPath, |&c| Decision::Next(c))
+                }
+            }
+            Inner::Online {
+                variant,
+                h,
+                visited,
+                learned,
+                evaluated,
+            } => {
+                let passable = |c: Cell| truth.get(c).is_some_and(|s| model.passable(s));
+                if here == goal {
+                    Decision::Arrived
+                } else if first && (!passable(here) || !passable(goal)) {
+                    Decision::NoPath
+                } else {
+                    online_step(
+                        truth, model, *h, *variant, goal, here, visited, learned, evaluated,
+                    )
+                }
+            }
+            Inner::Sensing {
+                planner,
+                known,
+                range_cells,
+                replans,
+            } => {
+                if moved && !first {
+                    planner.moved(here);
+                }
+                let changed = sense(truth, known, here, *range_cells);
+                planner.learn(&changed);
+                if here == goal {
+                    Decision::Arrived
+                } else {
+                    let mut next = if first {
+                        None
+                    } else {
+                        planner.next_after_move()
+                    };
+                    if first || !changed.is_empty() || (moved && !expected) || next.is_none() {
+                        let before = next;
+                        let (expanded, cost_to_go, planned) = planner.replan(model, here, goal);
+                        replans.push(Replan {
+                            step: steps,
+                            at: here,
+                            changed: changed.len(),
+                            expanded,
+                            cost_to_go,
+                            switched: !first && planned != before,
+                        });
+                        next = planned;
+                    }
+                    next.map_or(Decision::NoPath, Decision::Next)
+                }
+            }
+        };
+        self.chosen = match decision {
+            Decision::Next(c) => Some(c),
+            _ => None,
+        };
+        decision
+    }
+
+    /// The cell the plan goes to after `next` (the last decision), when the
+    /// pilot has a plan beyond one move.
+    pub fn lookahead(&self) -> Option<Cell> {
+        let next = self.chosen?;
+        if next == self.goal {
+            return None;
+        }
+        match &self.inner {
+            Inner::Offline { path, .. } => path.len().checked_sub(2).map(|i| path[i]),
+            Inner::Online { .. } => None,
+            Inner::Sensing { planner, .. } => match planner.as_ref() {
+                Replanning::DStar(d) => d.next_from(next),
+                Replanning::AStar { path, .. } => path.len().checked_sub(2).map(|i| path[i]),
+            },
+        }
+    }
+
+    /// Every replan of a sensing pilot, in order (empty for the others).
+    pub fn replans(&self) -> &[Replan] {
+        match &self.inner {
+            Inner::Sensing { replans, .. } => replans,
+            _ => &[],
+        }
+    }
+
+    /// Planning effort so far: cells expanded (offline and sensing pilots)
+    /// or neighbours evaluated (online pilots).
+    pub fn effort(&self) -> u64 {
+        match &self.inner {
+            Inner::Offline { expanded, .. } => *expanded,
+            Inner::Online { evaluated, .. } => *evaluated,
+            Inner::Sensing { replans, .. } => replans.iter().map(|r| r.expanded).sum(),
+        }
+    }
+
+    /// Plans made so far: searches of the offline pilot, replans of a
+    /// sensing pilot, 0 for the online pilots (they never plan ahead).
+    pub fn plans(&self) -> usize {
+        match &self.inner {
+            Inner::Offline { searches, .. } => *searches,
+            Inner::Online { .. } => 0,
+            Inner::Sensing { replans, .. } => replans.len(),
+        }
+    }
+
+    /// Takes the replans out (a sensing pilot's), leaving none.
+    pub fn take_replans(&mut self) -> Vec<Replan> {
+        match &mut self.inner {
+            Inner::Sensing { replans, .. } => std::mem::take(replans),
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// One step of the course's online A*: evaluate the passable neighbours of
+/// `here` by step cost + h, pick the best (ties to the one nearer the goal
+/// in a straight line), and learn (Revisit).
+#[allow(clippy::too_many_arguments)]
+fn online_step(
+    truth: &OccupancyGrid,
+    model: CostModel,
+    h: Heuristic,
+    variant: OnlineVariant,
+    goal: Cell,
+    here: Cell,
+    visited: &mut [bool],
+    learned: &mut Vec<f64>,
+    evaluated: &mut u64,
+) -> Decision {
+    let estimate = |c: Cell| h.estimate(c.ix.abs_diff(goal.ix), c.iy.abs_diff(goal.iy));
+    visited[truth.index(here)] = true;
+    let mut best: Option<(f64, u64, Cell)> = None;
+    for next in truth.neighbours(here) {
+        let Some(step) = model.step_cost(truth, here, next) else {
+            continue;
+        };
+        if variant == OnlineVariant::NoRevisit && visited[truth.index(next)] {
+            continue;
+        }
+        *evaluated += 1;
+        let hn = match variant {
+            OnlineVariant::Revisit if !learned.is_empty() => learned[truth.index(next)],
+            _ => estimate(next),
+        }
+        .max(estimate(next));
+        let value = step + hn;
+        let (gx, gy) = (next.ix.abs_diff(goal.ix), next.iy.abs_diff(goal.iy));
+        let tie = u64::from(gx) * u64::from(gx) + u64::from(gy) * u64::from(gy);
+        if best.is_none_or(|(v, t, _)| value.total_cmp(&v).then(tie.cmp(&t)).is_lt()) {
+            best = Some((value, tie, next));
+        }
+    }
+    let Some((value, _, next)) = best else {
+        return Decision::Stuck;
+    };
+    if variant == OnlineVariant::Revisit {
+        if learned.is_empty() {
+            *learned = (0..truth.len())
+                .map(|i| estimate(truth.cell_at(i)))
+                .collect();
+        }
+        let i = truth.index(here);
+        learned[i] = learned[i].max(value);
+    }
+    visited[truth.index(next)] = true;
+    Decision::Next(next)
+}
+
+/// Copies what the robot at `at` senses of `truth` into `known`; returns the
+/// cells whose known state changed, with their new state.
+fn sense(
+    truth: &OccupancyGrid,
+    known: &mut OccupancyGrid,
+    at: Cell,
+    range: f64,
+) -> Vec<(Cell, CellState)> {
+    let mut changed = Vec::new();
+    for c in visible_cells(truth, at, range) {
+        let s = truth.state(c);
+        if known.state(c) != s {
+            known.set(c, s);
+            changed.push((c, s));
+        }
+    }
+    changed
+}
+
+impl Replanning {
+    /// Copies newly known cells into the planner's map.
+    fn learn(&mut self, changed: &[(Cell, CellState)]) {
+        for &(c, s) in changed {
+            match self {
+                Replanning::DStar(d) => {
+                    d.set_cell(c, s);
+                }
+                Replanning::AStar { astar, .. } => astar.set_state(c, s),
+            }
+        }
+    }
+
+    /// Replans from `here`. Returns the cells expanded, the cost to go and
+    /// the next cell.
+    fn replan(
+        &mut self,
+        model: CostModel,
+        here: Cell,
+        goal: Cell,
+    ) -> (u64, Option<f64>, Option<Cell>) {
+        match self {
+            Replanning::DStar(d) => {
+                let before = d.expanded();
+                d.compute();
+                (d.expanded() - before, d.cost(), d.next())
+            }
+            Replanning::AStar { astar, path } => {
+                let (cost, stats) = astar.search(here, goal, model.default_heuristic());
+                path.clear();
+                if cost.is_some() {
+                    astar.write_path(path);
+                    path.reverse();
+                    path.pop();
+                }
+                (stats.expanded, cost, path.last().copied())
+            }
+        }
+    }
+
+    /// Tells the planner the robot moved.
+    fn moved(&mut self, here: Cell) {
+        match self {
+            Replanning::DStar(d) => d.move_to(here),
+            Replanning::AStar { path, .. } => {
+                if path.last() == Some(&here) {
+                    path.pop();
+                }
+            }
+        }
+    }
+
+    /// The next cell of the current plan, before any replan.
+    fn next_after_move(&self) -> Option<Cell> {
+        match self {
+            Replanning::DStar(d) => d.next(),
+            Replanning::AStar { path, .. } => path.last().copied(),
+        }
+    }
+}
+
+/// Walks `pilot`'s decisions on `truth` one cell a step from `start`,
+/// within `limits`: the loop guard ends the run with `stuck` after
+/// `limits.max_steps` moves, a move the truth forbids (the world changed
+/// under the robot) with `stuck`, the time limit with `timeout`.
+pub fn walk_pilot(
+    truth: &mut Truth,
+    pilot: &mut Pilot,
+    model: CostModel,
+    start: Cell,
+    limits: &RunLimits,
+) -> Walk {
+    let mut walk = Walk::begin(truth, start);
+    let mut here = start;
+    let mut steps = 0;
+    loop {
+        if steps == limits.max_steps && here != pilot.goal() {
+            walk.outcome = Outcome::Stuck;
+            return walk;
+        }
+        let next = match pilot.decide(truth.grid(), here) {
+            Decision::Arrived => return walk,
+            Decision::NoPath => {
+                walk.outcome = Outcome::NoPath;
+                return walk;
+            }
+            Decision::Stuck => {
+                walk.outcome = Outcome::Stuck;
+                return walk;
+            }
+            Decision::Next(next) => next,
+        };
+        let Some(step) = model.step_cost(truth.grid(), here, next) else {
+            walk.outcome = Outcome::Stuck;
+            return walk;
+        };
+        if !walk.step(truth, limits, next, step) {
+            return walk;
+        }
+        here = next;
+        steps += 1;
+    }
+}
