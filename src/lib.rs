@@ -14,10 +14,13 @@
 //! assert!(report.path.is_some());
 //! ```
 
+pub mod control;
 pub mod error;
 pub mod grid;
+pub mod metrics;
 pub mod output;
 pub mod plan;
+pub mod sim;
 pub mod study;
 pub mod world;
 

@@ -12,7 +12,12 @@ use crate::plan::{
     AStar, CostModel, Heuristic, HeuristicKind, OnlineVariant, Outcome, Path, PlannerKind, Replan,
     Replanner, RunLimits, SearchStats, Truth, Walk, follow_path, navigate, online_astar,
 };
+use crate::sim::DriveMode;
 use crate::world::{Point2, World};
+
+mod run;
+
+pub use self::run::{DEFAULT_RUN_TIME_LIMIT, RunQuery, RunReport, run_query};
 
 /// One planning query on a world.
 #[derive(Debug, Clone, PartialEq)]
@@ -453,12 +458,17 @@ pub struct MainJob {
     pub plans: Vec<PlanReport>,
     /// The heuristic comparison on every case.
     pub heuristics: Vec<HeuristicComparison>,
+    /// Every case driven: offline plan then drive (question 9), the course's
+    /// online A* planning while driving (question 10), and the cases whose
+    /// grid is coarser than the finest driven on the finest, planning while
+    /// driving (question 11); default noise, seed 1.
+    pub runs: Vec<RunReport>,
 }
 
 /// The main job: offline A* under `course` on every case of the world (the
 /// expanded cells recorded), the course's online A* on every case, every
-/// case again on the finest grid preset when its own is coarser, and the
-/// heuristic comparison.
+/// case again on the finest grid preset when its own is coarser, the
+/// heuristic comparison, and the drives of [`MainJob::runs`].
 ///
 /// # Errors
 /// As [`plan_query`].
@@ -494,10 +504,32 @@ pub fn main_job(world: &World) -> Result<MainJob> {
     }
     let heuristics = compare_heuristics(world, &queries, &default_heuristics())?;
     queries.extend(online);
-    queries.extend(extra);
+    queries.extend(extra.iter().cloned());
     let plans = queries
         .iter()
         .map(|q| plan_query(world, q))
         .collect::<Result<Vec<_>>>()?;
-    Ok(MainJob { plans, heuristics })
+    let mut drives = Vec::new();
+    for case in &world.cases {
+        let mut q = RunQuery::for_case(world, &case.name, None)?;
+        drives.push(q.clone());
+        q.mode = DriveMode::PlanWhileDrive;
+        q.plan.planner = PlannerKind::Online;
+        drives.push(q);
+    }
+    for p in &extra {
+        let mut q = RunQuery::for_case(world, &p.case, Some(&p.grid))?;
+        q.mode = DriveMode::PlanWhileDrive;
+        q.plan.planner = PlannerKind::Online;
+        drives.push(q);
+    }
+    let runs = drives
+        .iter()
+        .map(|q| run_query(world, q))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(MainJob {
+        plans,
+        heuristics,
+        runs,
+    })
 }

@@ -8,6 +8,7 @@
 
 mod ascii;
 mod rows;
+mod run_rows;
 
 use std::path::{Path, PathBuf};
 
@@ -19,6 +20,9 @@ pub use self::ascii::ascii_map;
 pub use self::rows::{
     ExpandedRow, GridCellRow, HeuristicRow, PathRow, ReplanRow, ScenarioRow, SummaryRow,
     expanded_rows, grid_rows, heuristic_row, path_rows, replan_rows, scenario_row, summary_row,
+};
+pub use self::run_rows::{
+    RunSummaryRow, TrajectoryRow, WaypointRow, run_summary_row, trajectory_rows, waypoint_rows,
 };
 
 /// Rounds a length in metres to 1 nm for printing.

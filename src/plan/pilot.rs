@@ -286,6 +286,16 @@ impl Pilot {
         }
     }
 
+    /// How far the pilot senses, in cell sides (`None`: it knows the whole
+    /// grid). The online A* senses the 8 neighbours: one cell side.
+    pub fn sensed_ahead(&self) -> Option<f64> {
+        match &self.inner {
+            Inner::Offline { .. } => None,
+            Inner::Online { .. } => Some(1.0),
+            Inner::Sensing { range_cells, .. } => Some(*range_cells),
+        }
+    }
+
     /// Every replan of a sensing pilot, in order (empty for the others).
     pub fn replans(&self) -> &[Replan] {
         match &self.inner {

@@ -13,8 +13,10 @@ use super::{
     Bounds, Case, Event, EventAction, EventTrigger, GridPreset, Obstacle, Point2, Robot,
     RobotLimits, Shape, World,
 };
+use crate::control::{ControlParams, ControllerKind};
 use crate::error::{Error, Result};
 use crate::grid::{GridParams, InflationShape};
+use crate::sim::Noise;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -33,6 +35,36 @@ struct RawWorld {
     cases: Vec<RawCase>,
     #[serde(default)]
     events: Vec<RawEvent>,
+    #[serde(default)]
+    control: RawControl,
+    #[serde(default)]
+    noise: RawNoise,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawControl {
+    controller: Option<Spanned<String>>,
+    kp_v: Option<Spanned<f64>>,
+    ki_v: Option<Spanned<f64>>,
+    kp_omega: Option<Spanned<f64>>,
+    ki_omega: Option<Spanned<f64>>,
+    integral_limit_v: Option<Spanned<f64>>,
+    integral_limit_omega: Option<Spanned<f64>>,
+    period: Option<Spanned<f64>>,
+    waypoint_tolerance: Option<Spanned<f64>>,
+    goal_tolerance: Option<Spanned<f64>>,
+    turn_in_place: Option<Spanned<f64>>,
+    corner_speed: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct RawNoise {
+    xy: Option<Spanned<f64>>,
+    theta: Option<Spanned<f64>>,
+    v: Option<Spanned<f64>>,
+    omega: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
@@ -254,7 +286,11 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         .enumerate()
         .map(|(i, e)| event(&ctx, i, e, &obstacles, &bounds))
         .collect::<Result<Vec<_>>>()?;
+    let control = control(&ctx, &raw.control)?;
+    let noise = noise(&ctx, &raw.noise)?;
     Ok(World {
+        control,
+        noise,
         events,
         name: raw.name,
         description: raw.description,
@@ -264,6 +300,83 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         robot,
         grids,
         cases,
+    })
+}
+
+fn control(ctx: &Ctx, r: &RawControl) -> Result<ControlParams> {
+    let d = ControlParams::default();
+    let value = |s: &Option<Spanned<f64>>, name: &str, default: f64, strict: bool| match s {
+        Some(s) => ctx.number(
+            s,
+            &format!("control.{name}"),
+            if strict {
+                "a finite number > 0"
+            } else {
+                "a finite number >= 0"
+            },
+            |v| if strict { v > 0.0 } else { v >= 0.0 },
+        ),
+        None => Ok(default),
+    };
+    let kind = match &r.controller {
+        Some(s) => s.get_ref().parse::<ControllerKind>().map_err(|_| {
+            ctx.err(
+                s,
+                "control.controller",
+                format!("{:?}", s.get_ref()),
+                "p or pi",
+            )
+        })?,
+        None => d.kind,
+    };
+    let kp_v = match &r.kp_v {
+        Some(s) => ctx.number(s, "control.kp_v", "a finite number > 0, 1/s", |v| v > 0.0)?,
+        None => d.kp_v,
+    };
+    Ok(ControlParams {
+        kind,
+        kp_v,
+        ki_v: value(&r.ki_v, "ki_v", d.ki_v, false)?,
+        kp_omega: value(&r.kp_omega, "kp_omega", d.kp_omega, false)?,
+        ki_omega: value(&r.ki_omega, "ki_omega", d.ki_omega, false)?,
+        integral_limit_v: value(
+            &r.integral_limit_v,
+            "integral_limit_v",
+            d.integral_limit_v,
+            false,
+        )?,
+        integral_limit_omega: value(
+            &r.integral_limit_omega,
+            "integral_limit_omega",
+            d.integral_limit_omega,
+            false,
+        )?,
+        period: value(&r.period, "period", d.period, true)?,
+        waypoint_tolerance: value(
+            &r.waypoint_tolerance,
+            "waypoint_tolerance",
+            d.waypoint_tolerance,
+            true,
+        )?,
+        goal_tolerance: value(&r.goal_tolerance, "goal_tolerance", d.goal_tolerance, true)?,
+        turn_in_place: value(&r.turn_in_place, "turn_in_place", d.turn_in_place, true)?,
+        corner_speed: value(&r.corner_speed, "corner_speed", d.corner_speed, false)?,
+    })
+}
+
+fn noise(ctx: &Ctx, r: &RawNoise) -> Result<Noise> {
+    let d = Noise::DEFAULT;
+    let sigma = |s: &Option<Spanned<f64>>, name: &str, default: f64| match s {
+        Some(s) => ctx.number(s, &format!("noise.{name}"), "a finite sigma >= 0", |v| {
+            v >= 0.0
+        }),
+        None => Ok(default),
+    };
+    Ok(Noise {
+        xy: sigma(&r.xy, "xy", d.xy)?,
+        theta: sigma(&r.theta, "theta", d.theta)?,
+        v: sigma(&r.v, "v", d.v)?,
+        omega: sigma(&r.omega, "omega", d.omega)?,
     })
 }
 

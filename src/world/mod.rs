@@ -12,8 +12,10 @@ mod scene;
 use std::fmt;
 use std::path::Path;
 
+use crate::control::ControlParams;
 use crate::error::{Error, Result};
 use crate::grid::GridParams;
+use crate::sim::Noise;
 
 pub use self::scene::Scene;
 
@@ -276,6 +278,10 @@ pub struct World {
     pub cases: Vec<Case>,
     /// Timed and triggered obstacle events, in file order.
     pub events: Vec<Event>,
+    /// The controller's defaults for runs on this world (`[control]`).
+    pub control: ControlParams,
+    /// The kinematic model's default noise (`[noise]`).
+    pub noise: Noise,
 }
 
 impl World {

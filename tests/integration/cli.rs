@@ -720,3 +720,88 @@ fn cli_dynamic_world_offline_is_stuck_and_dstar_lite_detours_in_time() {
         "--time-limit is 0, expected a time > 0 s",
     );
 }
+
+#[test]
+fn cli_run_writes_trajectory_and_summary_with_the_documented_columns() {
+    let dir = scratch("run-schema");
+    let o = gridnav(
+        &["run", "--case", "fine-A", "--out", "r", "--no-timing"],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("outcome reached"), "{}", stdout(&o));
+    assert_eq!(
+        header(&dir.join("r/trajectory.csv")),
+        "t,x,y,theta,v,omega,v_cmd,omega_cmd,waypoint,target_x,target_y,ix,iy,distance_error,heading_error,cross_track"
+    );
+    assert_eq!(
+        header(&dir.join("r/summary.csv")),
+        "world,case,grid,resolution,planner,mode,controller,noise,seed,outcome,time_to_goal,duration,path_length,planned_length,planned_cost,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_v,max_omega,plans,effort,off_cell,steps,run_ms"
+    );
+    let s = &rows(&dir.join("r/summary.csv"))[0];
+    assert_eq!(s["outcome"], "reached");
+    assert_eq!(s["run_ms"], "");
+    let traj = rows(&dir.join("r/trajectory.csv"));
+    assert_eq!(traj[0]["t"], "0.0");
+    assert_eq!(traj.len().to_string(), s["steps"]);
+    let last = traj.last().unwrap();
+    let (x, y): (f64, f64) = (last["x"].parse().unwrap(), last["y"].parse().unwrap());
+    assert!((x - 0.95).hypot(y + 1.55) <= 0.02, "ended at {x},{y}");
+    // The plan's files come along with plan-then-drive.
+    assert!(dir.join("r/path.csv").exists() && dir.join("r/waypoints.csv").exists());
+}
+
+#[test]
+fn cli_run_same_seed_same_bytes_other_seed_other_trajectory() {
+    let dir = scratch("run-seed");
+    let go = |seed: &str, out: &str| {
+        let o = gridnav(
+            &[
+                "run",
+                "--case",
+                "fine-C",
+                "--mode",
+                "plan-while-drive",
+                "--seed",
+                seed,
+                "--out",
+                out,
+                "--no-timing",
+            ],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read(dir.join(out).join("trajectory.csv")).unwrap()
+    };
+    let a = go("7", "a");
+    assert_eq!(a, go("7", "b"));
+    assert_ne!(a, go("8", "c"));
+}
+
+#[test]
+fn cli_run_bad_input_exits_two() {
+    let bad = |args: &[&str], message: &str| {
+        let mut all = vec!["run", "--case", "coarse-A"];
+        all.extend_from_slice(args);
+        assert_bad_input(&all, &[], message);
+    };
+    bad(&["--kp-v", "-1"], "control kp_v");
+    bad(&["--ki-omega", "NaN"], "control ki_omega");
+    bad(&["--period", "0"], "control period");
+    bad(&["--noise", "0.01,-0.1"], "--noise");
+    bad(
+        &["--mode", "teleport"],
+        "plan-then-drive or plan-while-drive",
+    );
+    bad(&["--controller", "pid"], "p or pi");
+    bad(&["--substeps", "0"], "--substeps");
+    bad(&["--time-limit", "-5"], "--time-limit");
+    assert_bad_input(
+        &["--world", "w.toml", "run", "--case", "a"],
+        &[(
+            "w.toml",
+            "name = \"w\"\n[bounds]\nx_min = 0.0\nx_max = 4.0\ny_min = 0.0\ny_max = 4.0\n[control]\nkp_omega = -2.0\n",
+        )],
+        "w.toml:8: field `control.kp_omega` is -2",
+    );
+}

@@ -4,8 +4,10 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 use gridnav::Point2;
+use gridnav::control::ControllerKind;
 use gridnav::grid::InflationShape;
 use gridnav::plan::{CostModel, Heuristic, PlannerKind};
+use gridnav::sim::DriveMode;
 
 /// A wheeled robot navigating a 2D world: occupancy grids at any resolution,
 /// A* planning, and (in later releases) control and rapier2d physics.
@@ -45,8 +47,13 @@ pub struct MainArgs {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Plan one query offline with A* and print its summary.
+    /// Plan one query (offline A*, or an online or replanning planner
+    /// walking the grid cell by cell) and print its summary.
     Plan(PlanArgs),
+    /// Plan and drive one case with the PI controller on the noisy
+    /// kinematic unicycle, under the robot's velocity and acceleration
+    /// limits; writes trajectory.csv and summary.csv.
+    Run(RunArgs),
     /// Compare heuristics on the world's cases: admissibility, cost, steps,
     /// expanded cells, and whether the path is optimal.
     Heuristics(HeuristicsArgs),
@@ -82,9 +89,10 @@ pub struct GridChoice {
     pub max_cells: Option<u64>,
 }
 
-/// `gridnav plan`.
+/// What to plan: the case or points, the grid, the cost model, the
+/// heuristic and the planner (shared by `plan` and `run`).
 #[derive(Debug, Args)]
-pub struct PlanArgs {
+pub struct QueryArgs {
     /// Case of the world (start, goal and grid preset).
     #[arg(long, value_name = "NAME", conflicts_with_all = ["start", "goal"])]
     pub case: Option<String>,
@@ -128,16 +136,89 @@ pub struct PlanArgs {
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub sensor_range: Option<f64>,
 
-    /// Time limit of the run in seconds (the robot moves one cell a step at
-    /// the world's `robot.max_speed`); past it the outcome is `timeout`.
+    /// Time limit of the run in seconds (`plan`: the robot moves one cell a
+    /// step at the world's `robot.max_speed`; `run`: default 600 s); past it
+    /// the outcome is `timeout`.
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub time_limit: Option<f64>,
+}
+
+/// `gridnav plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// What to plan.
+    #[command(flatten)]
+    pub query: QueryArgs,
 
     /// Print the grid with the path (`*`) and the expanded cells (`o`).
     #[arg(long)]
     pub ascii: bool,
 
     /// Folder for summary.csv, path.csv and expanded.csv.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+/// `gridnav run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// What to plan.
+    #[command(flatten)]
+    pub query: QueryArgs,
+
+    /// plan-then-drive (plan the whole path, then follow it) or
+    /// plan-while-drive (decide a cell, drive to it, decide again from the
+    /// cell the robot is in).
+    #[arg(long, value_name = "MODE", default_value = "plan-then-drive")]
+    pub mode: DriveMode,
+
+    /// Controller: p or pi (default: the world's `[control]`, else pi).
+    #[arg(long, value_name = "KIND")]
+    pub controller: Option<ControllerKind>,
+
+    /// Noise of the kinematic model: none, default (2 mm and 0.005 rad per
+    /// period on the pose), or sigmas XY,THETA[,V,OMEGA] in m, rad, m/s,
+    /// rad/s (default: the world's `[noise]`).
+    #[arg(long, value_name = "SIGMAS")]
+    pub noise: Option<String>,
+
+    /// Seed of the noise.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub seed: u64,
+
+    /// Control period, s.
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub period: Option<f64>,
+
+    /// Integration steps per control period of the kinematic model.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub substeps: u32,
+
+    /// Proportional gain on distance, 1/s.
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub kp_v: Option<f64>,
+
+    /// Integral gain on distance, 1/s^2.
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub ki_v: Option<f64>,
+
+    /// Proportional gain on heading error, 1/s.
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub kp_omega: Option<f64>,
+
+    /// Integral gain on heading error, 1/s^2.
+    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    pub ki_omega: Option<f64>,
+
+    /// A waypoint is reached within this distance, m (or once passed).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub waypoint_tolerance: Option<f64>,
+
+    /// The goal is reached within this distance, m.
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub goal_tolerance: Option<f64>,
+
+    /// Folder for trajectory.csv and summary.csv (and the plan's path.csv).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }

@@ -10,10 +10,13 @@ use anyhow::{Context, Result, bail};
 use gridnav::grid::{CellState, GridParams, MovingAiMap};
 use gridnav::output::{self, Outputs};
 use gridnav::plan::{CostModel, Heuristic, PlannerKind, parse_scenarios, solve_scenarios};
-use gridnav::study::{self, HeuristicComparison, PlanQuery, PlanReport};
+use gridnav::sim::Noise;
+use gridnav::study::{self, HeuristicComparison, PlanQuery, PlanReport, RunQuery, RunReport};
 use gridnav::{OccupancyGrid, World};
 
-use crate::cli::{Cli, Command, GridArgs, GridChoice, HeuristicsArgs, PlanArgs, ScenArgs};
+use crate::cli::{
+    Cli, Command, GridArgs, GridChoice, HeuristicsArgs, PlanArgs, QueryArgs, RunArgs, ScenArgs,
+};
 
 /// Appends a line to a command's text.
 macro_rules! say {
@@ -31,6 +34,7 @@ pub fn run(cli: Cli) -> Result<(ExitCode, String)> {
     let code = match cli.command {
         None => main_job(&world, &cli.main.out, timing, text_ref),
         Some(Command::Plan(a)) => plan(&world, &a, timing, text_ref),
+        Some(Command::Run(a)) => run_case(&world, &a, timing, text_ref),
         Some(Command::Heuristics(a)) => heuristics(&world, &a, timing, text_ref),
         Some(Command::Scen(a)) => scen(&a, timing, text_ref),
         Some(Command::Grid(a)) => grid(&world, &a, text_ref),
@@ -119,7 +123,7 @@ fn warn_if_inadmissible(h: Heuristic, model: CostModel) {
     }
 }
 
-fn plan_query_from(world: &World, a: &PlanArgs) -> Result<PlanQuery> {
+fn plan_query_from(world: &World, a: &QueryArgs) -> Result<PlanQuery> {
     let model = a.cost_model;
     let mut q = match (&a.case, a.start, a.goal) {
         (Some(case), _, _) => {
@@ -183,12 +187,12 @@ fn plan_query_from(world: &World, a: &PlanArgs) -> Result<PlanQuery> {
         bail!("--time-limit is {t}, expected a time > 0 s");
     }
     q.time_limit = a.time_limit;
-    q.record_expanded = a.out.is_some() || a.ascii;
     Ok(q)
 }
 
 fn plan(world: &World, a: &PlanArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
-    let q = plan_query_from(world, a)?;
+    let mut q = plan_query_from(world, &a.query)?;
+    q.record_expanded = a.out.is_some() || a.ascii;
     warn_if_inadmissible(q.heuristic, q.model);
     let report = study::plan_query(world, &q)?;
     text.push_str(&describe(world, &report, timing));
@@ -214,6 +218,121 @@ fn plan(world: &World, a: &PlanArgs, timing: bool, text: &mut String) -> Result<
         say!(text, "wrote {}", dir.display());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn run_query_from(world: &World, a: &RunArgs) -> Result<RunQuery> {
+    let plan = plan_query_from(world, &a.query)?;
+    let mut control = world.control;
+    if let Some(k) = a.controller {
+        control.kind = k;
+    }
+    let set = |slot: &mut f64, v: Option<f64>| {
+        if let Some(v) = v {
+            *slot = v;
+        }
+    };
+    set(&mut control.period, a.period);
+    set(&mut control.kp_v, a.kp_v);
+    set(&mut control.ki_v, a.ki_v);
+    set(&mut control.kp_omega, a.kp_omega);
+    set(&mut control.ki_omega, a.ki_omega);
+    set(&mut control.waypoint_tolerance, a.waypoint_tolerance);
+    set(&mut control.goal_tolerance, a.goal_tolerance);
+    control.validate()?;
+    let noise = match &a.noise {
+        Some(s) => Noise::parse(s)?,
+        None => world.noise,
+    };
+    if a.substeps == 0 {
+        bail!("--substeps is 0, expected an integer >= 1");
+    }
+    Ok(RunQuery {
+        plan,
+        mode: a.mode,
+        control,
+        noise,
+        seed: a.seed,
+        substeps: a.substeps,
+    })
+}
+
+fn run_case(world: &World, a: &RunArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
+    let q = run_query_from(world, a)?;
+    warn_if_inadmissible(q.plan.heuristic, q.plan.model);
+    let report = study::run_query(world, &q)?;
+    text.push_str(&describe_run(world, &report, timing));
+    if let Some(dir) = &a.out {
+        let mut out = Outputs::new();
+        add_run_files(&mut out, &report, dir)?;
+        out.add_csv(
+            dir.join("summary.csv"),
+            &[output::run_summary_row(world, &report, timing)],
+        )?;
+        out.write()?;
+        say!(text, "wrote {}", dir.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Adds a run's `trajectory.csv` and `waypoints.csv` (and its plan's files
+/// for plan-then-drive) under `dir`.
+fn add_run_files(out: &mut Outputs, r: &RunReport, dir: &Path) -> Result<()> {
+    out.add_csv(dir.join("trajectory.csv"), &output::trajectory_rows(r))?;
+    out.add_csv(dir.join("waypoints.csv"), &output::waypoint_rows(r))?;
+    if let Some(plan) = &r.plan {
+        add_plan_files(out, plan, dir)?;
+    }
+    Ok(())
+}
+
+fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
+    let q = &r.query;
+    let m = &r.metrics;
+    let mut s = String::new();
+    say!(
+        s,
+        "world {}, case {}, grid {} ({} m), planner {}, mode {}, controller {}, noise {}, seed {}",
+        world.name,
+        q.plan.case,
+        q.plan.grid,
+        q.plan.params.resolution,
+        q.plan.planner,
+        q.mode,
+        q.control.kind,
+        q.noise,
+        q.seed
+    );
+    let time = m
+        .time_to_goal
+        .map_or_else(|| "-".to_string(), |t| format!("{t:.1} s"));
+    say!(
+        s,
+        "outcome {}: time to goal {}, driven {:.3} m (planned {:.3} m), final distance {:.4} m",
+        r.drive.outcome.as_str(),
+        time,
+        m.path_length,
+        r.drive
+            .waypoints
+            .windows(2)
+            .map(|w| w[0].distance(w[1]))
+            .sum::<f64>(),
+        m.final_distance
+    );
+    let _ = write!(
+        s,
+        "cross-track RMS {:.4} m, max {:.4} m; max |dv/dt| {:.3} m/s^2, max |domega/dt| {:.3} rad/s^2; {} plans, {} off-cell legs",
+        m.cross_track_rms,
+        m.cross_track_max,
+        m.max_dv_dt,
+        m.max_domega_dt,
+        r.plans,
+        r.drive.off_cell
+    );
+    if timing {
+        let _ = write!(s, ", {:.3} ms", r.elapsed.as_secs_f64() * 1e3);
+    }
+    s.push('\n');
+    s
 }
 
 /// Adds a plan's `path.csv` and `expanded.csv` (and `replans.csv` for a
@@ -473,6 +592,12 @@ fn main_job(world: &World, dir: &Path, timing: bool, text: &mut String) -> Resul
     text.push('\n');
     say!(
         text,
+        "Driven by the PI controller on the noisy kinematic unicycle (see runs.csv):"
+    );
+    text.push_str(&run_table(&job.runs, timing));
+    text.push('\n');
+    say!(
+        text,
         "Heuristics over {} cases (see heuristics.csv):",
         world.cases.len()
     );
@@ -494,6 +619,17 @@ fn main_job(world: &World, dir: &Path, timing: bool, text: &mut String) -> Resul
             dir.join("grids").join(format!("{}.csv", preset.name)),
             &output::grid_rows(&g),
         )?;
+    }
+    let run_rows: Vec<_> = job
+        .runs
+        .iter()
+        .map(|r| output::run_summary_row(world, r, timing))
+        .collect();
+    out.add_csv(dir.join("runs.csv"), &run_rows)?;
+    for r in &job.runs {
+        let sub: PathBuf = dir.join("runs").join(r.query.label(world));
+        out.add_csv(sub.join("trajectory.csv"), &output::trajectory_rows(r))?;
+        out.add_csv(sub.join("waypoints.csv"), &output::waypoint_rows(r))?;
     }
     let hrows: Vec<_> = job
         .heuristics
@@ -558,6 +694,47 @@ fn plan_table(plans: &[PlanReport], timing: bool) -> String {
         );
         if timing {
             let _ = write!(s, " {:>8.3}", r.stats.elapsed.as_secs_f64() * 1e3);
+        }
+        s.push('\n');
+    }
+    s
+}
+
+fn run_table(runs: &[RunReport], timing: bool) -> String {
+    let mut s = format!(
+        "{:<10} {:<7} {:<8} {:<16} {:<8} {:>8} {:>9} {:>9} {:>10} {:>10}{}\n",
+        "case",
+        "grid",
+        "planner",
+        "mode",
+        "outcome",
+        "time_s",
+        "driven_m",
+        "final_m",
+        "xtrack_rms",
+        "xtrack_max",
+        if timing { "       ms" } else { "" }
+    );
+    for r in runs {
+        let q = &r.query;
+        let m = &r.metrics;
+        let _ = write!(
+            s,
+            "{:<10} {:<7} {:<8} {:<16} {:<8} {:>8} {:>9.3} {:>9.4} {:>10.4} {:>10.4}",
+            q.plan.case,
+            q.plan.grid,
+            q.plan.planner.as_str(),
+            q.mode.as_str(),
+            r.drive.outcome.as_str(),
+            m.time_to_goal
+                .map_or_else(|| "-".to_string(), |t| format!("{t:.1}")),
+            m.path_length,
+            m.final_distance,
+            m.cross_track_rms,
+            m.cross_track_max
+        );
+        if timing {
+            let _ = write!(s, " {:>8.3}", r.elapsed.as_secs_f64() * 1e3);
         }
         s.push('\n');
     }

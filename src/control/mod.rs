@@ -1,0 +1,415 @@
+//! The controller: from the robot's pose, its speeds and a target point to
+//! a command (v, ω) under the robot's limits (the assignment's question 8).
+//!
+//! `v = Kp_v·d + Ki_v·∫d` and `ω = Kp_ω·e + Ki_ω·∫e`, with d the distance to the
+//! target plus the path left after it (the distance left to stop in) and e
+//! the heading error (atan2, wrapped to (-π, π]); Ki = 0 is a
+//! plain P controller. What a robot needs beyond that, all here:
+//!
+//! - **Anti-windup** by conditional integration: an integral grows only
+//!   while its output is not saturated (by a cap, the stopping profile or a
+//!   turn in place), and is clamped to `integral_limit_*`. Both integrals
+//!   restart at every new target, so a waypoint switch does not carry the
+//!   last leg's error.
+//! - **Slowing down on approach**: v is capped so that braking at the
+//!   acceleration limit ends at the target at its `end_speed` (0 at the
+//!   goal, a corner speed at a turn), and ω so that braking ends at zero
+//!   heading error; both profiles account for one control period of delay.
+//! - **Turning in place** when |e| exceeds `turn_in_place`; below it v is
+//!   scaled by cos e.
+//! - **Actuator limits**: the command moves from the previous command by at
+//!   most `max_accel·dt` and `max_alpha·dt` and stays within the velocity
+//!   caps. The robot only drives forward (v ≥ 0), so it never backs up past
+//!   a goal.
+//!
+//! [`Route`] turns planned cells into waypoints with a final approach to the
+//! true goal point, and [`Follower`] switches waypoints within a tolerance.
+
+pub mod route;
+
+use std::f64::consts::PI;
+use std::fmt;
+use std::str::FromStr;
+
+use crate::error::{Error, Result};
+use crate::world::{Point2, RobotLimits};
+
+pub use self::route::{Follower, Route, Target};
+
+/// A pose in the plane: position, m, and heading, rad (counter-clockwise
+/// from `+x`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// Heading, rad.
+    pub theta: f64,
+}
+
+impl Pose {
+    /// A pose.
+    pub const fn new(x: f64, y: f64, theta: f64) -> Self {
+        Pose { x, y, theta }
+    }
+
+    /// The position.
+    pub fn point(self) -> Point2 {
+        Point2::new(self.x, self.y)
+    }
+
+    /// Whether every component is finite.
+    pub fn is_finite(self) -> bool {
+        self.x.is_finite() && self.y.is_finite() && self.theta.is_finite()
+    }
+}
+
+/// Linear and angular speed: a command or a measured velocity.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Twist {
+    /// Linear speed along the heading, m/s.
+    pub v: f64,
+    /// Angular speed, rad/s (counter-clockwise positive).
+    pub omega: f64,
+}
+
+impl Twist {
+    /// A twist.
+    pub const fn new(v: f64, omega: f64) -> Self {
+        Twist { v, omega }
+    }
+}
+
+/// Wraps an angle to (-π, π].
+pub fn wrap_angle(a: f64) -> f64 {
+    let w = a.rem_euclid(2.0 * PI);
+    if w > PI { w - 2.0 * PI } else { w }
+}
+
+/// Which controller.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ControllerKind {
+    /// Proportional only (the integral gains are ignored).
+    P,
+    /// Proportional-integral.
+    Pi,
+}
+
+impl ControllerKind {
+    /// The name used on the command line and in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ControllerKind::P => "p",
+            ControllerKind::Pi => "pi",
+        }
+    }
+}
+
+impl fmt::Display for ControllerKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for ControllerKind {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "p" => Ok(ControllerKind::P),
+            "pi" => Ok(ControllerKind::Pi),
+            _ => Err(Error::argument("controller", s, "p or pi")),
+        }
+    }
+}
+
+/// Gains, tolerances and the control period. SI units; defaults drive the
+/// ds1 cases.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlParams {
+    /// P or PI.
+    pub kind: ControllerKind,
+    /// Proportional gain on distance, 1/s.
+    pub kp_v: f64,
+    /// Integral gain on distance, 1/s².
+    pub ki_v: f64,
+    /// Proportional gain on heading error, 1/s.
+    pub kp_omega: f64,
+    /// Integral gain on heading error, 1/s².
+    pub ki_omega: f64,
+    /// Largest |∫d dt|, m·s (anti-windup clamp).
+    pub integral_limit_v: f64,
+    /// Largest |∫e dt|, rad·s (anti-windup clamp).
+    pub integral_limit_omega: f64,
+    /// Control period, s.
+    pub period: f64,
+    /// A waypoint is reached within this distance, m, or once passed.
+    pub waypoint_tolerance: f64,
+    /// The goal is reached within this distance, m.
+    pub goal_tolerance: f64,
+    /// Heading error above which the robot turns in place, rad.
+    pub turn_in_place: f64,
+    /// Speed through a turn of 90° or more, m/s (turns below it blend up to
+    /// the speed cap as cos⁴ of the turn angle).
+    pub corner_speed: f64,
+}
+
+impl Default for ControlParams {
+    fn default() -> Self {
+        ControlParams {
+            kind: ControllerKind::Pi,
+            kp_v: 1.5,
+            ki_v: 0.2,
+            kp_omega: 4.0,
+            ki_omega: 0.2,
+            integral_limit_v: 0.2,
+            integral_limit_omega: 0.2,
+            period: 0.1,
+            waypoint_tolerance: 0.05,
+            goal_tolerance: 0.02,
+            turn_in_place: 1.0,
+            corner_speed: 0.1,
+        }
+    }
+}
+
+impl ControlParams {
+    /// Checks every field: gains, limits and tolerances finite and ≥ 0, the
+    /// period and tolerances > 0.
+    ///
+    /// # Errors
+    /// [`Error::Argument`] naming the field, its value and what was expected.
+    pub fn validate(&self) -> Result<()> {
+        let fields = [
+            ("kp_v", self.kp_v, false),
+            ("ki_v", self.ki_v, false),
+            ("kp_omega", self.kp_omega, false),
+            ("ki_omega", self.ki_omega, false),
+            ("integral_limit_v", self.integral_limit_v, false),
+            ("integral_limit_omega", self.integral_limit_omega, false),
+            ("period", self.period, true),
+            ("waypoint_tolerance", self.waypoint_tolerance, true),
+            ("goal_tolerance", self.goal_tolerance, true),
+            ("turn_in_place", self.turn_in_place, true),
+            ("corner_speed", self.corner_speed, false),
+        ];
+        for (name, v, strict) in fields {
+            let ok = v.is_finite() && if strict { v > 0.0 } else { v >= 0.0 };
+            if !ok {
+                return Err(Error::argument(
+                    format!("control {name}"),
+                    v,
+                    if strict {
+                        "a finite number > 0"
+                    } else {
+                        "a finite number >= 0"
+                    },
+                ));
+            }
+        }
+        if self.kp_v == 0.0 {
+            return Err(Error::argument(
+                "control kp_v",
+                "0",
+                "a number > 0 (with kp_v = 0 the robot never moves)",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The speed through a turn of `angle` rad at a waypoint, under `limits`.
+    pub fn corner_speed_for(&self, angle: f64, limits: &RobotLimits) -> f64 {
+        let angle = angle.abs();
+        if angle >= self.turn_in_place {
+            return 0.0;
+        }
+        let c = angle.cos().max(0.0).powi(4);
+        let corner = self.corner_speed.min(limits.max_speed);
+        corner + (limits.max_speed - corner) * c
+    }
+}
+
+/// The largest speed from which braking at `a` (one period `dt` late) stops
+/// within `d` at `v_end`: `v²/(2a) + v·dt/2 = d + v_end²/(2a)`.
+pub fn braking_speed(d: f64, v_end: f64, a: f64, dt: f64) -> f64 {
+    let half = 0.5 * a * dt;
+    (half * half + 2.0 * a * d.max(0.0) + v_end * v_end).sqrt() - half
+}
+
+/// The controller's state: its integrals and the last command.
+#[derive(Debug, Clone)]
+pub struct Controller {
+    params: ControlParams,
+    limits: RobotLimits,
+    int_d: f64,
+    int_e: f64,
+    last: Twist,
+}
+
+/// One control step: the command and what it was computed from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlStep {
+    /// The command after the actuator limits.
+    pub command: Twist,
+    /// Distance to the target, m.
+    pub distance: f64,
+    /// Heading error to the target, rad, in (-π, π].
+    pub heading_error: f64,
+}
+
+impl Controller {
+    /// A controller at rest.
+    pub fn new(params: ControlParams, limits: RobotLimits) -> Self {
+        Controller {
+            params,
+            limits,
+            int_d: 0.0,
+            int_e: 0.0,
+            last: Twist::default(),
+        }
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &ControlParams {
+        &self.params
+    }
+
+    /// The integrals (∫d dt, ∫e dt).
+    pub fn integrals(&self) -> (f64, f64) {
+        (self.int_d, self.int_e)
+    }
+
+    /// Starts a new target: the integrals restart.
+    pub fn new_target(&mut self) {
+        self.int_d = 0.0;
+        self.int_e = 0.0;
+    }
+
+    /// The command for a robot at `pose` heading for `target`. When the
+    /// target is final and within the goal tolerance the robot brakes.
+    pub fn command(&mut self, pose: Pose, target: &Target) -> ControlStep {
+        let p = &self.params;
+        let l = &self.limits;
+        let dt = p.period;
+        let (dx, dy) = (target.point.x - pose.x, target.point.y - pose.y);
+        let d = dx.hypot(dy);
+        let e = if d > 1e-12 {
+            wrap_angle(dy.atan2(dx) - pose.theta)
+        } else {
+            0.0
+        };
+        let pi = p.kind == ControllerKind::Pi;
+        let (v_des, w_des) = if target.is_final && d <= p.goal_tolerance {
+            (0.0, 0.0)
+        } else {
+            // Linear: PI on distance under the caps and braking profiles.
+            let cap = l
+                .max_speed
+                .min(braking_speed(d, target.end_speed, l.max_accel, dt))
+                .min(braking_speed(d + target.remaining, 0.0, l.max_accel, dt));
+            let turning = e.abs() > p.turn_in_place;
+            // The distance term is the distance left to stop at: to the
+            // target and on to the goal, so that passing through a waypoint
+            // does not slow the robot to Kp·d; the caps slow it at corners.
+            let to_stop = d + target.remaining;
+            let v_pi = p.kp_v * to_stop + if pi { p.ki_v * self.int_d } else { 0.0 };
+            let v = if turning {
+                0.0
+            } else {
+                v_pi.min(cap) * e.cos()
+            };
+            if pi && !turning && v_pi < cap {
+                self.int_d = (self.int_d + to_stop * dt).min(p.integral_limit_v);
+            }
+            // Angular: PI on heading error, braking to zero error.
+            let w_cap = l
+                .max_omega
+                .min(braking_speed(e.abs(), 0.0, l.max_alpha, dt));
+            let w_pi = p.kp_omega * e + if pi { p.ki_omega * self.int_e } else { 0.0 };
+            if pi && w_pi.abs() < w_cap {
+                self.int_e =
+                    (self.int_e + e * dt).clamp(-p.integral_limit_omega, p.integral_limit_omega);
+            }
+            (v.max(0.0), w_pi.clamp(-w_cap, w_cap))
+        };
+        let command = self.actuate(Twist::new(v_des, w_des));
+        ControlStep {
+            command,
+            distance: d,
+            heading_error: e,
+        }
+    }
+
+    /// The actuator layer: at most `max_accel·dt` and `max_alpha·dt` from
+    /// the previous command, within the caps, forward only.
+    fn actuate(&mut self, want: Twist) -> Twist {
+        let l = &self.limits;
+        let dt = self.params.period;
+        let dv = l.max_accel * dt;
+        let dw = l.max_alpha * dt;
+        let v = want
+            .v
+            .clamp(self.last.v - dv, self.last.v + dv)
+            .clamp(0.0, l.max_speed);
+        let omega = want
+            .omega
+            .clamp(self.last.omega - dw, self.last.omega + dw)
+            .clamp(-l.max_omega, l.max_omega);
+        self.last = Twist::new(v, omega);
+        self.last
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_angle_is_in_half_open_interval() {
+        assert!((wrap_angle(PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
+        assert!(wrap_angle(0.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn braking_speed_stops_in_the_distance() {
+        // Brake from v at a, one step late: the distance covered is d.
+        let (a, dt) = (0.288, 0.1);
+        for d in [0.01, 0.1, 1.0, 3.0] {
+            let mut v = braking_speed(d, 0.0, a, dt);
+            let mut s = 0.0;
+            while v > 0.0 {
+                s += v * dt;
+                v -= a * dt;
+            }
+            assert!(s <= d + 1e-9 + a * dt * dt, "d {d}: covered {s}");
+        }
+    }
+
+    #[test]
+    fn commands_respect_the_limits_and_turn_in_place_first() {
+        let limits = RobotLimits::default();
+        let mut c = Controller::new(ControlParams::default(), limits);
+        // Target behind the robot: it turns in place before driving.
+        let target = Target::final_point(Point2::new(-2.0, 0.0));
+        let step = c.command(Pose::new(0.0, 0.0, 0.0), &target);
+        assert!(step.command.v.abs() < 1e-12);
+        assert!(step.command.omega > 0.0 && step.command.omega <= 5.579 * 0.1 + 1e-12);
+    }
+
+    #[test]
+    fn integrals_stay_bounded_when_the_target_cannot_be_reached() {
+        let limits = RobotLimits::default();
+        let p = ControlParams::default();
+        let mut c = Controller::new(p, limits);
+        let target = Target::final_point(Point2::new(0.3, 0.2));
+        // The robot never moves (pinned against a wall, say).
+        for _ in 0..100_000 {
+            let s = c.command(Pose::new(0.0, 0.0, 0.4), &target);
+            assert!(s.command.v <= limits.max_speed && s.command.omega.abs() <= limits.max_omega);
+        }
+        let (d, e) = c.integrals();
+        assert!(d.abs() <= p.integral_limit_v && e.abs() <= p.integral_limit_omega);
+    }
+}

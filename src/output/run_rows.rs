@@ -1,0 +1,197 @@
+//! The CSV rows of a run: `trajectory.csv` (one row per control period) and
+//! the run's `summary.csv` (one row per run). The columns extend the plan
+//! schema's names (`outcome`, `t`, `x`, `y`) and the README documents each.
+
+use serde::Serialize;
+
+use super::round_m;
+use crate::study::RunReport;
+use crate::world::World;
+
+/// `trajectory.csv`: one row per control period.
+#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+pub struct TrajectoryRow {
+    /// Time, s.
+    pub t: f64,
+    /// Position x, m.
+    pub x: f64,
+    /// Position y, m.
+    pub y: f64,
+    /// Heading, rad in (-π, π].
+    pub theta: f64,
+    /// Linear speed executed over the period before, m/s.
+    pub v: f64,
+    /// Angular speed executed over the period before, rad/s.
+    pub omega: f64,
+    /// Commanded linear speed for the period starting now, m/s.
+    pub v_cmd: f64,
+    /// Commanded angular speed, rad/s.
+    pub omega_cmd: f64,
+    /// Target waypoint index (0 = the start point).
+    pub waypoint: usize,
+    /// Target x, m.
+    pub target_x: f64,
+    /// Target y, m.
+    pub target_y: f64,
+    /// The robot's cell column on the planning grid (empty outside it).
+    pub ix: Option<u32>,
+    /// The robot's cell row.
+    pub iy: Option<u32>,
+    /// Distance to the target, m.
+    pub distance_error: f64,
+    /// Heading error to the target, rad.
+    pub heading_error: f64,
+    /// Distance to the planned path, m.
+    pub cross_track: f64,
+}
+
+/// The trajectory rows of a run.
+pub fn trajectory_rows(r: &RunReport) -> Vec<TrajectoryRow> {
+    r.drive
+        .samples
+        .iter()
+        .map(|s| TrajectoryRow {
+            t: round_m(s.t),
+            x: round_m(s.pose.x),
+            y: round_m(s.pose.y),
+            theta: round_m(s.pose.theta),
+            v: round_m(s.velocity.v),
+            omega: round_m(s.velocity.omega),
+            v_cmd: round_m(s.command.v),
+            omega_cmd: round_m(s.command.omega),
+            waypoint: s.waypoint,
+            target_x: round_m(s.target.x),
+            target_y: round_m(s.target.y),
+            ix: s.cell.map(|c| c.ix),
+            iy: s.cell.map(|c| c.iy),
+            distance_error: round_m(s.distance),
+            heading_error: round_m(s.heading_error),
+            cross_track: round_m(s.cross_track),
+        })
+        .collect()
+}
+
+/// A run's `summary.csv` row.
+#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+pub struct RunSummaryRow {
+    /// World name.
+    pub world: String,
+    /// Case name, or `custom`.
+    pub case: String,
+    /// Grid preset name, or `custom`.
+    pub grid: String,
+    /// Cell side, m.
+    pub resolution: f64,
+    /// The planner.
+    pub planner: String,
+    /// `plan-then-drive` or `plan-while-drive`.
+    pub mode: String,
+    /// `p` or `pi`.
+    pub controller: String,
+    /// Noise sigmas `XY,THETA,V,OMEGA` (m, rad, m/s, rad/s).
+    pub noise: String,
+    /// The seed.
+    pub seed: u64,
+    /// `reached`, `timeout`, `stuck` or `no-path`.
+    pub outcome: String,
+    /// When the robot came within the goal tolerance, s (empty: never).
+    pub time_to_goal: Option<f64>,
+    /// Time driven, s.
+    pub duration: f64,
+    /// Length driven, m.
+    pub path_length: f64,
+    /// Length of the planned waypoints, m.
+    pub planned_length: f64,
+    /// Cost of the planned (or decided) cells under the cost model.
+    pub planned_cost: f64,
+    /// Distance from the last pose to the goal point, m.
+    pub final_distance: f64,
+    /// RMS distance to the planned path, m.
+    pub cross_track_rms: f64,
+    /// Largest distance to the planned path, m.
+    pub cross_track_max: f64,
+    /// Largest |dv/dt| of the commands, m/s².
+    pub max_dv_dt: f64,
+    /// Largest |dω/dt| of the commands, rad/s².
+    pub max_domega_dt: f64,
+    /// Largest commanded v, m/s.
+    pub max_v: f64,
+    /// Largest commanded |ω|, rad/s.
+    pub max_omega: f64,
+    /// Plans made (see the README).
+    pub plans: usize,
+    /// Planning effort: cells expanded, or neighbours evaluated by online A*.
+    pub effort: u64,
+    /// Legs of plan-while-drive that ended in another cell than decided.
+    pub off_cell: usize,
+    /// Control periods.
+    pub steps: usize,
+    /// Wall time of the run, ms (empty with `--no-timing`).
+    pub run_ms: Option<f64>,
+}
+
+/// The summary row of a run; `timing` false leaves `run_ms` empty.
+pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummaryRow {
+    let q = &r.query;
+    let m = &r.metrics;
+    let planned_length: f64 = r
+        .drive
+        .waypoints
+        .windows(2)
+        .map(|w| w[0].distance(w[1]))
+        .sum();
+    RunSummaryRow {
+        world: world.name.clone(),
+        case: q.plan.case.clone(),
+        grid: q.plan.grid.clone(),
+        resolution: q.plan.params.resolution,
+        planner: q.plan.planner.as_str().into(),
+        mode: q.mode.as_str().into(),
+        controller: q.control.kind.as_str().into(),
+        noise: q.noise.to_string(),
+        seed: q.seed,
+        outcome: r.drive.outcome.as_str().into(),
+        time_to_goal: m.time_to_goal.map(round_m),
+        duration: round_m(m.duration),
+        path_length: round_m(m.path_length),
+        planned_length: round_m(planned_length),
+        planned_cost: r.drive.planned_cost,
+        final_distance: round_m(m.final_distance),
+        cross_track_rms: round_m(m.cross_track_rms),
+        cross_track_max: round_m(m.cross_track_max),
+        max_dv_dt: round_m(m.max_dv_dt),
+        max_domega_dt: round_m(m.max_domega_dt),
+        max_v: round_m(m.max_v),
+        max_omega: round_m(m.max_omega),
+        plans: r.plans,
+        effort: r.effort,
+        off_cell: r.drive.off_cell,
+        steps: r.drive.samples.len(),
+        run_ms: timing.then_some(super::millis(r.elapsed)),
+    }
+}
+
+/// `waypoints.csv`: the points the controller drove to, start first.
+#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+pub struct WaypointRow {
+    /// Index (0 = the start point; `trajectory.csv`'s `waypoint`).
+    pub waypoint: usize,
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+}
+
+/// The waypoint rows of a run.
+pub fn waypoint_rows(r: &RunReport) -> Vec<WaypointRow> {
+    r.drive
+        .waypoints
+        .iter()
+        .enumerate()
+        .map(|(waypoint, p)| WaypointRow {
+            waypoint,
+            x: round_m(p.x),
+            y: round_m(p.y),
+        })
+        .collect()
+}

@@ -1,0 +1,230 @@
+//! The course's motion model, the reference beside the physics truth: a
+//! unicycle integrated as
+//!
+//! x' = x + v cos(θ + ω dt) dt + εx, y' = y + v sin(θ + ω dt) dt + εy,
+//! θ' = θ + ω dt + εθ,
+//!
+//! with seeded Gaussian noise on the pose (per control period) and on the
+//! commands, and an optional finer integration step (the period split into
+//! `substeps` equal steps of the same formula).
+
+use std::fmt;
+
+use rand::SeedableRng;
+use rand::rngs::StdRng;
+use rand_distr::{Distribution, Normal};
+
+use super::Body;
+use crate::control::{Pose, Twist};
+use crate::error::{Error, Result};
+
+/// Noise standard deviations. Pose noise is added once per control period;
+/// command noise perturbs the executed speeds.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Noise {
+    /// Position noise per period, m (on x and on y).
+    pub xy: f64,
+    /// Heading noise per period, rad.
+    pub theta: f64,
+    /// Linear speed noise, m/s.
+    pub v: f64,
+    /// Angular speed noise, rad/s.
+    pub omega: f64,
+}
+
+impl Noise {
+    /// No noise.
+    pub const NONE: Noise = Noise {
+        xy: 0.0,
+        theta: 0.0,
+        v: 0.0,
+        omega: 0.0,
+    };
+
+    /// The default: 2 mm and 0.005 rad of pose noise per 0.1 s period, no
+    /// command noise.
+    pub const DEFAULT: Noise = Noise {
+        xy: 0.002,
+        theta: 0.005,
+        v: 0.0,
+        omega: 0.0,
+    };
+
+    /// Whether every sigma is zero.
+    pub fn is_none(&self) -> bool {
+        *self == Noise::NONE
+    }
+
+    /// Parses `none`, `default`, or `XY,THETA[,V,OMEGA]` (sigmas in m, rad,
+    /// m/s, rad/s).
+    ///
+    /// # Errors
+    /// [`Error::Argument`] for anything else, a negative sigma or NaN.
+    pub fn parse(s: &str) -> Result<Noise> {
+        match s {
+            "none" => return Ok(Noise::NONE),
+            "default" => return Ok(Noise::DEFAULT),
+            _ => {}
+        }
+        let expected = "none, default, or sigmas XY,THETA[,V,OMEGA] (m, rad, m/s, rad/s), each finite and >= 0";
+        let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+        if parts.len() != 2 && parts.len() != 4 {
+            return Err(Error::argument("--noise", s, expected));
+        }
+        let mut v = [0.0; 4];
+        for (slot, p) in v.iter_mut().zip(&parts) {
+            *slot = p
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && *x >= 0.0)
+                .ok_or_else(|| Error::argument("--noise", s, expected))?;
+        }
+        Ok(Noise {
+            xy: v[0],
+            theta: v[1],
+            v: v[2],
+            omega: v[3],
+        })
+    }
+
+    /// Checks that every sigma is finite and ≥ 0.
+    ///
+    /// # Errors
+    /// [`Error::Argument`] naming the sigma.
+    pub fn validate(&self) -> Result<()> {
+        for (name, v) in [
+            ("xy", self.xy),
+            ("theta", self.theta),
+            ("v", self.v),
+            ("omega", self.omega),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::argument(
+                    format!("noise {name}"),
+                    v,
+                    "a finite sigma >= 0",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl fmt::Display for Noise {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{},{},{},{}", self.xy, self.theta, self.v, self.omega)
+    }
+}
+
+/// The noisy unicycle.
+#[derive(Debug)]
+pub struct Kinematic {
+    pose: Pose,
+    velocity: Twist,
+    noise: Noise,
+    substeps: u32,
+    rng: StdRng,
+}
+
+impl Kinematic {
+    /// A unicycle at rest at `pose`, with `noise` drawn from `seed`, each
+    /// period integrated in `substeps` (≥ 1) steps.
+    pub fn new(pose: Pose, noise: Noise, seed: u64, substeps: u32) -> Self {
+        Kinematic {
+            pose,
+            velocity: Twist::default(),
+            noise,
+            substeps: substeps.max(1),
+            rng: StdRng::seed_from_u64(seed),
+        }
+    }
+
+    fn gauss(&mut self, sigma: f64) -> f64 {
+        if sigma > 0.0 {
+            // sigma is finite and > 0 (validated), so Normal::new succeeds.
+            Normal::new(0.0, sigma).map_or(0.0, |n| n.sample(&mut self.rng))
+        } else {
+            0.0
+        }
+    }
+}
+
+impl Body for Kinematic {
+    fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    fn velocity(&self) -> Twist {
+        self.velocity
+    }
+
+    fn step(&mut self, command: Twist, dt: f64) {
+        let v = command.v + self.gauss(self.noise.v);
+        let omega = command.omega + self.gauss(self.noise.omega);
+        let h = dt / f64::from(self.substeps);
+        let mut p = self.pose;
+        for _ in 0..self.substeps {
+            let heading = p.theta + omega * h;
+            p.x += v * heading.cos() * h;
+            p.y += v * heading.sin() * h;
+            p.theta += omega * h;
+        }
+        p.x += self.gauss(self.noise.xy);
+        p.y += self.gauss(self.noise.xy);
+        p.theta = crate::control::wrap_angle(p.theta + self.gauss(self.noise.theta));
+        self.pose = p;
+        self.velocity = Twist::new(v, omega);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn straight_and_turning_motion_follow_the_formula() {
+        let mut k = Kinematic::new(Pose::new(0.0, 0.0, 0.0), Noise::NONE, 1, 1);
+        k.step(Twist::new(0.5, 0.0), 0.1);
+        assert!((k.pose().x - 0.05).abs() < 1e-12 && k.pose().y.abs() < 1e-12);
+        let mut k = Kinematic::new(Pose::new(0.0, 0.0, 0.0), Noise::NONE, 1, 1);
+        k.step(Twist::new(1.0, 1.0), 0.1);
+        // x' = v cos(θ + ω dt) dt.
+        assert!((k.pose().x - 0.1 * 0.1f64.cos()).abs() < 1e-12);
+        assert!((k.pose().theta - 0.1).abs() < 1e-12);
+        // Finer steps approach the arc: radius 1, angle 0.1.
+        let mut fine = Kinematic::new(Pose::new(0.0, 0.0, 0.0), Noise::NONE, 1, 100);
+        fine.step(Twist::new(1.0, 1.0), 0.1);
+        // The one-step formula is first order: its error shrinks with the
+        // step (about h·v·ω·dt/2 on y).
+        let exact = (0.1f64.sin(), 1.0 - 0.1f64.cos());
+        let coarse_err = (k.pose().y - exact.1).abs();
+        let fine_err = (fine.pose().y - exact.1).abs();
+        assert!((fine.pose().x - exact.0).abs() < 1e-5);
+        assert!(fine_err < 1e-4 && fine_err < coarse_err / 50.0, "{fine_err} vs {coarse_err}");
+    }
+
+    #[test]
+    fn noise_is_seeded() {
+        let run = |seed| {
+            let mut k = Kinematic::new(Pose::new(0.0, 0.0, 0.0), Noise::DEFAULT, seed, 1);
+            for _ in 0..10 {
+                k.step(Twist::new(0.3, 0.2), 0.1);
+            }
+            k.pose()
+        };
+        assert_eq!(run(7), run(7));
+        assert_ne!(run(7), run(8));
+    }
+
+    #[test]
+    fn noise_parses_and_rejects_bad_sigmas() {
+        assert_eq!(Noise::parse("none").unwrap(), Noise::NONE);
+        assert_eq!(Noise::parse("default").unwrap(), Noise::DEFAULT);
+        let n = Noise::parse("0.01,0.02").unwrap();
+        assert!((n.xy - 0.01).abs() < 1e-15 && n.v == 0.0);
+        assert!(Noise::parse("0.01,-0.02").is_err());
+        assert!(Noise::parse("NaN,0").is_err());
+        assert!(Noise::parse("1,2,3").is_err());
+        assert!(Noise::parse("loud").is_err());
+    }
+}

@@ -1,0 +1,408 @@
+//! Driving a plan: the control loop (sense, decide, control, step, record)
+//! on a [`Body`], at a fixed control period.
+//!
+//! Two ways to drive (the assignment's questions 9 to 11):
+//! - [`DriveMode::PlanThenDrive`]: the whole path is planned first, then its
+//!   waypoints are followed ([`plan_then_drive`]);
+//! - [`DriveMode::PlanWhileDrive`]: a [`Pilot`] chooses the next cell from
+//!   the robot's cell, the robot drives to it, and the pilot decides again
+//!   from the cell the robot ended in, which may not be the one it was sent
+//!   to ([`plan_while_drive`]).
+//!
+//! The world's clock advances with the control loop, so timed events happen
+//! at their times and triggers fire when the robot's cell enters them.
+
+mod kinematic;
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::control::{
+    ControlParams, Controller, Follower, Pose, Route, Target, Twist, braking_speed,
+    route::leg_done, route::segment_distance, route::turn_angle,
+};
+use crate::error::{Error, Result};
+use crate::grid::{Cell, OccupancyGrid};
+use crate::plan::{CostModel, Decision, Outcome, Pilot, Truth};
+use crate::world::{Point2, RobotLimits};
+
+pub use self::kinematic::{Kinematic, Noise};
+
+/// A robot the loop can drive: the kinematic reference or the physics body.
+pub trait Body {
+    /// The pose now.
+    fn pose(&self) -> Pose;
+    /// The velocity it executed over the last period.
+    fn velocity(&self) -> Twist;
+    /// Executes `command` for one control period of `dt` s.
+    fn step(&mut self, command: Twist, dt: f64);
+}
+
+/// How a plan is driven.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DriveMode {
+    /// Plan the whole path, then follow its waypoints.
+    PlanThenDrive,
+    /// Decide one cell, drive to it, decide again from where the robot is.
+    PlanWhileDrive,
+}
+
+impl DriveMode {
+    /// Both modes, in a fixed order.
+    pub const ALL: [DriveMode; 2] = [DriveMode::PlanThenDrive, DriveMode::PlanWhileDrive];
+
+    /// The name used on the command line and in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            DriveMode::PlanThenDrive => "plan-then-drive",
+            DriveMode::PlanWhileDrive => "plan-while-drive",
+        }
+    }
+}
+
+impl fmt::Display for DriveMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for DriveMode {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        DriveMode::ALL
+            .into_iter()
+            .find(|m| m.as_str() == s)
+            .ok_or_else(|| Error::argument("mode", s, "plan-then-drive or plan-while-drive"))
+    }
+}
+
+/// What a drive needs besides the plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveConfig {
+    /// Controller gains, tolerances and period.
+    pub control: ControlParams,
+    /// Velocity and acceleration limits.
+    pub limits: RobotLimits,
+    /// The run ends with `timeout` past this time, s.
+    pub time_limit: f64,
+    /// Loop guard of plan-while-drive: most decisions before `stuck`.
+    pub max_legs: usize,
+}
+
+/// One control period of a drive, as recorded at its start.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// The pose.
+    pub pose: Pose,
+    /// The velocity executed over the period before.
+    pub velocity: Twist,
+    /// The command for the period starting now.
+    pub command: Twist,
+    /// The target point.
+    pub target: Point2,
+    /// Index of the target among the drive's waypoints (start = 0).
+    pub waypoint: usize,
+    /// The robot's cell on the planning grid (`None` outside it).
+    pub cell: Option<Cell>,
+    /// Distance to the target, m.
+    pub distance: f64,
+    /// Heading error to the target, rad.
+    pub heading_error: f64,
+    /// Distance to the planned path, m.
+    pub cross_track: f64,
+}
+
+/// A finished drive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Drive {
+    /// Every control period.
+    pub samples: Vec<Sample>,
+    /// `reached`, `timeout`, `stuck`, `no-path`.
+    pub outcome: Outcome,
+    /// When the robot came within the goal tolerance, s.
+    pub time_to_goal: Option<f64>,
+    /// The waypoints driven to, start first.
+    pub waypoints: Vec<Point2>,
+    /// The cells planned (plan-then-drive) or decided (plan-while-drive).
+    pub cells: Vec<Cell>,
+    /// Cost of those cells under the cost model.
+    pub planned_cost: f64,
+    /// Legs that ended in another cell than the one decided.
+    pub off_cell: usize,
+}
+
+/// The loop's state shared by both modes.
+struct Loop<'a, 't, B: Body> {
+    body: &'a mut B,
+    truth: &'a mut Truth<'t>,
+    controller: Controller,
+    config: &'a DriveConfig,
+    samples: Vec<Sample>,
+    t: f64,
+    steps: u64,
+}
+
+/// What one control period ended in.
+enum Tick {
+    Going,
+    Reached,
+    Ended(Outcome),
+}
+
+impl<'a, 't, B: Body> Loop<'a, 't, B> {
+    fn new(body: &'a mut B, truth: &'a mut Truth<'t>, config: &'a DriveConfig) -> Self {
+        Loop {
+            body,
+            truth,
+            controller: Controller::new(config.control, config.limits),
+            config,
+            samples: Vec::new(),
+            t: 0.0,
+            steps: 0,
+        }
+    }
+
+    fn grid(&self) -> &OccupancyGrid {
+        self.truth.grid()
+    }
+
+    fn cell(&self) -> Option<Cell> {
+        self.grid().cell_of(self.body.pose().point())
+    }
+
+    /// One control period toward `target`.
+    fn tick(&mut self, target: &Target, waypoint: usize, cross_track: f64) -> Tick {
+        let pose = self.body.pose();
+        if !pose.is_finite() {
+            return Tick::Ended(Outcome::Stuck);
+        }
+        if let Some(c) = self.cell() {
+            self.truth.advance(self.t, c);
+        }
+        let step = self.controller.command(pose, target);
+        self.samples.push(Sample {
+            t: self.t,
+            pose,
+            velocity: self.body.velocity(),
+            command: step.command,
+            target: target.point,
+            waypoint,
+            cell: self.cell(),
+            distance: step.distance,
+            heading_error: step.heading_error,
+            cross_track,
+        });
+        if target.is_final && step.distance <= self.config.control.goal_tolerance {
+            return Tick::Reached;
+        }
+        if self.t > self.config.time_limit {
+            return Tick::Ended(Outcome::Timeout);
+        }
+        let dt = self.config.control.period;
+        self.body.step(step.command, dt);
+        self.steps += 1;
+        self.t = self.steps as f64 * dt;
+        Tick::Going
+    }
+}
+
+/// Drives `cells` (planned beforehand, 8-adjacent) from `start` to `goal`
+/// on `body`, with the world following `truth`'s events. `end` is the
+/// plan's outcome: a partial plan (`stuck`, `timeout`) is driven to its last
+/// cell and the drive ends with that outcome.
+#[allow(clippy::too_many_arguments)]
+pub fn plan_then_drive<B: Body>(
+    body: &mut B,
+    truth: &mut Truth,
+    model: CostModel,
+    cells: &[Cell],
+    start: Point2,
+    goal: Point2,
+    end: Outcome,
+    config: &DriveConfig,
+) -> Drive {
+    let grid = truth.grid().clone();
+    let planned_cost: f64 = cells
+        .windows(2)
+        .filter_map(|w| model.step_cost(&grid, w[0], w[1]))
+        .sum();
+    let mut drive = Drive {
+        samples: Vec::new(),
+        outcome: end,
+        time_to_goal: None,
+        waypoints: Vec::new(),
+        cells: cells.to_vec(),
+        planned_cost,
+        off_cell: 0,
+    };
+    if cells.is_empty() || end == Outcome::NoPath {
+        drive.outcome = Outcome::NoPath;
+        return drive;
+    }
+    let stop = if end == Outcome::Reached {
+        goal
+    } else {
+        grid.center_of(cells[cells.len() - 1])
+    };
+    let route = Route::from_cells(&grid, cells, start, stop, &config.control, &config.limits);
+    drive.waypoints = route.points().to_vec();
+    let mut follower = Follower::new(route);
+    let mut lp = Loop::new(body, truth, config);
+    let tolerance = config.control.waypoint_tolerance;
+    let outcome = loop {
+        if follower.update(lp.body.pose().point(), tolerance) {
+            lp.controller.new_target();
+        }
+        let i = follower.index();
+        let cross = follower.route().cross_track(i, lp.body.pose().point());
+        match lp.tick(&follower.target(), i, cross) {
+            Tick::Going => {}
+            Tick::Reached => {
+                drive.time_to_goal = (end == Outcome::Reached).then_some(lp.t);
+                break end;
+            }
+            Tick::Ended(o) => break o,
+        }
+    };
+    drive.samples = lp.samples;
+    drive.outcome = outcome;
+    drive
+}
+
+/// Drives `pilot`'s decisions from `start` to `goal` on `body`: after each
+/// decision the robot drives to the chosen cell's centre (the goal point
+/// for the goal cell), then the pilot decides from the cell the robot is in.
+/// A leg ends when the robot is within the waypoint tolerance of its target
+/// or has passed it, or after a leg time budget (10 s plus four times the
+/// leg at top speed).
+pub fn plan_while_drive<B: Body>(
+    body: &mut B,
+    truth: &mut Truth,
+    pilot: &mut Pilot,
+    model: CostModel,
+    start: Point2,
+    goal: Point2,
+    config: &DriveConfig,
+) -> Drive {
+    let mut drive = Drive {
+        samples: Vec::new(),
+        outcome: Outcome::Reached,
+        time_to_goal: None,
+        waypoints: vec![start],
+        cells: Vec::new(),
+        planned_cost: 0.0,
+        off_cell: 0,
+    };
+    let Some(mut here) = truth.grid().cell_of(start) else {
+        drive.outcome = Outcome::NoPath;
+        return drive;
+    };
+    drive.cells.push(here);
+    let mut lp = Loop::new(body, truth, config);
+    let p = config.control;
+    let goal_cell = pilot.goal();
+    let mut legs = 0;
+    let outcome = 'drive: loop {
+        if legs == config.max_legs {
+            break Outcome::Stuck;
+        }
+        legs += 1;
+        let decision = pilot.decide(lp.grid(), here);
+        let (target, next) = match decision {
+            Decision::Arrived => (Target::final_point(goal), goal_cell),
+            Decision::NoPath => break Outcome::NoPath,
+            Decision::Stuck => break Outcome::Stuck,
+            Decision::Next(next) => {
+                let Some(cost) = model.step_cost(lp.grid(), here, next) else {
+                    break Outcome::Stuck;
+                };
+                drive.planned_cost += cost;
+                drive.cells.push(next);
+                let target = leg_target(lp.grid(), pilot, here, next, goal, config);
+                (target, next)
+            }
+        };
+        let from = *drive.waypoints.last().unwrap_or(&start);
+        let previous = drive
+            .waypoints
+            .len()
+            .checked_sub(2)
+            .map(|i| drive.waypoints[i]);
+        drive.waypoints.push(target.point);
+        let waypoint = drive.waypoints.len() - 1;
+        lp.controller.new_target();
+        // "Passed" is judged along the leg from where the robot is now: the
+        // pilot may send it back to a cell it has just left.
+        let leg_start = lp.body.pose().point();
+        let budget = lp.t + 10.0 + 4.0 * leg_start.distance(target.point) / config.limits.max_speed;
+        loop {
+            let at = lp.body.pose().point();
+            if !target.is_final && leg_done(leg_start, target.point, at, p.waypoint_tolerance) {
+                break;
+            }
+            if !target.is_final && lp.t > budget {
+                break;
+            }
+            let mut cross = segment_distance(at, from, target.point);
+            if let Some(prev) = previous {
+                cross = cross.min(segment_distance(at, prev, from));
+            }
+            match lp.tick(&target, waypoint, cross) {
+                Tick::Going => {}
+                Tick::Reached => {
+                    drive.time_to_goal = Some(lp.t);
+                    break 'drive Outcome::Reached;
+                }
+                Tick::Ended(o) => break 'drive o,
+            }
+        }
+        let now = lp.cell().unwrap_or(here);
+        if now != next {
+            drive.off_cell += 1;
+        }
+        here = now;
+    };
+    drive.samples = lp.samples;
+    drive.outcome = outcome;
+    drive
+}
+
+/// The target of a plan-while-drive leg from `here` to `next`: the goal
+/// point for the goal cell, else `next`'s centre, passed at the speed its
+/// turn allows (when the pilot knows the cell after it) and never faster
+/// than the robot can stop within what it sensed from `here`.
+fn leg_target(
+    grid: &OccupancyGrid,
+    pilot: &Pilot,
+    here: Cell,
+    next: Cell,
+    goal: Point2,
+    config: &DriveConfig,
+) -> Target {
+    let p = &config.control;
+    if next == pilot.goal() {
+        return Target::final_point(goal);
+    }
+    let centre = grid.center_of(next);
+    let mut end_speed = pilot.lookahead().map_or(p.corner_speed, |after| {
+        let angle = turn_angle(grid.center_of(here), centre, grid.center_of(after));
+        p.corner_speed_for(angle, &config.limits)
+    });
+    if let Some(range) = pilot.sensed_ahead() {
+        let known = range * grid.resolution() - grid.center_of(here).distance(centre);
+        end_speed = end_speed.min(braking_speed(
+            known.max(0.0),
+            0.0,
+            config.limits.max_accel,
+            p.period,
+        ));
+    }
+    Target {
+        point: centre,
+        end_speed,
+        remaining: centre.distance(goal),
+        is_final: false,
+    }
+}
