@@ -63,3 +63,48 @@ pub fn drive_metrics(drive: &Drive, goal: Point2, period: f64) -> DriveMetrics {
     }
     m
 }
+
+/// How far two drives of the same run (the physics body and the kinematic
+/// reference) ended up from each other.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Divergence {
+    /// Distance between the final poses, m.
+    pub final_distance: f64,
+    /// Largest distance between the poses at the same time, m (a drive that
+    /// ended stays at its last pose).
+    pub max_distance: f64,
+    /// RMS of that distance over time, m.
+    pub rms_distance: f64,
+    /// Time to goal of `a` minus that of `b`, s (`None` unless both reached).
+    pub time_to_goal_diff: Option<f64>,
+    /// Length driven by `a` minus that of `b`, m.
+    pub path_length_diff: f64,
+}
+
+/// The divergence of drive `a` from drive `b` (same control period).
+pub fn divergence(a: &Drive, ma: &DriveMetrics, b: &Drive, mb: &DriveMetrics) -> Divergence {
+    let n = a.samples.len().max(b.samples.len());
+    let pose = |d: &Drive, i: usize| {
+        d.samples
+            .get(i)
+            .or(d.samples.last())
+            .map_or(Point2::new(f64::NAN, f64::NAN), |s| s.pose.point())
+    };
+    let (mut max, mut sq) = (0.0f64, 0.0);
+    for i in 0..n {
+        let d = pose(a, i).distance(pose(b, i));
+        max = max.max(d);
+        sq += d * d;
+    }
+    Divergence {
+        final_distance: if n == 0 {
+            0.0
+        } else {
+            pose(a, n - 1).distance(pose(b, n - 1))
+        },
+        max_distance: max,
+        rms_distance: if n == 0 { 0.0 } else { (sq / n as f64).sqrt() },
+        time_to_goal_diff: ma.time_to_goal.zip(mb.time_to_goal).map(|(x, y)| x - y),
+        path_length_diff: ma.path_length - mb.path_length,
+    }
+}

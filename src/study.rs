@@ -17,7 +17,9 @@ use crate::world::{Point2, World};
 
 mod run;
 
-pub use self::run::{DEFAULT_RUN_TIME_LIMIT, RunQuery, RunReport, run_query};
+pub use self::run::{
+    CollisionPolicy, DEFAULT_RUN_TIME_LIMIT, Model, RunQuery, RunReport, run_query,
+};
 
 /// One planning query on a world.
 #[derive(Debug, Clone, PartialEq)]

@@ -243,6 +243,14 @@ impl OccupancyGrid {
         OccupancyGrid::from_shapes(&world.bounds, present, params)
     }
 
+    /// The cells `shape` occupies on this grid (without inflation), row by
+    /// row.
+    pub fn shape_cells(&self, shape: &Shape) -> Vec<Cell> {
+        let mut cells = Vec::new();
+        raster::shape_cells(self, shape, |c| cells.push(c));
+        cells
+    }
+
     /// Rasterizes the obstacles of `scene` as they are now.
     ///
     /// # Errors
@@ -409,6 +417,15 @@ impl OccupancyGrid {
         Point2::new(
             self.origin.x + (f64::from(cell.ix) + 0.5) * self.resolution,
             self.origin.y + (f64::from(cell.iy) + 0.5) * self.resolution,
+        )
+    }
+
+    /// The lower-left corner of `cell` (which may be one past the last
+    /// column or row), m.
+    pub fn cell_min(&self, cell: Cell) -> Point2 {
+        Point2::new(
+            self.origin.x + f64::from(cell.ix) * self.resolution,
+            self.origin.y + f64::from(cell.iy) * self.resolution,
         )
     }
 }

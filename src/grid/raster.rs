@@ -12,10 +12,19 @@ use crate::world::Shape;
 
 /// Marks the cells `shape` overlaps as occupied.
 pub(super) fn fill_shape(grid: &mut OccupancyGrid, shape: &Shape) {
+    let mut cells = Vec::new();
+    shape_cells(grid, shape, |c| cells.push(c));
+    for c in cells {
+        grid.set(c, CellState::Occupied);
+    }
+}
+
+/// Calls `f` with every cell of `grid` that `shape` occupies.
+pub(super) fn shape_cells(grid: &OccupancyGrid, shape: &Shape, mut f: impl FnMut(Cell)) {
     match *shape {
         Shape::Point { at } => {
             if let Some(c) = grid.cell_of(at) {
-                grid.set(c, CellState::Occupied);
+                f(c);
             }
         }
         Shape::Rect { min, max } => {
@@ -37,7 +46,7 @@ pub(super) fn fill_shape(grid: &mut OccupancyGrid, shape: &Shape) {
             };
             for iy in ys.0..=ys.1 {
                 for ix in xs.0..=xs.1 {
-                    grid.set(Cell::new(ix, iy), CellState::Occupied);
+                    f(Cell::new(ix, iy));
                 }
             }
         }
@@ -58,7 +67,7 @@ pub(super) fn fill_shape(grid: &mut OccupancyGrid, shape: &Shape) {
                     let (x0, x1) = (f64::from(ix) * res, f64::from(ix + 1) * res);
                     let dx = (x0 - cx).max(0.0).max(cx - x1);
                     if dx * dx + dy * dy < r2 {
-                        grid.set(Cell::new(ix, iy), CellState::Occupied);
+                        f(Cell::new(ix, iy));
                     }
                 }
             }

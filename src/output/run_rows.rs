@@ -43,14 +43,59 @@ pub struct TrajectoryRow {
     pub heading_error: f64,
     /// Distance to the planned path, m.
     pub cross_track: f64,
+    /// Whether the physics body touches an obstacle or wall (empty without
+    /// physics).
+    pub contact: Option<bool>,
+    /// Distance from the physics body to the nearest obstacle or wall, m.
+    pub clearance: Option<f64>,
+    /// The kinematic reference's x at the same time, m (model `both`; it
+    /// stays at its last pose once it has ended).
+    pub ref_x: Option<f64>,
+    /// The reference's y, m.
+    pub ref_y: Option<f64>,
+    /// The reference's heading, rad.
+    pub ref_theta: Option<f64>,
+    /// The reference's linear speed, m/s.
+    pub ref_v: Option<f64>,
+    /// The reference's angular speed, rad/s.
+    pub ref_omega: Option<f64>,
+    /// Distance between the physics body and the reference, m.
+    pub divergence: Option<f64>,
 }
 
 /// The trajectory rows of a run.
 pub fn trajectory_rows(r: &RunReport) -> Vec<TrajectoryRow> {
-    r.drive
-        .samples
-        .iter()
-        .map(|s| TrajectoryRow {
+    let physics = r.contacts.is_some();
+    let reference = r.reference.as_ref().map(|(d, _)| &d.samples);
+    let n = r.drive.samples.len().max(reference.map_or(0, Vec::len));
+    (0..n)
+        .filter_map(|i| {
+            let s = r.drive.samples.get(i).or(r.drive.samples.last())?;
+            let k = reference.and_then(|k| k.get(i).or(k.last()));
+            let mut row = trajectory_row(s);
+            if physics {
+                row.contact = Some(s.contact);
+                row.clearance = s.clearance.map(round_m);
+            }
+            if let Some(k) = k {
+                row.ref_x = Some(round_m(k.pose.x));
+                row.ref_y = Some(round_m(k.pose.y));
+                row.ref_theta = Some(round_m(k.pose.theta));
+                row.ref_v = Some(round_m(k.velocity.v));
+                row.ref_omega = Some(round_m(k.velocity.omega));
+                row.divergence = Some(round_m(s.pose.point().distance(k.pose.point())));
+                // Past the truth's end, the row's time is the reference's.
+                row.t = round_m(k.t.max(s.t));
+            }
+            Some(row)
+        })
+        .collect()
+}
+
+/// The row of one sample, without the physics and reference columns.
+fn trajectory_row(s: &crate::sim::Sample) -> TrajectoryRow {
+    {
+        TrajectoryRow {
             t: round_m(s.t),
             x: round_m(s.pose.x),
             y: round_m(s.pose.y),
@@ -67,8 +112,9 @@ pub fn trajectory_rows(r: &RunReport) -> Vec<TrajectoryRow> {
             distance_error: round_m(s.distance),
             heading_error: round_m(s.heading_error),
             cross_track: round_m(s.cross_track),
-        })
-        .collect()
+            ..TrajectoryRow::default()
+        }
+    }
 }
 
 /// A run's `summary.csv` row.
@@ -126,6 +172,42 @@ pub struct RunSummaryRow {
     pub off_cell: usize,
     /// Control periods.
     pub steps: usize,
+    /// `physics`, `kinematic` or `both`.
+    pub model: String,
+    /// Physics step, s (empty without physics).
+    pub physics_dt: Option<f64>,
+    /// Cell side of the obstacle colliders, m.
+    pub truth_resolution: Option<f64>,
+    /// The obstacle colliders: `rectangles:N` or `voxels:N`.
+    pub colliders: Option<String>,
+    /// `record` or `stop`.
+    pub collision_policy: String,
+    /// Collision episodes of the physics body.
+    pub collisions: Option<usize>,
+    /// Time in contact, s.
+    pub contact_time: Option<f64>,
+    /// Deepest penetration, m.
+    pub max_penetration: Option<f64>,
+    /// Smallest distance from the body to an obstacle or wall, m.
+    pub min_clearance: Option<f64>,
+    /// When the first collision began, s.
+    pub first_collision_t: Option<f64>,
+    /// The kinematic reference's outcome (model `both`).
+    pub ref_outcome: Option<String>,
+    /// The reference's time to goal, s.
+    pub ref_time_to_goal: Option<f64>,
+    /// The reference's length driven, m.
+    pub ref_path_length: Option<f64>,
+    /// Distance between the final poses of body and reference, m.
+    pub divergence_final: Option<f64>,
+    /// Largest distance between them at the same time, m.
+    pub divergence_max: Option<f64>,
+    /// RMS of that distance, m.
+    pub divergence_rms: Option<f64>,
+    /// Physics time to goal minus the reference's, s.
+    pub time_to_goal_diff: Option<f64>,
+    /// Physics length driven minus the reference's, m.
+    pub path_length_diff: Option<f64>,
     /// Wall time of the run, ms (empty with `--no-timing`).
     pub run_ms: Option<f64>,
 }
@@ -167,6 +249,38 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
         effort: r.effort,
         off_cell: r.drive.off_cell,
         steps: r.drive.samples.len(),
+        model: q.model.as_str().into(),
+        physics_dt: r.contacts.as_ref().map(|_| q.physics.dt),
+        truth_resolution: r.contacts.as_ref().map(|_| {
+            q.physics
+                .truth_resolution
+                .unwrap_or(q.plan.params.resolution)
+        }),
+        colliders: r.contacts.as_ref().map(|c| c.colliders.to_string()),
+        collision_policy: q.collision.as_str().into(),
+        collisions: r.contacts.as_ref().map(|c| c.episodes.len()),
+        contact_time: r.contacts.as_ref().map(|c| round_m(c.contact_time)),
+        max_penetration: r.contacts.as_ref().map(|c| round_m(c.max_penetration)),
+        min_clearance: r.contacts.as_ref().and_then(|c| {
+            c.min_clearance
+                .is_finite()
+                .then(|| round_m(c.min_clearance))
+        }),
+        first_collision_t: r
+            .contacts
+            .as_ref()
+            .and_then(|c| c.episodes.first().map(|e| round_m(e.start))),
+        ref_outcome: r.reference.as_ref().map(|(d, _)| d.outcome.as_str().into()),
+        ref_time_to_goal: r
+            .reference
+            .as_ref()
+            .and_then(|(_, m)| m.time_to_goal.map(round_m)),
+        ref_path_length: r.reference.as_ref().map(|(_, m)| round_m(m.path_length)),
+        divergence_final: r.divergence.map(|d| round_m(d.final_distance)),
+        divergence_max: r.divergence.map(|d| round_m(d.max_distance)),
+        divergence_rms: r.divergence.map(|d| round_m(d.rms_distance)),
+        time_to_goal_diff: r.divergence.and_then(|d| d.time_to_goal_diff.map(round_m)),
+        path_length_diff: r.divergence.map(|d| round_m(d.path_length_diff)),
         run_ms: timing.then_some(super::millis(r.elapsed)),
     }
 }

@@ -136,16 +136,21 @@ pub enum Outcome {
     Stuck,
     /// The run's time limit passed.
     Timeout,
+    /// The physics body touched an obstacle under the `stop` collision
+    /// policy.
+    Collided,
 }
 
 impl Outcome {
-    /// The name used in files: `reached`, `no-path`, `stuck`, `timeout`.
+    /// The name used in files: `reached`, `no-path`, `stuck`, `timeout`,
+    /// `collided`.
     pub fn as_str(self) -> &'static str {
         match self {
             Outcome::Reached => "reached",
             Outcome::NoPath => "no-path",
             Outcome::Stuck => "stuck",
             Outcome::Timeout => "timeout",
+            Outcome::Collided => "collided",
         }
     }
 }

@@ -42,6 +42,12 @@ impl<'w> Truth<'w> {
         &self.grid
     }
 
+    /// The scene behind a changing grid (`None` when the world has no
+    /// events).
+    pub fn scene(&self) -> Option<&Scene> {
+        self.dynamic.as_ref().map(|(_, _, s)| s)
+    }
+
     /// Whether the grid can change.
     pub fn is_dynamic(&self) -> bool {
         self.dynamic.is_some()

@@ -17,6 +17,7 @@ use rand_distr::{Distribution, Normal};
 use super::Body;
 use crate::control::{Pose, Twist};
 use crate::error::{Error, Result};
+use crate::world::Scene;
 
 /// Noise standard deviations. Pose noise is added once per control period;
 /// command noise perturbs the executed speeds.
@@ -158,7 +159,7 @@ impl Body for Kinematic {
         self.velocity
     }
 
-    fn step(&mut self, command: Twist, dt: f64) {
+    fn step(&mut self, command: Twist, dt: f64, _scene: Option<&Scene>) {
         let v = command.v + self.gauss(self.noise.v);
         let omega = command.omega + self.gauss(self.noise.omega);
         let h = dt / f64::from(self.substeps);
@@ -184,23 +185,26 @@ mod tests {
     #[test]
     fn straight_and_turning_motion_follow_the_formula() {
         let mut k = Kinematic::new(Pose::new(0.0, 0.0, 0.0), Noise::NONE, 1, 1);
-        k.step(Twist::new(0.5, 0.0), 0.1);
+        k.step(Twist::new(0.5, 0.0), 0.1, None);
         assert!((k.pose().x - 0.05).abs() < 1e-12 && k.pose().y.abs() < 1e-12);
         let mut k = Kinematic::new(Pose::new(0.0, 0.0, 0.0), Noise::NONE, 1, 1);
-        k.step(Twist::new(1.0, 1.0), 0.1);
+        k.step(Twist::new(1.0, 1.0), 0.1, None);
         // x' = v cos(θ + ω dt) dt.
         assert!((k.pose().x - 0.1 * 0.1f64.cos()).abs() < 1e-12);
         assert!((k.pose().theta - 0.1).abs() < 1e-12);
         // Finer steps approach the arc: radius 1, angle 0.1.
         let mut fine = Kinematic::new(Pose::new(0.0, 0.0, 0.0), Noise::NONE, 1, 100);
-        fine.step(Twist::new(1.0, 1.0), 0.1);
+        fine.step(Twist::new(1.0, 1.0), 0.1, None);
         // The one-step formula is first order: its error shrinks with the
         // step (about h·v·ω·dt/2 on y).
         let exact = (0.1f64.sin(), 1.0 - 0.1f64.cos());
         let coarse_err = (k.pose().y - exact.1).abs();
         let fine_err = (fine.pose().y - exact.1).abs();
         assert!((fine.pose().x - exact.0).abs() < 1e-5);
-        assert!(fine_err < 1e-4 && fine_err < coarse_err / 50.0, "{fine_err} vs {coarse_err}");
+        assert!(
+            fine_err < 1e-4 && fine_err < coarse_err / 50.0,
+            "{fine_err} vs {coarse_err}"
+        );
     }
 
     #[test]
@@ -208,7 +212,7 @@ mod tests {
         let run = |seed| {
             let mut k = Kinematic::new(Pose::new(0.0, 0.0, 0.0), Noise::DEFAULT, seed, 1);
             for _ in 0..10 {
-                k.step(Twist::new(0.3, 0.2), 0.1);
+                k.step(Twist::new(0.3, 0.2), 0.1, None);
             }
             k.pose()
         };

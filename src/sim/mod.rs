@@ -13,6 +13,7 @@
 //! at their times and triggers fire when the robot's cell enters them.
 
 mod kinematic;
+mod physics;
 
 use std::fmt;
 use std::str::FromStr;
@@ -24,9 +25,12 @@ use crate::control::{
 use crate::error::{Error, Result};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::plan::{CostModel, Decision, Outcome, Pilot, Truth};
-use crate::world::{Point2, RobotLimits};
+use crate::world::{Point2, RobotLimits, Scene};
 
 pub use self::kinematic::{Kinematic, Noise};
+pub use self::physics::{
+    Colliders, ContactReport, Episode, MAX_RECTANGLES, Physics, PhysicsParams, merged_rectangles,
+};
 
 /// A robot the loop can drive: the kinematic reference or the physics body.
 pub trait Body {
@@ -34,8 +38,18 @@ pub trait Body {
     fn pose(&self) -> Pose;
     /// The velocity it executed over the last period.
     fn velocity(&self) -> Twist;
-    /// Executes `command` for one control period of `dt` s.
-    fn step(&mut self, command: Twist, dt: f64);
+    /// Executes `command` for one control period of `dt` s, with the world's
+    /// obstacles as `scene` has them (`None`: a world without events).
+    fn step(&mut self, command: Twist, dt: f64, scene: Option<&Scene>);
+    /// Whether the body is in contact with an obstacle now.
+    fn in_contact(&self) -> bool {
+        false
+    }
+    /// Distance from the body to the nearest obstacle now, m, when the body
+    /// can measure it.
+    fn clearance(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// How a plan is driven.
@@ -87,7 +101,16 @@ pub struct DriveConfig {
     pub time_limit: f64,
     /// Loop guard of plan-while-drive: most decisions before `stuck`.
     pub max_legs: usize,
+    /// End the run with `collided` at the first contact (else record it
+    /// and drive on).
+    pub stop_on_collision: bool,
 }
+
+/// A robot that has not moved [`STUCK_DISTANCE`] in this long is `stuck`, s.
+pub const STUCK_TIME: f64 = 10.0;
+
+/// See [`STUCK_TIME`], m.
+pub const STUCK_DISTANCE: f64 = 0.01;
 
 /// One control period of a drive, as recorded at its start.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,6 +135,10 @@ pub struct Sample {
     pub heading_error: f64,
     /// Distance to the planned path, m.
     pub cross_track: f64,
+    /// Whether the body touches an obstacle (physics only).
+    pub contact: bool,
+    /// Distance from the body to the nearest obstacle, m (physics only).
+    pub clearance: Option<f64>,
 }
 
 /// A finished drive.
@@ -134,7 +161,7 @@ pub struct Drive {
 }
 
 /// The loop's state shared by both modes.
-struct Loop<'a, 't, B: Body> {
+struct Loop<'a, 't, B: Body + ?Sized> {
     body: &'a mut B,
     truth: &'a mut Truth<'t>,
     controller: Controller,
@@ -142,6 +169,8 @@ struct Loop<'a, 't, B: Body> {
     samples: Vec<Sample>,
     t: f64,
     steps: u64,
+    /// Where and when the robot last moved [`STUCK_DISTANCE`].
+    moved: (Point2, f64),
 }
 
 /// What one control period ended in.
@@ -151,8 +180,9 @@ enum Tick {
     Ended(Outcome),
 }
 
-impl<'a, 't, B: Body> Loop<'a, 't, B> {
+impl<'a, 't, B: Body + ?Sized> Loop<'a, 't, B> {
     fn new(body: &'a mut B, truth: &'a mut Truth<'t>, config: &'a DriveConfig) -> Self {
+        let at = body.pose().point();
         Loop {
             body,
             truth,
@@ -161,6 +191,7 @@ impl<'a, 't, B: Body> Loop<'a, 't, B> {
             samples: Vec::new(),
             t: 0.0,
             steps: 0,
+            moved: (at, 0.0),
         }
     }
 
@@ -193,6 +224,8 @@ impl<'a, 't, B: Body> Loop<'a, 't, B> {
             distance: step.distance,
             heading_error: step.heading_error,
             cross_track,
+            contact: self.body.in_contact(),
+            clearance: self.body.clearance(),
         });
         if target.is_final && step.distance <= self.config.control.goal_tolerance {
             return Tick::Reached;
@@ -200,8 +233,16 @@ impl<'a, 't, B: Body> Loop<'a, 't, B> {
         if self.t > self.config.time_limit {
             return Tick::Ended(Outcome::Timeout);
         }
+        if self.config.stop_on_collision && self.body.in_contact() {
+            return Tick::Ended(Outcome::Collided);
+        }
+        if pose.point().distance(self.moved.0) >= STUCK_DISTANCE {
+            self.moved = (pose.point(), self.t);
+        } else if self.t - self.moved.1 > STUCK_TIME {
+            return Tick::Ended(Outcome::Stuck);
+        }
         let dt = self.config.control.period;
-        self.body.step(step.command, dt);
+        self.body.step(step.command, dt, self.truth.scene());
         self.steps += 1;
         self.t = self.steps as f64 * dt;
         Tick::Going
@@ -213,7 +254,7 @@ impl<'a, 't, B: Body> Loop<'a, 't, B> {
 /// plan's outcome: a partial plan (`stuck`, `timeout`) is driven to its last
 /// cell and the drive ends with that outcome.
 #[allow(clippy::too_many_arguments)]
-pub fn plan_then_drive<B: Body>(
+pub fn plan_then_drive<B: Body + ?Sized>(
     body: &mut B,
     truth: &mut Truth,
     model: CostModel,
@@ -277,7 +318,7 @@ pub fn plan_then_drive<B: Body>(
 /// A leg ends when the robot is within the waypoint tolerance of its target
 /// or has passed it, or after a leg time budget (10 s plus four times the
 /// leg at top speed).
-pub fn plan_while_drive<B: Body>(
+pub fn plan_while_drive<B: Body + ?Sized>(
     body: &mut B,
     truth: &mut Truth,
     pilot: &mut Pilot,

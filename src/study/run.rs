@@ -1,20 +1,102 @@
-//! One run: a case planned and driven by the controller on a body.
+//! One run: a case planned and driven by the controller on the physics body,
+//! the kinematic reference, or both side by side.
 
+use std::fmt;
+use std::str::FromStr;
 use std::time::{Duration, Instant};
 
 use super::{PlanQuery, PlanReport, endpoint, plan_on};
 use crate::control::{ControlParams, Pose};
 use crate::error::{Error, Result};
 use crate::grid::{Cell, OccupancyGrid};
-use crate::metrics::{DriveMetrics, drive_metrics};
+use crate::metrics::{Divergence, DriveMetrics, divergence, drive_metrics};
 use crate::plan::{AStar, OnlineVariant, Pilot, PlannerKind, Replanner, Truth};
 use crate::sim::{
-    Drive, DriveConfig, DriveMode, Kinematic, Noise, plan_then_drive, plan_while_drive,
+    Body, ContactReport, Drive, DriveConfig, DriveMode, Kinematic, Noise, Physics, PhysicsParams,
+    plan_then_drive, plan_while_drive,
 };
-use crate::world::World;
+use crate::world::{Scene, World};
 
 /// A run's time limit when none is given, s.
 pub const DEFAULT_RUN_TIME_LIMIT: f64 = 600.0;
+
+/// Which bodies a run drives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Model {
+    /// The rapier2d body only.
+    Physics,
+    /// The noisy kinematic unicycle only.
+    Kinematic,
+    /// Both, as two closed loops from the same start with the same planner,
+    /// controller and seed; the physics body is the truth.
+    Both,
+}
+
+impl Model {
+    /// Every choice.
+    pub const ALL: [Model; 3] = [Model::Physics, Model::Kinematic, Model::Both];
+
+    /// The name used on the command line and in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Model::Physics => "physics",
+            Model::Kinematic => "kinematic",
+            Model::Both => "both",
+        }
+    }
+}
+
+impl fmt::Display for Model {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for Model {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Model::ALL
+            .into_iter()
+            .find(|m| m.as_str() == s)
+            .ok_or_else(|| Error::argument("model", s, "physics, kinematic or both"))
+    }
+}
+
+/// What a run does when the physics body touches an obstacle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CollisionPolicy {
+    /// Count it and keep driving.
+    Record,
+    /// End the run with the outcome `collided`.
+    Stop,
+}
+
+impl CollisionPolicy {
+    /// The name used on the command line and in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CollisionPolicy::Record => "record",
+            CollisionPolicy::Stop => "stop",
+        }
+    }
+}
+
+impl fmt::Display for CollisionPolicy {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for CollisionPolicy {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "record" => Ok(CollisionPolicy::Record),
+            "stop" => Ok(CollisionPolicy::Stop),
+            _ => Err(Error::argument("collision policy", s, "record or stop")),
+        }
+    }
+}
 
 /// A case to plan and drive.
 #[derive(Debug, Clone, PartialEq)]
@@ -32,11 +114,18 @@ pub struct RunQuery {
     pub seed: u64,
     /// Integration steps per control period of the kinematic model (≥ 1).
     pub substeps: u32,
+    /// Which bodies.
+    pub model: Model,
+    /// The physics world's step and truth resolution.
+    pub physics: PhysicsParams,
+    /// What a collision does.
+    pub collision: CollisionPolicy,
 }
 
 impl RunQuery {
-    /// The run of `case` on its own grid (or `grid`), offline plan then
-    /// drive, with the world's controller and noise and seed 1.
+    /// The run of `case` on its own grid (or `grid`): offline plan then
+    /// drive, on physics with the kinematic reference, with the world's
+    /// controller and noise and seed 1.
     ///
     /// # Errors
     /// As [`PlanQuery::for_case`].
@@ -48,6 +137,9 @@ impl RunQuery {
             noise: world.noise,
             seed: 1,
             substeps: 1,
+            model: Model::Both,
+            physics: PhysicsParams::default(),
+            collision: CollisionPolicy::Record,
         })
     }
 
@@ -70,13 +162,20 @@ pub struct RunReport {
     pub goal: Cell,
     /// The plan (plan-then-drive only).
     pub plan: Option<PlanReport>,
-    /// The drive.
+    /// The drive of the truth: the physics body, or the kinematic model
+    /// when it runs alone.
     pub drive: Drive,
     /// Its numbers.
     pub metrics: DriveMetrics,
+    /// The kinematic reference's drive beside the physics (model `both`).
+    pub reference: Option<(Drive, DriveMetrics)>,
+    /// The physics body's contacts and clearance (models with physics).
+    pub contacts: Option<ContactReport>,
+    /// Physics body against reference (model `both`).
+    pub divergence: Option<Divergence>,
     /// Plans made: 1 for an offline plan, the replans of a replanning
     /// planner, the searches of plan-while-drive's offline pilot, 0 for the
-    /// online A* (it never plans ahead).
+    /// online A* (it never plans ahead). Of the truth's drive.
     pub plans: usize,
     /// Planning effort: cells expanded, or neighbours evaluated by online A*.
     pub effort: u64,
@@ -84,12 +183,19 @@ pub struct RunReport {
     pub elapsed: Duration,
 }
 
-/// Plans and drives `query` on the kinematic model.
+/// What one body's closed loop produced.
+struct Loop {
+    drive: Drive,
+    plans: usize,
+    effort: u64,
+}
+
+/// Plans and drives `query`.
 ///
 /// # Errors
-/// Bad parameters (controller, noise, sensor range, substeps) as
-/// [`Error::Argument`]; as [`super::plan_query`] for the endpoints and the
-/// grid.
+/// Bad parameters (controller, noise, sensor range, substeps, physics dt,
+/// truth resolution, a start pose in a collider) as [`Error::Argument`]; as
+/// [`super::plan_query`] for the endpoints and the grid.
 pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     let t0 = Instant::now();
     query.control.validate()?;
@@ -110,57 +216,125 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         limits: world.robot.limits,
         time_limit,
         max_legs: q.max_steps.unwrap_or(20 * grid.len()),
+        stop_on_collision: query.collision == CollisionPolicy::Stop,
     };
-    let mut body = Kinematic::new(
-        Pose::new(q.start.x, q.start.y, world.robot.start_heading),
-        query.noise,
-        query.seed,
-        query.substeps,
-    );
-    let mut truth = Truth::of_world(world, &q.params)?;
-    let (plan, drive, plans, effort) = match query.mode {
+    let pose = Pose::new(q.start.x, q.start.y, world.robot.start_heading);
+    let plan = match query.mode {
         DriveMode::PlanThenDrive => {
             let mut astar = AStar::new(&grid, q.model);
-            let plan = plan_on(world, &grid, &mut astar, q)?;
-            let cells = plan.path.as_ref().map_or(&[][..], |p| &p.cells[..]);
-            let drive = plan_then_drive(
-                &mut body,
-                &mut truth,
-                q.model,
-                cells,
-                q.start,
-                q.goal,
-                plan.outcome,
-                &config,
-            );
-            let plans = if q.planner == PlannerKind::Offline {
-                1
-            } else {
-                plan.replans.len()
-            };
-            let effort = plan.stats.expanded;
-            (Some(plan), drive, plans, effort)
+            Some(plan_on(world, &grid, &mut astar, q)?)
         }
-        DriveMode::PlanWhileDrive => {
-            let mut pilot = pilot(&grid, q, start, goal)?;
-            let drive = plan_while_drive(
-                &mut body, &mut truth, &mut pilot, q.model, q.start, q.goal, &config,
-            );
-            (None, drive, pilot.plans(), pilot.effort())
-        }
+        DriveMode::PlanWhileDrive => None,
     };
-    let metrics = drive_metrics(&drive, q.goal, query.control.period);
+    let run = |body: &mut dyn Body| {
+        drive_on(
+            world,
+            query,
+            &grid,
+            start,
+            goal,
+            plan.as_ref(),
+            &config,
+            body,
+        )
+    };
+    let physics = match query.model {
+        Model::Physics | Model::Both => Some(Physics::new(
+            world,
+            &Scene::new(world),
+            &query.physics,
+            q.params.resolution,
+            query.control.period,
+            pose,
+        )?),
+        Model::Kinematic => None,
+    };
+    let kinematic =
+        |query: &RunQuery| Kinematic::new(pose, query.noise, query.seed, query.substeps);
+    let (truth, reference, contacts) = match physics {
+        Some(mut p) => {
+            let truth = run(&mut p)?;
+            let reference = if query.model == Model::Both {
+                Some(run(&mut kinematic(query))?)
+            } else {
+                None
+            };
+            (truth, reference, Some(p.report().clone()))
+        }
+        None => (run(&mut kinematic(query))?, None, None),
+    };
+    let period = query.control.period;
+    let metrics = drive_metrics(&truth.drive, q.goal, period);
+    let reference = reference.map(|r| {
+        let m = drive_metrics(&r.drive, q.goal, period);
+        (r.drive, m)
+    });
+    let divergence = reference
+        .as_ref()
+        .map(|(d, m)| divergence(&truth.drive, &metrics, d, m));
     Ok(RunReport {
         query: query.clone(),
         grid,
         start,
         goal,
         plan,
-        drive,
+        drive: truth.drive,
         metrics,
-        plans,
-        effort,
+        reference,
+        contacts,
+        divergence,
+        plans: truth.plans,
+        effort: truth.effort,
         elapsed: t0.elapsed(),
+    })
+}
+
+/// One closed loop of `query` on `body`.
+#[allow(clippy::too_many_arguments)]
+fn drive_on(
+    world: &World,
+    query: &RunQuery,
+    grid: &OccupancyGrid,
+    start: Cell,
+    goal: Cell,
+    plan: Option<&PlanReport>,
+    config: &DriveConfig,
+    body: &mut dyn Body,
+) -> Result<Loop> {
+    let q = &query.plan;
+    let mut truth = Truth::of_world(world, &q.params)?;
+    Ok(if let Some(plan) = plan {
+        let cells = plan.path.as_ref().map_or(&[][..], |p| &p.cells[..]);
+        let drive = plan_then_drive(
+            body,
+            &mut truth,
+            q.model,
+            cells,
+            q.start,
+            q.goal,
+            plan.outcome,
+            config,
+        );
+        let plans = if q.planner == PlannerKind::Offline {
+            1
+        } else {
+            plan.replans.len()
+        };
+        Loop {
+            drive,
+            plans,
+            effort: plan.stats.expanded,
+        }
+    } else {
+        let mut pilot = pilot(grid, q, start, goal)?;
+        let drive = plan_while_drive(
+            body, &mut truth, &mut pilot, q.model, q.start, q.goal, config,
+        );
+        Loop {
+            drive,
+            plans: pilot.plans(),
+            effort: pilot.effort(),
+        }
     })
 }
 

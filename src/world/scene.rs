@@ -142,6 +142,40 @@ impl Scene {
         changed
     }
 
+    /// Number of obstacles (present or not), in the world's order.
+    pub fn len(&self) -> usize {
+        self.shapes.len()
+    }
+
+    /// Whether the world has no obstacle at all.
+    pub fn is_empty(&self) -> bool {
+        self.shapes.is_empty()
+    }
+
+    /// Whether obstacle `i` exists now.
+    pub fn is_present(&self, i: usize) -> bool {
+        self.present[i]
+    }
+
+    /// Whether any event of the world moves obstacle `i`.
+    pub fn ever_moves(&self, i: usize) -> bool {
+        self.events
+            .iter()
+            .any(|(o, _, a)| *o == i && matches!(a, EventAction::Move { .. }))
+    }
+
+    /// Obstacle `i`'s shape where it is at time `t` (not before now) on the
+    /// motions started so far: the physics steps between control periods.
+    pub fn shape_at(&self, i: usize, t: f64) -> Shape {
+        match &self.motion[i] {
+            Some(m) => {
+                let (a, b) = (self.shapes[i].anchor(), m.at(t.max(self.time)));
+                self.shapes[i].translated(b.x - a.x, b.y - a.y)
+            }
+            None => self.shapes[i],
+        }
+    }
+
     /// The shapes of the obstacles that exist now, at their positions.
     pub fn shapes(&self) -> impl Iterator<Item = &Shape> + '_ {
         self.shapes

@@ -732,18 +732,24 @@ fn cli_run_writes_trajectory_and_summary_with_the_documented_columns() {
     assert!(stdout(&o).contains("outcome reached"), "{}", stdout(&o));
     assert_eq!(
         header(&dir.join("r/trajectory.csv")),
-        "t,x,y,theta,v,omega,v_cmd,omega_cmd,waypoint,target_x,target_y,ix,iy,distance_error,heading_error,cross_track"
+        "t,x,y,theta,v,omega,v_cmd,omega_cmd,waypoint,target_x,target_y,ix,iy,distance_error,heading_error,cross_track,contact,clearance,ref_x,ref_y,ref_theta,ref_v,ref_omega,divergence"
     );
     assert_eq!(
         header(&dir.join("r/summary.csv")),
-        "world,case,grid,resolution,planner,mode,controller,noise,seed,outcome,time_to_goal,duration,path_length,planned_length,planned_cost,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_v,max_omega,plans,effort,off_cell,steps,run_ms"
+        "world,case,grid,resolution,planner,mode,controller,noise,seed,outcome,time_to_goal,duration,path_length,planned_length,planned_cost,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_v,max_omega,plans,effort,off_cell,steps,model,physics_dt,truth_resolution,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_max,divergence_rms,time_to_goal_diff,path_length_diff,run_ms"
     );
     let s = &rows(&dir.join("r/summary.csv"))[0];
     assert_eq!(s["outcome"], "reached");
     assert_eq!(s["run_ms"], "");
+    assert_eq!(s["model"], "both");
+    assert_eq!(s["collisions"], "0");
+    assert_eq!(s["ref_outcome"], "reached");
     let traj = rows(&dir.join("r/trajectory.csv"));
     assert_eq!(traj[0]["t"], "0.0");
-    assert_eq!(traj.len().to_string(), s["steps"]);
+    assert_eq!(traj[0]["contact"], "false");
+    // One row per control period of the longer of the two drives.
+    let steps: usize = s["steps"].parse().unwrap();
+    assert!(traj.len() >= steps);
     let last = traj.last().unwrap();
     let (x, y): (f64, f64) = (last["x"].parse().unwrap(), last["y"].parse().unwrap());
     assert!((x - 0.95).hypot(y + 1.55) <= 0.02, "ended at {x},{y}");
@@ -804,4 +810,61 @@ fn cli_run_bad_input_exits_two() {
         )],
         "w.toml:8: field `control.kp_omega` is -2",
     );
+}
+
+#[test]
+fn cli_run_physics_bad_input_exits_two() {
+    let bad = |args: &[&str], message: &str| {
+        let mut all = vec!["run"];
+        if !args.iter().any(|a| a.starts_with("--start")) {
+            all.extend(["--case", "fine-A"]);
+        }
+        all.extend_from_slice(args);
+        assert_bad_input(&all, &[], message);
+    };
+    bad(&["--physics-dt", "0.03"], "physics dt");
+    bad(&["--physics-dt", "0"], "physics dt");
+    bad(&["--truth-resolution", "0"], "truth resolution");
+    bad(&["--truth-resolution", "NaN"], "truth resolution");
+    bad(&["--model", "quantum"], "physics, kinematic or both");
+    bad(&["--collisions", "ignore"], "record or stop");
+    // A start whose disk overlaps a landmark's collider (the course cost
+    // model lets a plan start on an occupied cell; physics does not).
+    bad(
+        &["--start=1.75,-2.45", "--goal", "2,2", "--grid", "fine"],
+        "start pose",
+    );
+    assert_bad_input(
+        &["--world", "w.toml", "run", "--case", "a"],
+        &[(
+            "w.toml",
+            "name = \"w\"\n[bounds]\nx_min = 0.0\nx_max = 4.0\ny_min = 0.0\ny_max = 4.0\n[robot]\nradius = 0.0\n",
+        )],
+        "robot.radius",
+    );
+}
+
+#[test]
+fn cli_run_on_physics_is_byte_identical_and_stop_ends_collided() {
+    let dir = scratch("run-physics");
+    let go = |out: &str, extra: &[&str]| {
+        let mut args = vec!["run", "--case", "coarse-A", "--out", out, "--no-timing"];
+        args.extend_from_slice(extra);
+        let o = gridnav(&args, &dir);
+        assert!(o.status.success(), "{}", stderr(&o));
+        (
+            std::fs::read(dir.join(out).join("trajectory.csv")).unwrap(),
+            rows(&dir.join(out).join("summary.csv")).remove(0),
+        )
+    };
+    let (a, sa) = go("a", &[]);
+    let (b, _) = go("b", &[]);
+    assert_eq!(a, b);
+    // coarse-A's plan cuts a landmark's corner: recorded, then stopped.
+    let collisions: usize = sa["collisions"].parse().unwrap();
+    assert!(collisions >= 1, "{sa:?}");
+    assert_eq!(sa["outcome"], "reached");
+    let (_, ss) = go("c", &["--collisions", "stop"]);
+    assert_eq!(ss["outcome"], "collided");
+    assert_eq!(ss["collisions"], "1");
 }

@@ -5,13 +5,14 @@
 
 use gridnav::plan::{Outcome, PlannerKind, Truth};
 use gridnav::sim::{DriveMode, Noise};
-use gridnav::study::{RunQuery, RunReport, run_query};
+use gridnav::study::{Model, RunQuery, RunReport, run_query};
 use gridnav::{Point2, World};
 
 fn run(world: &World, case: &str, grid: Option<&str>, mode: DriveMode, noise: Noise) -> RunReport {
     let mut q = RunQuery::for_case(world, case, grid).unwrap();
     q.mode = mode;
     q.noise = noise;
+    q.model = Model::Kinematic;
     run_query(world, &q).unwrap()
 }
 
@@ -54,7 +55,7 @@ fn every_ds1_case_in_both_modes_with_and_without_noise_reaches_its_goal_within_l
                 assert!(t > 0.0 && t < 60.0, "{label}: {t} s");
                 assert_within_limits(&world, &r);
                 // The trajectory stays near the plan (the fine grid's margin
-                // is the 0.3 m inflation less the 0.15 m radius).
+                // is the 0.3 m inflation).
                 assert!(r.metrics.cross_track_max < 0.15, "{label}: {:?}", r.metrics);
             }
         }
@@ -162,6 +163,7 @@ fn dynamic_worlds_are_driven_through_their_events_without_entering_occupied_cell
             let mut q = RunQuery::for_case(&world, case, None).unwrap();
             q.plan.planner = PlannerKind::DStarLite;
             q.mode = mode;
+            q.model = Model::Kinematic;
             let r = run_query(&world, &q).unwrap();
             assert_eq!(r.drive.outcome, Outcome::Reached, "{file} {mode}");
             // Replay the world's clock along the trajectory.

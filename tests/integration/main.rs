@@ -8,6 +8,7 @@ mod events;
 mod grids;
 mod heuristics;
 mod movingai;
+mod physics;
 mod replanning;
 mod support;
 mod worlds;

@@ -8,6 +8,7 @@ use gridnav::control::ControllerKind;
 use gridnav::grid::InflationShape;
 use gridnav::plan::{CostModel, Heuristic, PlannerKind};
 use gridnav::sim::DriveMode;
+use gridnav::study::{CollisionPolicy, Model};
 
 /// A wheeled robot navigating a 2D world: occupancy grids at any resolution,
 /// A* planning, and (in later releases) control and rapier2d physics.
@@ -50,9 +51,10 @@ pub enum Command {
     /// Plan one query (offline A*, or an online or replanning planner
     /// walking the grid cell by cell) and print its summary.
     Plan(PlanArgs),
-    /// Plan and drive one case with the PI controller on the noisy
-    /// kinematic unicycle, under the robot's velocity and acceleration
-    /// limits; writes trajectory.csv and summary.csv.
+    /// Plan and drive one case with the PI controller under the robot's
+    /// velocity and acceleration limits, on the rapier2d body and the noisy
+    /// kinematic unicycle side by side; writes trajectory.csv and
+    /// summary.csv.
     Run(RunArgs),
     /// Compare heuristics on the world's cases: admissibility, cost, steps,
     /// expanded cells, and whether the path is optimal.
@@ -217,6 +219,31 @@ pub struct RunArgs {
     /// The goal is reached within this distance, m.
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub goal_tolerance: Option<f64>,
+
+    /// Bodies to drive: physics (the rapier2d body), kinematic (the noisy
+    /// unicycle), or both (two closed loops side by side, physics the
+    /// truth).
+    #[arg(long, value_name = "MODEL", default_value = "both")]
+    pub model: Model,
+
+    /// Physics step, s; it must divide the control period.
+    #[arg(
+        long,
+        value_name = "S",
+        allow_negative_numbers = true,
+        default_value_t = 0.02
+    )]
+    pub physics_dt: f64,
+
+    /// Cell side of the obstacle colliders, m (default: the planning
+    /// grid's), so that a resolution sweep keeps the physical world fixed.
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub truth_resolution: Option<f64>,
+
+    /// What a collision of the physics body does: record (count it, drive
+    /// on) or stop (end with the outcome `collided`).
+    #[arg(long, value_name = "POLICY", default_value = "record")]
+    pub collisions: CollisionPolicy,
 
     /// Folder for trajectory.csv and summary.csv (and the plan's path.csv).
     #[arg(long, value_name = "DIR")]

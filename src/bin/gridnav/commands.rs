@@ -10,7 +10,7 @@ use anyhow::{Context, Result, bail};
 use gridnav::grid::{CellState, GridParams, MovingAiMap};
 use gridnav::output::{self, Outputs};
 use gridnav::plan::{CostModel, Heuristic, PlannerKind, parse_scenarios, solve_scenarios};
-use gridnav::sim::Noise;
+use gridnav::sim::{Noise, PhysicsParams};
 use gridnav::study::{self, HeuristicComparison, PlanQuery, PlanReport, RunQuery, RunReport};
 use gridnav::{OccupancyGrid, World};
 
@@ -253,6 +253,12 @@ fn run_query_from(world: &World, a: &RunArgs) -> Result<RunQuery> {
         noise,
         seed: a.seed,
         substeps: a.substeps,
+        model: a.model,
+        physics: PhysicsParams {
+            dt: a.physics_dt,
+            truth_resolution: a.truth_resolution,
+        },
+        collision: a.collisions,
     })
 }
 
@@ -332,6 +338,35 @@ fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
         let _ = write!(s, ", {:.3} ms", r.elapsed.as_secs_f64() * 1e3);
     }
     s.push('\n');
+    if let Some(c) = &r.contacts {
+        let _ = write!(
+            s,
+            "physics ({} colliders, dt {} s): {} collisions, {:.2} s in contact, max penetration {:.4} m, min clearance {:.4} m",
+            c.colliders,
+            q.physics.dt,
+            c.episodes.len(),
+            c.contact_time,
+            c.max_penetration,
+            c.min_clearance
+        );
+        if let Some(e) = c.episodes.first() {
+            let _ = write!(s, "; first at t {:.2} s at {}", e.start, e.at);
+        }
+        s.push('\n');
+    }
+    if let (Some((d, m)), Some(v)) = (&r.reference, &r.divergence) {
+        say!(
+            s,
+            "kinematic reference: {} in {}, driven {:.3} m; divergence final {:.4} m, max {:.4} m, RMS {:.4} m",
+            d.outcome.as_str(),
+            m.time_to_goal
+                .map_or_else(|| "-".to_string(), |t| format!("{t:.1} s")),
+            m.path_length,
+            v.final_distance,
+            v.max_distance,
+            v.rms_distance
+        );
+    }
     s
 }
 
@@ -592,7 +627,7 @@ fn main_job(world: &World, dir: &Path, timing: bool, text: &mut String) -> Resul
     text.push('\n');
     say!(
         text,
-        "Driven by the PI controller on the noisy kinematic unicycle (see runs.csv):"
+        "Driven by the PI controller on the rapier2d body, the noisy kinematic unicycle beside it (see runs.csv):"
     );
     text.push_str(&run_table(&job.runs, timing));
     text.push('\n');
@@ -702,7 +737,7 @@ fn plan_table(plans: &[PlanReport], timing: bool) -> String {
 
 fn run_table(runs: &[RunReport], timing: bool) -> String {
     let mut s = format!(
-        "{:<10} {:<7} {:<8} {:<16} {:<8} {:>8} {:>9} {:>9} {:>10} {:>10}{}\n",
+        "{:<10} {:<7} {:<8} {:<16} {:<8} {:>7} {:>8} {:>8} {:>10} {:>10} {:>5} {:>9} {:>8} {:>8}{}\n",
         "case",
         "grid",
         "planner",
@@ -713,25 +748,47 @@ fn run_table(runs: &[RunReport], timing: bool) -> String {
         "final_m",
         "xtrack_rms",
         "xtrack_max",
+        "coll",
+        "clear_m",
+        "ref_s",
+        "diverg_m",
         if timing { "       ms" } else { "" }
     );
     for r in runs {
         let q = &r.query;
         let m = &r.metrics;
+        let dash = || "-".to_string();
+        let (coll, clear) = r.contacts.as_ref().map_or((dash(), dash()), |c| {
+            (
+                c.episodes.len().to_string(),
+                format!("{:.4}", c.min_clearance),
+            )
+        });
+        let ref_time = r
+            .reference
+            .as_ref()
+            .and_then(|(_, m)| m.time_to_goal)
+            .map_or_else(dash, |t| format!("{t:.1}"));
+        let div = r
+            .divergence
+            .map_or_else(dash, |d| format!("{:.4}", d.max_distance));
         let _ = write!(
             s,
-            "{:<10} {:<7} {:<8} {:<16} {:<8} {:>8} {:>9.3} {:>9.4} {:>10.4} {:>10.4}",
+            "{:<10} {:<7} {:<8} {:<16} {:<8} {:>7} {:>8.3} {:>8.4} {:>10.4} {:>10.4} {:>5} {:>9} {:>8} {:>8}",
             q.plan.case,
             q.plan.grid,
             q.plan.planner.as_str(),
             q.mode.as_str(),
             r.drive.outcome.as_str(),
-            m.time_to_goal
-                .map_or_else(|| "-".to_string(), |t| format!("{t:.1}")),
+            m.time_to_goal.map_or_else(dash, |t| format!("{t:.1}")),
             m.path_length,
             m.final_distance,
             m.cross_track_rms,
-            m.cross_track_max
+            m.cross_track_max,
+            coll,
+            clear,
+            ref_time,
+            div
         );
         if timing {
             let _ = write!(s, " {:>8.3}", r.elapsed.as_secs_f64() * 1e3);
