@@ -12,6 +12,12 @@ use crate::world::Shape;
 
 /// Marks the cells `shape` overlaps as occupied.
 pub(super) fn fill_shape(grid: &mut OccupancyGrid, shape: &Shape) {
+    if let Shape::Point { at } = *shape {
+        if let Some(c) = grid.cell_of(at) {
+            grid.set(c, CellState::Occupied);
+        }
+        return;
+    }
     let mut cells = Vec::new();
     shape_cells(grid, shape, |c| cells.push(c));
     for c in cells {

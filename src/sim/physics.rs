@@ -400,8 +400,7 @@ fn add_cells(
     let mut coverage = Vec::new();
     let mut voxels = None;
     let colliders = if scene.is_static() {
-        let rects = merged_rectangles(cells);
-        if rects.len() <= MAX_RECTANGLES {
+        if let Some(rects) = merged_rectangles_up_to(cells, MAX_RECTANGLES) {
             for &(a, b) in &rects {
                 let (lo, hi) = (
                     cells.cell_min(a),
@@ -507,46 +506,57 @@ fn add_voxels(
 
 /// Occupied cells merged into rectangles, each as (lower-left cell,
 /// upper-right cell): runs along each row, stacked upward while the next
-/// row has exactly the same run.
+/// row has exactly the same run. Sorted by lower-left row, then column.
 pub fn merged_rectangles(grid: &OccupancyGrid) -> Vec<(Cell, Cell)> {
-    use std::collections::HashMap;
+    merged_rectangles_up_to(grid, usize::MAX).unwrap_or_default()
+}
+
+/// [`merged_rectangles`], or `None` as soon as there are more than `limit`.
+fn merged_rectangles_up_to(grid: &OccupancyGrid, limit: usize) -> Option<Vec<(Cell, Cell)>> {
     let occupied =
         |ix: u32, iy: u32| grid.state(Cell::new(ix, iy)) == crate::grid::CellState::Occupied;
     let mut done = Vec::new();
-    // Open rectangles keyed by their run (x0, x1): the row they started on.
-    let mut open: HashMap<(u32, u32), u32> = HashMap::new();
-    for iy in 0..grid.height() {
-        let mut runs = Vec::new();
+    // Open rectangles, sorted by run: (x0, x1, first row).
+    let mut open: Vec<(u32, u32, u32)> = Vec::new();
+    let mut next: Vec<(u32, u32, u32)> = Vec::new();
+    for iy in 0..=grid.height() {
+        next.clear();
+        let mut k = 0;
         let mut ix = 0;
-        while ix < grid.width() {
-            if occupied(ix, iy) {
-                let x0 = ix;
-                while ix + 1 < grid.width() && occupied(ix + 1, iy) {
-                    ix += 1;
-                }
-                runs.push((x0, ix));
+        while iy < grid.height() && ix < grid.width() {
+            if !occupied(ix, iy) {
+                ix += 1;
+                continue;
             }
+            let x0 = ix;
+            while ix + 1 < grid.width() && occupied(ix + 1, iy) {
+                ix += 1;
+            }
+            // Close the open runs left of this one; continue an equal one.
+            while k < open.len() && (open[k].0, open[k].1) < (x0, ix) {
+                let (a, b, y0) = open[k];
+                done.push((Cell::new(a, y0), Cell::new(b, iy - 1)));
+                k += 1;
+            }
+            let start = if k < open.len() && (open[k].0, open[k].1) == (x0, ix) {
+                k += 1;
+                open[k - 1].2
+            } else {
+                iy
+            };
+            next.push((x0, ix, start));
             ix += 1;
         }
-        let mut next = HashMap::with_capacity(runs.len());
-        for run in runs {
-            let start = open.remove(&run).unwrap_or(iy);
-            next.insert(run, start);
+        for &(a, b, y0) in &open[k..] {
+            done.push((Cell::new(a, y0), Cell::new(b, iy - 1)));
         }
-        let mut closed: Vec<_> = open.drain().collect();
-        closed.sort_unstable();
-        for ((x0, x1), y0) in closed {
-            done.push((Cell::new(x0, y0), Cell::new(x1, iy - 1)));
+        if done.len() + next.len() > limit {
+            return None;
         }
-        open = next;
-    }
-    let mut rest: Vec<_> = open.drain().collect();
-    rest.sort_unstable();
-    for ((x0, x1), y0) in rest {
-        done.push((Cell::new(x0, y0), Cell::new(x1, grid.height() - 1)));
+        std::mem::swap(&mut open, &mut next);
     }
     done.sort_unstable_by_key(|(a, _)| (a.iy, a.ix));
-    done
+    Some(done)
 }
 
 /// A moving obstacle's collider, centred on its body, and the centre.
