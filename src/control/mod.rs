@@ -15,8 +15,9 @@
 //!   acceleration limit ends at the target at its `end_speed` (0 at the
 //!   goal, a corner speed at a turn), and ω so that braking ends at zero
 //!   heading error; both profiles account for one control period of delay.
-//! - **Turning in place** when |e| exceeds `turn_in_place`; below it v is
-//!   scaled by cos e.
+//! - **Turning in place** when |e| exceeds `turn_in_place` (v is 0; below
+//!   it v is scaled by cos e). A robot still rolling when its target is
+//!   behind it (|e| > π/2) brakes along its line to a stop before it turns.
 //! - **Actuator limits**: the command moves from the previous command by at
 //!   most `max_accel·dt` and `max_alpha·dt` and stays within the velocity
 //!   caps. The robot only drives forward (v ≥ 0), so it never backs up past
@@ -330,7 +331,16 @@ impl Controller {
                 self.int_e =
                     (self.int_e + e * dt).clamp(-p.integral_limit_omega, p.integral_limit_omega);
             }
-            (v.max(0.0), w_pi.clamp(-w_cap, w_cap))
+            // A target behind means stopping first: a robot still rolling
+            // brakes along its line (the way it was sent, known free)
+            // before it turns round, rather than sweeping a wide arc.
+            let behind = e.abs() > std::f64::consts::FRAC_PI_2;
+            let w = if behind && self.last.v > l.max_accel * dt {
+                0.0
+            } else {
+                w_pi.clamp(-w_cap, w_cap)
+            };
+            (v.max(0.0), w)
         };
         let command = self.actuate(Twist::new(v_des, w_des));
         ControlStep {

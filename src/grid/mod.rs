@@ -243,6 +243,24 @@ impl OccupancyGrid {
         OccupancyGrid::from_shapes(&world.bounds, present, params)
     }
 
+    /// A grid of the same size with only `occupied` marked, inflated as
+    /// `params` says (its resolution is this grid's): what a robot that
+    /// observed those obstacle cells plans on.
+    #[must_use]
+    pub fn with_obstacles(&self, occupied: &[Cell], params: &GridParams) -> OccupancyGrid {
+        let mut g = self.clone();
+        g.cells.fill(CellState::Free);
+        for &c in occupied {
+            g.set(c, CellState::Occupied);
+        }
+        raster::inflate(
+            &mut g,
+            params.inflation / self.resolution,
+            params.inflation_shape,
+        );
+        g
+    }
+
     /// The cells `shape` occupies on this grid (without inflation), row by
     /// row.
     pub fn shape_cells(&self, shape: &Shape) -> Vec<Cell> {

@@ -23,7 +23,7 @@ use crate::control::{
     route::leg_done, route::segment_distance, route::turn_angle,
 };
 use crate::error::{Error, Result};
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, CellState, GridParams, OccupancyGrid};
 use crate::plan::{CostModel, Decision, Outcome, Pilot, Truth};
 use crate::world::{Point2, RobotLimits, Scene};
 
@@ -49,6 +49,50 @@ pub trait Body {
     /// can measure it.
     fn clearance(&self) -> Option<f64> {
         None
+    }
+    /// Whether the body can sense obstacles itself ([`Body::ray_hit`]).
+    fn can_sense(&self) -> bool {
+        false
+    }
+    /// Where a ray from `from` to `to` first meets an obstacle or wall
+    /// (`None`: it reaches `to`, or the body cannot sense).
+    fn ray_hit(&self, _from: Point2, _to: Point2) -> Option<Point2> {
+        None
+    }
+}
+
+/// How a planner that senses learns the obstacles around the robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Sensing {
+    /// From the planning grid as it is now (line of sight through its
+    /// occupied cells).
+    Grid,
+    /// From ray casts in the physics world, out to the sensor range: each
+    /// cell in range is probed by a ray from the robot to its centre; a hit
+    /// marks the planning-grid cell it lands in as occupied, which is then
+    /// inflated as the grid preset says. A body that cannot cast rays (the
+    /// kinematic reference) senses from the grid.
+    Physics,
+}
+
+impl Sensing {
+    /// The name used on the command line and in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Sensing::Grid => "grid",
+            Sensing::Physics => "physics",
+        }
+    }
+}
+
+impl FromStr for Sensing {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "grid" => Ok(Sensing::Grid),
+            "physics" => Ok(Sensing::Physics),
+            _ => Err(Error::argument("sensing", s, "grid or physics")),
+        }
     }
 }
 
@@ -104,6 +148,10 @@ pub struct DriveConfig {
     /// End the run with `collided` at the first contact (else record it
     /// and drive on).
     pub stop_on_collision: bool,
+    /// How plan-while-drive's sensing planners sense.
+    pub sensing: Sensing,
+    /// The planning grid's inflation, for obstacles sensed by ray casts.
+    pub grid: GridParams,
 }
 
 /// A robot that has not moved [`STUCK_DISTANCE`] in this long is `stuck`, s.
@@ -345,12 +393,27 @@ pub fn plan_while_drive<B: Body + ?Sized>(
     let p = config.control;
     let goal_cell = pilot.goal();
     let mut legs = 0;
+    // What ray casts have found so far (physics sensing): occupied cells,
+    // uninflated; a cell stays as last observed until a ray observes it.
+    let mut observed: Option<OccupancyGrid> = None;
     let outcome = 'drive: loop {
         if legs == config.max_legs {
             break Outcome::Stuck;
         }
         legs += 1;
-        let decision = pilot.decide(lp.grid(), here);
+        let decision = match (config.sensing, pilot.sensed_ahead()) {
+            (Sensing::Physics, Some(range)) if lp.body.can_sense() => {
+                let seen = observed
+                    .get_or_insert_with(|| lp.grid().with_obstacles(&[], &GridParams::default()));
+                sense_by_rays(&*lp.body, seen, here, range);
+                let occupied: Vec<Cell> = (0..seen.len())
+                    .map(|i| seen.cell_at(i))
+                    .filter(|&c| seen.state(c) == CellState::Occupied)
+                    .collect();
+                pilot.decide(&seen.with_obstacles(&occupied, &config.grid), here)
+            }
+            _ => pilot.decide(lp.grid(), here),
+        };
         let (target, next) = match decision {
             Decision::Arrived => (Target::final_point(goal), goal_cell),
             Decision::NoPath => break Outcome::NoPath,
@@ -445,5 +508,49 @@ fn leg_target(
         end_speed,
         remaining: centre.distance(goal),
         is_final: false,
+    }
+}
+
+/// Updates `seen` (occupied or free cells, uninflated) with what `body`
+/// senses from where it is: every cell within `range` cell sides of `here`
+/// is probed by a ray to its centre; the cell a ray hits is occupied, a cell
+/// whose ray reaches its centre is free, and occluded cells keep what was
+/// last observed.
+fn sense_by_rays<B: Body + ?Sized>(body: &B, seen: &mut OccupancyGrid, here: Cell, range: f64) {
+    let from = body.pose().point();
+    let reach = range.floor() as i64;
+    let r2 = range * range + 1e-9;
+    let mut hits = Vec::new();
+    for dy in -reach..=reach {
+        for dx in -reach..=reach {
+            if (dx * dx + dy * dy) as f64 > r2 || (dx, dy) == (0, 0) {
+                continue;
+            }
+            let (Ok(ix), Ok(iy)) = (
+                u32::try_from(i64::from(here.ix) + dx),
+                u32::try_from(i64::from(here.iy) + dy),
+            ) else {
+                continue;
+            };
+            let c = Cell::new(ix, iy);
+            if !seen.contains(c) {
+                continue;
+            }
+            match body.ray_hit(from, seen.center_of(c)) {
+                Some(hit) => {
+                    // A hair past the surface, into the obstacle.
+                    let (ux, uy) = (hit.x - from.x, hit.y - from.y);
+                    let n = ux.hypot(uy).max(1e-12);
+                    let inside = Point2::new(hit.x + ux / n * 1e-4, hit.y + uy / n * 1e-4);
+                    if let Some(h) = seen.cell_of(inside) {
+                        hits.push(h);
+                    }
+                }
+                None => seen.set(c, CellState::Free),
+            }
+        }
+    }
+    for h in hits {
+        seen.set(h, CellState::Occupied);
     }
 }

@@ -31,7 +31,7 @@
 use rapier2d::math::{IVector, Vector};
 use rapier2d::prelude::{
     ActiveEvents, CoefficientCombineRule, ColliderBuilder, ColliderHandle, PhysicsWorld,
-    QueryFilter, RigidBodyBuilder, RigidBodyHandle,
+    QueryFilter, Ray, RigidBodyBuilder, RigidBodyHandle,
 };
 
 use super::Body;
@@ -384,6 +384,19 @@ impl Body for Physics {
 
     fn clearance(&self) -> Option<f64> {
         self.clearance.is_finite().then_some(self.clearance)
+    }
+
+    fn can_sense(&self) -> bool {
+        true
+    }
+
+    fn ray_hit(&self, from: Point2, to: Point2) -> Option<Point2> {
+        let (o, t) = (to_vec(from), to_vec(to));
+        let ray = Ray::new(o, t - o);
+        let filter = QueryFilter::default().exclude_rigid_body(self.robot);
+        let (_, toi) = self.world.cast_ray(&ray, 1.0, true, filter)?;
+        let p = ray.point_at(toi);
+        (toi < 1.0).then(|| Point2::new(f64::from(p.x), f64::from(p.y)))
     }
 }
 

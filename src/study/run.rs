@@ -13,7 +13,7 @@ use crate::metrics::{Divergence, DriveMetrics, divergence, drive_metrics};
 use crate::plan::{AStar, OnlineVariant, Pilot, PlannerKind, Replanner, Truth};
 use crate::sim::{
     Body, ContactReport, Drive, DriveConfig, DriveMode, Kinematic, Noise, Physics, PhysicsParams,
-    plan_then_drive, plan_while_drive,
+    Sensing, plan_then_drive, plan_while_drive,
 };
 use crate::world::{Scene, World};
 
@@ -120,6 +120,9 @@ pub struct RunQuery {
     pub physics: PhysicsParams,
     /// What a collision does.
     pub collision: CollisionPolicy,
+    /// How plan-while-drive's sensing planners sense (the kinematic
+    /// reference always senses from the grid).
+    pub sensing: Sensing,
 }
 
 impl RunQuery {
@@ -140,6 +143,7 @@ impl RunQuery {
             model: Model::Both,
             physics: PhysicsParams::default(),
             collision: CollisionPolicy::Record,
+            sensing: Sensing::Grid,
         })
     }
 
@@ -217,6 +221,8 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         time_limit,
         max_legs: q.max_steps.unwrap_or(20 * grid.len()),
         stop_on_collision: query.collision == CollisionPolicy::Stop,
+        sensing: query.sensing,
+        grid: q.params,
     };
     let pose = Pose::new(q.start.x, q.start.y, world.robot.start_heading);
     let plan = match query.mode {

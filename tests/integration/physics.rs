@@ -8,7 +8,9 @@
 use gridnav::control::{Pose, Twist};
 use gridnav::grid::{Cell, CellState};
 use gridnav::plan::{Outcome, PlannerKind};
-use gridnav::sim::{Body, Colliders, DriveMode, Noise, Physics, PhysicsParams, merged_rectangles};
+use gridnav::sim::{
+    Body, Colliders, DriveMode, Noise, Physics, PhysicsParams, Sensing, merged_rectangles,
+};
 use gridnav::study::{Model, RunQuery, run_query};
 use gridnav::world::Scene;
 use gridnav::{OccupancyGrid, Point2, World};
@@ -245,4 +247,44 @@ fn voxels_follow_appearing_and_vanishing_obstacles() {
     scene.advance(2.0, Point2::new(0.5, 0.5));
     assert_eq!(p.sync(&scene), 10, "and vanish");
     assert_eq!(p.sync(&scene), 0);
+}
+
+#[test]
+fn sensing_through_physics_ray_casts_finds_the_dropped_box_and_the_landmarks() {
+    // The corridor's box, sensed by rays out to 1 m: the robot detours
+    // through the northern corridor and reaches the goal.
+    let w = World::load(&crate::support::root().join("worlds/corridor.toml")).unwrap();
+    let mut q = RunQuery::for_case(&w, "east", None).unwrap();
+    q.plan.planner = PlannerKind::DStarLite;
+    q.plan.sensor_range = Some(1.0);
+    q.mode = DriveMode::PlanWhileDrive;
+    q.model = Model::Physics;
+    q.sensing = Sensing::Physics;
+    let r = run_query(&w, &q).unwrap();
+    assert_eq!(r.drive.outcome, Outcome::Reached);
+    assert!(
+        r.drive.samples.iter().any(|s| s.pose.y > 3.25),
+        "went north"
+    );
+    assert!(
+        r.plans > 2,
+        "replanned as the rays found the box: {}",
+        r.plans
+    );
+    // D* Lite on ds1 with rays out to 0.5 m: each landmark is found before
+    // the robot is inside its 0.3 m margin, which the planner then keeps.
+    let w = World::ds1();
+    for case in ["fine-A", "fine-B", "fine-C"] {
+        let mut q = RunQuery::for_case(&w, case, None).unwrap();
+        q.plan.planner = PlannerKind::DStarLite;
+        q.plan.sensor_range = Some(0.5);
+        q.mode = DriveMode::PlanWhileDrive;
+        q.model = Model::Physics;
+        q.sensing = Sensing::Physics;
+        let r = run_query(&w, &q).unwrap();
+        assert_eq!(r.drive.outcome, Outcome::Reached, "{case}");
+        let c = r.contacts.as_ref().unwrap();
+        assert!(c.episodes.is_empty(), "{case}");
+        assert!(c.min_clearance > 0.005, "{case}: {}", c.min_clearance);
+    }
 }

@@ -7,7 +7,7 @@ use gridnav::Point2;
 use gridnav::control::ControllerKind;
 use gridnav::grid::InflationShape;
 use gridnav::plan::{CostModel, Heuristic, PlannerKind};
-use gridnav::sim::DriveMode;
+use gridnav::sim::{DriveMode, Sensing};
 use gridnav::study::{CollisionPolicy, Model};
 
 /// A wheeled robot navigating a 2D world: occupancy grids at any resolution,
@@ -239,6 +239,13 @@ pub struct RunArgs {
     /// grid's), so that a resolution sweep keeps the physical world fixed.
     #[arg(long, value_name = "M", allow_negative_numbers = true)]
     pub truth_resolution: Option<f64>,
+
+    /// How plan-while-drive's sensing planners (online, online-revisit,
+    /// dstar-lite, replan-astar) learn the obstacles: grid (from the planning
+    /// grid) or physics (ray casts in the physics world out to the sensor
+    /// range; the kinematic reference senses from the grid).
+    #[arg(long, value_name = "HOW", default_value = "grid")]
+    pub sensing: Sensing,
 
     /// What a collision of the physics body does: record (count it, drive
     /// on) or stop (end with the outcome `collided`).

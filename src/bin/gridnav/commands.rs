@@ -259,6 +259,7 @@ fn run_query_from(world: &World, a: &RunArgs) -> Result<RunQuery> {
             truth_resolution: a.truth_resolution,
         },
         collision: a.collisions,
+        sensing: a.sensing,
     })
 }
 
