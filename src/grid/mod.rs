@@ -448,6 +448,61 @@ impl OccupancyGrid {
     }
 }
 
+/// The cells of a `width` x `height` grid for which `filled` holds, merged
+/// into rectangles (lower-left cell, upper-right cell): runs along each row,
+/// stacked upward while the next row has exactly the same run; sorted by
+/// lower-left row, then column. `None` as soon as there are more than
+/// `limit`. Colliders and pictures both draw cells this way.
+pub fn merged_runs(
+    width: u32,
+    height: u32,
+    filled: impl Fn(u32, u32) -> bool,
+    limit: usize,
+) -> Option<Vec<(Cell, Cell)>> {
+    let mut done = Vec::new();
+    // Open rectangles, sorted by run: (x0, x1, first row).
+    let mut open: Vec<(u32, u32, u32)> = Vec::new();
+    let mut next: Vec<(u32, u32, u32)> = Vec::new();
+    for iy in 0..=height {
+        next.clear();
+        let mut k = 0;
+        let mut ix = 0;
+        while iy < height && ix < width {
+            if !filled(ix, iy) {
+                ix += 1;
+                continue;
+            }
+            let x0 = ix;
+            while ix + 1 < width && filled(ix + 1, iy) {
+                ix += 1;
+            }
+            // Close the open runs left of this one; continue an equal one.
+            while k < open.len() && (open[k].0, open[k].1) < (x0, ix) {
+                let (a, b, y0) = open[k];
+                done.push((Cell::new(a, y0), Cell::new(b, iy - 1)));
+                k += 1;
+            }
+            let start = if k < open.len() && (open[k].0, open[k].1) == (x0, ix) {
+                k += 1;
+                open[k - 1].2
+            } else {
+                iy
+            };
+            next.push((x0, ix, start));
+            ix += 1;
+        }
+        for &(a, b, y0) in &open[k..] {
+            done.push((Cell::new(a, y0), Cell::new(b, iy - 1)));
+        }
+        if done.len() + next.len() > limit {
+            return None;
+        }
+        std::mem::swap(&mut open, &mut next);
+    }
+    done.sort_unstable_by_key(|(a, _)| (a.iy, a.ix));
+    Some(done)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,6 +7,9 @@
 //! such as 0.55 prints as `0.55`, not `0.5500000000000003`.
 
 mod ascii;
+pub mod figures;
+mod plot;
+pub mod report;
 mod rows;
 mod run_rows;
 
@@ -17,6 +20,7 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 
 pub use self::ascii::ascii_map;
+pub use self::plot::{heuristics_svg, plan_svg, run_svg, series_svg, side_by_side_svg};
 pub use self::rows::{
     ExpandedRow, GridCellRow, HeuristicRow, PathRow, ReplanRow, ScenarioRow, SummaryRow,
     expanded_rows, grid_rows, heuristic_row, path_rows, replan_rows, scenario_row, summary_row,

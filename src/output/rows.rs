@@ -3,7 +3,7 @@
 //! each one. Empty fields mean "none" (no path) or "not measured"
 //! (timings when the caller asked for reproducible files).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::round_m;
 use crate::grid::{CellState, OccupancyGrid};
@@ -12,7 +12,7 @@ use crate::study::{HeuristicComparison, PlanReport};
 use crate::world::World;
 
 /// `summary.csv`: one row per planning query.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct SummaryRow {
     /// World name.
     pub world: String,
@@ -124,7 +124,7 @@ pub fn summary_row(world: &World, r: &PlanReport, timing: bool) -> SummaryRow {
 }
 
 /// `replans.csv`: one row per replan of a replanning planner.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct ReplanRow {
     /// Moves made before the replan (0: the first plan).
     pub step: usize,
@@ -168,7 +168,7 @@ pub fn replan_rows(r: &PlanReport) -> Vec<ReplanRow> {
 }
 
 /// `path.csv`: one row per path cell.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct PathRow {
     /// 0 at the start.
     pub step: usize,
@@ -226,7 +226,7 @@ pub fn path_rows(r: &PlanReport) -> Vec<PathRow> {
 }
 
 /// `expanded.csv`: one row per expanded cell, in expansion order.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct ExpandedRow {
     /// 0 for the first cell expanded (the start).
     pub order: usize,
@@ -262,7 +262,7 @@ pub fn expanded_rows(r: &PlanReport) -> Vec<ExpandedRow> {
 }
 
 /// `grid.csv`: one row per occupied or inflated cell.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct GridCellRow {
     /// Cell column.
     pub ix: u32,
@@ -297,7 +297,7 @@ pub fn grid_rows(grid: &OccupancyGrid) -> Vec<GridCellRow> {
 }
 
 /// `heuristics.csv`: one row per (case, heuristic).
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct HeuristicRow {
     /// World name.
     pub world: String,
@@ -356,7 +356,7 @@ pub fn heuristic_row(world: &World, h: &HeuristicComparison, timing: bool) -> He
 }
 
 /// `scen.csv`: one row per MovingAI query solved.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct ScenarioRow {
     /// Line of the query in the `.scen` file.
     pub line: usize,

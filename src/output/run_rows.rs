@@ -2,14 +2,14 @@
 //! the run's `summary.csv` (one row per run). The columns extend the plan
 //! schema's names (`outcome`, `t`, `x`, `y`) and the README documents each.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::round_m;
 use crate::study::RunReport;
 use crate::world::World;
 
 /// `trajectory.csv`: one row per control period.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct TrajectoryRow {
     /// Time, s.
     pub t: f64,
@@ -118,7 +118,7 @@ fn trajectory_row(s: &crate::sim::Sample) -> TrajectoryRow {
 }
 
 /// A run's `summary.csv` row.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct RunSummaryRow {
     /// World name.
     pub world: String,
@@ -286,7 +286,7 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
 }
 
 /// `waypoints.csv`: the points the controller drove to, start first.
-#[derive(Debug, Clone, Serialize, Default, PartialEq)]
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct WaypointRow {
     /// Index (0 = the start point; `trajectory.csv`'s `waypoint`).
     pub waypoint: usize,

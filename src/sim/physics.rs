@@ -526,50 +526,12 @@ pub fn merged_rectangles(grid: &OccupancyGrid) -> Vec<(Cell, Cell)> {
 
 /// [`merged_rectangles`], or `None` as soon as there are more than `limit`.
 fn merged_rectangles_up_to(grid: &OccupancyGrid, limit: usize) -> Option<Vec<(Cell, Cell)>> {
-    let occupied =
-        |ix: u32, iy: u32| grid.state(Cell::new(ix, iy)) == crate::grid::CellState::Occupied;
-    let mut done = Vec::new();
-    // Open rectangles, sorted by run: (x0, x1, first row).
-    let mut open: Vec<(u32, u32, u32)> = Vec::new();
-    let mut next: Vec<(u32, u32, u32)> = Vec::new();
-    for iy in 0..=grid.height() {
-        next.clear();
-        let mut k = 0;
-        let mut ix = 0;
-        while iy < grid.height() && ix < grid.width() {
-            if !occupied(ix, iy) {
-                ix += 1;
-                continue;
-            }
-            let x0 = ix;
-            while ix + 1 < grid.width() && occupied(ix + 1, iy) {
-                ix += 1;
-            }
-            // Close the open runs left of this one; continue an equal one.
-            while k < open.len() && (open[k].0, open[k].1) < (x0, ix) {
-                let (a, b, y0) = open[k];
-                done.push((Cell::new(a, y0), Cell::new(b, iy - 1)));
-                k += 1;
-            }
-            let start = if k < open.len() && (open[k].0, open[k].1) == (x0, ix) {
-                k += 1;
-                open[k - 1].2
-            } else {
-                iy
-            };
-            next.push((x0, ix, start));
-            ix += 1;
-        }
-        for &(a, b, y0) in &open[k..] {
-            done.push((Cell::new(a, y0), Cell::new(b, iy - 1)));
-        }
-        if done.len() + next.len() > limit {
-            return None;
-        }
-        std::mem::swap(&mut open, &mut next);
-    }
-    done.sort_unstable_by_key(|(a, _)| (a.iy, a.ix));
-    Some(done)
+    crate::grid::merged_runs(
+        grid.width(),
+        grid.height(),
+        |ix, iy| grid.state(Cell::new(ix, iy)) == crate::grid::CellState::Occupied,
+        limit,
+    )
 }
 
 /// A moving obstacle's collider, centred on its body, and the centre.

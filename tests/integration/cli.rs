@@ -31,18 +31,8 @@ fn header(path: &Path) -> String {
         .to_string()
 }
 
-/// Rows of a CSV as maps from column to value.
 fn rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
-    let mut r = csv::Reader::from_path(path).unwrap();
-    let h = r.headers().unwrap().clone();
-    r.records()
-        .map(|rec| {
-            h.iter()
-                .map(String::from)
-                .zip(rec.unwrap().iter().map(String::from))
-                .collect()
-        })
-        .collect()
+    crate::support::csv_rows(path)
 }
 
 #[test]

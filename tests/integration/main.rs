@@ -5,6 +5,7 @@ mod astar;
 mod cli;
 mod driving;
 mod events;
+mod figures;
 mod grids;
 mod heuristics;
 mod movingai;

@@ -128,3 +128,17 @@ pub fn brute_force_costs(g: &OccupancyGrid, rules: Rules, start: Cell) -> Vec<f6
     }
     dist
 }
+
+/// Rows of a CSV file as maps from column to value.
+pub fn csv_rows(path: &std::path::Path) -> Vec<std::collections::HashMap<String, String>> {
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let h = r.headers().unwrap().clone();
+    r.records()
+        .map(|rec| {
+            h.iter()
+                .map(String::from)
+                .zip(rec.unwrap().iter().map(String::from))
+                .collect()
+        })
+        .collect()
+}

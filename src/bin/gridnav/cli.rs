@@ -64,6 +64,17 @@ pub enum Command {
     Scen(ScenArgs),
     /// Rasterize the world and print the grid (occupied `#`, inflated `+`).
     Grid(GridArgs),
+    /// Redraw the SVG figures of a folder (and its sub-folders) from the
+    /// CSV files that `plan --svg`, `run --svg`, `heuristics --svg` or the
+    /// main job wrote there.
+    Plot(PlotArgs),
+}
+
+/// `gridnav plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// The folder.
+    pub dir: PathBuf,
 }
 
 /// Which grid to plan on.
@@ -155,6 +166,11 @@ pub struct PlanArgs {
     /// Print the grid with the path (`*`) and the expanded cells (`o`).
     #[arg(long)]
     pub ascii: bool,
+
+    /// Also write plan.svg (with map.csv and grid.csv, so that `gridnav
+    /// plot` can redraw it); needs --out.
+    #[arg(long)]
+    pub svg: bool,
 
     /// Folder for summary.csv, path.csv and expanded.csv.
     #[arg(long, value_name = "DIR")]
@@ -252,6 +268,11 @@ pub struct RunArgs {
     #[arg(long, value_name = "POLICY", default_value = "record")]
     pub collisions: CollisionPolicy,
 
+    /// Also write run.svg and run-series.svg (with map.csv, grid.csv and,
+    /// for worlds with events, obstacles.csv); needs --out.
+    #[arg(long)]
+    pub svg: bool,
+
     /// Folder for trajectory.csv and summary.csv (and the plan's path.csv).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -276,6 +297,10 @@ pub struct HeuristicsArgs {
     /// Cost model: course or octile.
     #[arg(long, value_name = "MODEL", default_value = "course")]
     pub cost_model: CostModel,
+
+    /// Also write heuristics.svg; needs --out.
+    #[arg(long)]
+    pub svg: bool,
 
     /// Folder for heuristics.csv.
     #[arg(long, value_name = "DIR")]

@@ -8,14 +8,15 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use gridnav::grid::{CellState, GridParams, MovingAiMap};
-use gridnav::output::{self, Outputs};
+use gridnav::output::{self, Outputs, figures};
 use gridnav::plan::{CostModel, Heuristic, PlannerKind, parse_scenarios, solve_scenarios};
 use gridnav::sim::{Noise, PhysicsParams};
 use gridnav::study::{self, HeuristicComparison, PlanQuery, PlanReport, RunQuery, RunReport};
 use gridnav::{OccupancyGrid, World};
 
 use crate::cli::{
-    Cli, Command, GridArgs, GridChoice, HeuristicsArgs, PlanArgs, QueryArgs, RunArgs, ScenArgs,
+    Cli, Command, GridArgs, GridChoice, HeuristicsArgs, PlanArgs, PlotArgs, QueryArgs, RunArgs,
+    ScenArgs,
 };
 
 /// Appends a line to a command's text.
@@ -38,6 +39,7 @@ pub fn run(cli: Cli) -> Result<(ExitCode, String)> {
         Some(Command::Heuristics(a)) => heuristics(&world, &a, timing, text_ref),
         Some(Command::Scen(a)) => scen(&a, timing, text_ref),
         Some(Command::Grid(a)) => grid(&world, &a, text_ref),
+        Some(Command::Plot(a)) => plot(&a, text_ref),
     }?;
     Ok((code, text))
 }
@@ -209,13 +211,19 @@ fn plan(world: &World, a: &PlanArgs, timing: bool, text: &mut String) -> Result<
     }
     if let Some(dir) = &a.out {
         let mut out = Outputs::new();
-        add_plan_files(&mut out, &report, dir)?;
-        out.add_csv(
-            dir.join("summary.csv"),
-            &[output::summary_row(world, &report, timing)],
-        )?;
+        if a.svg {
+            figures::plan_files(world, &report, timing).add_to(&mut out, dir)?;
+        } else {
+            add_plan_files(&mut out, &report, dir)?;
+            out.add_csv(
+                dir.join("summary.csv"),
+                &[output::summary_row(world, &report, timing)],
+            )?;
+        }
         out.write()?;
         say!(text, "wrote {}", dir.display());
+    } else if a.svg {
+        bail!("--svg writes the figures beside the CSV files: give --out DIR too");
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -270,13 +278,22 @@ fn run_case(world: &World, a: &RunArgs, timing: bool, text: &mut String) -> Resu
     text.push_str(&describe_run(world, &report, timing));
     if let Some(dir) = &a.out {
         let mut out = Outputs::new();
-        add_run_files(&mut out, &report, dir)?;
-        out.add_csv(
-            dir.join("summary.csv"),
-            &[output::run_summary_row(world, &report, timing)],
-        )?;
+        if a.svg {
+            figures::run_files(world, &report, timing).add_to(&mut out, dir)?;
+            if let Some(plan) = &report.plan {
+                add_plan_files(&mut out, plan, dir)?;
+            }
+        } else {
+            add_run_files(&mut out, &report, dir)?;
+            out.add_csv(
+                dir.join("summary.csv"),
+                &[output::run_summary_row(world, &report, timing)],
+            )?;
+        }
         out.write()?;
         say!(text, "wrote {}", dir.display());
+    } else if a.svg {
+        bail!("--svg writes the figures beside the CSV files: give --out DIR too");
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -487,10 +504,51 @@ fn heuristics(
             .iter()
             .map(|h| output::heuristic_row(world, h, timing))
             .collect();
+        if a.svg {
+            let svg = output::heuristics_svg(&figures::heuristics_figure(&csv))?;
+            out.add(dir.join("heuristics.svg"), svg.into_bytes());
+        }
         out.add_csv(dir.join("heuristics.csv"), &csv)?;
         out.write()?;
         say!(text, "wrote {}", dir.join("heuristics.csv").display());
+    } else if a.svg {
+        bail!("--svg writes the figures beside the CSV files: give --out DIR too");
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn plot(a: &PlotArgs, text: &mut String) -> Result<ExitCode> {
+    let mut dirs = vec![a.dir.clone()];
+    let mut i = 0;
+    while i < dirs.len() {
+        let mut subs: Vec<PathBuf> = std::fs::read_dir(&dirs[i])
+            .with_context(|| format!("cannot read folder {}", dirs[i].display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_dir())
+            .collect();
+        subs.sort();
+        dirs.extend(subs);
+        i += 1;
+    }
+    let mut out = Outputs::new();
+    for d in &dirs {
+        for (path, svg) in figures::redraw_dir(d)? {
+            out.add(path, svg.into_bytes());
+        }
+    }
+    if out.paths().count() == 0 {
+        bail!(
+            "{} holds no figure data: expected summary.csv with map.csv (from plan --svg, run --svg or the main job) or heuristics.csv",
+            a.dir.display()
+        );
+    }
+    out.write()?;
+    say!(
+        text,
+        "redrew {} figures under {}",
+        out.paths().count(),
+        a.dir.display()
+    );
     Ok(ExitCode::SUCCESS)
 }
 
@@ -645,9 +703,12 @@ fn main_job(world: &World, dir: &Path, timing: bool, text: &mut String) -> Resul
         .map(|r| output::summary_row(world, r, timing))
         .collect();
     out.add_csv(dir.join("summary.csv"), &summary)?;
+    let mut plan_files = Vec::new();
     for r in &job.plans {
         let sub: PathBuf = dir.join("plans").join(r.query.label(world));
-        add_plan_files(&mut out, r, &sub)?;
+        let files = figures::plan_files(world, r, timing);
+        files.add_to(&mut out, &sub)?;
+        plan_files.push(files);
     }
     for preset in &world.grids {
         let g = OccupancyGrid::from_world(world, &preset.params)?;
@@ -662,10 +723,12 @@ fn main_job(world: &World, dir: &Path, timing: bool, text: &mut String) -> Resul
         .map(|r| output::run_summary_row(world, r, timing))
         .collect();
     out.add_csv(dir.join("runs.csv"), &run_rows)?;
+    let mut run_files = Vec::new();
     for r in &job.runs {
         let sub: PathBuf = dir.join("runs").join(r.query.label(world));
-        out.add_csv(sub.join("trajectory.csv"), &output::trajectory_rows(r))?;
-        out.add_csv(sub.join("waypoints.csv"), &output::waypoint_rows(r))?;
+        let files = figures::run_files(world, r, timing);
+        files.add_to(&mut out, &sub)?;
+        run_files.push(files);
     }
     let hrows: Vec<_> = job
         .heuristics
@@ -673,6 +736,26 @@ fn main_job(world: &World, dir: &Path, timing: bool, text: &mut String) -> Resul
         .map(|h| output::heuristic_row(world, h, timing))
         .collect();
     out.add_csv(dir.join("heuristics.csv"), &hrows)?;
+    let heuristics_svg = output::heuristics_svg(&figures::heuristics_figure(&hrows))?;
+    out.add(
+        dir.join("heuristics.svg"),
+        heuristics_svg.clone().into_bytes(),
+    );
+    let resolution = output::report::resolution_figures(&run_files)?;
+    for (case, svg) in &resolution {
+        out.add(
+            dir.join(format!("resolution-{case}.svg")),
+            svg.clone().into_bytes(),
+        );
+    }
+    let page = output::report::main_job_page(
+        world,
+        &plan_files,
+        &run_files,
+        &heuristics_svg,
+        &resolution,
+    )?;
+    out.add(dir.join("index.html"), page.into_bytes());
     out.write()?;
     text.push('\n');
     say!(

@@ -1,0 +1,334 @@
+//! The main job's report page: one self-contained HTML file (the SVG
+//! figures inline, no scripts, no network), one section per question of the
+//! assignment with its figure and its table. The markup is well-formed XML,
+//! so it can be checked by any XML parser.
+
+use std::fmt::Write as _;
+
+use super::figures::{PlanFiles, RunFiles};
+use crate::error::Result;
+use crate::world::World;
+
+/// One section of the report.
+#[derive(Debug, Clone, Default)]
+pub struct Section {
+    /// Heading.
+    pub title: String,
+    /// A paragraph of text under the heading.
+    pub text: String,
+    /// Figures: a caption and the SVG text.
+    pub figures: Vec<(String, String)>,
+    /// A table: header and rows of cells.
+    pub table: Option<(Vec<String>, Vec<Vec<String>>)>,
+}
+
+/// Escapes text for HTML/XML.
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The page.
+pub fn html(title: &str, intro: &str, sections: &[Section]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "<!DOCTYPE html>");
+    let _ = writeln!(s, "<html lang=\"en\">");
+    let _ = writeln!(
+        s,
+        "<head><meta charset=\"utf-8\"/><title>{}</title>",
+        escape(title)
+    );
+    let _ = writeln!(
+        s,
+        "<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}}\
+table{{border-collapse:collapse;margin:1em 0;font-size:0.85em}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:right}}\
+th{{background:#eee}}figure{{display:inline-block;margin:0.5em;vertical-align:top}}figcaption{{font-size:0.85em;color:#555}}\
+svg{{max-width:100%;height:auto}}nav a{{margin-right:0.8em}}</style></head>"
+    );
+    let _ = writeln!(s, "<body>");
+    let _ = writeln!(s, "<h1>{}</h1>", escape(title));
+    let _ = writeln!(s, "<p>{}</p>", escape(intro));
+    let _ = write!(s, "<nav>");
+    for (i, sec) in sections.iter().enumerate() {
+        let _ = write!(s, "<a href=\"#s{i}\">{}</a>", escape(&sec.title));
+    }
+    let _ = writeln!(s, "</nav>");
+    for (i, sec) in sections.iter().enumerate() {
+        let _ = writeln!(s, "<section id=\"s{i}\">");
+        let _ = writeln!(s, "<h2>{}</h2>", escape(&sec.title));
+        if !sec.text.is_empty() {
+            let _ = writeln!(s, "<p>{}</p>", escape(&sec.text));
+        }
+        for (caption, svg) in &sec.figures {
+            let _ = writeln!(
+                s,
+                "<figure>{}<figcaption>{}</figcaption></figure>",
+                svg.trim(),
+                escape(caption)
+            );
+        }
+        if let Some((head, rows)) = &sec.table {
+            let _ = write!(s, "<table><tr>");
+            for h in head {
+                let _ = write!(s, "<th>{}</th>", escape(h));
+            }
+            let _ = writeln!(s, "</tr>");
+            for r in rows {
+                let _ = write!(s, "<tr>");
+                for c in r {
+                    let _ = write!(s, "<td>{}</td>", escape(c));
+                }
+                let _ = writeln!(s, "</tr>");
+            }
+            let _ = writeln!(s, "</table>");
+        }
+        let _ = writeln!(s, "</section>");
+    }
+    let _ = writeln!(s, "</body>");
+    let _ = writeln!(s, "</html>");
+    s
+}
+
+/// The coarse-vs-fine figures: each case driven (planning while driving)
+/// on its own grid and on every finer one, side by side.
+///
+/// # Errors
+/// As the figures' drawing.
+pub fn resolution_figures(runs: &[RunFiles]) -> Result<Vec<(String, String)>> {
+    let mut out = Vec::new();
+    let mut cases: Vec<&str> = Vec::new();
+    for r in runs {
+        if !cases.contains(&r.summary.case.as_str()) {
+            cases.push(&r.summary.case);
+        }
+    }
+    for case in cases {
+        let mut of: Vec<&RunFiles> = runs
+            .iter()
+            .filter(|r| r.summary.case == case && r.summary.mode == "plan-while-drive")
+            .collect();
+        if of.len() < 2 {
+            continue;
+        }
+        of.sort_by(|a, b| b.summary.resolution.total_cmp(&a.summary.resolution));
+        let figs: Vec<_> = of.iter().map(|r| r.figure()).collect();
+        let title = format!(
+            "{}: planned while driving at {}",
+            case,
+            of.iter()
+                .map(|r| format!("{} m", r.summary.resolution))
+                .collect::<Vec<_>>()
+                .join(" and ")
+        );
+        out.push((case.to_string(), super::side_by_side_svg(&title, &figs)?));
+    }
+    Ok(out)
+}
+
+/// A table: header and rows.
+type Table = (Vec<String>, Vec<Vec<String>>);
+
+fn plan_table(plans: &[&PlanFiles]) -> Table {
+    let head = [
+        "case", "grid", "planner", "outcome", "cost", "steps", "length_m", "blocked", "expanded",
+    ];
+    let opt = |v: Option<String>| v.unwrap_or_else(|| "-".into());
+    let rows = plans
+        .iter()
+        .map(|p| {
+            let s = &p.summary;
+            vec![
+                s.case.clone(),
+                s.grid.clone(),
+                s.planner.clone(),
+                s.outcome.clone(),
+                opt(s.cost.map(|c| c.to_string())),
+                opt(s.steps.map(|c| c.to_string())),
+                opt(s.length_m.map(|c| format!("{c:.3}"))),
+                opt(s.blocked_cells.map(|c| c.to_string())),
+                s.expanded.to_string(),
+            ]
+        })
+        .collect();
+    (head.iter().map(ToString::to_string).collect(), rows)
+}
+
+fn run_table(runs: &[&RunFiles]) -> Table {
+    let head = [
+        "case",
+        "grid",
+        "planner",
+        "mode",
+        "outcome",
+        "time_s",
+        "driven_m",
+        "final_m",
+        "xtrack_rms",
+        "xtrack_max",
+        "collisions",
+        "contact_s",
+        "min_clear_m",
+        "ref_time_s",
+        "diverg_max_m",
+    ];
+    let f = |v: Option<f64>, d: usize| v.map_or_else(|| "-".to_string(), |x| format!("{x:.d$}"));
+    let rows = runs
+        .iter()
+        .map(|r| {
+            let s = &r.summary;
+            vec![
+                s.case.clone(),
+                s.grid.clone(),
+                s.planner.clone(),
+                s.mode.clone(),
+                s.outcome.clone(),
+                f(s.time_to_goal, 1),
+                f(Some(s.path_length), 3),
+                f(Some(s.final_distance), 4),
+                f(Some(s.cross_track_rms), 4),
+                f(Some(s.cross_track_max), 4),
+                s.collisions.map_or_else(|| "-".into(), |c| c.to_string()),
+                f(s.contact_time, 2),
+                f(s.min_clearance, 4),
+                f(s.ref_time_to_goal, 1),
+                f(s.divergence_max, 4),
+            ]
+        })
+        .collect();
+    (head.iter().map(ToString::to_string).collect(), rows)
+}
+
+fn plan_section(title: &str, text: &str, ps: &[&PlanFiles]) -> Result<Section> {
+    let mut figures = Vec::new();
+    for p in ps {
+        for (_, svg) in p.svgs()? {
+            let s = &p.summary;
+            figures.push((format!("{} on {} ({})", s.case, s.grid, s.planner), svg));
+        }
+    }
+    Ok(Section {
+        title: title.into(),
+        text: text.into(),
+        figures,
+        table: Some(plan_table(ps)),
+    })
+}
+
+fn run_section(title: &str, text: &str, rs: &[&RunFiles], series: bool) -> Result<Section> {
+    let mut figures = Vec::new();
+    for r in rs {
+        for (name, svg) in r.svgs()? {
+            if name == "run.svg" || series {
+                let s = &r.summary;
+                let caption = format!(
+                    "{} on {} ({}, {}): {name}",
+                    s.case, s.grid, s.planner, s.mode
+                );
+                figures.push((caption, svg));
+            }
+        }
+    }
+    Ok(Section {
+        title: title.into(),
+        text: text.into(),
+        figures,
+        table: Some(run_table(rs)),
+    })
+}
+
+/// The report page of the main job: the study of `world`, one section per
+/// question group of the assignment, each with its figures and its table.
+///
+/// # Errors
+/// As the figures' drawing.
+pub fn main_job_page(
+    world: &World,
+    plans: &[PlanFiles],
+    runs: &[RunFiles],
+    heuristics_svg: &str,
+    resolution: &[(String, String)],
+) -> Result<String> {
+    let own = |case: &str, grid: &str| world.case(case).is_ok_and(|c| c.grid == grid);
+    let pick_plans = |coarse: bool, planner: &str| -> Vec<&PlanFiles> {
+        plans
+            .iter()
+            .filter(|p| {
+                let s = &p.summary;
+                own(&s.case, &s.grid) && (s.resolution >= 0.5) == coarse && s.planner == planner
+            })
+            .collect()
+    };
+    let pick_runs = |mode: &str, on_own: bool| -> Vec<&RunFiles> {
+        runs.iter()
+            .filter(|r| r.summary.mode == mode && own(&r.summary.case, &r.summary.grid) == on_own)
+            .collect()
+    };
+    let sections = vec![
+        plan_section(
+            "1, 3. The coarse grid and offline A*",
+            "The 1 m grid with the landmark cells occupied; offline A* under the course cost model (Chebyshev heuristic), its path and expanded cells.",
+            &pick_plans(true, "offline"),
+        )?,
+        Section {
+            title: "2. Heuristics".into(),
+            text: "Cost and expanded cells per heuristic and case. Under the course cost model Chebyshev is the tight admissible heuristic; euclidean and manhattan over-estimate on diagonals (heuristics.csv has admissibility and optimality).".into(),
+            figures: vec![("heuristics".into(), heuristics_svg.to_string())],
+            table: None,
+        },
+        plan_section(
+            "4, 5. Online A* on the coarse cases",
+            "The course's online A*: the robot senses its 8 neighbours, moves to the best, never returns; the path is the cells visited.",
+            &pick_plans(true, "online"),
+        )?,
+        plan_section(
+            "6. The fine grid with 0.3 m inflation",
+            "The 0.1 m grid: each landmark's cell occupied and the cells within 0.3 m (square) inflated; offline A* on the fine cases.",
+            &pick_plans(false, "offline"),
+        )?,
+        plan_section(
+            "7. Online A* on the fine cases",
+            "The course's online A* on the 0.1 m grid.",
+            &pick_plans(false, "online"),
+        )?,
+        run_section(
+            "8, 9. The controller driving the planned paths",
+            "The PI controller under the acceleration limits drives each offline plan on the rapier2d body (the truth), the noisy kinematic unicycle beside it; heading arrows every second; the time series show v and omega against their caps.",
+            &pick_runs("plan-then-drive", true),
+            true,
+        )?,
+        run_section(
+            "10. Planning while driving",
+            "The online A* decides one cell at a time; the robot drives to it and the planner decides again from the cell it ended in.",
+            &pick_runs("plan-while-drive", true),
+            false,
+        )?,
+        Section {
+            title: "11. Coarse against fine".into(),
+            text: "Each coarse case planned while driving on its own 1 m grid and on the 0.1 m grid. On the coarse grid the plan cuts landmark corners and the physics body collides; on the fine grid the inflation keeps it clear.".into(),
+            figures: resolution
+                .iter()
+                .map(|(c, svg)| (format!("{c}: coarse and fine"), svg.clone()))
+                .collect(),
+            table: Some(run_table(&pick_runs("plan-while-drive", false))),
+        },
+        Section {
+            title: "12. Collisions and model divergence".into(),
+            text: "Every drive: collision episodes of the physics body (real contact, not rapier's speculative margin), time in contact, the smallest clearance, and how far the kinematic reference ended up from the physics truth.".into(),
+            figures: Vec::new(),
+            table: Some(run_table(&runs.iter().collect::<Vec<_>>())),
+        },
+    ];
+    Ok(html(
+        &format!("gridnav: the {} study", world.name),
+        &format!(
+            "World {} ({}): {}. Produced by gridnav {} (the main job); every figure is also an SVG file under this folder, and every number is in its CSV files.",
+            world.name,
+            world.source,
+            world.description,
+            env!("CARGO_PKG_VERSION")
+        ),
+        &sections,
+    ))
+}

@@ -1,0 +1,306 @@
+//! Figures and the report page: every SVG parses and draws what the run
+//! holds (paths, markers), `gridnav plot` redraws the same bytes from the
+//! CSV files, the report page is well-formed and inlines every figure it
+//! names, and a 1000 x 1000 grid stays a small SVG.
+
+use std::path::Path;
+use std::process::Command;
+
+use crate::support::scratch;
+
+fn gridnav(args: &[&str], dir: &Path) {
+    let o = Command::new(env!("CARGO_BIN_EXE_gridnav"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn read(path: &Path) -> String {
+    std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Parses an SVG and returns its elements as (tag, attributes).
+fn elements(svg: &str) -> Vec<(String, std::collections::HashMap<String, String>)> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    doc.descendants()
+        .filter(roxmltree::Node::is_element)
+        .map(|n| {
+            (
+                n.tag_name().name().to_string(),
+                n.attributes()
+                    .map(|a| (a.name().to_string(), a.value().to_string()))
+                    .collect(),
+            )
+        })
+        .collect()
+}
+
+fn count(
+    els: &[(String, std::collections::HashMap<String, String>)],
+    tag: &str,
+    attrs: &[(&str, &str)],
+) -> usize {
+    els.iter()
+        .filter(|(t, a)| {
+            t == tag
+                && attrs
+                    .iter()
+                    .all(|(k, v)| a.get(*k).map(String::as_str) == Some(*v))
+        })
+        .count()
+}
+
+fn rows(path: &Path) -> Vec<std::collections::HashMap<String, String>> {
+    crate::support::csv_rows(path)
+}
+
+#[test]
+fn run_figures_draw_the_paths_and_markers_of_the_run_and_plot_redraws_them() {
+    let dir = scratch("fig-run");
+    gridnav(
+        &[
+            "run",
+            "--case",
+            "coarse-A",
+            "--out",
+            "r",
+            "--svg",
+            "--no-timing",
+        ],
+        &dir,
+    );
+    let r = dir.join("r");
+    let els = elements(&read(&r.join("run.svg")));
+    // Each line series is one polyline, and one more in the legend.
+    let planned = count(
+        &els,
+        "polyline",
+        &[("stroke", "#1F77B4"), ("stroke-width", "2")],
+    );
+    assert_eq!(planned, 2, "planned path and its legend line");
+    let body = count(
+        &els,
+        "polyline",
+        &[("stroke", "#D62728"), ("stroke-width", "2")],
+    );
+    assert_eq!(body, 2, "physics trajectory and its legend line");
+    let reference = count(
+        &els,
+        "polyline",
+        &[("stroke", "#2CA02C"), ("stroke-width", "1")],
+    );
+    assert_eq!(reference, 2, "kinematic reference and its legend line");
+    // One heading arrow a second, plus the legend's.
+    let summary = &rows(&r.join("summary.csv"))[0];
+    let duration: f64 = summary["duration"].parse().unwrap();
+    let arrows = els
+        .iter()
+        .filter(|(t, a)| {
+            t == "polyline"
+                && a.get("stroke").map(String::as_str) == Some("#000000")
+                && a.get("points")
+                    .is_some_and(|p| p.split_whitespace().count() == 5)
+        })
+        .count();
+    assert_eq!(
+        arrows,
+        duration.floor() as usize + 1 + 1,
+        "arrows every 1 s + legend"
+    );
+    // A collision marker per episode, plus the legend's.
+    let collisions: usize = summary["collisions"].parse().unwrap();
+    assert!(collisions >= 1, "coarse-A cuts a landmark's corner");
+    assert_eq!(rows(&r.join("collisions.csv")).len(), collisions);
+    let marks = count(&els, "circle", &[("fill", "none"), ("stroke", "#D62728")]);
+    assert_eq!(marks, collisions + 1);
+    // Start marker and goal cross.
+    assert_eq!(count(&els, "circle", &[("fill", "#2CA02C")]), 2);
+    // The time series: five panels with their axes, v and omega with caps.
+    let series = read(&r.join("run-series.svg"));
+    let sels = elements(&series);
+    for label in [
+        "v (m/s)",
+        "omega (rad/s)",
+        "heading (rad)",
+        "cross-track (m)",
+        "t (s)",
+    ] {
+        assert!(series.contains(label), "{label}");
+    }
+    let limits = count(
+        &sels,
+        "polyline",
+        &[("stroke", "#000000"), ("opacity", "0.5")],
+    );
+    assert!(limits >= 4, "v and omega caps drawn: {limits}");
+    // Redrawing from the CSV files gives the same bytes.
+    let before: Vec<String> = ["run.svg", "run-series.svg"]
+        .iter()
+        .map(|f| read(&r.join(f)))
+        .collect();
+    for f in ["run.svg", "run-series.svg"] {
+        std::fs::remove_file(r.join(f)).unwrap();
+    }
+    gridnav(&["plot", "r"], &dir);
+    let after: Vec<String> = ["run.svg", "run-series.svg"]
+        .iter()
+        .map(|f| read(&r.join(f)))
+        .collect();
+    assert_eq!(before, after);
+}
+
+#[test]
+fn plan_and_heuristic_figures_parse_and_redraw_identically() {
+    let dir = scratch("fig-plan");
+    gridnav(
+        &[
+            "plan",
+            "--case",
+            "fine-A",
+            "--planner",
+            "dstar-lite",
+            "--sensor-range",
+            "1",
+            "--out",
+            "p",
+            "--svg",
+            "--no-timing",
+        ],
+        &dir,
+    );
+    gridnav(&["heuristics", "--out", "h", "--svg", "--no-timing"], &dir);
+    let plan = read(&dir.join("p/plan.svg"));
+    let els = elements(&plan);
+    // The 15 landmarks: one occupied rectangle each, and each 7 x 7
+    // inflated ring as 4 merged rectangles (the rows below, the row's left
+    // and right of the landmark, the rows above), plus a legend swatch each.
+    assert_eq!(count(&els, "rect", &[("fill", "#282828")]), 15 + 1);
+    assert_eq!(count(&els, "rect", &[("fill", "#B0BED6")]), 15 * 4 + 1);
+    let replans = rows(&dir.join("p/replans.csv")).len();
+    assert!(replans > 1);
+    assert_eq!(
+        count(&els, "polygon", &[("fill", "#FF7F0E")]),
+        replans + 1,
+        "a triangle per replan"
+    );
+    let heur = read(&dir.join("h/heuristics.svg"));
+    elements(&heur);
+    for name in ["zero", "chebyshev", "manhattan/3", "fine-C@fine"] {
+        assert!(heur.contains(name), "{name}");
+    }
+    std::fs::remove_file(dir.join("p/plan.svg")).unwrap();
+    std::fs::remove_file(dir.join("h/heuristics.svg")).unwrap();
+    gridnav(&["plot", "."], &dir);
+    assert_eq!(read(&dir.join("p/plan.svg")), plan);
+    assert_eq!(read(&dir.join("h/heuristics.svg")), heur);
+}
+
+#[test]
+fn the_report_page_is_well_formed_and_inlines_every_figure_it_names() {
+    let dir = scratch("fig-report");
+    gridnav(&["--out", "o", "--no-timing"], &dir);
+    let page = read(&dir.join("o/index.html"));
+    let doc = roxmltree::Document::parse_with_options(
+        &page,
+        roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..roxmltree::ParsingOptions::default()
+        },
+    )
+    .expect("well-formed");
+    assert!(!page.contains("<script"), "no scripts");
+    assert!(
+        !page.contains("http://") || !page.contains("src=\"http"),
+        "nothing from the network"
+    );
+    let figures: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("figure"))
+        .collect();
+    assert!(figures.len() >= 20, "{} figures", figures.len());
+    for f in &figures {
+        let svg = f.children().filter(|c| c.has_tag_name("svg")).count();
+        let caption = f
+            .children()
+            .find(|c| c.has_tag_name("figcaption"))
+            .and_then(|c| c.text())
+            .unwrap_or("");
+        assert_eq!(svg, 1, "figure {caption:?} inlines its SVG");
+        assert!(!caption.is_empty());
+    }
+    // A section per question group, each with a heading.
+    let headings: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("h2"))
+        .filter_map(|n| n.text())
+        .collect();
+    for q in [
+        "1, 3.", "2.", "4, 5.", "6.", "7.", "8, 9.", "10.", "11.", "12.",
+    ] {
+        assert!(
+            headings.iter().any(|h| h.starts_with(q)),
+            "{q} in {headings:?}"
+        );
+    }
+    // The coarse-vs-fine figures exist as files too.
+    for c in ["coarse-A", "coarse-B", "coarse-C"] {
+        elements(&read(&dir.join(format!("o/resolution-{c}.svg"))));
+    }
+}
+
+#[test]
+fn a_1000_by_1000_grid_stays_a_small_svg() {
+    use std::fmt::Write as _;
+    let dir = scratch("fig-big");
+    let mut text = String::from(
+        "name = \"big\"\n[bounds]\nx_min = 0.0\nx_max = 1000.0\ny_min = 0.0\ny_max = 1000.0\n",
+    );
+    // 400 boxes of 10 x 20 m and 800 posts: rooms-and-clutter structure.
+    for k in 0..400 {
+        let (x, y) = (5 + (k * 37) % 980, 5 + (k * 53) % 970);
+        let _ = writeln!(
+            text,
+            "[[obstacles]]\nkind = \"rect\"\nmin = [{x}.0, {y}.0]\nmax = [{}.0, {}.0]",
+            x + 10,
+            y + 20
+        );
+    }
+    for k in 0..800 {
+        let (x, y) = ((k * 131) % 997, (k * 71) % 991);
+        let _ = writeln!(
+            text,
+            "[[obstacles]]\nkind = \"circle\"\ncenter = [{x}.5, {y}.5]\nradius = 1.5"
+        );
+    }
+    std::fs::write(dir.join("big.toml"), text).unwrap();
+    gridnav(
+        &[
+            "--world",
+            "big.toml",
+            "plan",
+            "--start",
+            "1,1",
+            "--goal",
+            "999,999",
+            "--resolution",
+            "1",
+            "--inflation",
+            "1",
+            "--out",
+            "b",
+            "--svg",
+            "--no-timing",
+        ],
+        &dir,
+    );
+    let size = std::fs::metadata(dir.join("b/plan.svg")).unwrap().len();
+    assert!(size < 5_000_000, "{size} bytes");
+    elements(&read(&dir.join("b/plan.svg")));
+}
