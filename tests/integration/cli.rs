@@ -791,6 +791,8 @@ fn cli_run_bad_input_exits_two() {
     );
     bad(&["--controller", "pid"], "p or pi");
     bad(&["--substeps", "0"], "--substeps");
+    bad(&["--max-accel", "-0.2"], "--max-accel");
+    bad(&["--max-speed", "NaN"], "--max-speed");
     bad(&["--time-limit", "-5"], "--time-limit");
     assert_bad_input(
         &["--world", "w.toml", "run", "--case", "a"],

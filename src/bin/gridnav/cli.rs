@@ -55,7 +55,7 @@ pub enum Command {
     /// velocity and acceleration limits, on the rapier2d body and the noisy
     /// kinematic unicycle side by side; writes trajectory.csv and
     /// summary.csv.
-    Run(RunArgs),
+    Run(Box<RunArgs>),
     /// Compare heuristics on the world's cases: admissibility, cost, steps,
     /// expanded cells, and whether the path is optimal.
     Heuristics(HeuristicsArgs),
@@ -227,6 +227,24 @@ pub struct RunArgs {
     /// Integral gain on heading error, 1/s^2.
     #[arg(long, value_name = "K", allow_negative_numbers = true)]
     pub ki_omega: Option<f64>,
+
+    /// Speed cap, m/s (default: the world's `robot.max_speed`).
+    #[arg(long, value_name = "M/S", allow_negative_numbers = true)]
+    pub max_speed: Option<f64>,
+
+    /// Angular speed cap, rad/s (default: the world's `robot.max_omega`).
+    #[arg(long, value_name = "RAD/S", allow_negative_numbers = true)]
+    pub max_omega: Option<f64>,
+
+    /// Linear acceleration limit, m/s^2 (default: the world's
+    /// `robot.max_accel`, 0.288 on ds1).
+    #[arg(long, value_name = "M/S2", allow_negative_numbers = true)]
+    pub max_accel: Option<f64>,
+
+    /// Angular acceleration limit, rad/s^2 (default: the world's
+    /// `robot.max_alpha`, 5.579 on ds1).
+    #[arg(long, value_name = "RAD/S2", allow_negative_numbers = true)]
+    pub max_alpha: Option<f64>,
 
     /// A waypoint is reached within this distance, m (or once passed).
     #[arg(long, value_name = "M", allow_negative_numbers = true)]

@@ -271,7 +271,29 @@ fn run_query_from(world: &World, a: &RunArgs) -> Result<RunQuery> {
     })
 }
 
+/// The world with `run`'s limit flags applied to its robot.
+fn with_limits(world: &World, a: &RunArgs) -> Result<World> {
+    let mut w = world.clone();
+    let l = &mut w.robot.limits;
+    for (flag, slot, v) in [
+        ("--max-speed", &mut l.max_speed, a.max_speed),
+        ("--max-omega", &mut l.max_omega, a.max_omega),
+        ("--max-accel", &mut l.max_accel, a.max_accel),
+        ("--max-alpha", &mut l.max_alpha, a.max_alpha),
+    ] {
+        if let Some(v) = v {
+            if !(v.is_finite() && v > 0.0) {
+                bail!("{flag} is {v}, expected a finite limit > 0");
+            }
+            *slot = v;
+        }
+    }
+    Ok(w)
+}
+
 fn run_case(world: &World, a: &RunArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
+    let limited = with_limits(world, a)?;
+    let world = &limited;
     let q = run_query_from(world, a)?;
     warn_if_inadmissible(q.plan.heuristic, q.plan.model);
     let report = study::run_query(world, &q)?;
