@@ -460,10 +460,12 @@ pub struct MainJob {
     pub plans: Vec<PlanReport>,
     /// The heuristic comparison on every case.
     pub heuristics: Vec<HeuristicComparison>,
-    /// Every case driven: offline plan then drive (question 9), the course's
-    /// online A* planning while driving (question 10), and the cases whose
-    /// grid is coarser than the finest driven on the finest, planning while
-    /// driving (question 11); default noise, seed 1.
+    /// Every case driven on physics with the kinematic reference, by the
+    /// offline planner and by the course's online A*, each in both modes
+    /// (plan then drive: question 9; plan while driving: question 10), then
+    /// the cases whose grid is coarser than the finest driven on the
+    /// finest by the online A* while planning (question 11); default noise,
+    /// seed 1.
     pub runs: Vec<RunReport>,
 }
 
@@ -513,11 +515,14 @@ pub fn main_job(world: &World) -> Result<MainJob> {
         .collect::<Result<Vec<_>>>()?;
     let mut drives = Vec::new();
     for case in &world.cases {
-        let mut q = RunQuery::for_case(world, &case.name, None)?;
-        drives.push(q.clone());
-        q.mode = DriveMode::PlanWhileDrive;
-        q.plan.planner = PlannerKind::Online;
-        drives.push(q);
+        for planner in [PlannerKind::Offline, PlannerKind::Online] {
+            for mode in DriveMode::ALL {
+                let mut q = RunQuery::for_case(world, &case.name, None)?;
+                q.plan.planner = planner;
+                q.mode = mode;
+                drives.push(q);
+            }
+        }
     }
     for p in &extra {
         let mut q = RunQuery::for_case(world, &p.case, Some(&p.grid))?;

@@ -91,8 +91,9 @@ svg{{max-width:100%;height:auto}}nav a{{margin-right:0.8em}}</style></head>"
     s
 }
 
-/// The coarse-vs-fine figures: each case driven (planning while driving)
-/// on its own grid and on every finer one, side by side.
+/// The coarse-vs-fine figures: each case driven by the online A*
+/// (planning while driving) on its own grid and on every finer one, side by
+/// side.
 ///
 /// # Errors
 /// As the figures' drawing.
@@ -107,7 +108,10 @@ pub fn resolution_figures(runs: &[RunFiles]) -> Result<Vec<(String, String)>> {
     for case in cases {
         let mut of: Vec<&RunFiles> = runs
             .iter()
-            .filter(|r| r.summary.case == case && r.summary.mode == "plan-while-drive")
+            .filter(|r| {
+                let s = &r.summary;
+                s.case == case && s.mode == "plan-while-drive" && s.planner == "online"
+            })
             .collect();
         if of.len() < 2 {
             continue;
@@ -260,11 +264,28 @@ pub fn main_job_page(
             })
             .collect()
     };
-    let pick_runs = |mode: &str, on_own: bool| -> Vec<&RunFiles> {
+    let pick_runs = |planner: &str, mode: &str, on_own: bool| -> Vec<&RunFiles> {
         runs.iter()
-            .filter(|r| r.summary.mode == mode && own(&r.summary.case, &r.summary.grid) == on_own)
+            .filter(|r| {
+                let s = &r.summary;
+                s.planner == planner && s.mode == mode && own(&s.case, &s.grid) == on_own
+            })
             .collect()
     };
+    // The online A*'s drives while planning of the cases driven on more
+    // than one grid (question 11).
+    let while_online = pick_runs("online", "plan-while-drive", true)
+        .into_iter()
+        .chain(pick_runs("online", "plan-while-drive", false));
+    let across_grids: Vec<&RunFiles> = while_online
+        .filter(|r| {
+            runs.iter()
+                .filter(|o| o.summary.case == r.summary.case && o.summary.planner == "online")
+                .filter(|o| o.summary.mode == "plan-while-drive")
+                .count()
+                > 1
+        })
+        .collect();
     let sections = vec![
         plan_section(
             "1, 3. The coarse grid and offline A*",
@@ -295,13 +316,13 @@ pub fn main_job_page(
         run_section(
             "8, 9. The controller driving the planned paths",
             "The PI controller under the acceleration limits drives each offline plan on the rapier2d body (the truth), the noisy kinematic unicycle beside it; heading arrows every second; the time series show v and omega against their caps.",
-            &pick_runs("plan-then-drive", true),
+            &pick_runs("offline", "plan-then-drive", true),
             true,
         )?,
         run_section(
             "10. Planning while driving",
             "The online A* decides one cell at a time; the robot drives to it and the planner decides again from the cell it ended in.",
-            &pick_runs("plan-while-drive", true),
+            &pick_runs("online", "plan-while-drive", true),
             false,
         )?,
         Section {
@@ -311,7 +332,7 @@ pub fn main_job_page(
                 .iter()
                 .map(|(c, svg)| (format!("{c}: coarse and fine"), svg.clone()))
                 .collect(),
-            table: Some(run_table(&pick_runs("plan-while-drive", false))),
+            table: Some(run_table(&across_grids)),
         },
         Section {
             title: "12. Collisions and model divergence".into(),

@@ -191,10 +191,10 @@ impl Pilot {
                 if here == goal {
                     Decision::Arrived
                 } else {
-                    if path.last() == Some(&here) {
-                        path.pop();
-                    }
-                    if first || !expected || path.is_empty() {
+                    // A robot that ended further along the plan (it overshot
+                    // the cell it was sent to) carries on from there.
+                    let on_plan = skip_to(path, here);
+                    if first || !(expected || on_plan) || path.is_empty() {
                         let (cost, stats) = astar.search(here, goal, *h);
                         *searches += 1;
                         *expanded += stats.expanded;
@@ -232,9 +232,7 @@ impl Pilot {
                 range_cells,
                 replans,
             } => {
-                if moved && !first {
-                    planner.moved(here);
-                }
+                let on_plan = moved && !first && planner.moved(here);
                 let changed = sense(truth, known, here, *range_cells);
                 planner.learn(&changed);
                 if here == goal {
@@ -245,7 +243,11 @@ impl Pilot {
                     } else {
                         planner.next_after_move()
                     };
-                    if first || !changed.is_empty() || (moved && !expected) || next.is_none() {
+                    if first
+                        || !changed.is_empty()
+                        || (moved && !expected && !on_plan)
+                        || next.is_none()
+                    {
                         let before = next;
                         let (expanded, cost_to_go, planned) = planner.replan(model, here, goal);
                         replans.push(Replan {
@@ -446,15 +448,15 @@ impl Replanning {
         }
     }
 
-    /// Tells the planner the robot moved.
-    fn moved(&mut self, here: Cell) {
+    /// Tells the planner the robot moved; returns whether it is still on
+    /// the current plan.
+    fn moved(&mut self, here: Cell) -> bool {
         match self {
-            Replanning::DStar(d) => d.move_to(here),
-            Replanning::AStar { path, .. } => {
-                if path.last() == Some(&here) {
-                    path.pop();
-                }
+            Replanning::DStar(d) => {
+                d.move_to(here);
+                false
             }
+            Replanning::AStar { path, .. } => skip_to(path, here),
         }
     }
 
@@ -507,5 +509,17 @@ pub fn walk_pilot(
         }
         here = next;
         steps += 1;
+    }
+}
+
+/// Drops the cells of `path` (the rest of a plan, next cell last) up to and
+/// including `here`; returns whether `here` was on it.
+fn skip_to(path: &mut Vec<Cell>, here: Cell) -> bool {
+    match path.iter().rposition(|&c| c == here) {
+        Some(k) => {
+            path.truncate(k);
+            true
+        }
+        None => false,
     }
 }
