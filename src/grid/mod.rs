@@ -135,6 +135,12 @@ pub struct GridParams {
     pub inflation_shape: InflationShape,
     /// Largest number of cells allowed, a guard against typos in the resolution.
     pub max_cells: u64,
+    /// Whether the world's bounds (its walls) are inflated too, as a
+    /// costmap treats the map's edge: the free cells within the inflation
+    /// radius of a wall (measured from their centre to the centre of the
+    /// wall cell just outside) become inflated. Off by default, as the
+    /// assignment's grids have it.
+    pub inflate_bounds: bool,
 }
 
 impl Default for GridParams {
@@ -144,6 +150,7 @@ impl Default for GridParams {
             inflation: 0.0,
             inflation_shape: InflationShape::Square,
             max_cells: DEFAULT_MAX_CELLS,
+            inflate_bounds: false,
         }
     }
 }
@@ -253,12 +260,29 @@ impl OccupancyGrid {
         for &c in occupied {
             g.set(c, CellState::Occupied);
         }
-        raster::inflate(
-            &mut g,
-            params.inflation / self.resolution,
-            params.inflation_shape,
-        );
+        g.inflate(params);
         g
+    }
+
+    /// Inflates the occupied cells (and the bounds, when `params` says so)
+    /// by `params`' radius and shape.
+    fn inflate(&mut self, params: &GridParams) {
+        let res = self.resolution;
+        raster::inflate(self, params.inflation / res, params.inflation_shape);
+        if params.inflate_bounds {
+            // A wall cell just outside is (k + 1) cells from the centre of
+            // the k-th cell in: both shapes inflate the same bands.
+            let k = snap(params.inflation / res).floor() as u32;
+            for iy in 0..self.height {
+                for ix in 0..self.width {
+                    let near = ix < k || iy < k || ix + k >= self.width || iy + k >= self.height;
+                    let c = Cell::new(ix, iy);
+                    if near && self.state(c) == CellState::Free {
+                        self.set(c, CellState::Inflated);
+                    }
+                }
+            }
+        }
     }
 
     /// The cells `shape` occupies on this grid (without inflation), row by
@@ -313,7 +337,7 @@ impl OccupancyGrid {
         for shape in shapes {
             raster::fill_shape(&mut grid, shape);
         }
-        raster::inflate(&mut grid, params.inflation / res, params.inflation_shape);
+        grid.inflate(params);
         Ok(grid)
     }
 

@@ -24,8 +24,12 @@ use super::CostModel;
 use super::exact_cost::ExactCost;
 use crate::grid::{Cell, CellState, OccupancyGrid};
 
-/// A D* Lite key: `[min(g, rhs) + h(start, s) + km, min(g, rhs)]`.
-type Key = (ExactCost, ExactCost);
+/// A D* Lite key: `k1 = min(g, rhs) + h(start, s) + km`, then the tie
+/// breaks among equal `k1`: locally under-consistent cells (`g < rhs`)
+/// first, by smaller `g` (the paper's second component); then the others
+/// by larger `rhs`, nearest the robot first, so that a plateau of equal
+/// `k1` is searched toward the robot instead of flooded.
+type Key = (ExactCost, u8, ExactCost, Reverse<ExactCost>);
 
 /// A D* Lite planner for one goal.
 ///
@@ -114,7 +118,12 @@ impl DStarLite {
     fn key(&self, s: Cell) -> Key {
         let i = self.known.index(s);
         let m = self.g[i].min(self.rhs[i]);
-        (m + self.hdist(self.start, s) + self.km, m)
+        let k1 = m + self.hdist(self.start, s) + self.km;
+        if self.g[i] < self.rhs[i] {
+            (k1, 0, m, Reverse(ExactCost::ZERO))
+        } else {
+            (k1, 1, ExactCost::ZERO, Reverse(m))
+        }
     }
 
     fn enqueue(&mut self, s: Cell, key: Key) {

@@ -128,6 +128,8 @@ struct RawGrid {
     #[serde(default)]
     inflation_shape: Option<Spanned<InflationShape>>,
     #[serde(default)]
+    inflate_bounds: bool,
+    #[serde(default)]
     max_cells: Option<Spanned<u64>>,
 }
 
@@ -717,6 +719,7 @@ fn grid(ctx: &Ctx, i: usize, g: &RawGrid, names: &mut HashSet<String>) -> Result
                 .as_ref()
                 .map_or(d.inflation_shape, |s| *s.get_ref()),
             max_cells,
+            inflate_bounds: g.inflate_bounds,
         },
     })
 }

@@ -159,3 +159,34 @@ fn rooms_world_walls_leave_door_gaps() {
     assert_eq!(g.state(Cell::new(20, wall_row)), CellState::Occupied);
     assert_eq!(g.state(Cell::new(21, wall_row)), CellState::Free);
 }
+
+#[test]
+fn inflate_bounds_gives_the_walls_the_inflation_margin() {
+    let w = gridnav::World::from_toml_str(
+        "name = \"box\"\n[bounds]\nx_min = 0.0\nx_max = 5.0\ny_min = 0.0\ny_max = 5.0\n",
+        "box.toml",
+    )
+    .unwrap();
+    let walls = |inflation: f64, inflate_bounds: bool| {
+        let params = GridParams {
+            resolution: 0.5,
+            inflation,
+            inflate_bounds,
+            ..GridParams::default()
+        };
+        OccupancyGrid::from_world(&w, &params).unwrap()
+    };
+    // 10 x 10 cells: a one-cell margin is the 36 cells of the outer ring.
+    assert_eq!(walls(0.5, true).count(CellState::Inflated), 36);
+    assert_eq!(walls(1.0, true).count(CellState::Inflated), 100 - 36);
+    assert_eq!(
+        walls(0.4, true).count(CellState::Inflated),
+        0,
+        "less than a cell"
+    );
+    assert_eq!(
+        walls(1.0, false).count(CellState::Inflated),
+        0,
+        "off by default"
+    );
+}

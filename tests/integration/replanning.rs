@@ -49,6 +49,26 @@ fn dstar_lite_cost_equals_fresh_astar_after_random_changes() {
                     (a, b) => assert_eq!(a, b, "{model} seed {seed} round {round}"),
                 }
                 checks += 1;
+                // Following the plan (best next cell, no further repair)
+                // reaches the goal at the planned cost.
+                if let Some(planned) = d.cost() {
+                    let mut walker = d.clone();
+                    let mut walked = 0.0;
+                    while walker.start() != goal {
+                        let here = walker.start();
+                        let n = walker.next().expect("a next cell on a planned path");
+                        walked += model.step_cost(d.known(), here, n).expect("a legal move");
+                        walker.move_to(n);
+                        assert!(
+                            walked <= planned + 1e-9,
+                            "{model} seed {seed} round {round}: walked past the plan"
+                        );
+                    }
+                    assert!(
+                        (walked - planned).abs() < 1e-9 * planned.max(1.0),
+                        "{model} seed {seed} round {round}: walked {walked}, planned {planned}"
+                    );
+                }
                 // Walk a few steps along the plan, then change some cells,
                 // near the robot and anywhere.
                 for _ in 0..rng.random_range(0..3) {
