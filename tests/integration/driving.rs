@@ -182,3 +182,79 @@ fn dynamic_worlds_are_driven_through_their_events_without_entering_occupied_cell
         }
     }
 }
+
+/// A body whose state turns to NaN after a few periods (a solver blowing
+/// up): the run ends with an outcome, not a panic.
+struct Exploding {
+    inner: gridnav::sim::Kinematic,
+    steps: u32,
+}
+
+impl gridnav::sim::Body for Exploding {
+    fn pose(&self) -> gridnav::control::Pose {
+        if self.steps > 5 {
+            gridnav::control::Pose::new(f64::NAN, f64::NAN, f64::NAN)
+        } else {
+            self.inner.pose()
+        }
+    }
+    fn velocity(&self) -> gridnav::control::Twist {
+        self.inner.velocity()
+    }
+    fn step(
+        &mut self,
+        command: gridnav::control::Twist,
+        dt: f64,
+        scene: Option<&gridnav::world::Scene>,
+    ) {
+        self.steps += 1;
+        self.inner.step(command, dt, scene);
+    }
+}
+
+#[test]
+fn a_body_whose_state_turns_nan_ends_the_run_with_an_outcome() {
+    use gridnav::sim::{DriveConfig, Sensing, plan_then_drive};
+    let world = World::ds1();
+    let preset = world.grid("coarse").unwrap();
+    let grid = gridnav::OccupancyGrid::from_world(&world, &preset.params).unwrap();
+    let case = world.case("coarse-A").unwrap();
+    let (s, g) = (
+        grid.cell_of(case.start).unwrap(),
+        grid.cell_of(case.goal).unwrap(),
+    );
+    let mut astar = gridnav::plan::AStar::new(&grid, gridnav::plan::CostModel::Course);
+    let (path, _) = astar.plan(s, g, gridnav::plan::CostModel::Course.default_heuristic());
+    let mut body = Exploding {
+        inner: gridnav::sim::Kinematic::new(
+            gridnav::control::Pose::new(case.start.x, case.start.y, 0.0),
+            Noise::NONE,
+            1,
+            1,
+        ),
+        steps: 0,
+    };
+    let config = DriveConfig {
+        control: world.control,
+        limits: world.robot.limits,
+        time_limit: 60.0,
+        max_legs: 1000,
+        stop_on_collision: false,
+        sensing: Sensing::Grid,
+        grid: preset.params,
+    };
+    let mut truth = gridnav::plan::Truth::fixed(grid);
+    let drive = plan_then_drive(
+        &mut body,
+        &mut truth,
+        gridnav::plan::CostModel::Course,
+        &path.unwrap().cells,
+        case.start,
+        case.goal,
+        Outcome::Reached,
+        &config,
+    );
+    assert_eq!(drive.outcome, Outcome::Stuck);
+    assert!(drive.samples.iter().all(|x| x.pose.is_finite()));
+    assert!(drive.time_to_goal.is_none());
+}
