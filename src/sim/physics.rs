@@ -183,12 +183,16 @@ impl Physics {
             .filter(|&i| !scene.ever_moves(i))
             .map(|i| (i, scene.is_present(i)))
             .collect();
-        let shapes = fixed
-            .iter()
-            .filter(|(_, p)| *p)
-            .map(|&(i, _)| scene.shape_at(i, 0.0))
-            .collect::<Vec<_>>();
-        let cells = OccupancyGrid::from_shapes(&world.bounds, shapes.iter(), &grid_params)?;
+        let cells = if scene.is_static() {
+            OccupancyGrid::from_shapes(&world.bounds, scene.shapes(), &grid_params)?
+        } else {
+            let shapes = fixed
+                .iter()
+                .filter(|(_, p)| *p)
+                .map(|&(i, _)| scene.shape_at(i, 0.0))
+                .collect::<Vec<_>>();
+            OccupancyGrid::from_shapes(&world.bounds, shapes.iter(), &grid_params)?
+        };
         let (colliders, coverage, voxels) = add_cells(&mut world_, scene, &fixed, &cells, ground);
         let movers = add_movers(&mut world_, scene, res);
         check_start(world, &cells, scene, start)?;
@@ -425,7 +429,9 @@ fn add_cells(
                     f64::midpoint(lo.y, hi.y) as f32,
                 );
                 world_.insert_collider(
-                    ColliderBuilder::cuboid(half.x, half.y).translation(centre),
+                    ColliderBuilder::cuboid(half.x, half.y)
+                        .translation(centre)
+                        .density(0.0),
                     Some(ground),
                 );
             }
@@ -498,20 +504,26 @@ fn add_walls(w: &mut PhysicsWorld, world: &World, ground: RigidBodyHandle) {
 /// One voxels collider with the occupied cells of `cells`; returns it and
 /// the number of cells.
 fn add_voxels(
-    w: &mut PhysicsWorld,
+    world: &mut PhysicsWorld,
     cells: &OccupancyGrid,
     ground: RigidBodyHandle,
 ) -> (ColliderHandle, usize) {
-    let keys: Vec<IVector> = (0..cells.len())
-        .map(|i| cells.cell_at(i))
-        .filter(|&c| cells.state(c) == crate::grid::CellState::Occupied)
-        .map(|c| IVector::new(c.ix as i32, c.iy as i32))
+    let w = cells.width() as usize;
+    let keys: Vec<IVector> = cells
+        .states()
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| **s == crate::grid::CellState::Occupied)
+        .map(|(i, _)| IVector::new((i % w) as i32, (i / w) as i32))
         .collect();
     let res = cells.resolution() as f32;
     let origin = cells.cell_min(Cell::new(0, 0));
-    let h = w.insert_collider(
+    // Density 0: a fixed body's colliders need no mass properties, and
+    // computing them over every voxel is a quarter of the build.
+    let h = world.insert_collider(
         ColliderBuilder::voxels(Vector::new(res, res), &keys)
-            .translation(Vector::new(origin.x as f32, origin.y as f32)),
+            .translation(Vector::new(origin.x as f32, origin.y as f32))
+            .density(0.0),
         Some(ground),
     );
     (h, keys.len())
