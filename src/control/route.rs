@@ -78,8 +78,13 @@ impl Route {
         Route::through(points, params, limits)
     }
 
-    /// The route through `points` (at least one), start first.
-    pub fn through(points: Vec<Point2>, params: &ControlParams, limits: &RobotLimits) -> Route {
+    /// The route through `points`, start first: at least two points (the
+    /// only caller, [`Route::from_cells`], makes sure of it).
+    pub(crate) fn through(
+        points: Vec<Point2>,
+        params: &ControlParams,
+        limits: &RobotLimits,
+    ) -> Route {
         let n = points.len();
         let mut end_speeds = vec![0.0; n];
         for i in 1..n.saturating_sub(1) {
