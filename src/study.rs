@@ -212,6 +212,24 @@ fn record_walk(report: &mut PlanReport, walk: Walk) {
     report.step_costs = walk.step_costs;
 }
 
+/// The sensor range (m; default one cell side) and the replanner of a
+/// replanning query on a grid of `res` m cells.
+///
+/// # Errors
+/// [`Error::Argument`] for a range that is not > 0.
+fn sensing_of(query: &PlanQuery, res: f64) -> Result<(f64, Replanner)> {
+    let range = query.sensor_range.unwrap_or(res);
+    if !(range.is_finite() && range > 0.0) {
+        return Err(Error::argument("sensor range", range, "a range > 0 m"));
+    }
+    let replanner = if query.planner == PlannerKind::DStarLite {
+        Replanner::DStarLite
+    } else {
+        Replanner::RepeatedAStar
+    };
+    Ok((range, replanner))
+}
+
 /// Runs a replanning planner with its sensor.
 fn replanning(
     world: &World,
@@ -222,15 +240,7 @@ fn replanning(
     limits: &RunLimits,
 ) -> Result<PlanReport> {
     let res = grid.resolution();
-    let range = query.sensor_range.unwrap_or(res);
-    if !(range.is_finite() && range > 0.0) {
-        return Err(Error::argument("sensor range", range, "a range > 0 m"));
-    }
-    let replanner = if query.planner == PlannerKind::DStarLite {
-        Replanner::DStarLite
-    } else {
-        Replanner::RepeatedAStar
-    };
+    let (range, replanner) = sensing_of(query, res)?;
     let mut truth = Truth::of_world(world, &query.params)?;
     let t0 = std::time::Instant::now();
     let run = navigate(

@@ -5,12 +5,12 @@ use std::fmt;
 use std::str::FromStr;
 use std::time::{Duration, Instant};
 
-use super::{PlanQuery, PlanReport, endpoint, plan_on};
+use super::{PlanQuery, PlanReport, endpoint, plan_on, sensing_of};
 use crate::control::{ControlParams, Pose};
 use crate::error::{Error, Result};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::metrics::{Divergence, DriveMetrics, divergence, drive_metrics};
-use crate::plan::{AStar, OnlineVariant, Pilot, PlannerKind, Replanner, Truth};
+use crate::plan::{AStar, OnlineVariant, Pilot, PlannerKind, Truth};
 use crate::sim::{
     Body, ContactReport, Drive, DriveConfig, DriveMode, Kinematic, Noise, Physics, PhysicsParams,
     Sensing, plan_then_drive, plan_while_drive,
@@ -356,15 +356,7 @@ fn pilot(grid: &OccupancyGrid, q: &PlanQuery, start: Cell, goal: Cell) -> Result
             Pilot::online(grid, q.model, q.heuristic, goal, OnlineVariant::Revisit)
         }
         PlannerKind::DStarLite | PlannerKind::ReplanAStar => {
-            let range = q.sensor_range.unwrap_or(res);
-            if !(range.is_finite() && range > 0.0) {
-                return Err(Error::argument("sensor range", range, "a range > 0 m"));
-            }
-            let replanner = if q.planner == PlannerKind::DStarLite {
-                Replanner::DStarLite
-            } else {
-                Replanner::RepeatedAStar
-            };
+            let (range, replanner) = sensing_of(q, res)?;
             Pilot::sensing(grid, q.model, replanner, start, goal, range / res)
         }
     })
