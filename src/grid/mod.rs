@@ -25,8 +25,8 @@ use crate::world::{Bounds, Point2, Scene, Shape, World};
 
 pub use self::movingai::{MovingAiMap, parse_movingai_map};
 
-/// Default cap on the number of cells of one grid (25 million: 400 MB of
-/// search buffers at 16 bytes per cell).
+/// Default cap on the number of cells of one grid (25 million: 375 MB of
+/// A* search buffers at 15 bytes per cell).
 pub const DEFAULT_MAX_CELLS: u64 = 25_000_000;
 
 /// The 8 moves between cells as (dx, dy): E, W, N, S, then NE, NW, SE, SW.

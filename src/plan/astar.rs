@@ -2,17 +2,21 @@
 //! "A Formal Basis for the Heuristic Determination of Minimum Cost Paths",
 //! 1968). Dijkstra's algorithm is A* with the zero heuristic.
 //!
-//! The planner keeps one flat array of 16-byte nodes over the grid with a
-//! one-cell wall border: each node holds the cell's class (free, inflated,
-//! occupied, wall), a bit mask of the moves legal out of it under the cost
-//! model (so the inner loop checks neither bounds nor corners), and its
-//! search state (`g`, the move from its parent, a stamp). The buffers are
-//! reused between queries: a generation stamp marks which entries belong to
-//! the current query, so a query never clears them and its work is
-//! O(expanded), not O(grid).
+//! The planner keeps flat arrays over the grid with a one-cell wall border:
+//! per cell its class (free, inflated, occupied, wall) and a bit mask of the
+//! moves legal out of it under the cost model (so the inner loop checks
+//! neither bounds nor corners), 2 bytes; its `g`, 8 bytes, whose sign bit
+//! marks it closed, whose +∞ marks it unseen and whose -∞ marks it
+//! impassable, so under uniform costs (`octile`) the inner loop reads one
+//! word per neighbour and no class; and the move from its parent, 1 byte.
+//! A query records the cells it touched (4 bytes a cell at most) and the
+//! next one resets only those, so a query's work is O(touched), not
+//! O(grid). The 8 neighbours are tested without branches (the border keeps
+//! every index valid), and a successor that ties the current f, which the
+//! open list would hand back next anyway, is expanded without the queue.
 //!
 //! Under a consistent heuristic (every admissible one here) the popped f
-//! never decreases and the open list is a radix heap, last in, first out
+//! never decreases and the open list is a bucket queue, last in, first out
 //! among equal f; each expansion pushes its successors worst first (larger
 //! f, then farther from the goal in a straight line), so among equal f the
 //! newest, deepest entry nearest the goal pops first, and `course` paths
@@ -24,8 +28,8 @@
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
 
+use super::bucket_queue::BucketQueue;
 use super::open_list::{self, OpenList};
-use super::radix_heap::RadixHeap;
 use super::{CostModel, Heuristic, HeuristicKind, Path, SearchStats};
 use crate::grid::{Cell, CellState, MOVES, OccupancyGrid};
 
@@ -38,30 +42,69 @@ const DIRS: [(i32, i32); 8] = MOVES;
 /// No parent (the start).
 const NO_PARENT: u8 = u8::MAX;
 
-/// One cell: its class, its legal moves and its search state, 16 bytes.
+/// The static part of one cell: its class and its legal moves.
 #[derive(Clone, Copy)]
-struct Node {
-    /// Best known cost from the start.
-    g: f64,
-    /// `2·generation` when open in the current query, `2·generation + 1` when
-    /// closed; anything else means unseen.
-    stamp: u32,
-    /// Index into `DIRS` of the move that reached this cell from its
-    /// parent, or `NO_PARENT`.
-    parent: u8,
+struct Meta {
     /// `CellState as u8`, or `WALL`.
     class: u8,
     /// Bit `k` set when move `DIRS[k]` out of this cell is legal.
     moves: u8,
 }
 
-/// Low mantissa bits of f that the radix heap ignores: f values equal to
-/// within 2^-40 (relative, about 1e-12) are ties. A sum of n costs carries
-/// up to n ulps of rounding, so mathematically equal f values (a diagonal
-/// step toward the goal under `octile`: g + √2, h - √2) often differ in their
-/// last bits; treating them as ties keeps plateaus last in, first out. The
-/// path cost found can exceed the optimum by at most about 1e-12 relative.
-const F_NOISE_BITS: u32 = 12;
+/// The search state of every cell: `g` (infinite: unseen in this query;
+/// sign bit set: closed, with g = -value), the move from the parent, and
+/// the cells whose `g` this query set.
+struct Search {
+    g: Vec<f64>,
+    parent: Vec<u8>,
+    /// One slot a cell; the first `n_touched` are this query's.
+    touched: Vec<u32>,
+    n_touched: usize,
+}
+
+impl Search {
+    /// Forgets the last query: O(cells it touched).
+    fn reset(&mut self, meta: &[Meta], enter: &[f64; 4]) {
+        for &c in &self.touched[..self.n_touched] {
+            self.g[c as usize] = unseen(enter, meta[c as usize].class);
+        }
+        self.n_touched = 0;
+    }
+}
+
+/// The g of a cell no search has reached: infinite, or -∞ when it cannot
+/// be entered (so it is never improved).
+fn unseen(enter: &[f64; 4], class: u8) -> f64 {
+    if enter[usize::from(class & 3)].is_finite() {
+        f64::INFINITY
+    } else {
+        f64::NEG_INFINITY
+    }
+}
+
+/// f as a fixed-point bucket-queue key: `f·2^F_FRACTION_BITS`. f values
+/// equal to within 2^-32 (absolute) are ties. A sum of n costs carries up to
+/// n ulps of rounding, so mathematically equal f values (a diagonal step
+/// toward the goal under `octile`: g + √2, h - √2) often differ in their last
+/// bits; treating them as ties keeps plateaus last in, first out. The path
+/// cost found can exceed the optimum by at most about 2^-32 per expansion
+/// that broke such a tie the wrong way.
+const F_FRACTION_BITS: u32 = 32;
+
+/// The narrowest bucket, as a power of two of the key unit: 1/128 of a cost
+/// unit. Under `octile` with its default heuristic a successor's f either
+/// ties its parent's or exceeds it by at least 2 - √2 ≈ 0.59, so it never
+/// lands in the current bucket out of order. Under `course` (steps up to
+/// 1000) the ring widens its buckets to 1/2, and f values there step by
+/// whole units.
+const BUCKET_SHIFT: u32 = F_FRACTION_BITS - 7;
+
+#[inline]
+fn fixed_f(f: f64) -> u64 {
+    // Saturating: f beyond 2^31 all tie (no grid here costs that much).
+    const SCALE: f64 = (1u64 << F_FRACTION_BITS) as f64;
+    (f * SCALE) as i64 as u64
+}
 
 /// The open list of one search. Entries are `open_list::key`s: (f, squared
 /// straight-line distance to the goal, cell), which also order the
@@ -74,20 +117,28 @@ trait Frontier {
     fn push(&mut self, key: u128);
     /// Removes the next cell to expand.
     fn pop(&mut self) -> Option<u32>;
+    /// Whether `key`, pushed now, would be the next pop (only asked when
+    /// `SORTED`).
+    fn is_next(&self, key: u128) -> bool;
 }
 
-impl Frontier for RadixHeap {
+impl Frontier for BucketQueue {
     const SORTED: bool = true;
 
     #[inline]
     fn push(&mut self, key: u128) {
-        let f_bits = (key >> 64) as u64;
-        RadixHeap::push(self, f_bits >> F_NOISE_BITS, open_list::cell_of(key));
+        let f = f64::from_bits((key >> 64) as u64);
+        BucketQueue::push(self, fixed_f(f), open_list::cell_of(key));
     }
 
     #[inline]
     fn pop(&mut self) -> Option<u32> {
-        RadixHeap::pop(self).map(|(_, c)| c)
+        BucketQueue::pop(self).map(|(_, c)| c)
+    }
+
+    #[inline]
+    fn is_next(&self, key: u128) -> bool {
+        fixed_f(f64::from_bits((key >> 64) as u64)) <= self.floor()
     }
 }
 
@@ -102,6 +153,10 @@ impl Frontier for OpenList {
     #[inline]
     fn pop(&mut self) -> Option<u32> {
         OpenList::pop(self).map(open_list::cell_of)
+    }
+
+    fn is_next(&self, _: u128) -> bool {
+        false
     }
 }
 
@@ -119,87 +174,165 @@ fn sort_descending(keys: &mut [u128]) {
     }
 }
 
-/// What one search needs besides the nodes and the open list.
+/// What one search needs besides the cells and the open list.
 struct Query<'a> {
     offsets: [isize; 8],
     /// Multiplies the entering cost: 1 straight, 1 or √2 diagonal.
     factor: [f64; 8],
     enter: [f64; 4],
     stride: u32,
+    /// `ceil(2^64 / stride)`: a row by multiplication, not division.
+    row_magic: u64,
     goal: u32,
     goal_xy: (u32, u32),
-    open_stamp: u32,
     record: Option<&'a mut Vec<u32>>,
+}
+
+impl Query<'_> {
+    /// `p / stride`, exact for every `u32` (Lemire, Kaser and Kurz, "Faster
+    /// remainder by direct computation", 2019).
+    #[inline]
+    fn row_of(&self, p: u32) -> u32 {
+        ((u128::from(self.row_magic) * u128::from(p)) >> 64) as u32
+    }
 }
 
 /// The A* loop, for one open list and one heuristic (`h(dx, dy)`).
 /// Returns the goal's cost when reached.
-fn run<Q: Frontier, H: Fn(u32, u32) -> f64>(
-    nodes: &mut [Node],
+///
+/// `UNIFORM`: every passable cell costs the same to enter (1), and the
+/// impassable ones have g = -∞ (never improved), so the loop reads no
+/// cell class.
+fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
+    meta: &[Meta],
+    search: &mut Search,
     open: &mut Q,
     q: &mut Query,
     h: H,
     start: u32,
     stats: &mut SearchStats,
 ) -> Option<f64> {
-    let closed_stamp = q.open_stamp + 1;
     let (tx, ty) = q.goal_xy;
-    let n = &mut nodes[start as usize];
-    n.g = 0.0;
-    n.parent = NO_PARENT;
-    n.stamp = q.open_stamp;
+    let Search {
+        g,
+        parent,
+        touched,
+        n_touched,
+    } = search;
+    g[start as usize] = 0.0;
+    parent[start as usize] = NO_PARENT;
+    touched[*n_touched] = start;
+    *n_touched += 1;
     open.push(open_list::key(0.0, 0.0, start));
-    stats.pushes = 1;
+    let (mut expanded, mut pushes) = (0, 1);
     let mut batch = [0u128; 8];
-    while let Some(u) = open.pop() {
-        let node = &mut nodes[u as usize];
-        if node.stamp == closed_stamp {
+    let mut next = open.pop();
+    while let Some(u) = next {
+        let gu = g[u as usize];
+        if gu.is_sign_negative() {
+            next = open.pop();
             continue;
         }
-        node.stamp = closed_stamp;
-        let (gu, mut moves) = (node.g, node.moves);
-        stats.expanded += 1;
+        g[u as usize] = -gu;
+        expanded += 1;
         if let Some(r) = q.record.as_deref_mut() {
             r.push(u);
         }
         if u == q.goal {
+            stats.expanded = expanded;
+            stats.pushes = pushes;
             return Some(gu);
         }
-        let (ux, uy) = (u % q.stride, u / q.stride);
-        let mut count = 0;
-        while moves != 0 {
-            let k = moves.trailing_zeros() as usize;
-            moves &= moves - 1;
-            let v = (u as isize + q.offsets[k]) as usize;
-            let nv = &mut nodes[v];
-            let g = gu + q.enter[nv.class as usize] * q.factor[k];
-            if nv.stamp == closed_stamp || (nv.stamp == q.open_stamp && g >= nv.g) {
-                continue;
+        let moves = meta[u as usize].moves;
+        let uy = q.row_of(u);
+        let ux = u - uy * q.stride;
+        // Two passes. The first looks at all 8 neighbours without a branch
+        // (the border makes every neighbour index valid; an illegal move or
+        // a closed cell, whose g is negative, never improves) and collects
+        // the improved ones: whether a neighbour improves is data-dependent
+        // and would mispredict often. The second pushes those few.
+        let mut improved = [0u8; 8];
+        let mut n = 0;
+        {
+            // The three rows around u, as arrays: the 8 reads below then
+            // need no bounds checks.
+            let row = |dy: isize| -> &[f64; 3] {
+                let mid = (u as isize + dy * q.stride as isize) as usize;
+                g[mid - 1..mid + 2].try_into().expect("interior cell")
+            };
+            let rows = [row(-1), row(0), row(1)];
+            for (k, &(dx, dy)) in DIRS.iter().enumerate() {
+                let gv = rows[(dy + 1) as usize][(dx + 1) as usize];
+                let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, dx, dy);
+                #[allow(clippy::needless_bitwise_bool)] // no branch, on purpose
+                let better = ((moves >> k) & 1 != 0) & (gn < gv);
+                improved[n & 7] = k as u8;
+                n += usize::from(better);
             }
-            nv.g = g;
-            nv.parent = k as u8;
-            nv.stamp = q.open_stamp;
+        }
+        let mut count = 0;
+        for &k in &improved[..n] {
+            let k = usize::from(k);
+            let v = (u as isize + q.offsets[k]) as usize;
+            let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, DIRS[k].0, DIRS[k].1);
+            touched[*n_touched] = v as u32;
+            *n_touched += usize::from(g[v] == f64::INFINITY);
+            g[v] = gn;
+            parent[v] = k as u8;
             let dx = ux.wrapping_add_signed(DIRS[k].0).abs_diff(tx);
             let dy = uy.wrapping_add_signed(DIRS[k].1).abs_diff(ty);
             let (a, b) = (f64::from(dx), f64::from(dy));
-            batch[count] = open_list::key(g + h(dx, dy), (a * a + b * b) as f32, v as u32);
+            batch[count] = open_list::key(gn + h(dx, dy), (a * a + b * b) as f32, v as u32);
             count += 1;
         }
         let batch = &mut batch[..count];
+        pushes += count as u64;
         if Q::SORTED {
             sort_descending(batch);
+            // The last successor would be the next pop when it ties the
+            // current f (last in, first out): expand it without the queue.
+            if let Some((&best, rest)) = batch.split_last()
+                && open.is_next(best)
+            {
+                for &key in rest {
+                    open.push(key);
+                }
+                next = Some(open_list::cell_of(best));
+                continue;
+            }
         }
         for &key in batch.iter() {
             open.push(key);
         }
-        stats.pushes += count as u64;
+        next = open.pop();
     }
+    stats.expanded = expanded;
+    stats.pushes = pushes;
     None
 }
 
+/// The cost of move `k`, `(dx, dy)`, out of cell `u`.
+#[inline]
+fn step<const UNIFORM: bool>(
+    q: &Query,
+    meta: &[Meta],
+    k: usize,
+    u: usize,
+    dx: i32,
+    dy: i32,
+) -> f64 {
+    if UNIFORM {
+        q.factor[k]
+    } else {
+        let v = (u as isize + dy as isize * q.stride as isize + dx as isize) as usize;
+        q.enter[usize::from(meta[v].class & 3)] * q.factor[k]
+    }
+}
+
 /// Runs the loop with the heuristic's kind fixed at compile time.
-fn run_with<Q: Frontier>(
-    nodes: &mut [Node],
+fn run_with<Q: Frontier, const UNIFORM: bool>(
+    meta: &[Meta],
+    search: &mut Search,
     open: &mut Q,
     q: &mut Query,
     h: Heuristic,
@@ -208,26 +341,48 @@ fn run_with<Q: Frontier>(
 ) -> Option<f64> {
     let s = h.scale;
     match h.kind {
-        HeuristicKind::Zero => run(nodes, open, q, |_, _| 0.0, start, stats),
-        HeuristicKind::Chebyshev => run(
-            nodes,
+        HeuristicKind::Zero => {
+            run::<_, _, UNIFORM>(meta, search, open, q, |_, _| 0.0, start, stats)
+        }
+        HeuristicKind::Chebyshev => run::<_, _, UNIFORM>(
+            meta,
+            search,
             open,
             q,
             |dx: u32, dy: u32| s * f64::from(dx.max(dy)),
             start,
             stats,
         ),
-        HeuristicKind::Manhattan => run(
-            nodes,
+        HeuristicKind::Manhattan => run::<_, _, UNIFORM>(
+            meta,
+            search,
             open,
             q,
             |dx: u32, dy: u32| s * (f64::from(dx) + f64::from(dy)),
             start,
             stats,
         ),
-        HeuristicKind::Euclidean | HeuristicKind::Octile => {
-            run(nodes, open, q, |dx, dy| h.estimate(dx, dy), start, stats)
-        }
+        HeuristicKind::Octile => run::<_, _, UNIFORM>(
+            meta,
+            search,
+            open,
+            q,
+            |dx: u32, dy: u32| {
+                let (a, b) = (f64::from(dx), f64::from(dy));
+                s * (a.max(b) + (SQRT_2 - 1.0) * a.min(b))
+            },
+            start,
+            stats,
+        ),
+        HeuristicKind::Euclidean => run::<_, _, UNIFORM>(
+            meta,
+            search,
+            open,
+            q,
+            |dx, dy| h.estimate(dx, dy),
+            start,
+            stats,
+        ),
     }
 }
 
@@ -253,9 +408,9 @@ pub struct AStar {
     /// Entering cost per class (infinite: impassable).
     enter: [f64; 4],
     /// The padded grid, row-major.
-    nodes: Vec<Node>,
-    generation: u32,
-    radix: RadixHeap,
+    meta: Vec<Meta>,
+    search: Search,
+    buckets: BucketQueue,
     heap: OpenList,
     record: bool,
     expanded: Vec<u32>,
@@ -268,18 +423,16 @@ impl AStar {
     pub fn new(grid: &OccupancyGrid, model: CostModel) -> Self {
         let (w, h) = (grid.width() as usize, grid.height() as usize);
         let stride = w + 2;
-        let wall = Node {
-            g: 0.0,
-            stamp: 0,
-            parent: NO_PARENT,
+        let wall = Meta {
             class: WALL,
             moves: 0,
         };
-        let mut nodes = vec![wall; stride * (h + 2)];
+        let cells = stride * (h + 2);
+        let mut meta = vec![wall; cells];
         for (iy, row) in grid.states().chunks_exact(w).enumerate() {
             let base = (iy + 1) * stride + 1;
             for (ix, &s) in row.iter().enumerate() {
-                nodes[base + ix].class = s as u8;
+                meta[base + ix].class = s as u8;
             }
         }
         let cost = |s| model.enter_cost(s).unwrap_or(f64::INFINITY);
@@ -294,10 +447,16 @@ impl AStar {
             width: grid.width(),
             height: grid.height(),
             stride,
-            nodes,
+            meta,
+            search: Search {
+                g: vec![f64::INFINITY; cells],
+                parent: vec![NO_PARENT; cells],
+                // Each cell is touched at most once a query.
+                touched: vec![0; cells],
+                n_touched: 0,
+            },
             enter,
-            generation: 0,
-            radix: RadixHeap::default(),
+            buckets: BucketQueue::default(),
             heap: OpenList::default(),
             record: false,
             expanded: Vec::new(),
@@ -308,20 +467,24 @@ impl AStar {
                 astar.update_moves((iy + 1) * stride + ix + 1);
             }
         }
+        for (g, m) in astar.search.g.iter_mut().zip(&astar.meta) {
+            *g = unseen(&astar.enter, m.class);
+        }
         astar
     }
 
     /// Recomputes the legal-move mask of padded cell `p`.
     fn update_moves(&mut self, p: usize) {
-        let passable = |q: isize| self.enter[self.nodes[q as usize].class as usize].is_finite();
+        let passable =
+            |q: isize| self.enter[usize::from(self.meta[q as usize].class & 3)].is_finite();
         let offsets = self.offsets();
         let stride = self.stride as isize;
         let mut mask = 0u8;
-        if self.nodes[p].class != WALL {
+        if self.meta[p].class != WALL {
             for (k, &(dx, dy)) in DIRS.iter().enumerate() {
                 let v = p as isize + offsets[k];
                 let legal = match self.model {
-                    CostModel::Course => self.nodes[v as usize].class != WALL,
+                    CostModel::Course => self.meta[v as usize].class != WALL,
                     CostModel::Octile => {
                         passable(v)
                             && (dx == 0
@@ -333,7 +496,7 @@ impl AStar {
                 mask |= u8::from(legal) << k;
             }
         }
-        self.nodes[p].moves = mask;
+        self.meta[p].moves = mask;
     }
 
     /// The cost model this planner searches under.
@@ -353,7 +516,8 @@ impl AStar {
             return;
         };
         let p = p as usize;
-        self.nodes[p].class = state as u8;
+        self.meta[p].class = state as u8;
+        self.search.g[p] = unseen(&self.enter, state as u8);
         for dy in [-1isize, 0, 1] {
             for dx in [-1isize, 0, 1] {
                 let q = p as isize + dy * self.stride as isize + dx;
@@ -362,10 +526,15 @@ impl AStar {
         }
     }
 
-    /// Bytes of the per-cell buffers, the grid copy included (16 a cell of
-    /// the grid with a one-cell border; the open list is extra, O(pushes)).
+    /// Bytes of the per-cell buffers, the grid copy included (15 a cell of
+    /// the grid with a one-cell border: class and moves 2, g 8, parent 1,
+    /// the touched list 4; the open list is extra, O(pushes)).
     pub fn buffer_bytes(&self) -> usize {
-        self.nodes.len() * std::mem::size_of::<Node>()
+        let s = &self.search;
+        self.meta.len() * std::mem::size_of::<Meta>()
+            + s.g.len() * std::mem::size_of::<f64>()
+            + s.parent.len()
+            + s.touched.len() * std::mem::size_of::<u32>()
     }
 
     fn padded(&self, c: Cell) -> Option<u32> {
@@ -398,46 +567,69 @@ impl AStar {
         };
         // The start may be any cell (a robot can stand where the world has
         // changed under it); the goal must be enterable.
-        if !self.enter[self.nodes[t as usize].class as usize].is_finite() {
+        if !self.enter[usize::from(self.meta[t as usize].class & 3)].is_finite() {
             stats.elapsed = t0.elapsed();
             return (None, stats);
         }
         let stride = self.stride as u32;
-        let diagonal = match self.model {
-            CostModel::Course => 1.0,
-            CostModel::Octile => SQRT_2,
-        };
+        let diagonal = self.diagonal();
+        let uniform = self.uniform();
         let mut q = Query {
             offsets: self.offsets(),
             factor: [1.0, 1.0, 1.0, 1.0, diagonal, diagonal, diagonal, diagonal],
             enter: self.enter,
             stride,
+            row_magic: (u64::MAX / u64::from(stride)).wrapping_add(1),
             goal: t,
             goal_xy: (t % stride, t / stride),
-            open_stamp: 2 * self.generation,
             record: self.record.then_some(&mut self.expanded),
         };
-        let found = if h.is_admissible(self.model) {
-            run_with(&mut self.nodes, &mut self.radix, &mut q, h, s, &mut stats)
-        } else {
-            run_with(&mut self.nodes, &mut self.heap, &mut q, h, s, &mut stats)
+        let (meta, search) = (&self.meta, &mut self.search);
+        let found = match (h.is_admissible(self.model), uniform) {
+            (true, true) => {
+                run_with::<_, true>(meta, search, &mut self.buckets, &mut q, h, s, &mut stats)
+            }
+            (true, false) => {
+                run_with::<_, false>(meta, search, &mut self.buckets, &mut q, h, s, &mut stats)
+            }
+            (false, _) => {
+                run_with::<_, false>(meta, search, &mut self.heap, &mut q, h, s, &mut stats)
+            }
         };
         self.reached = found.map(|_| t);
         stats.elapsed = t0.elapsed();
         (found, stats)
     }
 
-    /// Starts a query: bumps the generation, clears the open lists and the
-    /// expanded record without freeing them.
-    fn begin(&mut self) {
-        if self.generation >= u32::MAX / 2 - 1 {
-            for n in &mut self.nodes {
-                n.stamp = 0;
-            }
-            self.generation = 0;
+    /// Whether every enterable cell costs 1 to enter.
+    fn uniform(&self) -> bool {
+        // Exact: the costs are the model's constants.
+        #[allow(clippy::float_cmp)]
+        self.enter.iter().all(|&c| c == 1.0 || c == f64::INFINITY)
+    }
+
+    /// The factor on a diagonal move's entering cost.
+    fn diagonal(&self) -> f64 {
+        match self.model {
+            CostModel::Course => 1.0,
+            CostModel::Octile => SQRT_2,
         }
-        self.generation += 1;
-        self.radix.clear();
+    }
+
+    /// Starts a query: forgets the last one's cells, clears the open lists
+    /// and the expanded record without freeing them.
+    fn begin(&mut self) {
+        self.search.reset(&self.meta, &self.enter);
+        // A consistent heuristic keeps a successor's f within twice the
+        // largest step cost of its parent's: the ring covers that.
+        let step = self
+            .enter
+            .iter()
+            .copied()
+            .filter(|c| c.is_finite())
+            .fold(0.0, f64::max)
+            * self.diagonal();
+        self.buckets.reset(BUCKET_SHIFT, fixed_f(2.0 * step) + 1);
         self.heap.clear();
         self.expanded.clear();
         self.reached = None;
@@ -453,7 +645,7 @@ impl AStar {
         let offsets = self.offsets();
         loop {
             out.push(self.unpadded(p));
-            let k = self.nodes[p as usize].parent;
+            let k = self.search.parent[p as usize];
             if k == NO_PARENT {
                 break;
             }
@@ -468,7 +660,7 @@ impl AStar {
     pub fn expanded(&self) -> impl ExactSizeIterator<Item = (Cell, f64)> + '_ {
         self.expanded
             .iter()
-            .map(|&p| (self.unpadded(p), self.nodes[p as usize].g))
+            .map(|&p| (self.unpadded(p), self.search.g[p as usize].abs()))
     }
 
     /// Searches and returns the path (or `None`) and the statistics.
@@ -531,18 +723,28 @@ mod tests {
     }
 
     #[test]
-    fn astar_generation_wrap_resets_stamps() {
-        let g = open_grid(4, 4);
+    fn astar_forgets_the_last_query_when_cells_change_between_queries() {
+        // A 5 x 3 corridor; blocking the middle column's cells, which the
+        // first query touched, must take effect in the next one, and
+        // unblocking them must restore the first cost.
+        let g = open_grid(5, 3);
         let mut a = AStar::new(&g, CostModel::Octile);
-        a.generation = u32::MAX / 2 - 2;
-        for _ in 0..4 {
-            let (cost, _) = a.search(
-                Cell::new(0, 0),
-                Cell::new(3, 3),
-                CostModel::Octile.default_heuristic(),
-            );
-            assert!((cost.unwrap() - 3.0 * SQRT_2).abs() < 1e-12);
+        let h = CostModel::Octile.default_heuristic();
+        let (s, t) = (Cell::new(0, 1), Cell::new(4, 1));
+        assert_eq!(a.search(s, t, h).0, Some(4.0));
+        for iy in 0..2 {
+            a.set_state(Cell::new(2, iy), CellState::Occupied);
         }
-        assert!(a.generation < 4);
+        let around = a.search(s, t, h).0.unwrap();
+        assert!((around - (2.0 + 2.0 * SQRT_2)).abs() < 1e-9, "{around}");
+        a.set_state(Cell::new(2, 2), CellState::Occupied);
+        assert_eq!(a.search(s, t, h).0, None);
+        for iy in 0..3 {
+            a.set_state(Cell::new(2, iy), CellState::Free);
+        }
+        assert_eq!(a.search(s, t, h).0, Some(4.0));
+        let mut path = Vec::new();
+        assert!(a.write_path(&mut path));
+        assert_eq!(path.len(), 5);
     }
 }

@@ -11,6 +11,7 @@
 //! "cells"; multiply by the resolution for metres under `octile`.
 
 mod astar;
+mod bucket_queue;
 mod dstar_lite;
 mod exact_cost;
 mod heuristic;
@@ -18,7 +19,6 @@ mod navigate;
 mod online;
 mod open_list;
 mod pilot;
-mod radix_heap;
 mod scenario;
 mod sensing;
 mod truth;

@@ -45,7 +45,7 @@ pub struct Pilot {
 
 enum Inner {
     Offline {
-        astar: AStar,
+        astar: Box<AStar>,
         h: Heuristic,
         /// The rest of the plan, next cell last.
         path: Vec<Cell>,
@@ -86,7 +86,7 @@ impl Pilot {
             model,
             goal,
             Inner::Offline {
-                astar: AStar::new(grid, model),
+                astar: Box::new(AStar::new(grid, model)),
                 h,
                 path: Vec::new(),
                 searches: 0,

@@ -193,9 +193,11 @@ fn astar_search_allocates_nothing_after_warm_up() {
 fn astar_search_buffers_are_at_most_sixteen_bytes_a_cell() {
     let g = random_grid(4, 512, 512, 0.1);
     let astar = AStar::new(&g, CostModel::Octile);
-    // 16 bytes per cell of the grid with its border, class and search state.
+    // 15 bytes per cell of the grid with its border: class and moves 2,
+    // g 8, parent 1, the touched list 4.
     let padded = 514 * 514;
-    assert_eq!(astar.buffer_bytes(), padded * 16);
+    assert_eq!(astar.buffer_bytes(), padded * 15);
+    assert!(astar.buffer_bytes() <= 512 * 512 * 16);
 }
 
 #[test]
