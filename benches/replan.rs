@@ -1,7 +1,9 @@
 //! Replanning benchmarks: D* Lite's repairs after local changes near the
 //! robot on a MovingAI 512 x 512 map, against A* from scratch on the same
-//! known map. The expansion totals of one scripted run are printed once,
-//! outside the timed loops; criterion times one repair.
+//! known map. Two change scripts, their expansion totals printed once,
+//! outside the timed loops: random cells around the robot (the target's
+//! workload), and the worst case, a cell on the plan just ahead of the
+//! robot at every change. Criterion times one repair.
 
 use std::hint::black_box;
 use std::path::PathBuf;
@@ -9,6 +11,8 @@ use std::path::PathBuf;
 use criterion::{Criterion, criterion_group, criterion_main};
 use gridnav::grid::{Cell, CellState, MovingAiMap};
 use gridnav::plan::{AStar, CostModel, DStarLite, parse_scenarios};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
 
 fn setup(name: &str) -> (MovingAiMap, Cell, Cell) {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/movingai");
@@ -72,15 +76,77 @@ fn scripted_run(map: &MovingAiMap, start: Cell, goal: Cell, changes: usize) -> (
     (dstar_expanded, astar_expanded, agree)
 }
 
+/// A seeded random run: every 5 moves, 4 cells drawn uniformly from the
+/// 17 x 17 window around the robot toggle (a free cell is blocked, a cell
+/// this script blocked is freed; the map's own obstacles, the robot's cell
+/// and the goal stay). Returns the expansions of D* Lite and of A* from
+/// scratch after every batch, and whether every repaired cost matched.
+fn random_run(map: &MovingAiMap, start: Cell, goal: Cell, batches: usize) -> (u64, u64, bool) {
+    let model = CostModel::Octile;
+    let mut rng = StdRng::seed_from_u64(7);
+    let mut d = DStarLite::new(&map.grid, model, start, goal);
+    d.compute();
+    let mut astar = AStar::new(&map.grid, model);
+    let (mut dstar_expanded, mut astar_expanded) = (d.expanded(), 0);
+    let mut agree = true;
+    let mut blocked = std::collections::HashSet::new();
+    let (w, h) = (map.grid.width(), map.grid.height());
+    for _ in 0..batches {
+        for _ in 0..5 {
+            if let Some(n) = d.next() {
+                d.move_to(n);
+            }
+        }
+        let here = d.start();
+        if here == goal {
+            break;
+        }
+        let before = d.expanded();
+        for _ in 0..4 {
+            let x = here.ix.saturating_sub(8) + rng.random_range(0..17);
+            let y = here.iy.saturating_sub(8) + rng.random_range(0..17);
+            let c = Cell::new(x.min(w - 1), y.min(h - 1));
+            if c == here || c == goal {
+                continue;
+            }
+            let state = if blocked.remove(&c) {
+                CellState::Free
+            } else if map.grid.state(c) == CellState::Free {
+                blocked.insert(c);
+                CellState::Occupied
+            } else {
+                continue;
+            };
+            d.set_cell(c, state);
+            astar.set_state(c, state);
+        }
+        d.compute();
+        dstar_expanded += d.expanded() - before;
+        let (cost, stats) = astar.search(here, goal, model.default_heuristic());
+        astar_expanded += stats.expanded;
+        agree &= match (cost, d.cost()) {
+            (Some(a), Some(b)) => (a - b).abs() < 1e-6,
+            (a, b) => a == b,
+        };
+    }
+    (dstar_expanded, astar_expanded, agree)
+}
+
 fn bench_replan(c: &mut Criterion) {
     let mut group = c.benchmark_group("replan512");
     group.sample_size(20);
     for name in ["random/random512-10-0", "rooms/8room_000"] {
         let (map, start, goal) = setup(name);
+        let (dstar, astar, agree) = random_run(&map, start, goal, 40);
+        assert!(agree, "{name}: D* Lite and A* disagree on a repaired cost");
+        eprintln!(
+            "{name}: 40 batches of random changes near the robot: D* Lite expanded {dstar} cells in all (initial plan included), A* from scratch {astar} ({:.1}x)",
+            astar as f64 / dstar.max(1) as f64
+        );
         let (dstar, astar, agree) = scripted_run(&map, start, goal, 40);
         assert!(agree, "{name}: D* Lite and A* disagree on a repaired cost");
         eprintln!(
-            "{name}: 40 local changes: D* Lite expanded {dstar} cells in all (initial plan included), A* from scratch {astar} ({:.1}x)",
+            "{name}: 40 changes on the plan 3 moves ahead (worst case): D* Lite expanded {dstar} cells in all (initial plan included), A* from scratch {astar} ({:.1}x)",
             astar as f64 / dstar.max(1) as f64
         );
         // One repair: block the cell 3 moves ahead, repair; unblock, repair.
