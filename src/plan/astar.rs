@@ -11,9 +11,9 @@
 //! word per neighbour and no class; and the move from its parent, 1 byte.
 //! A query records the cells it touched (4 bytes a cell at most) and the
 //! next one resets only those, so a query's work is O(touched), not
-//! O(grid). The 8 neighbours are tested without branches (the border keeps
-//! every index valid), and a successor that ties the current f, which the
-//! open list would hand back next anyway, is expanded without the queue.
+//! O(grid). The legal neighbours are tested without branching on the
+//! outcome, and a successor that ties the current f, which the open list
+//! would hand back next anyway, is expanded without the queue.
 //!
 //! Under a consistent heuristic (every admissible one here) the popped f
 //! never decreases and the open list is a bucket queue, last in, first out
@@ -246,29 +246,21 @@ fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
         let moves = meta[u as usize].moves;
         let uy = q.row_of(u);
         let ux = u - uy * q.stride;
-        // Two passes. The first looks at all 8 neighbours without a branch
-        // (the border makes every neighbour index valid; an illegal move or
-        // a closed cell, whose g is negative, never improves) and collects
-        // the improved ones: whether a neighbour improves is data-dependent
-        // and would mispredict often. The second pushes those few.
+        // Two passes. The first tests the legal neighbours without a branch
+        // (a closed cell's g is negative, an impassable one's -∞: neither
+        // improves) and collects the improved ones: whether a neighbour
+        // improves is data-dependent and would mispredict often. The second
+        // pushes those few.
         let mut improved = [0u8; 8];
         let mut n = 0;
-        {
-            // The three rows around u, as arrays: the 8 reads below then
-            // need no bounds checks.
-            let row = |dy: isize| -> &[f64; 3] {
-                let mid = (u as isize + dy * q.stride as isize) as usize;
-                g[mid - 1..mid + 2].try_into().expect("interior cell")
-            };
-            let rows = [row(-1), row(0), row(1)];
-            for (k, &(dx, dy)) in DIRS.iter().enumerate() {
-                let gv = rows[(dy + 1) as usize][(dx + 1) as usize];
-                let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, dx, dy);
-                #[allow(clippy::needless_bitwise_bool)] // no branch, on purpose
-                let better = ((moves >> k) & 1 != 0) & (gn < gv);
-                improved[n & 7] = k as u8;
-                n += usize::from(better);
-            }
+        let mut legal = moves;
+        while legal != 0 {
+            let k = legal.trailing_zeros() as usize;
+            legal &= legal - 1;
+            let v = (u as isize + q.offsets[k]) as usize;
+            let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, DIRS[k].0, DIRS[k].1);
+            improved[n & 7] = k as u8;
+            n += usize::from(gn < g[v]);
         }
         let mut count = 0;
         for &k in &improved[..n] {

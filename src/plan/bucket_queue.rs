@@ -179,19 +179,23 @@ impl BucketQueue {
     /// The absolute index of the first non-empty ring bucket after the
     /// current one.
     fn next_occupied(&self) -> Option<u64> {
-        let ring = self.mask + 1;
         let start = (self.current + 1) & self.mask;
-        let words = self.occupied.len() as u64;
-        // Scan the ring from `start`, wrapping once.
-        for step in 0..=words {
-            let w = ((start / 64 + step) % words) as usize;
-            let mut bits = self.occupied[w];
-            if step == 0 {
-                bits &= !0u64 << (start % 64);
-            }
+        // The ring and its word count are powers of two: masks, no division.
+        let word_mask = self.occupied.len() as u64 - 1;
+        // The common case: the next non-empty bucket is in the same word.
+        let first = self.occupied[(start / 64) as usize] & (!0u64 << (start % 64));
+        if first != 0 {
+            let slot = (start & !63) + u64::from(first.trailing_zeros());
+            return Some(self.current + 1 + (slot - start));
+        }
+        // Scan the following words, wrapping once (back to the first word,
+        // whose bits below `start` are the ring's last buckets).
+        for step in 1..=word_mask + 1 {
+            let w = ((start / 64 + step) & word_mask) as usize;
+            let bits = self.occupied[w];
             if bits != 0 {
                 let slot = w as u64 * 64 + u64::from(bits.trailing_zeros());
-                let ahead = (slot + ring - start) % ring;
+                let ahead = slot.wrapping_sub(start) & self.mask;
                 return Some(self.current + 1 + ahead);
             }
         }
