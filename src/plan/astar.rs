@@ -253,14 +253,24 @@ fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
         // pushes those few.
         let mut improved = [0u8; 8];
         let mut n = 0;
-        let mut legal = moves;
-        while legal != 0 {
-            let k = legal.trailing_zeros() as usize;
-            legal &= legal - 1;
-            let v = (u as isize + q.offsets[k]) as usize;
-            let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, DIRS[k].0, DIRS[k].1);
-            improved[n & 7] = k as u8;
-            n += usize::from(gn < g[v]);
+        if moves == u8::MAX {
+            // All 8 legal (open space, the common case): a fixed loop.
+            for (k, &(dx, dy)) in DIRS.iter().enumerate() {
+                let v = (u as isize + q.offsets[k]) as usize;
+                let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, dx, dy);
+                improved[n & 7] = k as u8;
+                n += usize::from(gn < g[v]);
+            }
+        } else {
+            let mut legal = moves;
+            while legal != 0 {
+                let k = legal.trailing_zeros() as usize;
+                legal &= legal - 1;
+                let v = (u as isize + q.offsets[k]) as usize;
+                let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, DIRS[k].0, DIRS[k].1);
+                improved[n & 7] = k as u8;
+                n += usize::from(gn < g[v]);
+            }
         }
         let mut count = 0;
         for &k in &improved[..n] {
