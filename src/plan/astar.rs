@@ -106,10 +106,12 @@ fn fixed_f(f: f64) -> u64 {
     (f * SCALE) as i64 as u64
 }
 
-/// The open list of one search. Entries are `open_list::key`s: (f, squared
-/// straight-line distance to the goal, cell), which also order the
-/// successors of one expansion.
+/// The open list of one search. Entries are packed keys (f, squared
+/// straight-line distance to the goal, cell) that order as integers, which
+/// also order the successors of one expansion.
 trait Frontier {
+    /// Packs an entry's key.
+    fn key(f: f64, tie: u32, cell: u32) -> u128;
     /// Whether the successors of one expansion must be pushed worst first
     /// (a last-in, first-out list among equal f), or may come in any order.
     const SORTED: bool;
@@ -125,10 +127,15 @@ trait Frontier {
 impl Frontier for BucketQueue {
     const SORTED: bool = true;
 
+    /// f in fixed point (`fixed_f`), so pushes and ties need no conversion.
+    #[inline]
+    fn key(f: f64, tie: u32, cell: u32) -> u128 {
+        (u128::from(fixed_f(f)) << 64) | (u128::from(tie) << 32) | u128::from(cell)
+    }
+
     #[inline]
     fn push(&mut self, key: u128) {
-        let f = f64::from_bits((key >> 64) as u64);
-        BucketQueue::push(self, fixed_f(f), open_list::cell_of(key));
+        BucketQueue::push(self, (key >> 64) as u64, open_list::cell_of(key));
     }
 
     #[inline]
@@ -138,12 +145,17 @@ impl Frontier for BucketQueue {
 
     #[inline]
     fn is_next(&self, key: u128) -> bool {
-        fixed_f(f64::from_bits((key >> 64) as u64)) <= self.floor()
+        (key >> 64) as u64 <= self.floor()
     }
 }
 
 impl Frontier for OpenList {
     const SORTED: bool = false;
+
+    #[inline]
+    fn key(f: f64, tie: u32, cell: u32) -> u128 {
+        open_list::key(f, tie, cell)
+    }
 
     #[inline]
     fn push(&mut self, key: u128) {
@@ -223,7 +235,7 @@ fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
     parent[start as usize] = NO_PARENT;
     touched[*n_touched] = start;
     *n_touched += 1;
-    open.push(open_list::key(0.0, 0.0, start));
+    open.push(Q::key(0.0, 0, start));
     let (mut expanded, mut pushes) = (0, 1);
     let mut batch = [0u128; 8];
     let mut next = open.pop();
@@ -283,8 +295,11 @@ fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
             parent[v] = k as u8;
             let dx = ux.wrapping_add_signed(DIRS[k].0).abs_diff(tx);
             let dy = uy.wrapping_add_signed(DIRS[k].1).abs_diff(ty);
-            let (a, b) = (f64::from(dx), f64::from(dy));
-            batch[count] = open_list::key(gn + h(dx, dy), (a * a + b * b) as f32, v as u32);
+            // Saturating: only the order among equal f suffers, on grids
+            // wider than 46 000 cells.
+            let tie = (u64::from(dx) * u64::from(dx) + u64::from(dy) * u64::from(dy))
+                .min(u64::from(u32::MAX)) as u32;
+            batch[count] = Q::key(gn + h(dx, dy), tie, v as u32);
             count += 1;
         }
         let batch = &mut batch[..count];

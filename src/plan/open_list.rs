@@ -2,16 +2,16 @@
 //!
 //! A key packs (f as IEEE bits, tie-break, cell index) so that comparing
 //! two keys as integers compares f first, then the tie-break, then the cell:
-//! f and the tie-break are non-negative floats, whose bit patterns order like
-//! the numbers. Four children of 16 bytes share one cache line, so a sift
+//! f is a non-negative float, whose bit pattern orders like the number,
+//! and the tie-break an integer. Four children of 16 bytes share one cache line, so a sift
 //! down touches one line per level, half the levels of a binary heap.
 //! Reference: Johnson, "Priority queues with update and finding minimum
 //! spanning trees", 1975 (d-ary heaps).
 
 /// Packs a key; pops come in increasing (f, tie, cell) order.
 #[inline]
-pub(super) fn key(f: f64, tie: f32, cell: u32) -> u128 {
-    (u128::from(f.to_bits()) << 64) | (u128::from(tie.to_bits()) << 32) | u128::from(cell)
+pub(super) fn key(f: f64, tie: u32, cell: u32) -> u128 {
+    (u128::from(f.to_bits()) << 64) | (u128::from(tie) << 32) | u128::from(cell)
 }
 
 /// The cell of a packed key.
@@ -91,7 +91,7 @@ mod tests {
     fn open_list_pops_in_key_order() {
         let mut open = OpenList::default();
         let mut keys: Vec<u128> = (0..500u32)
-            .map(|i| key(f64::from((i * 7919) % 101), (i % 13) as f32, i))
+            .map(|i| key(f64::from((i * 7919) % 101), i % 13, i))
             .collect();
         for &k in &keys {
             open.push(k);
@@ -103,9 +103,9 @@ mod tests {
 
     #[test]
     fn key_orders_by_f_then_tie_then_cell() {
-        assert!(key(1.0, 9.0, 9) < key(1.5, 0.0, 0));
-        assert!(key(1.0, 0.5, 9) < key(1.0, 2.0, 0));
-        assert!(key(1.0, 0.5, 1) < key(1.0, 0.5, 2));
-        assert_eq!(cell_of(key(3.0, 1.0, 77)), 77);
+        assert!(key(1.0, 9, 9) < key(1.5, 0, 0));
+        assert!(key(1.0, 1, 9) < key(1.0, 2, 0));
+        assert!(key(1.0, 1, 1) < key(1.0, 1, 2));
+        assert_eq!(cell_of(key(3.0, 1, 77)), 77);
     }
 }
