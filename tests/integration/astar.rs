@@ -62,10 +62,20 @@ fn astar_cost_equals_brute_force_dijkstra_on_random_grids() {
                     let truth = dist[g.index(goal)];
                     // The start may be blocked (a robot stands there); the goal may not.
                     let endpoints_ok = model.passable(g.state(goal));
+                    // Besides the default and Dijkstra, two admissible
+                    // heuristics whose f steps by fractions, so successors
+                    // land inside the open list's current bucket.
+                    let others = match model {
+                        CostModel::Course => ["euclidean/2", "manhattan/3"],
+                        CostModel::Octile => ["euclidean", "chebyshev"],
+                    };
                     for h in [
                         model.default_heuristic(),
                         Heuristic::new(HeuristicKind::Zero),
+                        others[0].parse().unwrap(),
+                        others[1].parse().unwrap(),
                     ] {
+                        assert!(h.is_admissible(model));
                         let (path, _) = astar.plan(start, goal, h);
                         match path {
                             Some(p) => {
@@ -87,7 +97,7 @@ fn astar_cost_equals_brute_force_dijkstra_on_random_grids() {
             }
         }
     }
-    assert_eq!(checked, 2 * 40 * 6 * 5 * 2);
+    assert_eq!(checked, 2 * 40 * 6 * 5 * 4);
 }
 
 #[test]
