@@ -6,7 +6,8 @@
 //! Keys are fixed-point f values (`u64`). Bucket `b` holds the keys in
 //! `[b·2^shift, (b+1)·2^shift)`; the buckets form a ring that covers a window
 //! of `len·2^shift` key units above the current bucket, and keys beyond the
-//! window wait in an overflow list until the ring runs empty. Under a
+//! window wait in an overflow list until the window reaches them (they
+//! join the ring before any bucket above them is made current). Under a
 //! consistent heuristic every successor's f lies within twice the largest
 //! step cost of its parent's, so a window that wide never overflows.
 //!
@@ -14,9 +15,10 @@
 //! descending and stable, so it pops from its end); a key pushed into the
 //! current bucket is placed in order, which is the end of the bucket when it
 //! ties the last popped key (the common case in A*: a successor on an
-//! equal-f plateau). Among equal keys the order is last in, first out. No
-//! entry moves more than twice, against up to 64 times in a radix heap.
-//! Storage is kept between queries.
+//! equal-f plateau). Among equal keys the order is last in, first out. An
+//! entry is pushed once and moved at most once more (out of the overflow),
+//! against up to 64 redistributions in a radix heap. Storage is kept
+//! between queries.
 
 /// The most buckets in the ring (64 occupancy words to scan at most).
 const MAX_BUCKETS: u64 = 4096;
