@@ -265,30 +265,26 @@ fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
         // pushes those few.
         let mut improved = [0u8; 8];
         let mut n = 0;
+        let mut test = |k: usize| {
+            let v = (u as isize + q.offsets[k]) as usize;
+            improved[n & 7] = k as u8;
+            n += usize::from(gu + step::<UNIFORM>(q, meta, k, v) < g[v]);
+        };
         if moves == u8::MAX {
             // All 8 legal (open space, the common case): a fixed loop.
-            for (k, &(dx, dy)) in DIRS.iter().enumerate() {
-                let v = (u as isize + q.offsets[k]) as usize;
-                let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, dx, dy);
-                improved[n & 7] = k as u8;
-                n += usize::from(gn < g[v]);
-            }
+            (0..8).for_each(&mut test);
         } else {
             let mut legal = moves;
             while legal != 0 {
-                let k = legal.trailing_zeros() as usize;
+                test(legal.trailing_zeros() as usize);
                 legal &= legal - 1;
-                let v = (u as isize + q.offsets[k]) as usize;
-                let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, DIRS[k].0, DIRS[k].1);
-                improved[n & 7] = k as u8;
-                n += usize::from(gn < g[v]);
             }
         }
         let mut count = 0;
         for &k in &improved[..n] {
             let k = usize::from(k);
             let v = (u as isize + q.offsets[k]) as usize;
-            let gn = gu + step::<UNIFORM>(q, meta, k, u as usize, DIRS[k].0, DIRS[k].1);
+            let gn = gu + step::<UNIFORM>(q, meta, k, v);
             touched[*n_touched] = v as u32;
             *n_touched += usize::from(g[v] == f64::INFINITY);
             g[v] = gn;
@@ -328,20 +324,12 @@ fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
     None
 }
 
-/// The cost of move `k`, `(dx, dy)`, out of cell `u`.
+/// The cost of move `k` into cell `v`.
 #[inline]
-fn step<const UNIFORM: bool>(
-    q: &Query,
-    meta: &[Meta],
-    k: usize,
-    u: usize,
-    dx: i32,
-    dy: i32,
-) -> f64 {
+fn step<const UNIFORM: bool>(q: &Query, meta: &[Meta], k: usize, v: usize) -> f64 {
     if UNIFORM {
         q.factor[k]
     } else {
-        let v = (u as isize + dy as isize * q.stride as isize + dx as isize) as usize;
         q.enter[usize::from(meta[v].class & 3)] * q.factor[k]
     }
 }
@@ -424,6 +412,11 @@ pub struct AStar {
     stride: usize,
     /// Entering cost per class (infinite: impassable).
     enter: [f64; 4],
+    /// Whether every enterable cell costs 1 to enter (then the loop reads
+    /// no class).
+    uniform: bool,
+    /// The bucket queue's window: twice the largest step cost, as a key.
+    window: u64,
     /// The padded grid, row-major.
     meta: Vec<Meta>,
     search: Search,
@@ -464,6 +457,8 @@ impl AStar {
             width: grid.width(),
             height: grid.height(),
             stride,
+            uniform: false,
+            window: 0,
             meta,
             search: Search {
                 g: vec![f64::INFINITY; cells],
@@ -487,6 +482,19 @@ impl AStar {
         for (g, m) in astar.search.g.iter_mut().zip(&astar.meta) {
             *g = unseen(&astar.enter, m.class);
         }
+        // Exact: the costs are the model's constants.
+        #[allow(clippy::float_cmp)]
+        let uniform = enter.iter().all(|&c| c == 1.0 || c == f64::INFINITY);
+        astar.uniform = uniform;
+        // A consistent heuristic keeps a successor's f within twice the
+        // largest step cost of its parent's: the ring covers that.
+        let step = enter
+            .iter()
+            .copied()
+            .filter(|c| c.is_finite())
+            .fold(0.0, f64::max)
+            * astar.diagonal();
+        astar.window = fixed_f(2.0 * step) + 1;
         astar
     }
 
@@ -590,7 +598,7 @@ impl AStar {
         }
         let stride = self.stride as u32;
         let diagonal = self.diagonal();
-        let uniform = self.uniform();
+        let uniform = self.uniform;
         let mut q = Query {
             offsets: self.offsets(),
             factor: [1.0, 1.0, 1.0, 1.0, diagonal, diagonal, diagonal, diagonal],
@@ -618,13 +626,6 @@ impl AStar {
         (found, stats)
     }
 
-    /// Whether every enterable cell costs 1 to enter.
-    fn uniform(&self) -> bool {
-        // Exact: the costs are the model's constants.
-        #[allow(clippy::float_cmp)]
-        self.enter.iter().all(|&c| c == 1.0 || c == f64::INFINITY)
-    }
-
     /// The factor on a diagonal move's entering cost.
     fn diagonal(&self) -> f64 {
         match self.model {
@@ -637,16 +638,7 @@ impl AStar {
     /// and the expanded record without freeing them.
     fn begin(&mut self) {
         self.search.reset(&self.meta, &self.enter);
-        // A consistent heuristic keeps a successor's f within twice the
-        // largest step cost of its parent's: the ring covers that.
-        let step = self
-            .enter
-            .iter()
-            .copied()
-            .filter(|c| c.is_finite())
-            .fold(0.0, f64::max)
-            * self.diagonal();
-        self.buckets.reset(BUCKET_SHIFT, fixed_f(2.0 * step) + 1);
+        self.buckets.reset(BUCKET_SHIFT, self.window);
         self.heap.clear();
         self.expanded.clear();
         self.reached = None;
