@@ -5,10 +5,12 @@
 //! The planner keeps flat arrays over the grid with a one-cell wall border:
 //! per cell its class (free, inflated, occupied, wall) and a bit mask of the
 //! moves legal out of it under the cost model (so the inner loop checks
-//! neither bounds nor corners), 2 bytes; its `g`, 8 bytes, whose sign bit
-//! marks it closed, whose +∞ marks it unseen and whose -∞ marks it
+//! neither bounds nor corners), 2 bytes; its `g`, whose sign bit marks it
+//! closed, whose largest value marks it unseen and whose least marks it
 //! impassable, so under uniform costs (`octile`) the inner loop reads one
 //! word per neighbour and no class; and the move from its parent, 1 byte.
+//! `g` is an exact integer (4 bytes, see `Exact`) under `octile` with the
+//! octile, Chebyshev or zero heuristic, an `f64` (8 bytes) otherwise.
 //! A query records the cells it touched (4 bytes a cell at most) and the
 //! next one resets only those, so a query's work is O(touched), not
 //! O(grid). The legal neighbours are tested without branching on the
@@ -51,11 +53,13 @@ struct Meta {
     moves: u8,
 }
 
-/// The search state of every cell: `g` (infinite: unseen in this query;
-/// sign bit set: closed, with g = -value), the move from the parent, and
-/// the cells whose `g` this query set.
+/// The search state of every cell: `g` (unseen in this query: the type's
+/// largest value; closed: the sign bit set), the move from the parent, and
+/// the cells whose `g` this query set. Exactly one of the two `g` arrays is
+/// allocated at a time: `exact` (integer costs, [`Exact`]) or `float`.
 struct Search {
-    g: Vec<f64>,
+    float: Vec<f64>,
+    exact: Vec<i32>,
     parent: Vec<u8>,
     /// One slot a cell; the first `n_touched` are this query's.
     touched: Vec<u32>,
@@ -65,20 +69,166 @@ struct Search {
 impl Search {
     /// Forgets the last query: O(cells it touched).
     fn reset(&mut self, meta: &[Meta], enter: &[f64; 4]) {
-        for &c in &self.touched[..self.n_touched] {
-            self.g[c as usize] = unseen(enter, meta[c as usize].class);
+        let touched = &self.touched[..self.n_touched];
+        if self.exact.is_empty() {
+            for &c in touched {
+                self.float[c as usize] = f64::unseen(passable(enter, meta[c as usize].class));
+            }
+        } else {
+            for &c in touched {
+                self.exact[c as usize] = i32::unseen(passable(enter, meta[c as usize].class));
+            }
         }
         self.n_touched = 0;
     }
+
+    /// Makes the `g` array of one representation the allocated one, every
+    /// cell unseen; the other is freed (the search state stays within 15
+    /// bytes a cell). O(cells) when it switches, nothing otherwise.
+    fn use_exact(&mut self, exact: bool, meta: &[Meta], enter: &[f64; 4]) {
+        if exact != self.exact.is_empty() {
+            return;
+        }
+        self.n_touched = 0;
+        let unseen = |m: &Meta| passable(enter, m.class);
+        if exact {
+            self.float = Vec::new();
+            self.exact = meta.iter().map(|m| i32::unseen(unseen(m))).collect();
+        } else {
+            self.exact = Vec::new();
+            self.float = meta.iter().map(|m| f64::unseen(unseen(m))).collect();
+        }
+    }
+
+    /// Marks a cell unseen (after its class changed).
+    fn forget(&mut self, p: usize, passable: bool) {
+        if self.exact.is_empty() {
+            self.float[p] = f64::unseen(passable);
+        } else {
+            self.exact[p] = i32::unseen(passable);
+        }
+    }
 }
 
-/// The g of a cell no search has reached: infinite, or -∞ when it cannot
-/// be entered (so it is never improved).
-fn unseen(enter: &[f64; 4], class: u8) -> f64 {
-    if enter[usize::from(class & 3)].is_finite() {
-        f64::INFINITY
-    } else {
-        f64::NEG_INFINITY
+/// Whether a cell of `class` can be entered.
+fn passable(enter: &[f64; 4], class: u8) -> bool {
+    enter[usize::from(class & 3)].is_finite()
+}
+
+/// A cost-from-start value the A* loop computes with: `f64`, or `i32`
+/// counting `1/Exact::UNIT` cost units.
+trait GCost: Copy + PartialOrd + std::ops::Add<Output = Self> {
+    const ZERO: Self;
+    /// Above it the loop stops (the integers could overflow).
+    const LIMIT: Self;
+    /// The g of a cell no search has reached: never improved when the
+    /// cell cannot be entered.
+    fn unseen(passable: bool) -> Self;
+    /// The value marked closed.
+    fn close(self) -> Self;
+    /// Whether the value is marked closed (or the cell is impassable).
+    fn is_closed(self) -> bool;
+    /// As a bucket-queue key.
+    fn key(self) -> u64;
+    /// As a heap key's f.
+    fn to_f64(self) -> f64;
+}
+
+impl GCost for f64 {
+    const ZERO: f64 = 0.0;
+    const LIMIT: f64 = f64::INFINITY;
+
+    fn unseen(passable: bool) -> f64 {
+        if passable {
+            f64::INFINITY
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
+
+    #[inline]
+    fn close(self) -> f64 {
+        -self
+    }
+
+    #[inline]
+    fn is_closed(self) -> bool {
+        self.is_sign_negative()
+    }
+
+    #[inline]
+    fn key(self) -> u64 {
+        fixed_f(self)
+    }
+
+    #[inline]
+    fn to_f64(self) -> f64 {
+        self
+    }
+}
+
+impl GCost for i32 {
+    const ZERO: i32 = 0;
+    const LIMIT: i32 = Exact::LIMIT;
+
+    fn unseen(passable: bool) -> i32 {
+        if passable { i32::MAX } else { i32::MIN }
+    }
+
+    #[inline]
+    fn close(self) -> i32 {
+        self | i32::MIN
+    }
+
+    #[inline]
+    fn is_closed(self) -> bool {
+        self < 0
+    }
+
+    #[inline]
+    fn key(self) -> u64 {
+        u64::from(self as u32)
+    }
+
+    #[inline]
+    fn to_f64(self) -> f64 {
+        f64::from(self) / f64::from(Exact::UNIT)
+    }
+}
+
+/// Exact integer costs under `octile`: a straight move costs `UNIT`, a
+/// diagonal `DIAGONAL`, and `DIAGONAL / UNIT` is the convergent
+/// 114243/80782 of √2 (off by 5.4·10⁻¹¹). A cost is then an exact integer
+/// `a·UNIT + b·DIAGONAL`: additions never round, mathematically equal costs
+/// compare equal, and two different costs `a + b√2` of up to 9 000
+/// diagonals compare as the true ones do (they differ by at least
+/// 1/(2√2·b) ≈ 4·10⁻⁵, the approximation by at most b·5.4·10⁻¹¹). The
+/// octile and Chebyshev heuristics are exact integers too, and consistent
+/// in them. The g array is half as large as with `f64`, and the loop does
+/// no float arithmetic. Costs up to `LIMIT` (13 290 units) fit; a query that
+/// goes beyond it is run again with `f64`.
+struct Exact;
+
+impl Exact {
+    const UNIT: i32 = 80_782;
+    const DIAGONAL: i32 = 114_243;
+    const LIMIT: i32 = 1 << 30;
+    /// The bucket width: 512 key units, 1/158 of a cost unit (a successor's
+    /// f ties its parent's or exceeds it by 2 - √2 or more).
+    const BUCKET_SHIFT: u32 = 9;
+    /// Twice the largest step.
+    const WINDOW: u64 = 2 * Exact::DIAGONAL as u64 + 1;
+    /// `DIAGONAL⁻¹ mod UNIT`.
+    const DIAGONAL_INVERSE: i64 = 33_461;
+
+    /// The cost `a + b√2` that `g = a·UNIT + b·DIAGONAL` (with `0 <= g <=
+    /// LIMIT`) stands for, in `f64`: `b` is `g·DIAGONAL⁻¹ mod UNIT`, unique
+    /// because `b·DIAGONAL <= LIMIT < UNIT·DIAGONAL`.
+    fn to_cost(g: i32) -> f64 {
+        let (g, unit) = (i64::from(g), i64::from(Exact::UNIT));
+        let b = (g % unit) * Exact::DIAGONAL_INVERSE % unit;
+        let a = (g - b * i64::from(Exact::DIAGONAL)) / unit;
+        a as f64 + b as f64 * SQRT_2
     }
 }
 
@@ -111,7 +261,7 @@ fn fixed_f(f: f64) -> u64 {
 /// also order the successors of one expansion.
 trait Frontier {
     /// Packs an entry's key.
-    fn key(f: f64, tie: u32, cell: u32) -> u128;
+    fn key<C: GCost>(f: C, tie: u32, cell: u32) -> u128;
     /// Whether the successors of one expansion must be pushed worst first
     /// (a last-in, first-out list among equal f), or may come in any order.
     const SORTED: bool;
@@ -127,10 +277,10 @@ trait Frontier {
 impl Frontier for BucketQueue {
     const SORTED: bool = true;
 
-    /// f in fixed point (`fixed_f`), so pushes and ties need no conversion.
+    /// f as an integer (`GCost::key`), so pushes and ties need no conversion.
     #[inline]
-    fn key(f: f64, tie: u32, cell: u32) -> u128 {
-        (u128::from(fixed_f(f)) << 64) | (u128::from(tie) << 32) | u128::from(cell)
+    fn key<C: GCost>(f: C, tie: u32, cell: u32) -> u128 {
+        (u128::from(f.key()) << 64) | (u128::from(tie) << 32) | u128::from(cell)
     }
 
     #[inline]
@@ -153,8 +303,8 @@ impl Frontier for OpenList {
     const SORTED: bool = false;
 
     #[inline]
-    fn key(f: f64, tie: u32, cell: u32) -> u128 {
-        open_list::key(f, tie, cell)
+    fn key<C: GCost>(f: C, tie: u32, cell: u32) -> u128 {
+        open_list::key(f.to_f64(), tie, cell)
     }
 
     #[inline]
@@ -189,9 +339,6 @@ fn sort_descending(keys: &mut [u128]) {
 /// What one search needs besides the cells and the open list.
 struct Query<'a> {
     offsets: [isize; 8],
-    /// Multiplies the entering cost: 1 straight, 1 or √2 diagonal.
-    factor: [f64; 8],
-    enter: [f64; 4],
     stride: u32,
     /// `ceil(2^64 / stride)`: a row by multiplication, not division.
     row_magic: u64,
@@ -209,66 +356,89 @@ impl Query<'_> {
     }
 }
 
-/// The A* loop, for one open list and one heuristic (`h(dx, dy)`).
-/// Returns the goal's cost when reached.
+/// How a search ended.
+enum Ended<C> {
+    /// The goal was expanded, with this g.
+    Reached(C),
+    /// The open list ran empty: no path.
+    Exhausted,
+    /// A g went beyond `GCost::LIMIT`.
+    TooCostly,
+}
+
+/// The cell arrays one search works on.
+struct Cells<'a, C> {
+    meta: &'a [Meta],
+    g: &'a mut [C],
+    parent: &'a mut [u8],
+    touched: &'a mut [u32],
+    n_touched: &'a mut usize,
+}
+
+/// The A* loop, for one cost type, open list, heuristic (`h(dx, dy)`) and
+/// step cost (`step(k, v)`: move `k` into padded cell `v`).
 ///
-/// `UNIFORM`: every passable cell costs the same to enter (1), and the
-/// impassable ones have g = -∞ (never improved), so the loop reads no
-/// cell class.
-fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
-    meta: &[Meta],
-    search: &mut Search,
+/// Impassable cells have a g that no new g improves (-∞, or `i32::MIN`),
+/// as closed ones do, so under uniform costs `step` reads no cell class.
+fn run<C: GCost, Q: Frontier, H: Fn(u32, u32) -> C, S: Fn(usize, usize) -> C>(
+    cells: Cells<C>,
     open: &mut Q,
     q: &mut Query,
     h: H,
+    step: S,
     start: u32,
     stats: &mut SearchStats,
-) -> Option<f64> {
+) -> Ended<C> {
     let (tx, ty) = q.goal_xy;
-    let Search {
+    let Cells {
+        meta,
         g,
         parent,
         touched,
         n_touched,
-    } = search;
-    g[start as usize] = 0.0;
+    } = cells;
+    g[start as usize] = C::ZERO;
     parent[start as usize] = NO_PARENT;
     touched[*n_touched] = start;
     *n_touched += 1;
-    open.push(Q::key(0.0, 0, start));
+    open.push(Q::key(C::ZERO, 0, start));
     let (mut expanded, mut pushes) = (0, 1);
     let mut batch = [0u128; 8];
     let mut next = open.pop();
-    while let Some(u) = next {
+    let ended = loop {
+        let Some(u) = next else {
+            break Ended::Exhausted;
+        };
         let gu = g[u as usize];
-        if gu.is_sign_negative() {
+        if gu.is_closed() {
             next = open.pop();
             continue;
         }
-        g[u as usize] = -gu;
+        if gu > C::LIMIT {
+            break Ended::TooCostly;
+        }
+        g[u as usize] = gu.close();
         expanded += 1;
         if let Some(r) = q.record.as_deref_mut() {
             r.push(u);
         }
         if u == q.goal {
-            stats.expanded = expanded;
-            stats.pushes = pushes;
-            return Some(gu);
+            break Ended::Reached(gu);
         }
         let moves = meta[u as usize].moves;
         let uy = q.row_of(u);
         let ux = u - uy * q.stride;
         // Two passes. The first tests the legal neighbours without a branch
-        // (a closed cell's g is negative, an impassable one's -∞: neither
-        // improves) and collects the improved ones: whether a neighbour
-        // improves is data-dependent and would mispredict often. The second
-        // pushes those few.
+        // (a closed cell's g is negative, an impassable one's the least:
+        // neither improves) and collects the improved ones: whether a
+        // neighbour improves is data-dependent and would mispredict often.
+        // The second pushes those few.
         let mut improved = [0u8; 8];
         let mut n = 0;
         let mut test = |k: usize| {
             let v = (u as isize + q.offsets[k]) as usize;
             improved[n & 7] = k as u8;
-            n += usize::from(gu + step::<UNIFORM>(q, meta, k, v) < g[v]);
+            n += usize::from(gu + step(k, v) < g[v]);
         };
         if moves == u8::MAX {
             // All 8 legal (open space, the common case): a fixed loop.
@@ -284,9 +454,9 @@ fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
         for &k in &improved[..n] {
             let k = usize::from(k);
             let v = (u as isize + q.offsets[k]) as usize;
-            let gn = gu + step::<UNIFORM>(q, meta, k, v);
+            let gn = gu + step(k, v);
             touched[*n_touched] = v as u32;
-            *n_touched += usize::from(g[v] == f64::INFINITY);
+            *n_touched += usize::from(g[v] == C::unseen(true));
             g[v] = gn;
             parent[v] = k as u8;
             let dx = ux.wrapping_add_signed(DIRS[k].0).abs_diff(tx);
@@ -318,76 +488,127 @@ fn run<Q: Frontier, H: Fn(u32, u32) -> f64, const UNIFORM: bool>(
             open.push(key);
         }
         next = open.pop();
-    }
+    };
     stats.expanded = expanded;
     stats.pushes = pushes;
-    None
+    ended
 }
 
-/// The cost of move `k` into cell `v`.
-#[inline]
-fn step<const UNIFORM: bool>(q: &Query, meta: &[Meta], k: usize, v: usize) -> f64 {
-    if UNIFORM {
-        q.factor[k]
-    } else {
-        q.enter[usize::from(meta[v].class & 3)] * q.factor[k]
-    }
-}
-
-/// Runs the loop with the heuristic's kind fixed at compile time.
-fn run_with<Q: Frontier, const UNIFORM: bool>(
-    meta: &[Meta],
-    search: &mut Search,
+/// Runs the `f64` loop with the heuristic's kind fixed at compile time;
+/// `UNIFORM`: every passable cell costs 1 to enter (the loop reads no
+/// class).
+#[allow(clippy::too_many_arguments)]
+fn run_float<Q: Frontier, const UNIFORM: bool>(
+    cells: Cells<f64>,
     open: &mut Q,
     q: &mut Query,
+    factor: [f64; 8],
+    enter: [f64; 4],
     h: Heuristic,
     start: u32,
     stats: &mut SearchStats,
-) -> Option<f64> {
+) -> Ended<f64> {
     let s = h.scale;
-    match h.kind {
-        HeuristicKind::Zero => {
-            run::<_, _, UNIFORM>(meta, search, open, q, |_, _| 0.0, start, stats)
+    let meta = cells.meta;
+    let step = |k: usize, v: usize| {
+        if UNIFORM {
+            factor[k]
+        } else {
+            enter[usize::from(meta[v].class & 3)] * factor[k]
         }
-        HeuristicKind::Chebyshev => run::<_, _, UNIFORM>(
-            meta,
-            search,
+    };
+    match h.kind {
+        HeuristicKind::Zero => run(cells, open, q, |_, _| 0.0, step, start, stats),
+        HeuristicKind::Chebyshev => run(
+            cells,
             open,
             q,
             |dx: u32, dy: u32| s * f64::from(dx.max(dy)),
+            step,
             start,
             stats,
         ),
-        HeuristicKind::Manhattan => run::<_, _, UNIFORM>(
-            meta,
-            search,
+        HeuristicKind::Manhattan => run(
+            cells,
             open,
             q,
             |dx: u32, dy: u32| s * (f64::from(dx) + f64::from(dy)),
+            step,
             start,
             stats,
         ),
-        HeuristicKind::Octile => run::<_, _, UNIFORM>(
-            meta,
-            search,
+        HeuristicKind::Octile => run(
+            cells,
             open,
             q,
             |dx: u32, dy: u32| {
                 let (a, b) = (f64::from(dx), f64::from(dy));
                 s * (a.max(b) + (SQRT_2 - 1.0) * a.min(b))
             },
+            step,
             start,
             stats,
         ),
-        HeuristicKind::Euclidean => run::<_, _, UNIFORM>(
-            meta,
-            search,
+        HeuristicKind::Euclidean => run(
+            cells,
             open,
             q,
             |dx, dy| h.estimate(dx, dy),
+            step,
             start,
             stats,
         ),
+    }
+}
+
+/// Runs the exact-integer loop (uniform costs under `octile`, a heuristic
+/// that [`exact_heuristic`] accepts).
+fn run_exact(
+    cells: Cells<i32>,
+    open: &mut BucketQueue,
+    q: &mut Query,
+    h: HeuristicKind,
+    start: u32,
+    stats: &mut SearchStats,
+) -> Ended<i32> {
+    const U: i32 = Exact::UNIT;
+    const D: i32 = Exact::DIAGONAL;
+    let factor = [U, U, U, U, D, D, D, D];
+    let step = |k: usize, _| factor[k];
+    // dx and dy are below 2^30 / DIAGONAL (checked in `search`).
+    match h {
+        HeuristicKind::Octile => run(
+            cells,
+            open,
+            q,
+            |dx: u32, dy: u32| dx.max(dy) as i32 * U + dx.min(dy) as i32 * (D - U),
+            step,
+            start,
+            stats,
+        ),
+        HeuristicKind::Chebyshev => run(
+            cells,
+            open,
+            q,
+            |dx: u32, dy: u32| dx.max(dy) as i32 * U,
+            step,
+            start,
+            stats,
+        ),
+        _ => run(cells, open, q, |_, _| 0, step, start, stats),
+    }
+}
+
+/// Whether the exact loop can run `h`: unscaled octile or Chebyshev, or
+/// zero (integers in its units).
+fn exact_heuristic(h: Heuristic) -> bool {
+    // Exact: 1 is the unscaled heuristic's scale.
+    #[allow(clippy::float_cmp)]
+    let unscaled = h.scale == 1.0;
+    match h.kind {
+        HeuristicKind::Zero => true,
+        HeuristicKind::Octile | HeuristicKind::Chebyshev => unscaled,
+        HeuristicKind::Manhattan | HeuristicKind::Euclidean => false,
     }
 }
 
@@ -417,6 +638,9 @@ pub struct AStar {
     uniform: bool,
     /// The bucket queue's window: twice the largest step cost, as a key.
     window: u64,
+    /// Whether queries may run on exact integer costs (`octile`, a grid
+    /// small enough, and no query has yet gone beyond `Exact::LIMIT`).
+    exact: bool,
     /// The padded grid, row-major.
     meta: Vec<Meta>,
     search: Search,
@@ -459,9 +683,11 @@ impl AStar {
             stride,
             uniform: false,
             window: 0,
+            exact: false,
             meta,
             search: Search {
-                g: vec![f64::INFINITY; cells],
+                float: vec![f64::INFINITY; cells],
+                exact: Vec::new(),
                 parent: vec![NO_PARENT; cells],
                 // Each cell is touched at most once a query.
                 touched: vec![0; cells],
@@ -479,8 +705,8 @@ impl AStar {
                 astar.update_moves((iy + 1) * stride + ix + 1);
             }
         }
-        for (g, m) in astar.search.g.iter_mut().zip(&astar.meta) {
-            *g = unseen(&astar.enter, m.class);
+        for (g, m) in astar.search.float.iter_mut().zip(&astar.meta) {
+            *g = f64::unseen(passable(&astar.enter, m.class));
         }
         // Exact: the costs are the model's constants.
         #[allow(clippy::float_cmp)]
@@ -495,6 +721,9 @@ impl AStar {
             .fold(0.0, f64::max)
             * astar.diagonal();
         astar.window = fixed_f(2.0 * step) + 1;
+        // Under `octile` an h fits in i32 too: (width + height)·DIAGONAL.
+        let span = (w + h + 4) as u64 * Exact::DIAGONAL as u64;
+        astar.exact = model == CostModel::Octile && uniform && span < 1 << 30;
         astar
     }
 
@@ -542,7 +771,7 @@ impl AStar {
         };
         let p = p as usize;
         self.meta[p].class = state as u8;
-        self.search.g[p] = unseen(&self.enter, state as u8);
+        self.search.forget(p, passable(&self.enter, state as u8));
         for dy in [-1isize, 0, 1] {
             for dx in [-1isize, 0, 1] {
                 let q = p as isize + dy * self.stride as isize + dx;
@@ -551,13 +780,15 @@ impl AStar {
         }
     }
 
-    /// Bytes of the per-cell buffers, the grid copy included (15 a cell of
-    /// the grid with a one-cell border: class and moves 2, g 8, parent 1,
-    /// the touched list 4; the open list is extra, O(pushes)).
+    /// Bytes of the per-cell buffers, the grid copy included, a cell of the
+    /// grid with a one-cell border: class and moves 2, g 8 (`f64`) or 4
+    /// (exact integers), parent 1, the touched list 4: 15 or 11 bytes. The
+    /// open list is extra, O(pushes).
     pub fn buffer_bytes(&self) -> usize {
         let s = &self.search;
         self.meta.len() * std::mem::size_of::<Meta>()
-            + s.g.len() * std::mem::size_of::<f64>()
+            + s.float.len() * std::mem::size_of::<f64>()
+            + s.exact.len() * std::mem::size_of::<i32>()
             + s.parent.len()
             + s.touched.len() * std::mem::size_of::<u32>()
     }
@@ -585,45 +816,101 @@ impl AStar {
     /// is then available from [`AStar::write_path`].
     pub fn search(&mut self, start: Cell, goal: Cell, h: Heuristic) -> (Option<f64>, SearchStats) {
         let t0 = Instant::now();
-        self.begin();
+        let exact = self.exact && exact_heuristic(h);
+        self.begin(exact);
         let mut stats = SearchStats::default();
         let (Some(s), Some(t)) = (self.padded(start), self.padded(goal)) else {
             return (None, stats);
         };
         // The start may be any cell (a robot can stand where the world has
         // changed under it); the goal must be enterable.
-        if !self.enter[usize::from(self.meta[t as usize].class & 3)].is_finite() {
+        if !passable(&self.enter, self.meta[t as usize].class) {
             stats.elapsed = t0.elapsed();
             return (None, stats);
         }
-        let stride = self.stride as u32;
-        let diagonal = self.diagonal();
-        let uniform = self.uniform;
-        let mut q = Query {
-            offsets: self.offsets(),
-            factor: [1.0, 1.0, 1.0, 1.0, diagonal, diagonal, diagonal, diagonal],
-            enter: self.enter,
+        let mut found = None;
+        if exact {
+            match self.run_exact(s, t, h.kind, &mut stats) {
+                Ended::Reached(g) => found = Some(Exact::to_cost(g)),
+                Ended::Exhausted => {}
+                Ended::TooCostly => {
+                    // Costs beyond the integers' range on this grid: the
+                    // planner uses f64 from now on.
+                    self.exact = false;
+                    self.begin(false);
+                    found = self.run_float(s, t, h, &mut stats);
+                }
+            }
+        } else {
+            found = self.run_float(s, t, h, &mut stats);
+        }
+        self.reached = found.map(|_| t);
+        stats.elapsed = t0.elapsed();
+        (found, stats)
+    }
+
+    /// The query constants for goal `t`.
+    fn query(stride: usize, t: u32, record: Option<&mut Vec<u32>>) -> Query<'_> {
+        let stride = stride as u32;
+        Query {
+            offsets: DIRS.map(|(dx, dy)| dy as isize * stride as isize + dx as isize),
             stride,
             row_magic: (u64::MAX / u64::from(stride)).wrapping_add(1),
             goal: t,
             goal_xy: (t % stride, t / stride),
-            record: self.record.then_some(&mut self.expanded),
+            record,
+        }
+    }
+
+    /// One search from `s` to `t` on exact integer costs.
+    fn run_exact(
+        &mut self,
+        s: u32,
+        t: u32,
+        h: HeuristicKind,
+        stats: &mut SearchStats,
+    ) -> Ended<i32> {
+        let mut q = Self::query(self.stride, t, self.record.then_some(&mut self.expanded));
+        let search = &mut self.search;
+        let cells = Cells {
+            meta: &self.meta,
+            g: &mut search.exact,
+            parent: &mut search.parent,
+            touched: &mut search.touched,
+            n_touched: &mut search.n_touched,
         };
-        let (meta, search) = (&self.meta, &mut self.search);
-        let found = match (h.is_admissible(self.model), uniform) {
+        run_exact(cells, &mut self.buckets, &mut q, h, s, stats)
+    }
+
+    /// One search from `s` to `t` on `f64` costs; the goal's cost.
+    fn run_float(&mut self, s: u32, t: u32, h: Heuristic, stats: &mut SearchStats) -> Option<f64> {
+        let diagonal = self.diagonal();
+        let factor = [1.0, 1.0, 1.0, 1.0, diagonal, diagonal, diagonal, diagonal];
+        let mut q = Self::query(self.stride, t, self.record.then_some(&mut self.expanded));
+        let search = &mut self.search;
+        let cells = Cells {
+            meta: &self.meta,
+            g: &mut search.float,
+            parent: &mut search.parent,
+            touched: &mut search.touched,
+            n_touched: &mut search.n_touched,
+        };
+        let (enter, buckets) = (self.enter, &mut self.buckets);
+        let ended = match (h.is_admissible(self.model), self.uniform) {
             (true, true) => {
-                run_with::<_, true>(meta, search, &mut self.buckets, &mut q, h, s, &mut stats)
+                run_float::<_, true>(cells, buckets, &mut q, factor, enter, h, s, stats)
             }
             (true, false) => {
-                run_with::<_, false>(meta, search, &mut self.buckets, &mut q, h, s, &mut stats)
+                run_float::<_, false>(cells, buckets, &mut q, factor, enter, h, s, stats)
             }
             (false, _) => {
-                run_with::<_, false>(meta, search, &mut self.heap, &mut q, h, s, &mut stats)
+                run_float::<_, false>(cells, &mut self.heap, &mut q, factor, enter, h, s, stats)
             }
         };
-        self.reached = found.map(|_| t);
-        stats.elapsed = t0.elapsed();
-        (found, stats)
+        match ended {
+            Ended::Reached(g) => Some(g),
+            Ended::Exhausted | Ended::TooCostly => None,
+        }
     }
 
     /// The factor on a diagonal move's entering cost.
@@ -634,11 +921,16 @@ impl AStar {
         }
     }
 
-    /// Starts a query: forgets the last one's cells, clears the open lists
+    /// Starts a query on exact or `f64` costs: forgets the last one's cells, clears the open lists
     /// and the expanded record without freeing them.
-    fn begin(&mut self) {
+    fn begin(&mut self, exact: bool) {
         self.search.reset(&self.meta, &self.enter);
-        self.buckets.reset(BUCKET_SHIFT, self.window);
+        self.search.use_exact(exact, &self.meta, &self.enter);
+        if exact {
+            self.buckets.reset(Exact::BUCKET_SHIFT, Exact::WINDOW);
+        } else {
+            self.buckets.reset(BUCKET_SHIFT, self.window);
+        }
         self.heap.clear();
         self.expanded.clear();
         self.reached = None;
@@ -667,9 +959,15 @@ impl AStar {
     /// The cells the last search expanded, in order, with their g (cost from
     /// the start), when recording was on.
     pub fn expanded(&self) -> impl ExactSizeIterator<Item = (Cell, f64)> + '_ {
-        self.expanded
-            .iter()
-            .map(|&p| (self.unpadded(p), self.search.g[p as usize].abs()))
+        let s = &self.search;
+        self.expanded.iter().map(move |&p| {
+            let g = if s.exact.is_empty() {
+                s.float[p as usize].abs()
+            } else {
+                Exact::to_cost(s.exact[p as usize] & i32::MAX)
+            };
+            (self.unpadded(p), g)
+        })
     }
 
     /// Searches and returns the path (or `None`) and the statistics.
@@ -691,6 +989,28 @@ mod tests {
 
     fn open_grid(w: u32, h: u32) -> OccupancyGrid {
         OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, w, h, 1 << 20).unwrap()
+    }
+
+    #[test]
+    // Exact: the decoding must give the very f64 that a + b√2 rounds to.
+    #[allow(clippy::float_cmp)]
+    fn exact_costs_decode_to_a_plus_b_root_two() {
+        for (a, b) in [
+            (0, 0),
+            (1, 0),
+            (0, 1),
+            (13_000, 0),
+            (3, 9_000),
+            (4_000, 6_500),
+        ] {
+            let g = a * Exact::UNIT + b * Exact::DIAGONAL;
+            assert!(g <= Exact::LIMIT);
+            assert_eq!(Exact::to_cost(g), f64::from(a) + f64::from(b) * SQRT_2);
+        }
+        assert_eq!(
+            (Exact::DIAGONAL_INVERSE * i64::from(Exact::DIAGONAL)) % i64::from(Exact::UNIT),
+            1
+        );
     }
 
     #[test]

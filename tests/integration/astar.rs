@@ -202,12 +202,96 @@ fn astar_search_allocates_nothing_after_warm_up() {
 #[test]
 fn astar_search_buffers_are_at_most_sixteen_bytes_a_cell() {
     let g = random_grid(4, 512, 512, 0.1);
-    let astar = AStar::new(&g, CostModel::Octile);
+    let mut astar = AStar::new(&g, CostModel::Octile);
     // 15 bytes per cell of the grid with its border: class and moves 2,
-    // g 8, parent 1, the touched list 4.
+    // g 8 (f64), parent 1, the touched list 4.
     let padded = 514 * 514;
     assert_eq!(astar.buffer_bytes(), padded * 15);
     assert!(astar.buffer_bytes() <= 512 * 512 * 16);
+    let (s, t) = (Cell::new(0, 0), Cell::new(511, 511));
+    let octile = CostModel::Octile.default_heuristic();
+    let euclidean: Heuristic = "euclidean".parse().unwrap();
+    // The octile heuristic runs on exact integer costs: g is 4 bytes, and
+    // the f64 array is freed, not kept beside it.
+    let exact = astar.search(s, t, octile).0.unwrap();
+    assert_eq!(astar.buffer_bytes(), padded * 11);
+    // Euclidean needs f64 again; both find the same cost.
+    let float = astar.search(s, t, euclidean).0.unwrap();
+    assert_eq!(astar.buffer_bytes(), padded * 15);
+    assert!((exact - float).abs() < 1e-9 * float, "{exact} vs {float}");
+}
+
+/// A serpentine under `octile`: full walls on every odd row, each with one
+/// gap, at alternating ends.
+fn serpentine(w: u32, h: u32) -> gridnav::OccupancyGrid {
+    let mut g = random_grid(0, w, h, 0.0);
+    for iy in (1..h).step_by(2) {
+        for ix in 0..w {
+            g.set(Cell::new(ix, iy), CellState::Occupied);
+        }
+        let gap = if (iy / 2) % 2 == 0 { w - 1 } else { 0 };
+        g.set(Cell::new(gap, iy), CellState::Free);
+    }
+    g
+}
+
+#[test]
+fn astar_octile_costs_beyond_the_exact_integer_range_fall_back_to_f64() {
+    // The exact integers hold costs up to 13 290; this path is longer.
+    let g = serpentine(201, 141);
+    let mut astar = AStar::new(&g, CostModel::Octile);
+    let h = CostModel::Octile.default_heuristic();
+    let (start, goal) = (Cell::new(0, 0), Cell::new(200, 140));
+    let truth = brute_force_costs(&g, Rules::Octile, start)[g.index(goal)];
+    assert!(truth > 13_290.0, "{truth}");
+    let path = astar
+        .plan(start, goal, h)
+        .0
+        .expect("the serpentine has a path");
+    assert!(
+        (path.cost - truth).abs() < 1e-9 * truth,
+        "{} vs {truth}",
+        path.cost
+    );
+    assert_valid_path(&g, CostModel::Octile, &path, start, goal);
+    // The planner stays on f64 from then on, and stays right.
+    assert_eq!(astar.buffer_bytes(), 203 * 143 * 15);
+    let near = Cell::new(0, 2);
+    let dist = brute_force_costs(&g, Rules::Octile, near);
+    let (cost, _) = astar.search(near, Cell::new(100, 4), h);
+    assert_eq!(cost, Some(dist[g.index(Cell::new(100, 4))]));
+}
+
+#[test]
+fn astar_exact_and_f64_costs_agree_and_expand_alike_on_movingai_maps() {
+    // The octile heuristic (exact integers) against euclidean (f64), which
+    // is admissible under octile too: the same costs; and Dijkstra (zero,
+    // exact) expands at least as many cells as either.
+    let name = "benchmarks/movingai/maps/dao/den312d.map";
+    let map = MovingAiMap::load(&shared().join(name)).unwrap();
+    let mut astar = AStar::new(&map.grid, CostModel::Octile);
+    let mut rng = StdRng::seed_from_u64(7);
+    let euclidean: Heuristic = "euclidean".parse().unwrap();
+    let mut reached = 0;
+    for _ in 0..40 {
+        let (s, t) = (
+            random_cell(&mut rng, &map.grid),
+            random_cell(&mut rng, &map.grid),
+        );
+        let (exact, se) = astar.search(s, t, CostModel::Octile.default_heuristic());
+        let (float, sf) = astar.search(s, t, euclidean);
+        let (zero, sz) = astar.search(s, t, Heuristic::new(HeuristicKind::Zero));
+        match (exact, float, zero) {
+            (Some(a), Some(b), Some(c)) => {
+                assert!((a - b).abs() < 1e-9 * b.max(1.0) && (a - c).abs() < 1e-9 * b.max(1.0));
+                assert!(sz.expanded >= se.expanded && se.expanded <= sf.expanded);
+                reached += 1;
+            }
+            (None, None, None) => {}
+            other => panic!("{s}->{t}: {other:?}"),
+        }
+    }
+    assert!(reached > 10, "{reached}");
 }
 
 #[test]
