@@ -15,8 +15,9 @@
 //! descending and stable, so it pops from its end); a key pushed into the
 //! current bucket is placed in order, which is the end of the bucket when it
 //! ties the last popped key (the common case in A*: a successor on an
-//! equal-f plateau). Among equal keys the order is last in, first out. An
-//! entry is pushed once and moved at most once more (out of the overflow),
+//! equal-f plateau). Among equal keys the order is last in, first out. A
+//! ring entry is 8 bytes: the key's offset in its bucket (buckets are at
+//! most 2^32 key units wide) and the cell. An entry is pushed once and moved at most once more (out of the overflow),
 //! against up to 64 redistributions in a radix heap. Storage is kept
 //! between queries.
 
@@ -36,7 +37,9 @@ pub(super) struct BucketQueue {
     last: u64,
     /// Bit `i % 64` of word `i / 64` set when ring slot `i` is non-empty.
     occupied: Vec<u64>,
-    ring: Vec<Vec<(u64, u32)>>,
+    /// Entries as (key minus its bucket's base, cell): 8 bytes, not 16. A
+    /// ring slot holds one bucket at a time, so its base is known.
+    ring: Vec<Vec<(u32, u32)>>,
     /// Entries beyond the ring's window when pushed.
     overflow: Vec<(u64, u32)>,
     /// The smallest key in `overflow` (`u64::MAX` when empty).
@@ -86,7 +89,9 @@ impl BucketQueue {
         self.overflow.clear();
         self.overflow_min = u64::MAX;
         let mut shift = min_shift;
-        while (window >> shift).saturating_add(2) > MAX_BUCKETS {
+        // At most 32: a key's offset in its bucket fits in u32. Wider
+        // windows overflow more.
+        while (window >> shift).saturating_add(2) > MAX_BUCKETS && shift < 32 {
             shift += 1;
         }
         let buckets = ((window >> shift) + 2).next_power_of_two().max(64);
@@ -124,19 +129,27 @@ impl BucketQueue {
             return;
         }
         let slot = (b & self.mask) as usize;
+        let low = self.offset(key);
         let bucket = &mut self.ring[slot];
         match bucket.last() {
-            Some(&(k, _)) if ahead == 0 && k < key => Self::insert(bucket, key, cell),
-            _ => bucket.push((key, cell)),
+            Some(&(k, _)) if ahead == 0 && k < low => Self::insert(bucket, low, cell),
+            _ => bucket.push((low, cell)),
         }
         self.occupied[slot / 64] |= 1 << (slot % 64);
     }
 
     /// Places a key in the sorted current bucket, after its equals.
     #[cold]
-    fn insert(bucket: &mut Vec<(u64, u32)>, key: u64, cell: u32) {
-        let at = bucket.partition_point(|&(k, _)| k >= key);
-        bucket.insert(at, (key, cell));
+    fn insert(bucket: &mut Vec<(u32, u32)>, low: u32, cell: u32) {
+        let at = bucket.partition_point(|&(k, _)| k >= low);
+        bucket.insert(at, (low, cell));
+    }
+
+    /// `key`'s offset in its bucket.
+    #[inline]
+    fn offset(&self, key: u64) -> u32 {
+        // The shift is at most 32: the offset fits.
+        (key & ((1u64 << self.shift) - 1)) as u32
     }
 
     #[inline]
@@ -149,13 +162,13 @@ impl BucketQueue {
     #[inline]
     pub(super) fn pop(&mut self) -> Option<(u64, u32)> {
         let slot = (self.current & self.mask) as usize;
-        if let Some(e) = self.ring[slot].pop() {
+        if let Some((low, cell)) = self.ring[slot].pop() {
             if self.ring[slot].is_empty() {
                 self.occupied[slot / 64] &= !(1 << (slot % 64));
             }
-            self.last = e.0;
+            self.last = (self.current << self.shift) | u64::from(low);
             self.len -= 1;
-            return Some(e);
+            return Some((self.last, cell));
         }
         self.advance()?;
         self.pop()
@@ -215,7 +228,8 @@ impl BucketQueue {
         kept.retain(|&(k, c)| {
             let b = k >> self.shift;
             if b - self.current <= self.mask {
-                self.ring[(b & self.mask) as usize].push((k, c));
+                let low = (k & ((1u64 << self.shift) - 1)) as u32;
+                self.ring[(b & self.mask) as usize].push((low, c));
                 self.mark(b);
                 false
             } else {
@@ -263,6 +277,23 @@ mod tests {
             assert_eq!(popped.len(), 3000, "shift {shift}");
             assert!(popped.windows(2).all(|w| w[0] <= w[1]), "shift {shift}");
         }
+    }
+
+    #[test]
+    fn bucket_queue_wide_keys_keep_their_high_bits() {
+        // A window past 4096 buckets of 2^32: the width stops at 2^32 (the
+        // offsets stay u32) and the rest overflows, still in order.
+        let mut q = BucketQueue::default();
+        q.reset(0, 1 << 50);
+        assert_eq!(q.shift, 32);
+        let keys: Vec<u64> = (0..200u64).map(|i| (i * 7919 % 200) << 37 | i).collect();
+        for (c, &k) in keys.iter().enumerate() {
+            q.push(k, c as u32);
+        }
+        let mut sorted = keys.clone();
+        sorted.sort_unstable();
+        let popped: Vec<u64> = drain(&mut q).iter().map(|e| e.0).collect();
+        assert_eq!(popped, sorted);
     }
 
     #[test]
