@@ -28,8 +28,13 @@ use crate::grid::{Cell, CellState, OccupancyGrid};
 /// breaks among equal `k1`: locally under-consistent cells (`g < rhs`)
 /// first, by smaller `g` (the paper's second component); then the others
 /// by larger `rhs`, nearest the robot first, so that a plateau of equal
-/// `k1` is searched toward the robot instead of flooded.
-type Key = (ExactCost, u8, ExactCost, Reverse<ExactCost>);
+/// `k1` is searched toward the robot instead of flooded; last, the cell
+/// nearer the robot in a straight line (squared distance), as A* breaks
+/// its ties toward the goal. On a plateau the search then heads for the
+/// robot's row or column first, so the plan leaves the robot along an axis
+/// and takes its diagonals near the goal: a wall the robot discovers beside
+/// it, cell by cell, seldom lies on the plan.
+type Key = (ExactCost, u8, ExactCost, Reverse<ExactCost>, u64);
 
 /// A D* Lite planner for one goal.
 ///
@@ -119,10 +124,15 @@ impl DStarLite {
         let i = self.known.index(s);
         let m = self.g[i].min(self.rhs[i]);
         let k1 = m + self.hdist(self.start, s) + self.km;
+        let (dx, dy) = (
+            u64::from(s.ix.abs_diff(self.start.ix)),
+            u64::from(s.iy.abs_diff(self.start.iy)),
+        );
+        let near = dx * dx + dy * dy;
         if self.g[i] < self.rhs[i] {
-            (k1, 0, m, Reverse(ExactCost::ZERO))
+            (k1, 0, m, Reverse(ExactCost::ZERO), near)
         } else {
-            (k1, 1, ExactCost::ZERO, Reverse(m))
+            (k1, 1, ExactCost::ZERO, Reverse(m), near)
         }
     }
 
