@@ -64,20 +64,39 @@ struct Search {
     /// One slot a cell; the first `n_touched` are this query's.
     touched: Vec<u32>,
     n_touched: usize,
+    /// Whether a cell's class changed since the last query (then a touched
+    /// cell may have become impassable, and the reset reads the classes).
+    reclassed: bool,
 }
 
 impl Search {
-    /// Forgets the last query: O(cells it touched).
+    /// Forgets the last query: O(cells it touched). Every touched cell
+    /// but the first (the start, where a robot may stand on an impassable
+    /// cell) was entered, so it is passable, and no class is read, unless
+    /// classes changed since.
     fn reset(&mut self, meta: &[Meta], enter: &[f64; 4]) {
-        let touched = &self.touched[..self.n_touched];
+        if std::mem::take(&mut self.reclassed) {
+            for i in 0..self.n_touched {
+                let c = self.touched[i] as usize;
+                self.forget(c, passable(enter, meta[c].class));
+            }
+            self.n_touched = 0;
+            return;
+        }
+        let Some((&start, rest)) = self.touched[..self.n_touched].split_first() else {
+            return;
+        };
+        let start_passable = passable(enter, meta[start as usize].class);
         if self.exact.is_empty() {
-            for &c in touched {
-                self.float[c as usize] = f64::unseen(passable(enter, meta[c as usize].class));
+            for &c in rest {
+                self.float[c as usize] = f64::INFINITY;
             }
+            self.float[start as usize] = f64::unseen(start_passable);
         } else {
-            for &c in touched {
-                self.exact[c as usize] = i32::unseen(passable(enter, meta[c as usize].class));
+            for &c in rest {
+                self.exact[c as usize] = i32::MAX;
             }
+            self.exact[start as usize] = i32::unseen(start_passable);
         }
         self.n_touched = 0;
     }
@@ -100,7 +119,7 @@ impl Search {
         }
     }
 
-    /// Marks a cell unseen (after its class changed).
+    /// Marks a cell unseen.
     fn forget(&mut self, p: usize, passable: bool) {
         if self.exact.is_empty() {
             self.float[p] = f64::unseen(passable);
@@ -433,12 +452,10 @@ fn run<C: GCost, Q: Frontier, H: Fn(u32, u32) -> C, S: Fn(usize, usize) -> C>(
         // neither improves) and collects the improved ones: whether a
         // neighbour improves is data-dependent and would mispredict often.
         // The second pushes those few.
-        let mut improved = [0u8; 8];
-        let mut n = 0;
+        let mut improved = 0u32;
         let mut test = |k: usize| {
             let v = (u as isize + q.offsets[k]) as usize;
-            improved[n & 7] = k as u8;
-            n += usize::from(gu + step(k, v) < g[v]);
+            improved |= u32::from(gu + step(k, v) < g[v]) << k;
         };
         if moves == u8::MAX {
             // All 8 legal (open space, the common case): a fixed loop.
@@ -451,8 +468,9 @@ fn run<C: GCost, Q: Frontier, H: Fn(u32, u32) -> C, S: Fn(usize, usize) -> C>(
             }
         }
         let mut count = 0;
-        for &k in &improved[..n] {
-            let k = usize::from(k);
+        while improved != 0 {
+            let k = improved.trailing_zeros() as usize;
+            improved &= improved - 1;
             let v = (u as isize + q.offsets[k]) as usize;
             let gn = gu + step(k, v);
             touched[*n_touched] = v as u32;
@@ -692,6 +710,7 @@ impl AStar {
                 // Each cell is touched at most once a query.
                 touched: vec![0; cells],
                 n_touched: 0,
+                reclassed: false,
             },
             enter,
             buckets: BucketQueue::default(),
@@ -772,6 +791,7 @@ impl AStar {
         let p = p as usize;
         self.meta[p].class = state as u8;
         self.search.forget(p, passable(&self.enter, state as u8));
+        self.search.reclassed = true;
         for dy in [-1isize, 0, 1] {
             for dx in [-1isize, 0, 1] {
                 let q = p as isize + dy * self.stride as isize + dx;
