@@ -3,14 +3,17 @@
 //! known map. Two change scripts, their expansion totals printed once,
 //! outside the timed loops: random cells around the robot (the target's
 //! workload), and the worst case, a cell on the plan just ahead of the
-//! robot at every change. Criterion times one repair.
+//! robot at every change. Criterion times one repair. First, the dynamic
+//! worlds' runs at several sensor ranges, their totals printed.
 
 use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use gridnav::World;
 use gridnav::grid::{Cell, CellState, MovingAiMap};
 use gridnav::plan::{AStar, CostModel, DStarLite, parse_scenarios};
+use gridnav::study::compare_replanners;
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
@@ -132,7 +135,36 @@ fn random_run(map: &MovingAiMap, start: Cell, goal: Cell, batches: usize) -> (u6
     (dstar_expanded, astar_expanded, agree)
 }
 
+/// The dynamic worlds: D* Lite's and repeated A*'s expansions over every
+/// case of corridor, door, ds1-dynamic and rooms under both cost models
+/// (22 runs), at several sensor ranges, printed once.
+fn dynamic_worlds() {
+    let worlds: Vec<World> = ["corridor", "door", "ds1-dynamic", "rooms"]
+        .iter()
+        .map(|w| {
+            let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("worlds/{w}.toml"));
+            World::load(&path).unwrap()
+        })
+        .collect();
+    for range in [None, Some(1.0), Some(2.0), Some(3.0), Some(5.0)] {
+        let (mut dstar, mut astar, mut runs) = (0, 0, 0);
+        for world in &worlds {
+            for row in compare_replanners(world, range).unwrap() {
+                dstar += row.dstar.1;
+                astar += row.astar.1;
+                runs += 1;
+            }
+        }
+        let sensor = range.map_or("one cell".to_string(), |r| format!("{r} m"));
+        eprintln!(
+            "dynamic worlds, {runs} runs, sensor {sensor}: D* Lite expanded {dstar} cells in all, repeated A* {astar} ({:.1}x)",
+            astar as f64 / dstar.max(1) as f64
+        );
+    }
+}
+
 fn bench_replan(c: &mut Criterion) {
+    dynamic_worlds();
     let mut group = c.benchmark_group("replan512");
     group.sample_size(20);
     for name in ["random/random512-10-0", "rooms/8room_000"] {

@@ -408,6 +408,52 @@ pub fn default_heuristics() -> Vec<Heuristic> {
     ]
 }
 
+/// D* Lite against repeated A* on one case under one cost model: cells
+/// expanded over the whole run by each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplannerEffort {
+    /// The case.
+    pub case: String,
+    /// The cost model.
+    pub model: CostModel,
+    /// D* Lite's run: outcome and cells expanded in all.
+    pub dstar: (Outcome, u64),
+    /// Repeated A*'s run.
+    pub astar: (Outcome, u64),
+}
+
+/// Runs D* Lite and repeated A* on every case of `world` under both cost
+/// models, with `sensor_range` metres (`None`: one cell side).
+///
+/// # Errors
+/// As [`plan_query`].
+pub fn compare_replanners(
+    world: &World,
+    sensor_range: Option<f64>,
+) -> Result<Vec<ReplannerEffort>> {
+    let mut rows = Vec::new();
+    for case in &world.cases {
+        for model in [CostModel::Octile, CostModel::Course] {
+            let mut query = PlanQuery::for_case(world, &case.name, None, model)?;
+            query.sensor_range = sensor_range;
+            let mut run = |planner| -> Result<(Outcome, u64)> {
+                query.planner = planner;
+                let report = plan_query(world, &query)?;
+                Ok((report.outcome, report.stats.expanded))
+            };
+            let dstar = run(PlannerKind::DStarLite)?;
+            let astar = run(PlannerKind::ReplanAStar)?;
+            rows.push(ReplannerEffort {
+                case: case.name.clone(),
+                model,
+                dstar,
+                astar,
+            });
+        }
+    }
+    Ok(rows)
+}
+
 /// Plans each query with each heuristic and compares with Dijkstra's path.
 ///
 /// # Errors

@@ -198,3 +198,33 @@ fn navigate_with_no_known_path_ends_with_no_path() {
         "it had to get close to see the walls"
     );
 }
+
+#[test]
+fn dstar_lite_expands_fewer_cells_than_repeated_astar_on_the_dynamic_worlds() {
+    use gridnav::study::compare_replanners;
+    // Every case of the dynamic worlds and rooms, both cost models: the
+    // counts are deterministic. One-cell sensing (the course's) and a 2 m
+    // sensor; the README's table reports the totals.
+    let worlds: Vec<World> = ["corridor", "door", "ds1-dynamic", "rooms"]
+        .iter()
+        .map(|w| World::load(&root().join(format!("worlds/{w}.toml"))).unwrap())
+        .collect();
+    for (range, at_least) in [(None, 4.0), (Some(2.0), 5.0)] {
+        let (mut dstar, mut astar, mut runs) = (0, 0, 0);
+        for world in &worlds {
+            for row in compare_replanners(world, range).unwrap() {
+                assert_eq!(row.dstar.0, Outcome::Reached, "{} {row:?}", world.name);
+                assert_eq!(row.astar.0, Outcome::Reached, "{} {row:?}", world.name);
+                dstar += row.dstar.1;
+                astar += row.astar.1;
+                runs += 1;
+            }
+        }
+        assert_eq!(runs, 22);
+        let ratio = astar as f64 / dstar as f64;
+        assert!(
+            ratio >= at_least,
+            "sensor {range:?}: D* Lite {dstar} against repeated A* {astar} ({ratio:.2}x)"
+        );
+    }
+}
