@@ -13,8 +13,8 @@
 //! octile, Chebyshev or zero heuristic, an `f64` (8 bytes) otherwise.
 //! A query records the cells it touched (4 bytes a cell at most) and the
 //! next one resets only those, so a query's work is O(touched), not
-//! O(grid). The legal neighbours are tested without branching on the
-//! outcome, and a successor that ties the current f, which the open list
+//! O(grid). All 8 neighbours are tested, and masked by the legal moves,
+//! without branching on either, and a successor that ties the current f, which the open list
 //! would hand back next anyway, is expanded without the queue.
 //!
 //! Under a consistent heuristic (every admissible one here) the popped f
@@ -447,26 +447,18 @@ fn run<C: GCost, Q: Frontier, H: Fn(u32, u32) -> C, S: Fn(usize, usize) -> C>(
         let moves = meta[u as usize].moves;
         let uy = q.row_of(u);
         let ux = u - uy * q.stride;
-        // Two passes. The first tests the legal neighbours without a branch
-        // (a closed cell's g is negative, an impassable one's the least:
-        // neither improves) and collects the improved ones: whether a
-        // neighbour improves is data-dependent and would mispredict often.
-        // The second pushes those few.
+        // Two passes. The first tests all 8 neighbours without a branch (a
+        // closed cell's g is negative, an impassable one's the least:
+        // neither improves; every neighbour of an entered cell lies inside
+        // the padded grid) and keeps the improved ones among the legal
+        // moves: whether a move is legal or improves is data-dependent and
+        // would mispredict often. The second pushes those few.
         let mut improved = 0u32;
-        let mut test = |k: usize| {
+        for k in 0..8 {
             let v = (u as isize + q.offsets[k]) as usize;
             improved |= u32::from(gu + step(k, v) < g[v]) << k;
-        };
-        if moves == u8::MAX {
-            // All 8 legal (open space, the common case): a fixed loop.
-            (0..8).for_each(&mut test);
-        } else {
-            let mut legal = moves;
-            while legal != 0 {
-                test(legal.trailing_zeros() as usize);
-                legal &= legal - 1;
-            }
         }
+        improved &= u32::from(moves);
         let mut count = 0;
         while improved != 0 {
             let k = improved.trailing_zeros() as usize;
