@@ -254,7 +254,7 @@ fn replanning(
     );
     let stats = SearchStats {
         expanded: run.expanded(),
-        pushes: 0,
+        pushes: run.pushes(),
         elapsed: t0.elapsed(),
     };
     let expanded = if query.record_expanded {

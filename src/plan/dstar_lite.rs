@@ -64,6 +64,7 @@ pub struct DStarLite {
     queued: Vec<Option<Key>>,
     open: BinaryHeap<Reverse<(Key, u32)>>,
     expanded: u64,
+    pushes: u64,
 }
 
 impl DStarLite {
@@ -83,6 +84,7 @@ impl DStarLite {
             queued: vec![None; n],
             open: BinaryHeap::new(),
             expanded: 0,
+            pushes: 0,
         };
         let gi = d.known.index(goal);
         d.rhs[gi] = ExactCost::ZERO;
@@ -99,6 +101,11 @@ impl DStarLite {
     /// Cells expanded (made consistent or under-consistent) so far.
     pub fn expanded(&self) -> u64 {
         self.expanded
+    }
+
+    /// Queue insertions (a cell whose key changed is inserted again) so far.
+    pub fn pushes(&self) -> u64 {
+        self.pushes
     }
 
     /// The robot's cell.
@@ -140,6 +147,7 @@ impl DStarLite {
         let i = self.known.index(s);
         self.queued[i] = Some(key);
         self.open.push(Reverse((key, i as u32)));
+        self.pushes += 1;
     }
 
     /// The queue's top (cell and key), dropping entries that are stale.

@@ -31,6 +31,8 @@ pub struct Replan {
     pub changed: usize,
     /// Cells expanded by this replan.
     pub expanded: u64,
+    /// Open-list insertions by this replan.
+    pub pushes: u64,
     /// Planned cost from `at` to the goal (`None`: no path known).
     pub cost_to_go: Option<f64>,
     /// Whether the next cell differs from the one the previous plan had.
@@ -52,6 +54,11 @@ impl Navigation {
     /// Cells expanded over all replans.
     pub fn expanded(&self) -> u64 {
         self.replans.iter().map(|r| r.expanded).sum()
+    }
+
+    /// Open-list insertions over all replans.
+    pub fn pushes(&self) -> u64 {
+        self.replans.iter().map(|r| r.pushes).sum()
     }
 
     /// How often the next cell changed at a replan.

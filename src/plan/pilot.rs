@@ -13,7 +13,7 @@
 
 use super::{
     AStar, CostModel, DStarLite, Heuristic, OnlineVariant, Outcome, Replan, Replanner, RunLimits,
-    Truth, Walk, visible_cells,
+    SearchStats, Truth, Walk, visible_cells,
 };
 use crate::grid::{Cell, CellState, OccupancyGrid};
 
@@ -249,12 +249,13 @@ impl Pilot {
                         || next.is_none()
                     {
                         let before = next;
-                        let (expanded, cost_to_go, planned) = planner.replan(model, here, goal);
+                        let (effort, cost_to_go, planned) = planner.replan(model, here, goal);
                         replans.push(Replan {
                             step: steps,
                             at: here,
                             changed: changed.len(),
-                            expanded,
+                            expanded: effort.expanded,
+                            pushes: effort.pushes,
                             cost_to_go,
                             switched: !first && planned != before,
                         });
@@ -421,19 +422,24 @@ impl Replanning {
         }
     }
 
-    /// Replans from `here`. Returns the cells expanded, the cost to go and
-    /// the next cell.
+    /// Replans from `here`. Returns the effort (cells expanded, open-list
+    /// insertions; no time), the cost to go and the next cell.
     fn replan(
         &mut self,
         model: CostModel,
         here: Cell,
         goal: Cell,
-    ) -> (u64, Option<f64>, Option<Cell>) {
+    ) -> (SearchStats, Option<f64>, Option<Cell>) {
         match self {
             Replanning::DStar(d) => {
-                let before = d.expanded();
+                let (expanded, pushes) = (d.expanded(), d.pushes());
                 d.compute();
-                (d.expanded() - before, d.cost(), d.next())
+                let effort = SearchStats {
+                    expanded: d.expanded() - expanded,
+                    pushes: d.pushes() - pushes,
+                    ..SearchStats::default()
+                };
+                (effort, d.cost(), d.next())
             }
             Replanning::AStar { astar, path } => {
                 let (cost, stats) = astar.search(here, goal, model.default_heuristic());
@@ -443,7 +449,7 @@ impl Replanning {
                     path.reverse();
                     path.pop();
                 }
-                (stats.expanded, cost, path.last().copied())
+                (stats, cost, path.last().copied())
             }
         }
     }

@@ -578,6 +578,12 @@ fn cli_replanning_planners_write_replans_and_agree_on_the_first_plan() {
         assert_eq!(s["sensor_range_m"], "1.5");
         let replans = rows(&dir.join(planner).join("replans.csv"));
         assert_eq!(replans.len().to_string(), s["replans"]);
+        let expanded: u64 = replans
+            .iter()
+            .map(|r| r["expanded"].parse::<u64>().unwrap())
+            .sum();
+        assert_eq!(expanded.to_string(), s["expanded"]);
+        assert!(s["pushes"].parse::<u64>().unwrap() >= expanded, "{s:?}");
         assert_eq!(replans[0]["step"], "0");
         let switches = replans.iter().filter(|r| r["switched"] == "true").count();
         assert_eq!(switches.to_string(), s["path_switches"]);

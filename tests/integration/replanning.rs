@@ -156,6 +156,14 @@ fn navigate_reaches_the_goal_without_entering_blocked_cells_and_dstar_expands_le
                 .0
                 .unwrap();
             assert!(run.walk.cost >= optimal - 1e-9);
+            // Every expanded cell was inserted at least once, the
+            // robot's first cell included.
+            assert!(
+                run.pushes() >= run.expanded() && run.replans[0].pushes > 0,
+                "{case} {replanner:?}: {} pushes, {} expanded",
+                run.pushes(),
+                run.expanded()
+            );
             expanded.push(run.expanded());
         }
         assert!(
