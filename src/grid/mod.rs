@@ -270,17 +270,51 @@ impl OccupancyGrid {
         let res = self.resolution;
         raster::inflate(self, params.inflation / res, params.inflation_shape);
         if params.inflate_bounds {
-            // A wall cell just outside is (k + 1) cells from the centre of
-            // the k-th cell in: both shapes inflate the same bands.
-            let k = snap(params.inflation / res).floor() as u32;
             for iy in 0..self.height {
                 for ix in 0..self.width {
-                    let near = ix < k || iy < k || ix + k >= self.width || iy + k >= self.height;
                     let c = Cell::new(ix, iy);
-                    if near && self.state(c) == CellState::Free {
+                    if self.near_bounds(c, params) && self.state(c) == CellState::Free {
                         self.set(c, CellState::Inflated);
                     }
                 }
+            }
+        }
+    }
+
+    /// Whether `c` lies within `params`' inflation radius of a wall: a wall
+    /// cell just outside is (k + 1) cells from the centre of the k-th cell
+    /// in, so both shapes inflate the same bands.
+    fn near_bounds(&self, c: Cell, params: &GridParams) -> bool {
+        let k = snap(params.inflation / self.resolution).floor() as u32;
+        c.ix < k || c.iy < k || c.ix + k >= self.width || c.iy + k >= self.height
+    }
+
+    /// Keeps `self` equal to `observed.with_obstacles(<observed's occupied
+    /// cells>, params)` after the cells `changed` of `observed` changed:
+    /// only the cells within the inflation radius of a changed cell are
+    /// redone, O(changed · kernel²), whatever the grid's size. `observed`
+    /// holds free and occupied cells and has `self`'s size.
+    pub fn reinflate_around(
+        &mut self,
+        observed: &OccupancyGrid,
+        changed: &[Cell],
+        params: &GridParams,
+    ) {
+        let half = raster::kernel(params.inflation / self.resolution, params.inflation_shape);
+        let (w, h) = (self.width, self.height);
+        for &c in changed {
+            for q in kernel_cells(c, &half, w, h) {
+                let state = if observed.state(q) == CellState::Occupied {
+                    CellState::Occupied
+                } else if (params.inflate_bounds && self.near_bounds(q, params))
+                    || kernel_cells(q, &half, w, h)
+                        .any(|o| observed.state(o) == CellState::Occupied)
+                {
+                    CellState::Inflated
+                } else {
+                    CellState::Free
+                };
+                self.set(q, state);
             }
         }
     }
@@ -527,12 +561,78 @@ pub fn merged_runs(
     Some(done)
 }
 
+/// The cells of the inflation kernel `half` (see `raster::kernel`; empty:
+/// the cell alone) around `c` on a `w` x `h` grid. The kernel is
+/// symmetric: these are also the cells whose kernel holds `c`.
+fn kernel_cells(c: Cell, half: &[usize], w: u32, h: u32) -> impl Iterator<Item = Cell> + '_ {
+    let rows = half.len().max(1) as i64;
+    (1 - rows..rows).flat_map(move |dy| {
+        let hw = half
+            .get(dy.unsigned_abs() as usize)
+            .map_or(0, |&x| x as i64);
+        (-hw..=hw).filter_map(move |dx| {
+            let (x, y) = (i64::from(c.ix) + dx, i64::from(c.iy) + dy);
+            (x >= 0 && y >= 0 && x < i64::from(w) && y < i64::from(h))
+                .then(|| Cell::new(x as u32, y as u32))
+        })
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn grid(res: f64, w: u32, h: u32) -> OccupancyGrid {
         OccupancyGrid::new(Point2::new(-2.0, -6.0), res, w, h, 1 << 24).unwrap()
+    }
+
+    #[test]
+    fn reinflate_around_equals_a_full_rebuild_after_every_change() {
+        use rand::rngs::StdRng;
+        use rand::{RngExt, SeedableRng};
+        let mut rng = StdRng::seed_from_u64(7);
+        for (inflation, shape, bounds) in [
+            (0.3, InflationShape::Square, false),
+            (0.3, InflationShape::Disk, true),
+            (0.25, InflationShape::Disk, false),
+            (0.05, InflationShape::Square, true),
+        ] {
+            let params = GridParams {
+                resolution: 0.1,
+                inflation,
+                inflation_shape: shape,
+                inflate_bounds: bounds,
+                ..GridParams::default()
+            };
+            let mut observed = grid(0.1, 23, 17);
+            let mut planning = observed.with_obstacles(&[], &params);
+            for _ in 0..300 {
+                // A few cells flip, some of them twice.
+                let changed: Vec<Cell> = (0..rng.random_range(1..4))
+                    .map(|_| Cell::new(rng.random_range(0..23), rng.random_range(0..17)))
+                    .collect();
+                for &c in &changed {
+                    let s = if observed.state(c) == CellState::Occupied {
+                        CellState::Free
+                    } else {
+                        CellState::Occupied
+                    };
+                    observed.set(c, s);
+                }
+                planning.reinflate_around(&observed, &changed, &params);
+                let occupied: Vec<Cell> = (0..observed.len())
+                    .map(|i| observed.cell_at(i))
+                    .filter(|&c| observed.state(c) == CellState::Occupied)
+                    .collect();
+                let full = observed.with_obstacles(&occupied, &params);
+                assert_eq!(
+                    planning.states(),
+                    full.states(),
+                    "{inflation} {shape:?} {bounds}"
+                );
+            }
+            assert!(planning.count(CellState::Inflated) > 0 || inflation < 0.1);
+        }
     }
 
     #[test]

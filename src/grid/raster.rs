@@ -89,16 +89,16 @@ fn span(grid: &OccupancyGrid, lo: f64, hi: f64, n: u32) -> Option<(u32, u32)> {
     (a <= b).then_some((a as u32, b as u32))
 }
 
-/// Inflates occupied cells by `radius_cells` (the radius in cell sides).
-pub(super) fn inflate(grid: &mut OccupancyGrid, radius_cells: f64, shape: InflationShape) {
+/// The inflation kernel of `radius_cells` (the radius in cell sides): its
+/// half-width in each row offset `dy = 0..=k`; empty when the radius is
+/// under one cell (nothing is inflated).
+pub(super) fn kernel(radius_cells: f64, shape: InflationShape) -> Vec<usize> {
     let r = snap(radius_cells);
     let k = r.floor() as i64;
     if k < 1 {
-        return;
+        return Vec::new();
     }
-    let (w, h) = (grid.width as usize, grid.height as usize);
-    // Half-width of the kernel in each row offset dy = 0..=k.
-    let half: Vec<usize> = (0..=k)
+    (0..=k)
         .map(|dy| match shape {
             InflationShape::Square => k as usize,
             InflationShape::Disk => {
@@ -106,7 +106,16 @@ pub(super) fn inflate(grid: &mut OccupancyGrid, radius_cells: f64, shape: Inflat
                 snap(d2.max(0.0).sqrt()).floor() as usize
             }
         })
-        .collect();
+        .collect()
+}
+
+/// Inflates occupied cells by `radius_cells` (the radius in cell sides).
+pub(super) fn inflate(grid: &mut OccupancyGrid, radius_cells: f64, shape: InflationShape) {
+    let half = kernel(radius_cells, shape);
+    if half.is_empty() {
+        return;
+    }
+    let (w, h) = (grid.width as usize, grid.height as usize);
     // prefix[y][x]: occupied cells in row y left of x.
     let mut prefix = vec![0u32; (w + 1) * h];
     for y in 0..h {

@@ -394,8 +394,10 @@ pub fn plan_while_drive<B: Body + ?Sized>(
     let goal_cell = pilot.goal();
     let mut legs = 0;
     // What ray casts have found so far (physics sensing): occupied cells,
-    // uninflated; a cell stays as last observed until a ray observes it.
-    let mut observed: Option<OccupancyGrid> = None;
+    // uninflated (a cell stays as last observed until a ray observes it),
+    // and the same inflated as the grid preset says, the map the pilot
+    // senses from; kept up to date around the cells that change.
+    let mut observed: Option<(OccupancyGrid, OccupancyGrid)> = None;
     let outcome = 'drive: loop {
         if legs == config.max_legs {
             break Outcome::Stuck;
@@ -403,14 +405,14 @@ pub fn plan_while_drive<B: Body + ?Sized>(
         legs += 1;
         let decision = match (config.sensing, pilot.sensed_ahead()) {
             (Sensing::Physics, Some(range)) if lp.body.can_sense() => {
-                let seen = observed
-                    .get_or_insert_with(|| lp.grid().with_obstacles(&[], &GridParams::default()));
-                sense_by_rays(&*lp.body, seen, here, range);
-                let occupied: Vec<Cell> = (0..seen.len())
-                    .map(|i| seen.cell_at(i))
-                    .filter(|&c| seen.state(c) == CellState::Occupied)
-                    .collect();
-                pilot.decide(&seen.with_obstacles(&occupied, &config.grid), here)
+                let (seen, planning) = observed.get_or_insert_with(|| {
+                    let seen = lp.grid().with_obstacles(&[], &GridParams::default());
+                    let planning = seen.with_obstacles(&[], &config.grid);
+                    (seen, planning)
+                });
+                let changed = sense_by_rays(&*lp.body, seen, here, range);
+                planning.reinflate_around(seen, &changed, &config.grid);
+                pilot.decide(planning, here)
             }
             _ => pilot.decide(lp.grid(), here),
         };
@@ -515,12 +517,19 @@ fn leg_target(
 /// senses from where it is: every cell within `range` cell sides of `here`
 /// is probed by a ray to its centre; the cell a ray hits is occupied, a cell
 /// whose ray reaches its centre is free, and occluded cells keep what was
-/// last observed.
-fn sense_by_rays<B: Body + ?Sized>(body: &B, seen: &mut OccupancyGrid, here: Cell, range: f64) {
+/// last observed. Returns the cells whose state changed (a few may have
+/// changed back).
+fn sense_by_rays<B: Body + ?Sized>(
+    body: &B,
+    seen: &mut OccupancyGrid,
+    here: Cell,
+    range: f64,
+) -> Vec<Cell> {
     let from = body.pose().point();
     let reach = range.floor() as i64;
     let r2 = range * range + 1e-9;
     let mut hits = Vec::new();
+    let mut changed = Vec::new();
     for dy in -reach..=reach {
         for dx in -reach..=reach {
             if (dx * dx + dy * dy) as f64 > r2 || (dx, dy) == (0, 0) {
@@ -546,11 +555,20 @@ fn sense_by_rays<B: Body + ?Sized>(body: &B, seen: &mut OccupancyGrid, here: Cel
                         hits.push(h);
                     }
                 }
-                None => seen.set(c, CellState::Free),
+                None => {
+                    if seen.state(c) != CellState::Free {
+                        seen.set(c, CellState::Free);
+                        changed.push(c);
+                    }
+                }
             }
         }
     }
     for h in hits {
-        seen.set(h, CellState::Occupied);
+        if seen.state(h) != CellState::Occupied {
+            seen.set(h, CellState::Occupied);
+            changed.push(h);
+        }
     }
+    changed
 }
