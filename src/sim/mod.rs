@@ -445,7 +445,13 @@ pub fn plan_while_drive<B: Body + ?Sized>(
         let budget = lp.t + 10.0 + 4.0 * leg_start.distance(target.point) / config.limits.max_speed;
         loop {
             let at = lp.body.pose().point();
-            if !target.is_final && leg_done(leg_start, target.point, at, p.waypoint_tolerance) {
+            // A leg ends once the robot has left the cell it started from:
+            // on a grid finer than twice the waypoint tolerance the next
+            // cell's centre is within the tolerance from the start.
+            if !target.is_final
+                && leg_done(leg_start, target.point, at, p.waypoint_tolerance)
+                && lp.cell() != Some(here)
+            {
                 break;
             }
             if !target.is_final && lp.t > budget {

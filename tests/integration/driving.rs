@@ -258,3 +258,22 @@ fn a_body_whose_state_turns_nan_ends_the_run_with_an_outcome() {
     assert!(drive.samples.iter().all(|x| x.pose.is_finite()));
     assert!(drive.time_to_goal.is_none());
 }
+
+#[test]
+fn plan_while_drive_on_a_grid_finer_than_the_waypoint_tolerance_moves_on() {
+    // At 0.05 m the next cell's centre is within the 0.05 m waypoint
+    // tolerance from the start: a leg must still take the robot out of
+    // its cell (it used to end at once and repeat until the leg cap).
+    let world = World::ds1();
+    let mut q = RunQuery::for_case(&world, "fine-A", None).unwrap();
+    q.plan.params.resolution = 0.05;
+    assert!(q.control.waypoint_tolerance >= q.plan.params.resolution);
+    q.mode = DriveMode::PlanWhileDrive;
+    q.model = Model::Kinematic;
+    let r = run_query(&world, &q).unwrap();
+    assert_eq!(r.drive.outcome, Outcome::Reached);
+    // About 60 cells of path, one plan a leg (it was 671 997 legs, to the
+    // cap, and the robot stuck 2 m short).
+    assert!(r.plans < 100, "{} plans", r.plans);
+    assert_within_limits(&world, &r);
+}
