@@ -275,16 +275,30 @@ impl Pilot {
     /// The cell the plan goes to after `next` (the last decision), when the
     /// pilot has a plan beyond one move.
     pub fn lookahead(&self) -> Option<Cell> {
-        let next = self.chosen?;
-        if next == self.goal {
-            return None;
-        }
+        self.plan_after(1).first().copied()
+    }
+
+    /// Up to `limit` cells the plan goes through after `next` (the last
+    /// decision), nearest first; empty when the pilot plans no further
+    /// (the online A*) or `next` is the goal.
+    pub fn plan_after(&self, limit: usize) -> Vec<Cell> {
+        let Some(next) = self.chosen.filter(|&c| c != self.goal) else {
+            return Vec::new();
+        };
+        // A stored plan has its next cell last.
+        let stored = |path: &[Cell]| -> Vec<Cell> {
+            path.iter().rev().skip(1).take(limit).copied().collect()
+        };
         match &self.inner {
-            Inner::Offline { path, .. } => path.len().checked_sub(2).map(|i| path[i]),
-            Inner::Online { .. } => None,
+            Inner::Offline { path, .. } => stored(path),
+            Inner::Online { .. } => Vec::new(),
             Inner::Sensing { planner, .. } => match planner.as_ref() {
-                Replanning::DStar(d) => d.next_from(next),
-                Replanning::AStar { path, .. } => path.len().checked_sub(2).map(|i| path[i]),
+                Replanning::DStar(d) => {
+                    std::iter::successors(d.next_from(next), |&c| d.next_from(c))
+                        .take(limit)
+                        .collect()
+                }
+                Replanning::AStar { path, .. } => stored(path),
             },
         }
     }

@@ -430,13 +430,20 @@ pub fn plan_while_drive<B: Body + ?Sized>(
                 (target, next)
             }
         };
+        // The leg ends in `next` (its centre is the waypoint); the target
+        // the robot steers for may lie further along the plan.
+        let leg_end = if target.is_final {
+            target.point
+        } else {
+            lp.grid().center_of(next)
+        };
         let from = *drive.waypoints.last().unwrap_or(&start);
         let previous = drive
             .waypoints
             .len()
             .checked_sub(2)
             .map(|i| drive.waypoints[i]);
-        drive.waypoints.push(target.point);
+        drive.waypoints.push(leg_end);
         let waypoint = drive.waypoints.len() - 1;
         lp.controller.new_target();
         // "Passed" is judged along the leg from where the robot is now: the
@@ -449,7 +456,7 @@ pub fn plan_while_drive<B: Body + ?Sized>(
             // on a grid finer than twice the waypoint tolerance the next
             // cell's centre is within the tolerance from the start.
             if !target.is_final
-                && leg_done(leg_start, target.point, at, p.waypoint_tolerance)
+                && leg_done(leg_start, leg_end, at, p.waypoint_tolerance)
                 && lp.cell() != Some(here)
             {
                 break;
@@ -457,7 +464,7 @@ pub fn plan_while_drive<B: Body + ?Sized>(
             if !target.is_final && lp.t > budget {
                 break;
             }
-            let mut cross = segment_distance(at, from, target.point);
+            let mut cross = segment_distance(at, from, leg_end);
             if let Some(prev) = previous {
                 cross = cross.min(segment_distance(at, prev, from));
             }
@@ -482,9 +489,14 @@ pub fn plan_while_drive<B: Body + ?Sized>(
 }
 
 /// The target of a plan-while-drive leg from `here` to `next`: the goal
-/// point for the goal cell, else `next`'s centre, passed at the speed its
-/// turn allows (when the pilot knows the cell after it) and never faster
-/// than the robot can stop within what it sensed from `here`.
+/// point (final when `next` is the goal cell) when the plan's straight run
+/// through `next` ends there, else the centre of the run's last cell (the
+/// plan's next corner), passed at the
+/// speed its turn allows (when the pilot knows the cell after it) and never
+/// faster than the robot can stop within what it sensed from `here`. The
+/// robot steers for the corner and the leg still ends in `next`, where the
+/// pilot decides again: it does not slow for every cell of a straight run.
+/// A sensing pilot's run stops at the edge of what it sensed.
 fn leg_target(
     grid: &OccupancyGrid,
     pilot: &Pilot,
@@ -494,16 +506,46 @@ fn leg_target(
     config: &DriveConfig,
 ) -> Target {
     let p = &config.control;
+    let step = |a: Cell, b: Cell| {
+        (
+            i64::from(b.ix) - i64::from(a.ix),
+            i64::from(b.iy) - i64::from(a.iy),
+        )
+    };
+    let origin = grid.center_of(here);
+    let sensed = pilot.sensed_ahead().map(|r| r * grid.resolution());
+    let within = |c: Cell| sensed.is_none_or(|r| origin.distance(grid.center_of(c)) <= r + 1e-9);
+    // The straight run: the plan's cells after `next` in the same direction.
+    let ahead = pilot.plan_after(RUN_CELLS);
+    let direction = step(here, next);
+    let (mut last, mut before) = (next, here);
+    let mut after = None;
+    for &c in &ahead {
+        if step(last, c) == direction && within(c) && last != pilot.goal() {
+            (before, last) = (last, c);
+        } else {
+            after = Some(c);
+            break;
+        }
+    }
     if next == pilot.goal() {
         return Target::final_point(goal);
     }
-    let centre = grid.center_of(next);
-    let mut end_speed = pilot.lookahead().map_or(p.corner_speed, |after| {
-        let angle = turn_angle(grid.center_of(here), centre, grid.center_of(after));
+    if last == pilot.goal() {
+        // The run ends on the goal: steer for the goal point, ready to stop
+        // there, and still decide again in `next`.
+        return Target {
+            is_final: false,
+            ..Target::final_point(goal)
+        };
+    }
+    let centre = grid.center_of(last);
+    let mut end_speed = after.map_or(p.corner_speed, |after| {
+        let angle = turn_angle(grid.center_of(before), centre, grid.center_of(after));
         p.corner_speed_for(angle, &config.limits)
     });
-    if let Some(range) = pilot.sensed_ahead() {
-        let known = range * grid.resolution() - grid.center_of(here).distance(centre);
+    if let Some(range) = sensed {
+        let known = range - origin.distance(centre);
         end_speed = end_speed.min(braking_speed(
             known.max(0.0),
             0.0,
@@ -518,6 +560,9 @@ fn leg_target(
         is_final: false,
     }
 }
+
+/// The most cells a plan-while-drive leg looks ahead along the plan.
+const RUN_CELLS: usize = 64;
 
 /// Updates `seen` (occupied or free cells, uninflated) with what `body`
 /// senses from where it is: every cell within `range` cell sides of `here`

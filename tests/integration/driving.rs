@@ -277,3 +277,27 @@ fn plan_while_drive_on_a_grid_finer_than_the_waypoint_tolerance_moves_on() {
     assert!(r.plans < 100, "{} plans", r.plans);
     assert_within_limits(&world, &r);
 }
+
+#[test]
+fn plan_while_drive_follows_the_offline_plan_about_as_fast_as_plan_then_drive() {
+    // The robot decides cell by cell but steers for the plan's next corner.
+    // It used to aim at every cell centre: 43.4 s over the three fine cases
+    // against 32.4 s planning first (fine-C 17.3 s against 11.2 s); now
+    // 37.0 s (fine-B, whose plan weaves between margins, is the slowest).
+    let world = World::ds1();
+    let (mut then, mut meanwhile) = (0.0, 0.0);
+    for case in ["fine-A", "fine-B", "fine-C"] {
+        let time = |mode| {
+            let r = run(&world, case, None, mode, Noise::NONE);
+            assert_eq!(r.drive.outcome, Outcome::Reached, "{case} {mode:?}");
+            assert_within_limits(&world, &r);
+            r.drive.time_to_goal.unwrap()
+        };
+        then += time(DriveMode::PlanThenDrive);
+        meanwhile += time(DriveMode::PlanWhileDrive);
+    }
+    assert!(
+        meanwhile <= 1.2 * then,
+        "plan-while-drive {meanwhile:.1} s in all against {then:.1} s"
+    );
+}
