@@ -272,12 +272,6 @@ impl Pilot {
         decision
     }
 
-    /// The cell the plan goes to after `next` (the last decision), when the
-    /// pilot has a plan beyond one move.
-    pub fn lookahead(&self) -> Option<Cell> {
-        self.plan_after(1).first().copied()
-    }
-
     /// Up to `limit` cells the plan goes through after `next` (the last
     /// decision), nearest first; empty when the pilot plans no further
     /// (the online A*) or `next` is the goal.
