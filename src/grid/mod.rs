@@ -270,10 +270,11 @@ impl OccupancyGrid {
         let res = self.resolution;
         raster::inflate(self, params.inflation / res, params.inflation_shape);
         if params.inflate_bounds {
+            let band = self.bounds_band(params);
             for iy in 0..self.height {
                 for ix in 0..self.width {
                     let c = Cell::new(ix, iy);
-                    if self.near_bounds(c, params) && self.state(c) == CellState::Free {
+                    if self.near_bounds(c, band) && self.state(c) == CellState::Free {
                         self.set(c, CellState::Inflated);
                     }
                 }
@@ -281,19 +282,24 @@ impl OccupancyGrid {
         }
     }
 
-    /// Whether `c` lies within `params`' inflation radius of a wall: a wall
-    /// cell just outside is (k + 1) cells from the centre of the k-th cell
-    /// in, so both shapes inflate the same bands.
-    fn near_bounds(&self, c: Cell, params: &GridParams) -> bool {
-        let k = snap(params.inflation / self.resolution).floor() as u32;
-        c.ix < k || c.iy < k || c.ix + k >= self.width || c.iy + k >= self.height
+    /// How many cells in from the bounds `params`' inflation reaches: a
+    /// wall cell just outside is (k + 1) cells from the centre of the k-th
+    /// cell in, so both shapes inflate the same bands.
+    fn bounds_band(&self, params: &GridParams) -> u32 {
+        snap(params.inflation / self.resolution).floor() as u32
+    }
+
+    /// Whether `c` lies in the `band` cells next to the bounds.
+    fn near_bounds(&self, c: Cell, band: u32) -> bool {
+        c.ix < band || c.iy < band || c.ix + band >= self.width || c.iy + band >= self.height
     }
 
     /// Keeps `self` equal to `observed.with_obstacles(<observed's occupied
     /// cells>, params)` after the cells `changed` of `observed` changed:
     /// only the cells within the inflation radius of a changed cell are
-    /// redone, O(changed · kernel²), whatever the grid's size. `observed`
-    /// holds free and occupied cells and has `self`'s size.
+    /// redone, each once, O(changed · K²) for a kernel of K cells, whatever
+    /// the grid's size. `observed` holds free and occupied cells and has
+    /// `self`'s size.
     pub fn reinflate_around(
         &mut self,
         observed: &OccupancyGrid,
@@ -302,20 +308,25 @@ impl OccupancyGrid {
     ) {
         let half = raster::kernel(params.inflation / self.resolution, params.inflation_shape);
         let (w, h) = (self.width, self.height);
-        for &c in changed {
-            for q in kernel_cells(c, &half, w, h) {
-                let state = if observed.state(q) == CellState::Occupied {
-                    CellState::Occupied
-                } else if (params.inflate_bounds && self.near_bounds(q, params))
-                    || kernel_cells(q, &half, w, h)
-                        .any(|o| observed.state(o) == CellState::Occupied)
-                {
-                    CellState::Inflated
-                } else {
-                    CellState::Free
-                };
-                self.set(q, state);
-            }
+        let band = self.bounds_band(params);
+        // Changed cells near each other share most of their kernels.
+        let mut affected: Vec<Cell> = changed
+            .iter()
+            .flat_map(|&c| kernel_cells(c, &half, w, h))
+            .collect();
+        affected.sort_unstable_by_key(|c| (c.iy, c.ix));
+        affected.dedup();
+        for q in affected {
+            let state = if observed.state(q) == CellState::Occupied {
+                CellState::Occupied
+            } else if (params.inflate_bounds && self.near_bounds(q, band))
+                || kernel_cells(q, &half, w, h).any(|o| observed.state(o) == CellState::Occupied)
+            {
+                CellState::Inflated
+            } else {
+                CellState::Free
+            };
+            self.set(q, state);
         }
     }
 

@@ -13,9 +13,10 @@
 //! octile, Chebyshev or zero heuristic, an `f64` (8 bytes) otherwise.
 //! A query records the cells it touched (4 bytes a cell at most) and the
 //! next one resets only those, so a query's work is O(touched), not
-//! O(grid). All 8 neighbours are tested, and masked by the legal moves,
-//! without branching on either, and a successor that ties the current f, which the open list
-//! would hand back next anyway, is expanded without the queue.
+//! O(grid). All 8 neighbours are tested and masked by the legal moves
+//! without branching on either, and a successor that ties the current f,
+//! which the open list would hand back next anyway, is expanded without
+//! the queue.
 //!
 //! Under a consistent heuristic (every admissible one here) the popped f
 //! never decreases and the open list is a bucket queue, last in, first out

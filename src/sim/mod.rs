@@ -491,12 +491,12 @@ pub fn plan_while_drive<B: Body + ?Sized>(
 /// The target of a plan-while-drive leg from `here` to `next`: the goal
 /// point (final when `next` is the goal cell) when the plan's straight run
 /// through `next` ends there, else the centre of the run's last cell (the
-/// plan's next corner), passed at the
-/// speed its turn allows (when the pilot knows the cell after it) and never
-/// faster than the robot can stop within what it sensed from `here`. The
-/// robot steers for the corner and the leg still ends in `next`, where the
-/// pilot decides again: it does not slow for every cell of a straight run.
-/// A sensing pilot's run stops at the edge of what it sensed.
+/// plan's next corner), passed at the speed its turn allows (when the
+/// pilot knows the cell after it) and never faster than the robot can stop
+/// within what it sensed from `here`. The robot steers for the corner and
+/// the leg still ends in `next`, where the pilot decides again: it does not
+/// slow for every cell of a straight run. A sensing pilot's run stops at
+/// the edge of what it sensed.
 fn leg_target(
     grid: &OccupancyGrid,
     pilot: &Pilot,
@@ -506,6 +506,9 @@ fn leg_target(
     config: &DriveConfig,
 ) -> Target {
     let p = &config.control;
+    if next == pilot.goal() {
+        return Target::final_point(goal);
+    }
     let step = |a: Cell, b: Cell| {
         (
             i64::from(b.ix) - i64::from(a.ix),
@@ -527,9 +530,6 @@ fn leg_target(
             after = Some(c);
             break;
         }
-    }
-    if next == pilot.goal() {
-        return Target::final_point(goal);
     }
     if last == pilot.goal() {
         // The run ends on the goal: steer for the goal point, ready to stop
