@@ -9,7 +9,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::fs::OpenOptions;
-use std::io::{Seek, SeekFrom};
+use std::io::{Seek, SeekFrom, Write as _};
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -312,6 +312,21 @@ fn complete_rows(path: &Path, (i, n): (u64, u64)) -> Result<(u64, u64)> {
     Ok((k, end as u64))
 }
 
+/// The header line of `runs.csv`, written when the folder is made, so a
+/// shard with no runs still has a CSV with its columns.
+fn runs_header() -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Serializing a row writes the header first; keep that line only.
+    w.serialize(SweepRow::default())
+        .expect("a row serializes to memory");
+    let bytes = w.into_inner().expect("an in-memory writer flushes");
+    let end = bytes
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(bytes.len(), |i| i + 1);
+    bytes[..end].to_vec()
+}
+
 impl SweepFolder {
     /// Starts `dir` for `manifest`: a new folder (or, with `force`, one
     /// emptied of another sweep's files), or the same sweep's folder to
@@ -339,10 +354,13 @@ impl SweepFolder {
                     .map_err(io(&runs))?;
                 file.set_len(end).map_err(io(&runs))?;
                 file.seek(SeekFrom::End(0)).map_err(io(&runs))?;
+                if end == 0 {
+                    file.write_all(&runs_header()).map_err(io(&runs))?;
+                }
                 let _ = std::fs::remove_file(dir.join("aggregate.csv"));
                 let _ = std::fs::remove_file(dir.join("sweep.html"));
                 let writer = csv::WriterBuilder::new()
-                    .has_headers(done == 0 && end == 0)
+                    .has_headers(false)
                     .from_writer(file);
                 return Ok(SweepFolder {
                     dir: dir.to_path_buf(),
@@ -381,10 +399,13 @@ impl SweepFolder {
         }
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         write_atomic(&dir.join("sweep.toml"), manifest.text()?.as_bytes())?;
-        let file = std::fs::File::create(&runs).map_err(io(&runs))?;
+        let mut file = std::fs::File::create(&runs).map_err(io(&runs))?;
+        file.write_all(&runs_header()).map_err(io(&runs))?;
         Ok(SweepFolder {
             dir: dir.to_path_buf(),
-            writer: csv::Writer::from_writer(file),
+            writer: csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(file),
             done: 0,
         })
     }

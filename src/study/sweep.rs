@@ -599,13 +599,39 @@ pub struct SweepFile {
 }
 
 /// Seeds as written: a range `"A..B"` or a list.
-#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(untagged)]
 pub enum Seeds {
     /// `"A..B"`, both ends included.
     Range(String),
     /// The seeds themselves.
     List(Vec<u64>),
+}
+
+impl<'de> serde::Deserialize<'de> for Seeds {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Seeds, D::Error> {
+        struct Visit;
+        impl<'de> serde::de::Visitor<'de> for Visit {
+            type Value = Seeds;
+            fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+                f.write_str("a range \"A..B\" or a list of seeds such as [1, 2, 3]")
+            }
+            fn visit_str<E: serde::de::Error>(self, s: &str) -> std::result::Result<Seeds, E> {
+                Ok(Seeds::Range(s.to_string()))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> std::result::Result<Seeds, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = seq.next_element::<u64>()? {
+                    v.push(x);
+                }
+                Ok(Seeds::List(v))
+            }
+        }
+        d.deserialize_any(Visit)
+    }
 }
 
 impl Seeds {

@@ -143,9 +143,14 @@ impl Default for ControlParams {
     }
 }
 
+/// The largest controller gain accepted, 1/s or 1/s²: beyond it the command
+/// is saturated at every step, whatever the error.
+pub const MAX_GAIN: f64 = 1000.0;
+
 impl ControlParams {
     /// Checks every field: gains, limits and tolerances finite and ≥ 0, the
-    /// period and tolerances > 0.
+    /// proportional gains > 0, every gain ≤ [`MAX_GAIN`], the period and
+    /// tolerances > 0.
     ///
     /// # Errors
     /// [`Error::Argument`] naming the field, its value and what was expected.
@@ -177,12 +182,26 @@ impl ControlParams {
                 ));
             }
         }
-        if self.kp_v == 0.0 {
-            return Err(Error::argument(
-                "control kp_v",
-                "0",
-                "a number > 0 (with kp_v = 0 the robot never moves)",
-            ));
+        for (name, v, zero) in [
+            ("kp_v", self.kp_v, "the robot never moves"),
+            ("kp_omega", self.kp_omega, "the robot never turns"),
+        ] {
+            if v == 0.0 {
+                return Err(Error::argument(
+                    format!("control {name}"),
+                    "0",
+                    format!("a number > 0 (with {name} = 0 {zero})"),
+                ));
+            }
+        }
+        for (name, v, _) in &fields[..4] {
+            if *v > MAX_GAIN {
+                return Err(Error::argument(
+                    format!("control {name}"),
+                    v,
+                    format!("at most {MAX_GAIN} (a gain that large only saturates the command)"),
+                ));
+            }
         }
         Ok(())
     }

@@ -144,6 +144,12 @@ fn three_shards_merged_are_the_unsharded_sweep() {
     other.extend(&SMALL[..4]);
     other.push("--no-timing");
     ok(&other, &dir);
+    // A shard with no runs still writes the columns, and merges.
+    let mut args = vec!["sweep", "--out", "empty9", "--shard", "9/9"];
+    args.extend(SMALL);
+    ok(&args, &dir);
+    let header = std::fs::read_to_string(dir.join("empty9/runs.csv")).unwrap();
+    assert!(header.starts_with("run,world,case,") && header.lines().count() == 1);
     let o = gridnav(&["merge", "m4", "part1", "part2", "other"], &dir);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("same sweep"));
@@ -217,6 +223,10 @@ fn bad_specs_are_refused_naming_what_is_wrong() {
         ("seeds = \"9..3\"\n", "seeds"),
         ("cases = [\"fine-Z\"]\n", "fine-Z"),
         ("physics_noise = [\"loud\"]\n", "loud"),
+        ("seeds = 7\n", "a range \"A..B\" or a list of seeds"),
+        ("seeds = []\n", "seeds"),
+        ("kp_omega = [0.0]\n", "kp_omega"),
+        ("kp_v = [1e6]\n", "at most 1000"),
     ] {
         std::fs::write(dir.join("spec.toml"), spec).unwrap();
         let o = gridnav(&["sweep", "--spec", "spec.toml", "--out", "x"], &dir);
