@@ -1,0 +1,7 @@
+//! Bad inputs: plot.
+
+use super::Bad;
+
+pub fn rows() -> Vec<Bad> {
+    vec![]
+}

@@ -1,0 +1,7 @@
+//! Bad inputs: worlds.
+
+use super::Bad;
+
+pub fn rows() -> Vec<Bad> {
+    vec![]
+}
