@@ -83,20 +83,57 @@ pub enum Error {
 
     /// A grid would have more cells than the cap allows.
     #[error(
-        "a grid of {width} x {height} cells at resolution {resolution} m has {cells} cells, more than the cap of {cap} (raise `max_cells` or coarsen the resolution)"
+        "a grid of {} x {} cells at resolution {} m has {} cells, more than the cap of {}; {}",
+        count(*width), count(*height), shown(*resolution), count(*cells), count(*cap as f64),
+        advice
     )]
     GridTooLarge {
         /// Columns.
-        width: u64,
+        width: f64,
         /// Rows.
-        height: u64,
+        height: f64,
         /// Cell size in metres.
         resolution: f64,
         /// `width * height`.
-        cells: u64,
+        cells: f64,
         /// The cap in force.
         cap: u64,
+        /// What to do about it.
+        advice: String,
     },
+}
+
+/// A value as a message shows it: a number printed in full (1e300 as 301
+/// digits) is shown in scientific notation, anything else as displayed.
+pub fn value_text(value: impl std::fmt::Display) -> String {
+    let text = value.to_string();
+    if text.len() > 24
+        && let Ok(v) = text.parse::<f64>()
+    {
+        return shown(v);
+    }
+    text
+}
+
+/// A count as a message shows it: exact below 10^15, else in scientific
+/// notation (never 20 digits of a saturated integer).
+pub fn count(v: f64) -> String {
+    if v.is_finite() && v.abs() < 1e15 {
+        format!("{}", v.round())
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// A number as a message shows it: as written for everyday magnitudes,
+/// in scientific notation beyond them (never 300 digits).
+pub fn shown(v: f64) -> String {
+    let a = v.abs();
+    if v.is_finite() && a != 0.0 && !(1e-6..1e12).contains(&a) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
 }
 
 /// `Result` with gridnav's [`Error`].
@@ -111,7 +148,7 @@ impl Error {
     ) -> Self {
         Error::Argument {
             name: name.into(),
-            value: value.to_string(),
+            value: value_text(value),
             expected: expected.into(),
         }
     }

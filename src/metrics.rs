@@ -1,7 +1,7 @@
 //! Pure functions of a drive: what happened, in numbers.
 
 use crate::sim::Drive;
-use crate::world::Point2;
+use crate::world::{NOISE_PERIOD, Point2};
 
 /// What a drive measured.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -10,7 +10,8 @@ pub struct DriveMetrics {
     pub time_to_goal: Option<f64>,
     /// Time driven, s.
     pub duration: f64,
-    /// Length driven, m (the sum of the moves between samples).
+    /// Length driven, m: the sum of the moves between samples 0.1 s apart
+    /// (every sample at the 0.1 s period; see [`crate::world::NOISE_PERIOD`]).
     pub path_length: f64,
     /// Distance from the last pose to the goal point, m.
     pub final_distance: f64,
@@ -43,7 +44,12 @@ pub fn drive_metrics(drive: &Drive, goal: Point2, period: f64) -> DriveMetrics {
         time_to_goal: drive.time_to_goal,
         duration: s.last().map_or(0.0, |x| x.t),
         path_length: 0.0,
-        final_distance: s.last().map_or(f64::NAN, |x| x.pose.point().distance(goal)),
+        // A drive that never moved stands at its start.
+        final_distance: s
+            .last()
+            .map(|x| x.pose.point())
+            .or(drive.waypoints.first().copied())
+            .map_or(0.0, |p| p.distance(goal)),
         cross_track_rms: 0.0,
         cross_track_max: 0.0,
         max_dv_dt: 0.0,
@@ -55,10 +61,18 @@ pub fn drive_metrics(drive: &Drive, goal: Point2, period: f64) -> DriveMetrics {
     };
     let mut sq = 0.0;
     let (mut v0, mut w0) = (0.0, 0.0);
+    // The length is measured between samples NOISE_PERIOD apart (every
+    // sample at the 0.1 s period), so that the pose noise's random walk,
+    // given per 0.1 s, adds the same length whatever the period.
+    let stride = ((NOISE_PERIOD / period).round() as usize).max(1);
+    let mut last = 0;
     for (i, x) in s.iter().enumerate() {
+        if i > 0 && (i % stride == 0 || i + 1 == s.len()) {
+            m.path_length += s[last].pose.point().distance(x.pose.point());
+            last = i;
+        }
         if i > 0 {
             let p = &s[i - 1];
-            m.path_length += p.pose.point().distance(x.pose.point());
             if !(p.contact || x.contact) {
                 m.max_dv_dt = m
                     .max_dv_dt

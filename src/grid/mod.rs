@@ -39,8 +39,34 @@ pub const MOVES: [(i32, i32); 8] = [
     (-1, -1),
 ];
 
-/// The largest grid gridnav builds whatever `max_cells` says (2^31 cells).
-pub const HARD_MAX_CELLS: u64 = 1 << 31;
+/// The memory a grid and its search buffers may take: 8 GiB.
+pub const MEMORY_CAP: u64 = 8 << 30;
+
+/// What one cell costs at most, bytes, over the grids a run keeps (the
+/// truth, the planning grid, what the robot has observed) and the largest
+/// planner's per-cell buffers (D* Lite's g, rhs and queue slot; A*'s g,
+/// parent, meta and touched marks) and the inflation's prefix sums.
+pub const BYTES_PER_CELL: u64 = 48;
+
+/// The largest grid gridnav builds whatever `max_cells` says: what
+/// [`MEMORY_CAP`] holds at [`BYTES_PER_CELL`] (about 179 million cells),
+/// checked before anything is allocated.
+pub const HARD_MAX_CELLS: u64 = MEMORY_CAP / BYTES_PER_CELL;
+
+/// What to do about a grid over `cap`: coarsen, or raise `max_cells` up to
+/// the memory cap.
+fn grid_advice(cap: u64) -> String {
+    let gib = MEMORY_CAP >> 30;
+    if cap >= HARD_MAX_CELLS {
+        format!(
+            "that is the most gridnav's memory cap allows ({gib} GiB at {BYTES_PER_CELL} bytes a cell for the grids and the search buffers): coarsen the resolution"
+        )
+    } else {
+        format!(
+            "coarsen the resolution, or raise the grid's `max_cells` (up to {HARD_MAX_CELLS}: {gib} GiB at {BYTES_PER_CELL} bytes a cell)"
+        )
+    }
+}
 
 /// A grid cell by its indices. Only the grid converts cells to points.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -144,8 +170,9 @@ impl OccupancyGrid {
                 width: width.into(),
                 height: height.into(),
                 resolution,
-                cells,
+                cells: cells as f64,
                 cap: max_cells,
+                advice: grid_advice(max_cells),
             });
         }
         Ok(OccupancyGrid {
@@ -199,8 +226,7 @@ impl OccupancyGrid {
     /// Inflates the occupied cells (and the bounds, when `params` says so)
     /// by `params`' radius and shape.
     fn inflate(&mut self, params: &GridParams) {
-        let res = self.resolution;
-        raster::inflate(self, params.inflation / res, params.inflation_shape);
+        raster::inflate(self, self.radius_cells(params), params.inflation_shape);
         if params.inflate_bounds {
             let band = self.bounds_band(params);
             for iy in 0..self.height {
@@ -218,7 +244,15 @@ impl OccupancyGrid {
     /// wall cell just outside is (k + 1) cells from the centre of the k-th
     /// cell in, so both shapes inflate the same bands.
     fn bounds_band(&self, params: &GridParams) -> u32 {
-        snap(params.inflation / self.resolution).floor() as u32
+        snap(self.radius_cells(params)).floor() as u32
+    }
+
+    /// `params`' inflation radius in cell sides, clamped to the grid's
+    /// diagonal: no two cells are farther apart, so the clamp is exact and
+    /// a radius of 1e308 m inflates what the diagonal does.
+    fn radius_cells(&self, params: &GridParams) -> f64 {
+        let diagonal = f64::from(self.width).hypot(f64::from(self.height)) + 1.0;
+        (params.inflation / self.resolution).min(diagonal)
     }
 
     /// Whether `c` lies in the `band` cells next to the bounds.
@@ -238,7 +272,7 @@ impl OccupancyGrid {
         changed: &[Cell],
         params: &GridParams,
     ) {
-        let half = raster::kernel(params.inflation / self.resolution, params.inflation_shape);
+        let half = raster::kernel(self.radius_cells(params), params.inflation_shape);
         let (w, h) = (self.width, self.height);
         let band = self.bounds_band(params);
         // Changed cells near each other share most of their kernels.
@@ -290,22 +324,47 @@ impl OccupancyGrid {
         params.validate()?;
         let res = params.resolution;
         let b = *bounds;
+        let side = b.width().min(b.height());
+        if res > side / 2.0 {
+            return Err(Error::argument(
+                "resolution",
+                crate::error::shown(res),
+                format!(
+                    "a cell size of at most half the world's smaller side ({} m), so that the grid has at least 2 x 2 cells",
+                    side / 2.0
+                ),
+            ));
+        }
         let w = snap(b.width() / res).ceil().max(1.0);
         let h = snap(b.height() / res).ceil().max(1.0);
-        if w * h > params.max_cells as f64 {
+        let cap = params.max_cells.min(HARD_MAX_CELLS);
+        if w * h > cap as f64 {
             return Err(Error::GridTooLarge {
-                width: w as u64,
-                height: h as u64,
+                width: w,
+                height: h,
                 resolution: res,
-                cells: (w * h) as u64,
-                cap: params.max_cells,
+                cells: w * h,
+                cap,
+                advice: grid_advice(cap),
             });
         }
-        let mut grid = OccupancyGrid::new(b.min, res, w as u32, h as u32, params.max_cells)?;
+        let mut grid = OccupancyGrid::new(b.min, res, w as u32, h as u32, cap)?;
         for shape in shapes {
             raster::fill_shape(&mut grid, shape);
         }
         grid.inflate(params);
+        if params.inflation > 0.0 && grid.count(CellState::Free) == 0 {
+            return Err(Error::argument(
+                "inflation",
+                crate::error::shown(params.inflation),
+                format!(
+                    "a radius that leaves some cell free: at {} m it covers every free cell of the {} x {} grid",
+                    crate::error::shown(params.inflation),
+                    grid.width,
+                    grid.height
+                ),
+            ));
+        }
         Ok(grid)
     }
 

@@ -126,26 +126,22 @@ pub fn parse_movingai_map(text: &str, file: &str) -> Result<MovingAiMap> {
             }
             return Err(err(n, format!("more than the header's {h} rows")));
         }
-        if line.len() != w as usize {
+        // Characters, not bytes: a non-ASCII character is named whole.
+        let chars = line.chars().count();
+        if chars != w as usize {
             return Err(err(
                 n,
-                format!(
-                    "row {rows} has {} characters, expected the header's width {w}",
-                    line.chars().count()
-                ),
+                format!("row {rows} has {chars} characters, expected the header's width {w}"),
             ));
         }
-        for (x, ch) in line.bytes().enumerate() {
+        for (x, ch) in line.chars().enumerate() {
             let state = match ch {
-                b'.' | b'G' | b'S' => CellState::Free,
-                b'@' | b'O' | b'T' | b'W' => CellState::Occupied,
+                '.' | 'G' | 'S' => CellState::Free,
+                '@' | 'O' | 'T' | 'W' => CellState::Occupied,
                 _ => {
                     return Err(err(
                         n,
-                        format!(
-                            "column {x} is {:?}, expected one of . G S @ O T W",
-                            char::from(ch)
-                        ),
+                        format!("column {x} is {ch:?}, expected one of . G S @ O T W"),
                     ));
                 }
             };

@@ -12,17 +12,16 @@ use crate::world::Shape;
 
 /// Marks the cells `shape` overlaps as occupied.
 pub(super) fn fill_shape(grid: &mut OccupancyGrid, shape: &Shape) {
-    if let Shape::Point { at } = *shape {
-        if let Some(c) = grid.cell_of(at) {
-            grid.set(c, CellState::Occupied);
-        }
-        return;
-    }
-    let mut cells = Vec::new();
-    shape_cells(grid, shape, |c| cells.push(c));
-    for c in cells {
+    for c in footprint(grid, shape) {
         grid.set(c, CellState::Occupied);
     }
+}
+
+/// The cells [`fill_shape`] marks for `shape`.
+pub(super) fn footprint(grid: &OccupancyGrid, shape: &Shape) -> Vec<Cell> {
+    let mut cells = Vec::new();
+    shape_cells(grid, shape, |c| cells.push(c));
+    cells
 }
 
 /// Calls `f` with every cell of `grid` that `shape` occupies.
@@ -120,42 +119,62 @@ pub(super) fn kernel(radius_cells: f64, shape: InflationShape) -> Vec<usize> {
         .collect()
 }
 
-/// Inflates occupied cells by `radius_cells` (the radius in cell sides).
+/// Inflates occupied cells by `radius_cells` (the radius in cell sides),
+/// in O(cells) whatever the radius: a cell is inflated when some occupied
+/// cell lies `dy` rows away within the kernel's half-width of row `dy`.
+/// The half-widths do not grow with `dy`, so in each column only the
+/// nearest occupied cell (in rows) counts; a column pass finds it for every
+/// cell, and a row pass paints each column's reach as an interval.
 pub(super) fn inflate(grid: &mut OccupancyGrid, radius_cells: f64, shape: InflationShape) {
     let half = kernel(radius_cells, shape);
     if half.is_empty() {
         return;
     }
     let (w, h) = (grid.width as usize, grid.height as usize);
-    // prefix[y][x]: occupied cells in row y left of x.
-    let mut prefix = vec![0u32; (w + 1) * h];
+    let k = half.len() - 1;
+    let far = (k + 1) as u32;
+    // near[y * w + x]: rows from (x, y) to the nearest occupied cell of
+    // column x, capped at k + 1 (out of reach).
+    let mut near = vec![far; w * h];
     for y in 0..h {
-        let row = &grid.cells[y * w..(y + 1) * w];
-        let p = &mut prefix[y * (w + 1)..(y + 1) * (w + 1)];
         for x in 0..w {
-            p[x + 1] = p[x] + u32::from(row[x] == CellState::Occupied);
+            let i = y * w + x;
+            near[i] = if grid.cells[i] == CellState::Occupied {
+                0
+            } else if y > 0 {
+                (near[i - w] + 1).min(far)
+            } else {
+                far
+            };
         }
     }
+    for y in (0..h.saturating_sub(1)).rev() {
+        for x in 0..w {
+            let i = y * w + x;
+            near[i] = near[i].min(near[i + w] + 1);
+        }
+    }
+    // Per row: +1 where a column's reach starts, -1 past its end.
+    let mut marks = vec![0i32; w + 1];
     for y in 0..h {
-        if prefix[y * (w + 1) + w] == 0 {
+        let row_near = &near[y * w..(y + 1) * w];
+        if row_near.iter().all(|&d| d == far) {
             continue;
         }
-        let p = &prefix[y * (w + 1)..(y + 1) * (w + 1)];
-        for (dy, &hw) in half.iter().enumerate() {
-            let (yi, di) = (y as i64, dy as i64);
-            let targets: &[i64] = if dy == 0 { &[yi] } else { &[yi - di, yi + di] };
-            for &ty in targets {
-                if ty < 0 || ty >= h as i64 {
-                    continue;
-                }
-                let row = &mut grid.cells[ty as usize * w..(ty as usize + 1) * w];
-                for (x, state) in row.iter_mut().enumerate() {
-                    let lo = x.saturating_sub(hw);
-                    let hi = (x + hw + 1).min(w);
-                    if *state == CellState::Free && p[hi] > p[lo] {
-                        *state = CellState::Inflated;
-                    }
-                }
+        marks.fill(0);
+        for (x, &d) in row_near.iter().enumerate() {
+            if d < far {
+                let reach = half[d as usize];
+                marks[x.saturating_sub(reach)] += 1;
+                marks[(x + reach + 1).min(w)] -= 1;
+            }
+        }
+        let row = &mut grid.cells[y * w..(y + 1) * w];
+        let mut covered = 0;
+        for (x, state) in row.iter_mut().enumerate() {
+            covered += marks[x];
+            if covered > 0 && *state == CellState::Free {
+                *state = CellState::Inflated;
             }
         }
     }

@@ -1,21 +1,39 @@
 //! The true grid as a run's clock advances: fixed for a world without
-//! events, re-rasterized from the world's [`Scene`] when an obstacle
-//! appears, vanishes or moves. Runs move the robot one cell a step at a
-//! nominal speed, so a step of length `l` metres takes `l / speed` seconds
-//! and timed events line up with seconds.
+//! events, updated from the world's [`Scene`] when an obstacle appears,
+//! vanishes or moves. Runs move the robot one cell a step at a nominal
+//! speed, so a step of length `l` metres takes `l / speed` seconds and
+//! timed events line up with seconds.
+//!
+//! An update touches only the cells of the obstacles that changed (where
+//! each was and where it is now) and the inflation around the cells whose
+//! occupancy flipped, whatever the grid's size: each cell counts the
+//! obstacles covering it, so overlapping obstacles stay right.
 
-use super::{Cell, GridParams, OccupancyGrid};
+use super::{Cell, CellState, GridParams, OccupancyGrid, raster};
 use crate::error::Result;
-use crate::world::{Scene, World};
+use crate::world::{Scene, Shape, World};
+
+/// What a changing grid keeps beside the grid itself.
+#[derive(Debug, Clone)]
+struct Dynamic {
+    params: GridParams,
+    scene: Scene,
+    /// Each obstacle's shape as last rasterized (`None`: absent).
+    shapes: Vec<Option<Shape>>,
+    /// Per cell, how many present obstacles cover it.
+    coverage: Vec<u32>,
+    /// The occupied cells alone, without inflation.
+    occupied: OccupancyGrid,
+}
 
 /// The true grid at the current time.
 #[derive(Debug, Clone)]
-pub struct Truth<'w> {
-    dynamic: Option<(&'w World, GridParams, Scene)>,
+pub struct Truth {
+    dynamic: Option<Box<Dynamic>>,
     grid: OccupancyGrid,
 }
 
-impl<'w> Truth<'w> {
+impl Truth {
     /// A grid that never changes.
     pub fn fixed(grid: OccupancyGrid) -> Self {
         Truth {
@@ -28,11 +46,37 @@ impl<'w> Truth<'w> {
     ///
     /// # Errors
     /// As [`OccupancyGrid::from_world`].
-    pub fn of_world(world: &'w World, params: &GridParams) -> Result<Self> {
+    pub fn of_world(world: &World, params: &GridParams) -> Result<Self> {
         let scene = Scene::new(world);
         let grid = OccupancyGrid::from_scene(world, &scene, params)?;
+        if scene.is_static() {
+            return Ok(Truth::fixed(grid));
+        }
+        let mut occupied = grid.clone();
+        let mut coverage = vec![0u32; grid.len()];
+        let shapes: Vec<Option<Shape>> = (0..scene.len())
+            .map(|i| scene.present_shape(i).copied())
+            .collect();
+        for shape in shapes.iter().flatten() {
+            for c in raster::footprint(&grid, shape) {
+                coverage[grid.index(c)] += 1;
+            }
+        }
+        for (i, state) in occupied.cells.iter_mut().enumerate() {
+            *state = if coverage[i] > 0 {
+                CellState::Occupied
+            } else {
+                CellState::Free
+            };
+        }
         Ok(Truth {
-            dynamic: (!scene.is_static()).then_some((world, *params, scene)),
+            dynamic: Some(Box::new(Dynamic {
+                params: *params,
+                scene,
+                shapes,
+                coverage,
+                occupied,
+            })),
             grid,
         })
     }
@@ -45,7 +89,7 @@ impl<'w> Truth<'w> {
     /// The scene behind a changing grid (`None` when the world has no
     /// events).
     pub fn scene(&self) -> Option<&Scene> {
-        self.dynamic.as_ref().map(|(_, _, s)| s)
+        self.dynamic.as_ref().map(|d| &d.scene)
     }
 
     /// Whether the grid can change.
@@ -56,22 +100,96 @@ impl<'w> Truth<'w> {
     /// Advances the clock to `t` (s) with the robot on `robot`; returns
     /// whether the grid changed.
     pub fn advance(&mut self, t: f64, robot: Cell) -> bool {
-        let Some((world, params, scene)) = &mut self.dynamic else {
+        let Some(d) = &mut self.dynamic else {
             return false;
         };
         let at = self.grid.center_of(robot);
-        if !scene.advance(t, at) {
+        if !d.scene.advance(t, at) {
             return false;
         }
-        // The parameters were accepted at time 0 and the bounds are fixed,
-        // so rasterizing again cannot fail; keep the old grid if it did.
-        match OccupancyGrid::from_scene(world, scene, params) {
-            Ok(g) => {
-                let changed = g != self.grid;
-                self.grid = g;
-                changed
+        let mut touched = Vec::new();
+        for i in 0..d.shapes.len() {
+            let now = d.scene.present_shape(i).copied();
+            if now == d.shapes[i] {
+                continue;
             }
-            Err(_) => false,
+            if let Some(old) = &d.shapes[i] {
+                for c in raster::footprint(&self.grid, old) {
+                    d.coverage[self.grid.index(c)] -= 1;
+                    touched.push(c);
+                }
+            }
+            if let Some(new) = &now {
+                for c in raster::footprint(&self.grid, new) {
+                    d.coverage[self.grid.index(c)] += 1;
+                    touched.push(c);
+                }
+            }
+            d.shapes[i] = now;
+        }
+        touched.sort_unstable_by_key(|c| (c.iy, c.ix));
+        touched.dedup();
+        // Only the cells whose occupancy flipped change the inflation.
+        touched.retain(|&c| {
+            let state = if d.coverage[self.grid.index(c)] > 0 {
+                CellState::Occupied
+            } else {
+                CellState::Free
+            };
+            let flipped = d.occupied.state(c) != state;
+            d.occupied.set(c, state);
+            flipped
+        });
+        if touched.is_empty() {
+            return false;
+        }
+        self.grid.reinflate_around(&d.occupied, &touched, &d.params);
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::World;
+
+    /// At every step of the shipped dynamic worlds' events (appear, move,
+    /// vanish; timed and triggered) the updated grid is the grid rasterized
+    /// from scratch.
+    #[test]
+    fn updates_equal_rasterizing_again() {
+        for (text, name) in [
+            (include_str!("../../worlds/ds1-dynamic.toml"), "ds1-dynamic"),
+            (include_str!("../../worlds/door.toml"), "door"),
+            (include_str!("../../worlds/corridor.toml"), "corridor"),
+        ] {
+            let world = World::from_toml_str(text, name).unwrap();
+            check(&world);
+        }
+    }
+
+    fn check(world: &World) {
+        // The robot walks the bounds' diagonal, so triggers fire.
+        let (lo, hi) = (world.bounds.min, world.bounds.max);
+        for grid in &world.grids {
+            let mut truth = Truth::of_world(world, &grid.params).unwrap();
+            let mut scene = Scene::new(world);
+            let mut changes = 0;
+            for k in 1..=400 {
+                let t = f64::from(k) * 0.1;
+                let f = f64::from(k) / 400.0;
+                let at = crate::geometry::Point2::new(
+                    lo.x + (hi.x - lo.x) * f,
+                    lo.y + (hi.y - lo.y) * f,
+                );
+                let robot = truth.grid().cell_of(at).unwrap_or(Cell::new(0, 0));
+                let changed = truth.advance(t, robot);
+                scene.advance(t, truth.grid().center_of(robot));
+                let again = OccupancyGrid::from_scene(world, &scene, &grid.params).unwrap();
+                assert!(*truth.grid() == again, "{} at {t} s", grid.name);
+                changes += usize::from(changed);
+            }
+            assert!(changes > 0, "{}: nothing changed", grid.name);
         }
     }
 }

@@ -122,17 +122,88 @@ impl Outputs {
         self.files.iter().map(|(p, _)| p.as_path())
     }
 
-    /// Writes every file: creates parent folders, writes a temporary file
-    /// beside the target, renames it into place.
+    /// Writes every file, all or none: checks every target first (no
+    /// target may be a folder, no folder on the way a file), writes each
+    /// file to a temporary file beside its target, and only when all are
+    /// written renames them into place. On any error the temporary files
+    /// and the folders this call made are removed, and no target changed.
     ///
     /// # Errors
-    /// [`Error::Io`] naming the file that could not be written.
+    /// [`Error::Io`] naming the file or folder that could not be written.
     pub fn write(&self) -> Result<()> {
+        let blocked = |path: &Path, what: &str| Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::other(what.to_string()),
+        };
+        for (path, _) in &self.files {
+            if path.is_dir() {
+                return Err(blocked(path, "is a folder, expected a file to write"));
+            }
+            for dir in path.ancestors().skip(1) {
+                if dir.as_os_str().is_empty() {
+                    break;
+                }
+                if dir.exists() && !dir.is_dir() {
+                    return Err(blocked(dir, "is a file, expected a folder for the outputs"));
+                }
+            }
+        }
+        let mut made_dirs: Vec<PathBuf> = Vec::new();
+        let mut temps: Vec<PathBuf> = Vec::new();
+        let staged = self.stage(&mut made_dirs, &mut temps);
+        let result = staged.and_then(|()| {
+            for ((path, _), tmp) in self.files.iter().zip(&temps) {
+                std::fs::rename(tmp, path).map_err(|source| Error::Io {
+                    path: path.clone(),
+                    source,
+                })?;
+            }
+            Ok(())
+        });
+        if result.is_err() {
+            for tmp in &temps {
+                let _ = std::fs::remove_file(tmp);
+            }
+            for dir in made_dirs.iter().rev() {
+                let _ = std::fs::remove_dir(dir);
+            }
+        }
+        result
+    }
+
+    /// Writes every file's temporary copy, recording the folders made and
+    /// the temporary files written so that the caller can undo them.
+    fn stage(&self, made_dirs: &mut Vec<PathBuf>, temps: &mut Vec<PathBuf>) -> Result<()> {
         for (path, bytes) in &self.files {
-            write_atomic(path, bytes)?;
+            if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                let missing: Vec<&Path> = dir
+                    .ancestors()
+                    .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
+                    .collect();
+                for d in missing.into_iter().rev() {
+                    std::fs::create_dir(d).map_err(|source| Error::Io {
+                        path: d.to_path_buf(),
+                        source,
+                    })?;
+                    made_dirs.push(d.to_path_buf());
+                }
+            }
+            let tmp = temp_path(path);
+            std::fs::write(&tmp, bytes).map_err(|source| Error::Io {
+                path: tmp.clone(),
+                source,
+            })?;
+            temps.push(tmp);
         }
         Ok(())
     }
+}
+
+/// The temporary file beside `path` that is renamed into it.
+fn temp_path(path: &Path) -> PathBuf {
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    PathBuf::from(tmp)
 }
 
 /// Writes `bytes` to `path` through a temporary file and a rename.
@@ -147,9 +218,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
     }
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
+    let tmp = temp_path(path);
     std::fs::write(&tmp, bytes).map_err(io(&tmp))?;
-    std::fs::rename(&tmp, path).map_err(io(path))
+    std::fs::rename(&tmp, path).map_err(|source| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    })
 }

@@ -236,12 +236,7 @@ pub struct RunSummaryRow {
 pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummaryRow {
     let q = &r.query;
     let m = &r.metrics;
-    let planned_length: f64 = r
-        .drive
-        .waypoints
-        .windows(2)
-        .map(|w| w[0].distance(w[1]))
-        .sum();
+    let planned_length = r.drive.planned_length();
     RunSummaryRow {
         world: world.name.clone(),
         case: q.plan.case.clone(),

@@ -117,11 +117,7 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
         yes_no(r.success()),
         time,
         m.path_length,
-        r.drive
-            .waypoints
-            .windows(2)
-            .map(|w| w[0].distance(w[1]))
-            .sum::<f64>(),
+        r.drive.planned_length(),
         m.final_distance
     );
     let _ = write!(
@@ -143,7 +139,7 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
     if let Some(c) = &r.contacts {
         let _ = write!(
             s,
-            "physics ({}, {} colliders, dt {} s, noise {}): {} collisions, {:.2} s in contact, max penetration {:.4} m, min clearance {:.4} m",
+            "physics ({}, {} colliders, dt {} s, noise {}): {} collisions, {:.2} s in contact, max penetration {:.4} m, min clearance {}",
             q.physics.truth,
             c.colliders,
             q.physics.dt,
@@ -151,7 +147,11 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
             c.episodes.len(),
             c.contact_time,
             c.max_penetration,
-            c.min_clearance
+            if c.min_clearance.is_finite() {
+                format!("{:.4} m", c.min_clearance)
+            } else {
+                "- (no obstacle in range)".to_string()
+            }
         );
         if let Some(e) = c.episodes.first() {
             let _ = write!(s, "; first at t {:.2} s at {}", e.start, e.at);

@@ -27,8 +27,8 @@ pub use self::scenario::{
 };
 pub use self::search::{AStar, DStarLite, Heuristic, HeuristicKind};
 pub use self::walk::{
-    Decision, Navigation, OnlineVariant, Pilot, ReplanEvent, Replanner, RunLimits, Walk,
-    follow_path, navigate, online_astar, visible_cells, walk_pilot,
+    Decision, MAX_WALK_STEPS, Navigation, OnlineVariant, Pilot, ReplanEvent, Replanner, RunLimits,
+    Walk, default_max_steps, follow_path, navigate, online_astar, visible_cells, walk_pilot,
 };
 pub use crate::grid::Truth;
 
@@ -94,6 +94,24 @@ impl CostModel {
             CostModel::Course | CostModel::Octile => Some(enter),
         }
     }
+
+    /// The cost of a move out of a cell the model forbids (a robot that
+    /// ended up inside its planning margin): the move's length in cell
+    /// sides, whatever it enters, for an 8-adjacent `to`; otherwise the
+    /// [`CostModel::step_cost`].
+    pub fn leave_cost(self, grid: &OccupancyGrid, from: Cell, to: Cell) -> Option<f64> {
+        let blocked = grid.get(from).is_some_and(|s| !self.passable(s));
+        let adjacent = from != to && from.ix.abs_diff(to.ix) <= 1 && from.iy.abs_diff(to.iy) <= 1;
+        if blocked && adjacent && grid.contains(to) {
+            Some(if from.ix != to.ix && from.iy != to.iy {
+                std::f64::consts::SQRT_2
+            } else {
+                1.0
+            })
+        } else {
+            self.step_cost(grid, from, to)
+        }
+    }
 }
 
 named_enum! {
@@ -156,7 +174,7 @@ impl Path {
                     1.0
                 }
             })
-            .sum::<f64>()
+            .fold(0.0, |sum, l| sum + l)
             * resolution
     }
 

@@ -125,6 +125,12 @@ pub fn parse_scenarios(text: &str, file: &str) -> Result<Vec<Scenario>> {
             optimal,
         });
     }
+    if out.is_empty() {
+        return Err(err(
+            text.lines().count().max(1),
+            "no scenario line, expected at least one query (bucket, map, ..., optimal length) after the version line".to_string(),
+        ));
+    }
     Ok(out)
 }
 

@@ -9,9 +9,9 @@ use crate::plan::Truth;
 use crate::world::Point2;
 
 /// The loop's state shared by both modes.
-pub(super) struct ControlLoop<'a, 't, B: Body + ?Sized> {
+pub(super) struct ControlLoop<'a, B: Body + ?Sized> {
     pub(super) body: &'a mut B,
-    pub(super) truth: &'a mut Truth<'t>,
+    pub(super) truth: &'a mut Truth,
     pub(super) controller: Controller,
     pub(super) config: &'a DriveConfig,
     pub(super) samples: Vec<Sample>,
@@ -28,8 +28,8 @@ pub(super) enum Tick {
     Ended(DriveOutcome),
 }
 
-impl<'a, 't, B: Body + ?Sized> ControlLoop<'a, 't, B> {
-    pub(super) fn new(body: &'a mut B, truth: &'a mut Truth<'t>, config: &'a DriveConfig) -> Self {
+impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
+    pub(super) fn new(body: &'a mut B, truth: &'a mut Truth, config: &'a DriveConfig) -> Self {
         let at = body.pose().point();
         ControlLoop {
             body,

@@ -4,7 +4,8 @@
 //! x' = x + v cos(θ + ω dt) dt + εx, y' = y + v sin(θ + ω dt) dt + εy,
 //! θ' = θ + ω dt + εθ,
 //!
-//! with seeded Gaussian noise on the pose (per control period) and on the
+//! with seeded Gaussian noise on the pose (once a control period, a random
+//! walk given per 0.1 s) and on the
 //! commands, and an optional finer integration step (the period split into
 //! `substeps` equal steps of the same formula).
 
@@ -14,7 +15,7 @@ use rand_distr::{Distribution, Normal};
 
 use super::Body;
 use crate::geometry::{Pose, Twist};
-use crate::world::{Noise, Scene};
+use crate::world::{NOISE_PERIOD, Noise, Scene};
 
 /// The noisy unicycle.
 #[derive(Debug)]
@@ -69,9 +70,12 @@ impl Body for Kinematic {
             p.y += v * heading.sin() * h;
             p.theta += omega * h;
         }
-        p.x += self.gauss(self.noise.xy);
-        p.y += self.gauss(self.noise.xy);
-        p.theta = crate::geometry::wrap_angle(p.theta + self.gauss(self.noise.theta));
+        // Pose noise is a random walk given per NOISE_PERIOD: exactly 1 at
+        // the 0.1 s period.
+        let scale = (dt / NOISE_PERIOD).sqrt();
+        p.x += self.gauss(self.noise.xy * scale);
+        p.y += self.gauss(self.noise.xy * scale);
+        p.theta = crate::geometry::wrap_angle(p.theta + self.gauss(self.noise.theta * scale));
         self.pose = p;
         self.velocity = Twist::new(v, omega);
     }

@@ -205,6 +205,13 @@ pub struct Drive {
 }
 
 impl Drive {
+    /// The length of the waypoints' polyline, m (0 when there is none).
+    pub fn planned_length(&self) -> f64 {
+        self.waypoints
+            .windows(2)
+            .fold(0.0, |sum, w| sum + w[0].distance(w[1]))
+    }
+
     /// A drive not begun: at `start` (its first waypoint), `reached` until
     /// something else happens.
     pub(crate) fn starting_at(start: Point2) -> Drive {

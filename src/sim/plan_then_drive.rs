@@ -24,12 +24,13 @@ pub fn plan_then_drive<B: Body + ?Sized>(
     let planned_cost: f64 = cells
         .windows(2)
         .filter_map(|w| model.step_cost(&grid, w[0], w[1]))
-        .sum();
+        .fold(0.0, |sum, c| sum + c);
     let mut drive = Drive {
         samples: Vec::new(),
         outcome: end.into(),
         time_to_goal: None,
-        waypoints: Vec::new(),
+        // A drive with no plan stays at its start, its only waypoint.
+        waypoints: vec![start],
         cells: cells.to_vec(),
         planned_cost,
         off_cell: 0,

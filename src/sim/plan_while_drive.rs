@@ -65,7 +65,7 @@ pub fn plan_while_drive<B: Body + ?Sized>(
             Decision::NoPath => break DriveOutcome::NoPath,
             Decision::Stuck => break DriveOutcome::Stuck,
             Decision::Next(next) => {
-                let Some(cost) = model.step_cost(lp.grid(), here, next) else {
+                let Some(cost) = model.leave_cost(lp.grid(), here, next) else {
                     break DriveOutcome::Stuck;
                 };
                 drive.planned_cost += cost;

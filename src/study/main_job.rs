@@ -6,7 +6,7 @@ use super::{
     HeuristicComparison, PlanQuery, PlanReport, RunQuery, RunReport, compare_heuristics,
     default_heuristics, plan_query, run_query,
 };
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::plan::{CostModel, PlannerKind};
 use crate::sim::DriveMode;
 use crate::world::World;
@@ -100,6 +100,13 @@ impl MainJob {
 /// # Errors
 /// As [`plan_query`].
 pub fn main_job(world: &World) -> Result<MainJob> {
+    if world.cases.is_empty() {
+        return Err(Error::argument(
+            format!("{}: cases", world.source),
+            "none",
+            "at least one [[cases]] table: the main job plans and drives every case",
+        ));
+    }
     let model = CostModel::Course;
     let mut queries = Vec::new();
     for case in &world.cases {

@@ -26,5 +26,5 @@ pub use self::heuristics::{
 };
 pub use self::main_job::{MainJob, ResolutionSweep, SWEEP_RESOLUTIONS, main_job};
 pub use self::plan::{ExpandedCell, PlanQuery, PlanReport, plan_query};
-use self::plan::{endpoint, plan_on, sensing_of};
+use self::plan::{endpoint, in_case, plan_on, sensing_of};
 pub use self::scen::{ScenJob, scen_job};

@@ -125,15 +125,34 @@ impl PlanQuery {
     /// [`Error::Argument`] naming the parameter.
     pub fn validate(&self) -> Result<()> {
         self.params.validate()?;
-        if let Some(r) = self.sensor_range
-            && !(r.is_finite() && r > 0.0)
-        {
-            return Err(Error::argument("sensor range", r, "a range > 0 m"));
+        if let Some(r) = self.sensor_range {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(Error::argument("sensor range", r, "a range > 0 m"));
+            }
+            if !matches!(
+                self.planner,
+                PlannerKind::DStarLite | PlannerKind::ReplanAStar
+            ) {
+                return Err(Error::argument(
+                    "sensor range",
+                    format!("{r} m with the {} planner", self.planner),
+                    "a sensing planner (dstar-lite or replan-astar): the others sense the 8 neighbours (online) or know the grid (offline)",
+                ));
+            }
         }
         if let Some(t) = self.time_limit
             && !(t.is_finite() && t > 0.0)
         {
             return Err(Error::argument("time limit", t, "a time > 0 s"));
+        }
+        if let Some(n) = self.max_steps
+            && !(1..=crate::plan::MAX_WALK_STEPS).contains(&n)
+        {
+            return Err(Error::argument(
+                "max steps",
+                n,
+                format!("from 1 to {} moves", crate::plan::MAX_WALK_STEPS),
+            ));
         }
         Ok(())
     }
@@ -233,10 +252,14 @@ pub(super) fn plan_on(
     astar: &mut AStar,
     query: &PlanQuery,
 ) -> Result<PlanReport> {
-    let start = endpoint(world, grid, query.model, "start", query.start)?;
-    let goal = endpoint(world, grid, query.model, "goal", query.goal)?;
+    let start = endpoint(world, grid, query.model, "start", query.start)
+        .map_err(|e| in_case(world, &query.case, e))?;
+    let goal = endpoint(world, grid, query.model, "goal", query.goal)
+        .map_err(|e| in_case(world, &query.case, e))?;
     let limits = RunLimits {
-        max_steps: query.max_steps.unwrap_or(20 * grid.len()),
+        max_steps: query
+            .max_steps
+            .unwrap_or(crate::plan::default_max_steps(grid.len())),
         speed: world.robot.limits.max_speed,
         time_limit: query.time_limit,
     };
@@ -436,6 +459,23 @@ fn walk_online(
         expanded_cells(expanded),
         Some(grid.resolution()),
     ))
+}
+
+/// `e` with the world file and the case it is about in front of its name:
+/// a start or goal refused deep in a run says where it came from.
+pub(super) fn in_case(world: &World, case: &str, e: Error) -> Error {
+    match e {
+        Error::Argument {
+            name,
+            value,
+            expected,
+        } => Error::Argument {
+            name: format!("{}: case {case}: {name}", world.source),
+            value,
+            expected,
+        },
+        e => e,
+    }
 }
 
 pub(super) fn endpoint(

@@ -3,7 +3,7 @@
 
 use std::time::{Duration, Instant};
 
-use super::{PlanQuery, PlanReport, endpoint, plan_on, sensing_of};
+use super::{PlanQuery, PlanReport, endpoint, in_case, plan_on, sensing_of};
 use crate::control::ControlParams;
 use crate::error::{Error, Result};
 use crate::geometry::Pose;
@@ -19,6 +19,15 @@ use crate::world::{Scene, World};
 
 /// A run's time limit when none is given, s.
 pub const DEFAULT_RUN_TIME_LIMIT: f64 = 600.0;
+
+/// The most integration steps per period of the kinematic model.
+pub const MAX_SUBSTEPS: u32 = 1000;
+
+/// The most control periods a run may last (each is a trajectory row).
+pub const MAX_PERIODS: f64 = 1e6;
+
+/// The most physics steps a run may take.
+pub const MAX_PHYSICS_STEPS: f64 = 1e7;
 
 named_enum! {
     /// Which bodies a run drives.
@@ -205,13 +214,17 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     let time_limit = checked_time_limit(world, query)?;
     let q = &query.plan;
     let grid = OccupancyGrid::from_world(world, &q.params)?;
-    let start = endpoint(world, &grid, q.model, "start", q.start)?;
-    let goal = endpoint(world, &grid, q.model, "goal", q.goal)?;
+    let start = endpoint(world, &grid, q.model, "start", q.start)
+        .map_err(|e| in_case(world, &q.case, e))?;
+    let goal =
+        endpoint(world, &grid, q.model, "goal", q.goal).map_err(|e| in_case(world, &q.case, e))?;
     let config = DriveConfig {
         control: query.control,
         limits: world.robot.limits,
         time_limit,
-        max_legs: q.max_steps.unwrap_or(20 * grid.len()),
+        max_legs: q
+            .max_steps
+            .unwrap_or(crate::plan::default_max_steps(grid.len())),
         stop_on_collision: query.collision == CollisionPolicy::Stop,
         sensing: query.sensing,
         grid: q.params,
@@ -235,14 +248,17 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     };
     let run = |body: &mut dyn Body| drive_on(&setup, body);
     let physics = match query.model {
-        Bodies::Physics | Bodies::Both => Some(Physics::new(
-            world,
-            &Scene::new(world),
-            &query.physics,
-            query.control.period,
-            pose,
-            query.seed,
-        )?),
+        Bodies::Physics | Bodies::Both => Some(
+            Physics::new(
+                world,
+                &Scene::new(world),
+                &query.physics,
+                query.control.period,
+                pose,
+                query.seed,
+            )
+            .map_err(|e| in_case(world, &q.case, e))?,
+        ),
         Bodies::Kinematic => None,
     };
     let kinematic =
@@ -304,12 +320,62 @@ fn checked_time_limit(world: &World, query: &RunQuery) -> Result<f64> {
     query.control.validate()?;
     query.noise.validate()?;
     world.robot.limits.validate()?;
-    if query.substeps == 0 {
-        return Err(Error::argument("substeps", 0, "an integer >= 1"));
+    // A tolerance as wide as the world makes "reached" meaningless.
+    let side = world.bounds.width().min(world.bounds.height());
+    for (name, v) in [
+        ("goal_tolerance", query.control.goal_tolerance),
+        ("waypoint_tolerance", query.control.waypoint_tolerance),
+    ] {
+        if v > side / 10.0 {
+            return Err(Error::argument(
+                format!("control {name}"),
+                crate::error::shown(v),
+                format!(
+                    "at most a tenth of the world's smaller side ({} m)",
+                    side / 10.0
+                ),
+            ));
+        }
+    }
+    if !(1..=MAX_SUBSTEPS).contains(&query.substeps) {
+        return Err(Error::argument(
+            "substeps",
+            query.substeps,
+            format!("an integer from 1 to {MAX_SUBSTEPS}"),
+        ));
     }
     let time_limit = query.plan.time_limit.unwrap_or(DEFAULT_RUN_TIME_LIMIT);
     if !(time_limit.is_finite() && time_limit > 0.0) {
         return Err(Error::argument("time limit", time_limit, "a time > 0 s"));
+    }
+    // Every period is a trajectory row, every physics step work: both are
+    // bounded before the drive starts.
+    let period = query.control.period;
+    let periods = time_limit / period;
+    if periods > MAX_PERIODS {
+        return Err(Error::argument(
+            "time limit",
+            crate::error::shown(time_limit),
+            format!(
+                "at most {MAX_PERIODS} control periods of {period} s ({} s); {} periods are too many to record",
+                crate::error::shown(MAX_PERIODS * period),
+                crate::error::count(periods.ceil())
+            ),
+        ));
+    }
+    if query.model != Bodies::Kinematic {
+        query.physics.validate(period)?;
+        let dt = query.physics.dt;
+        if time_limit / dt > MAX_PHYSICS_STEPS {
+            return Err(Error::argument(
+                "time limit",
+                crate::error::shown(time_limit),
+                format!(
+                    "at most {MAX_PHYSICS_STEPS} physics steps of {dt} s ({} s)",
+                    crate::error::shown(MAX_PHYSICS_STEPS * dt)
+                ),
+            ));
+        }
     }
     Ok(time_limit)
 }

@@ -9,6 +9,57 @@ use std::collections::HashSet;
 use serde::Deserialize;
 use toml::Spanned;
 
+/// The largest |coordinate| of the bounds, m (UTM's are below 1e7).
+const MAX_COORDINATE: f64 = 1e8;
+
+/// The longest side of a world, m.
+const MAX_SIDE: f64 = 1e5;
+
+/// The longest name of a case, grid or obstacle.
+const MAX_NAME: usize = 64;
+
+/// `s` cut to 40 characters for a message.
+fn shorten(s: &str) -> String {
+    match s.char_indices().nth(40) {
+        Some((i, _)) => format!("{}...", &s[..i]),
+        None => s.to_string(),
+    }
+}
+
+/// `[x, y]` as a world file writes it: exactly two numbers (serde's
+/// `[f64; 2]` would drop a third element silently).
+#[derive(Debug, Clone, Copy)]
+struct Xy([f64; 2]);
+
+impl<'de> Deserialize<'de> for Xy {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Xy, D::Error> {
+        struct Visit;
+        impl<'de> serde::de::Visitor<'de> for Visit {
+            type Value = Xy;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a point [x, y]: an array of exactly two numbers")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> std::result::Result<Xy, A::Error> {
+                let mut v = Vec::with_capacity(2);
+                while let Some(x) = seq.next_element::<f64>()? {
+                    if v.len() == 2 {
+                        return Err(serde::de::Error::invalid_length(3, &self));
+                    }
+                    v.push(x);
+                }
+                match v[..] {
+                    [x, y] => Ok(Xy([x, y])),
+                    _ => Err(serde::de::Error::invalid_length(v.len(), &self)),
+                }
+            }
+        }
+        d.deserialize_seq(Visit)
+    }
+}
+
 use super::{
     Bounds, Case, DriveTrain, Event, EventAction, EventTrigger, GridPreset, Obstacle, PhysicsNoise,
     PhysicsParams, Point2, Robot, RobotLimits, Shape, TruthGeometry, World,
@@ -19,7 +70,7 @@ use crate::error::{Error, Result};
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawWorld {
-    name: String,
+    name: Spanned<String>,
     #[serde(default)]
     description: String,
     bounds: RawBounds,
@@ -95,15 +146,15 @@ struct RawEvent {
     action: Spanned<String>,
     at: Option<Spanned<f64>>,
     when_robot_enters: Option<Spanned<RawRegion>>,
-    waypoints: Option<Spanned<Vec<[f64; 2]>>>,
+    waypoints: Option<Spanned<Vec<Xy>>>,
     speed: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawRegion {
-    min: [f64; 2],
-    max: [f64; 2],
+    min: Xy,
+    max: Xy,
 }
 
 #[derive(Deserialize)]
@@ -137,11 +188,11 @@ struct RawRobot {
 struct RawObstacle {
     kind: Spanned<String>,
     id: Option<Spanned<String>>,
-    at: Option<Spanned<[f64; 2]>>,
-    center: Option<Spanned<[f64; 2]>>,
+    at: Option<Spanned<Xy>>,
+    center: Option<Spanned<Xy>>,
     radius: Option<Spanned<f64>>,
-    min: Option<Spanned<[f64; 2]>>,
-    max: Option<Spanned<[f64; 2]>>,
+    min: Option<Spanned<Xy>>,
+    max: Option<Spanned<Xy>>,
     present: Option<bool>,
 }
 
@@ -164,8 +215,8 @@ struct RawGrid {
 #[serde(deny_unknown_fields)]
 struct RawCase {
     name: Spanned<String>,
-    start: Spanned<[f64; 2]>,
-    goal: Spanned<[f64; 2]>,
+    start: Spanned<Xy>,
+    goal: Spanned<Xy>,
     grid: Spanned<String>,
 }
 
@@ -197,7 +248,7 @@ impl Ctx<'_> {
             file: self.file.to_string(),
             line: self.line(s),
             field: field.to_string(),
-            value: value.to_string(),
+            value: crate::error::value_text(value),
             expected: expected.to_string(),
         }
     }
@@ -218,8 +269,8 @@ impl Ctx<'_> {
         }
     }
 
-    fn point(&self, s: &Spanned<[f64; 2]>, field: &str) -> Result<Point2> {
-        let [x, y] = *s.get_ref();
+    fn point(&self, s: &Spanned<Xy>, field: &str) -> Result<Point2> {
+        let Xy([x, y]) = *s.get_ref();
         if x.is_finite() && y.is_finite() {
             Ok(Point2::new(x, y))
         } else {
@@ -232,7 +283,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn inside(&self, s: &Spanned<[f64; 2]>, field: &str, bounds: &Bounds) -> Result<Point2> {
+    fn inside(&self, s: &Spanned<Xy>, field: &str, bounds: &Bounds) -> Result<Point2> {
         let p = self.point(s, field)?;
         if bounds.contains(p) {
             Ok(p)
@@ -248,15 +299,20 @@ impl Ctx<'_> {
 
     fn name(&self, s: &Spanned<String>, field: &str, seen: &mut HashSet<String>) -> Result<String> {
         let n = s.get_ref();
-        let valid = !n.is_empty()
+        // Names become file and folder names (the main job's `plans/<case>`):
+        // no separators, and no name that is `.`, `..` or hidden.
+        let valid = (1..=MAX_NAME).contains(&n.len())
+            && !n.starts_with('.')
             && n.chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.');
         if !valid {
             return Err(self.err(
                 s,
                 field,
-                format!("{n:?}"),
-                "a non-empty name of letters, digits, '-', '_' or '.'",
+                format!("{:?}", shorten(n)),
+                &format!(
+                    "a name of 1 to {MAX_NAME} letters, digits, '-', '_' or '.', not starting with '.' (names become file names)"
+                ),
             ));
         }
         if !seen.insert(n.clone()) {
@@ -325,12 +381,21 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         &control,
         &bounds,
     )?;
+    let name = raw.name.get_ref();
+    if !(1..=MAX_NAME).contains(&name.chars().count()) || name.chars().any(char::is_control) {
+        return Err(ctx.err(
+            &raw.name,
+            "name",
+            format!("{:?}", shorten(name)),
+            &format!("a world name of 1 to {MAX_NAME} characters, none a control character"),
+        ));
+    }
     Ok(World {
         control,
         noise,
         physics,
         events,
-        name: raw.name,
+        name: raw.name.into_inner(),
         description: raw.description,
         source: file.to_string(),
         bounds,
@@ -506,7 +571,7 @@ fn physics(
             file: ctx.file.to_string(),
             line: ctx.line(raw),
             field: "physics.truth_resolution".into(),
-            value: raw.get_ref().to_string(),
+            value: crate::error::value_text(raw.get_ref()),
             expected: match e {
                 Error::Argument { expected, .. } => expected,
                 other => other.to_string(),
@@ -519,7 +584,7 @@ fn physics(
             file: ctx.file.to_string(),
             line: at,
             field: "physics.dt".into(),
-            value: dt.to_string(),
+            value: crate::error::value_text(dt),
             expected: format!(
                 "a step > 0 s that divides control.period ({} s) into at most {} steps",
                 control.period,
@@ -531,14 +596,18 @@ fn physics(
 }
 
 fn bounds(ctx: &Ctx, b: &RawBounds) -> Result<Bounds> {
-    let any = |_| true;
-    let x_min = ctx.number(&b.x_min, "bounds.x_min", "a finite number, m", any)?;
-    let y_min = ctx.number(&b.y_min, "bounds.y_min", "a finite number, m", any)?;
-    let x_max = ctx.number(&b.x_max, "bounds.x_max", "a number > bounds.x_min", |v| {
-        v > x_min
+    // Coordinates as large as UTM's are fine (the world is driven in a
+    // frame local to it); a side longer than 100 km is no robot's world.
+    let within = |v: f64| v.abs() <= MAX_COORDINATE;
+    let lo = format!("a number within +-{MAX_COORDINATE:e} m");
+    let x_min = ctx.number(&b.x_min, "bounds.x_min", &lo, within)?;
+    let y_min = ctx.number(&b.y_min, "bounds.y_min", &lo, within)?;
+    let hi = |min: &str| format!("a number > bounds.{min}, at most {MAX_SIDE:e} m beyond it");
+    let x_max = ctx.number(&b.x_max, "bounds.x_max", &hi("x_min"), |v| {
+        v > x_min && v - x_min <= MAX_SIDE
     })?;
-    let y_max = ctx.number(&b.y_max, "bounds.y_max", "a number > bounds.y_min", |v| {
-        v > y_min
+    let y_max = ctx.number(&b.y_max, "bounds.y_max", &hi("y_min"), |v| {
+        v > y_min && v - y_min <= MAX_SIDE
     })?;
     Ok(Bounds {
         min: Point2::new(x_min, y_min),
@@ -574,7 +643,7 @@ fn robot(ctx: &Ctx, r: &RawRobot, bounds: &Bounds) -> Result<Robot> {
             file: ctx.file.to_string(),
             line,
             field: format!("robot.{name}"),
-            value: v.to_string(),
+            value: crate::error::value_text(v),
             expected,
         }
     };
@@ -769,7 +838,7 @@ fn event(
     Ok(Event {
         obstacle,
         trigger: event_trigger(ctx, i, e, bounds)?,
-        action: event_action(ctx, i, e)?,
+        action: event_action(ctx, i, e, bounds)?,
     })
 }
 
@@ -782,8 +851,8 @@ fn event_trigger(ctx: &Ctx, i: usize, e: &RawEvent, bounds: &Bounds) -> Result<E
         (None, Some(region)) => {
             let r = region.get_ref();
             let (lo, hi) = (
-                Point2::new(r.min[0], r.min[1]),
-                Point2::new(r.max[0], r.max[1]),
+                Point2::new(r.min.0[0], r.min.0[1]),
+                Point2::new(r.max.0[0], r.max.0[1]),
             );
             let finite = [lo.x, lo.y, hi.x, hi.y].iter().all(|v| v.is_finite());
             if !(finite && lo.x < hi.x && lo.y < hi.y && bounds.contains(lo) && bounds.contains(hi))
@@ -799,18 +868,26 @@ fn event_trigger(ctx: &Ctx, i: usize, e: &RawEvent, bounds: &Bounds) -> Result<E
             }
             EventTrigger::RobotEnters(Bounds { min: lo, max: hi })
         }
-        _ => {
+        (Some(at), Some(_)) => {
+            return Err(ctx.err(
+                at,
+                &field("at"),
+                "given with `when_robot_enters`",
+                "one trigger: `at` (a time) or `when_robot_enters` (a region), not both",
+            ));
+        }
+        (None, None) => {
             return Err(ctx.err(
                 &e.action,
                 &field("at"),
-                "both or neither of `at` and `when_robot_enters`",
-                "exactly one of them",
+                "missing",
+                "a trigger: `at = <time in s>` or `when_robot_enters = { min = [x, y], max = [x, y] }`",
             ));
         }
     })
 }
 
-fn event_action(ctx: &Ctx, i: usize, e: &RawEvent) -> Result<EventAction> {
+fn event_action(ctx: &Ctx, i: usize, e: &RawEvent, bounds: &Bounds) -> Result<EventAction> {
     let field = |f: &str| format!("events[{i}].{f}");
     Ok(match e.action.get_ref().as_str() {
         kind @ ("appear" | "vanish") => {
@@ -848,18 +925,25 @@ fn event_action(ctx: &Ctx, i: usize, e: &RawEvent) -> Result<EventAction> {
             let waypoints: Vec<Point2> = w
                 .get_ref()
                 .iter()
-                .map(|p| Point2::new(p[0], p[1]))
+                .map(|p| Point2::new(p.0[0], p.0[1]))
                 .collect();
-            if waypoints.is_empty()
-                || waypoints
-                    .iter()
-                    .any(|p| !(p.x.is_finite() && p.y.is_finite()))
+            if waypoints.is_empty() {
+                return Err(ctx.err(
+                    w,
+                    &field("waypoints"),
+                    "no points",
+                    "one or more points [x, y] in m",
+                ));
+            }
+            if let Some(p) = waypoints
+                .iter()
+                .find(|p| !(p.x.is_finite() && p.y.is_finite() && bounds.contains(**p)))
             {
                 return Err(ctx.err(
                     w,
                     &field("waypoints"),
-                    format!("{} points", waypoints.len()),
-                    "one or more finite points [x, y] in m",
+                    p,
+                    &format!("points inside the world bounds ({bounds})"),
                 ));
             }
             let Some(sp) = &e.speed else {

@@ -17,7 +17,8 @@ use std::path::Path;
 use crate::error::{Error, Result};
 
 pub use self::params::{
-    ControlParams, ControllerKind, DEFAULT_MAX_CELLS, GridParams, InflationShape, Noise,
+    ControlParams, ControllerKind, DEFAULT_MAX_CELLS, GridParams, InflationShape, MAX_GAIN,
+    MAX_PERIOD, MIN_PERIOD, NOISE_PERIOD, Noise,
 };
 pub use self::physics::{
     DEFAULT_PHYSICS_DT, DEFAULT_POST_RADIUS, DriveTrain, GRAVITY, MAX_SUBSTEPS_PER_PERIOD,

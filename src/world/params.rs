@@ -143,14 +143,25 @@ impl Default for ControlParams {
     }
 }
 
+/// The shortest control period, s: a loop at 1 kHz.
+pub const MIN_PERIOD: f64 = 0.001;
+
+/// The longest control period, s.
+pub const MAX_PERIOD: f64 = 1.0;
+
+/// The period the pose noise sigmas are given for, s: over a control
+/// period `T` the pose noise added is `σ·√(T / NOISE_PERIOD)`, a random walk
+/// whose spread over a drive does not depend on the period.
+pub const NOISE_PERIOD: f64 = 0.1;
+
 /// The largest controller gain accepted, 1/s or 1/s²: beyond it the command
 /// is saturated at every step, whatever the error.
 pub const MAX_GAIN: f64 = 1000.0;
 
 impl ControlParams {
     /// Checks every field: gains, limits and tolerances finite and ≥ 0, the
-    /// proportional gains > 0, every gain ≤ [`MAX_GAIN`], the period and
-    /// tolerances > 0.
+    /// proportional gains > 0, every gain ≤ [`MAX_GAIN`], the period from
+    /// [`MIN_PERIOD`] to [`MAX_PERIOD`], the tolerances > 0.
     ///
     /// # Errors
     /// [`Error::Argument`] naming the field, its value and what was expected.
@@ -194,6 +205,13 @@ impl ControlParams {
                 ));
             }
         }
+        if !(MIN_PERIOD..=MAX_PERIOD).contains(&self.period) {
+            return Err(Error::argument(
+                "control period",
+                crate::error::shown(self.period),
+                format!("a period from {MIN_PERIOD} to {MAX_PERIOD} s"),
+            ));
+        }
         for (name, v, _) in &fields[..4] {
             if *v > MAX_GAIN {
                 return Err(Error::argument(
@@ -218,13 +236,15 @@ impl ControlParams {
     }
 }
 
-/// Noise standard deviations. Pose noise is added once per control period;
-/// command noise perturbs the executed speeds.
+/// Noise standard deviations. Pose noise is added once per control period,
+/// its sigmas given per [`NOISE_PERIOD`] (0.1 s) and scaled by
+/// `√(period / 0.1 s)`, so a shorter period does not make it a larger
+/// random walk; command noise perturbs the speeds executed over a period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Noise {
-    /// Position noise per period, m (on x and on y).
+    /// Position noise per 0.1 s, m (on x and on y).
     pub xy: f64,
-    /// Heading noise per period, rad.
+    /// Heading noise per 0.1 s, rad.
     pub theta: f64,
     /// Linear speed noise, m/s.
     pub v: f64,

@@ -152,6 +152,11 @@ impl Scene {
         self.shapes.is_empty()
     }
 
+    /// Obstacle `i`'s shape where it is now, if it exists now.
+    pub fn present_shape(&self, i: usize) -> Option<&Shape> {
+        self.present[i].then_some(&self.shapes[i])
+    }
+
     /// Whether obstacle `i` exists now.
     pub fn is_present(&self, i: usize) -> bool {
         self.present[i]

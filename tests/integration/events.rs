@@ -60,14 +60,14 @@ fn events_bad_input_names_line_field_and_expectation() {
     let e = error_of(
         "[[events]]\nobstacle = \"box\"\naction = \"move\"\nat = 1.0\nwaypoints = []\nspeed = 1.0\n",
     );
-    assert!(e.contains("`events[0].waypoints` is 0 points"), "{e}");
+    assert!(e.contains("`events[0].waypoints` is no points"), "{e}");
     let e = error_of(
         "[[events]]\nobstacle = \"box\"\naction = \"appear\"\nwhen_robot_enters = { min = [8.0, 1.0], max = [12.0, 2.0] }\n",
     );
     assert!(e.contains("`events[0].when_robot_enters`"), "{e}");
     assert!(e.contains("inside the world bounds"), "{e}");
     let e = error_of("[[events]]\nobstacle = \"box\"\naction = \"vanish\"\n");
-    assert!(e.contains("expected exactly one of them"), "{e}");
+    assert!(e.contains("is missing, expected a trigger"), "{e}");
     let e = error_of("[[events]]\nobstacle = \"box\"\naction = \"explode\"\nat = 1.0\n");
     assert!(e.contains("`events[0].action` is \"explode\""), "{e}");
     let e =
@@ -145,7 +145,9 @@ at = 10.0
 fn run(w: &World, case: &str, planner: PlannerKind) -> study::PlanReport {
     let mut q = PlanQuery::for_case(w, case, None, CostModel::Octile).unwrap();
     q.planner = planner;
-    q.sensor_range = Some(1.0);
+    if matches!(planner, PlannerKind::DStarLite | PlannerKind::ReplanAStar) {
+        q.sensor_range = Some(1.0);
+    }
     study::plan_query(w, &q).unwrap()
 }
 

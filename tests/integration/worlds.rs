@@ -110,7 +110,7 @@ fn world_error_inverted_bounds() {
     let e = error_of(&GOOD.replace("x_max = 10.0", "x_max = -1.0"));
     assert_eq!(
         e,
-        "bad.toml:4: field `bounds.x_max` is -1, expected a number > bounds.x_min"
+        "bad.toml:4: field `bounds.x_max` is -1, expected a number > bounds.x_min, at most 1e5 m beyond it"
     );
 }
 

@@ -40,9 +40,10 @@ pub struct MainArgs {
     #[arg(long, global = true, value_name = "FILE")]
     pub world: Option<PathBuf>,
 
-    /// Folder for the main job's files.
-    #[arg(long, value_name = "DIR", default_value = "out")]
-    pub out: PathBuf,
+    /// Folder for the main job's files [default: out]. A subcommand takes
+    /// its own `--out` after its name.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
 
     /// Leave timing columns empty so that the files are byte-identical
     /// from run to run.
@@ -412,9 +413,10 @@ pub struct RunArgs {
     pub controller: Option<ControllerKind>,
 
     /// Noise of the kinematic model: none, default (2 mm and 0.005 rad per
-    /// period on the pose), or sigmas XY,THETA[,V,OMEGA] in m, rad, m/s,
-    /// rad/s (default: the world's `[noise]`).
-    #[arg(long, value_name = "SIGMAS")]
+    /// 0.1 s on the pose, a random walk scaled with the period), or sigmas
+    /// XY,THETA[,V,OMEGA] in m, rad (per 0.1 s), m/s, rad/s (default: the
+    /// world's `[noise]`).
+    #[arg(long, value_name = "SIGMAS", allow_hyphen_values = true)]
     pub noise: Option<String>,
 
     /// Seed of the noise.
@@ -497,7 +499,7 @@ pub struct RunArgs {
     /// Noise of the physics body, drawn from the seed: none, default, or
     /// sigmas `WHEEL_SPEED,SLIP,WHEEL_RADIUS,TRACK_WIDTH,MASS` (m/s per
     /// period, then fractions; default: the world's `[physics_noise]`).
-    #[arg(long, value_name = "SIGMAS", allow_negative_numbers = true)]
+    #[arg(long, value_name = "SIGMAS", allow_hyphen_values = true)]
     pub physics_noise: Option<String>,
 
     /// How plan-while-drive's sensing planners (online, online-revisit,

@@ -34,8 +34,19 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
     let world = || load_world(cli.main.world.as_deref());
     let mut text = String::new();
     let text_ref = &mut text;
+    if let (Some(out), Some(_)) = (&cli.main.out, &cli.command) {
+        bail!(
+            "--out {} comes before the subcommand, where it names the main job's folder: put it after the subcommand's name",
+            out.display()
+        );
+    }
     let code = match &cli.command {
-        None => main_job(&world()?, &cli.main.out, timing, text_ref),
+        None => main_job(
+            &world()?,
+            cli.main.out.as_deref().unwrap_or(Path::new("out")),
+            timing,
+            text_ref,
+        ),
         Some(Command::Plan(a)) => plan(&world()?, a, timing, text_ref),
         Some(Command::Run(a)) => run_case(&world()?, a, timing, text_ref),
         Some(Command::Heuristics(a)) => heuristics(&world()?, a, timing, text_ref),

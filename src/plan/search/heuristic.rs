@@ -170,8 +170,10 @@ impl FromStr for Heuristic {
         } else {
             (s, 1.0)
         };
-        if !(scale.is_finite() && scale >= 0.0) {
-            return Err(bad(", and a finite scale >= 0"));
+        // A weight past 1000 is greedy search already; beyond it the
+        // estimates only lose precision.
+        if !(scale.is_finite() && (0.0..=1000.0).contains(&scale)) {
+            return Err(bad(", and a scale from 0 to 1000"));
         }
         let kind = HeuristicKind::ALL
             .into_iter()

@@ -16,6 +16,16 @@ pub use self::online::{OnlineVariant, Walk, online_astar};
 pub use self::pilot::{Decision, Pilot, walk_pilot};
 pub use self::sensing::visible_cells;
 
+/// The most moves a walk records, whatever the grid: 10 million (about
+/// 240 MB of cells, times, states and costs).
+pub const MAX_WALK_STEPS: usize = 10_000_000;
+
+/// The loop guard for a walk on a grid of `cells` cells: 20 moves a cell,
+/// at most [`MAX_WALK_STEPS`].
+pub fn default_max_steps(cells: usize) -> usize {
+    cells.saturating_mul(20).min(MAX_WALK_STEPS)
+}
+
 /// How long a run may go on, and how fast the robot moves.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunLimits {

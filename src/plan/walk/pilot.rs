@@ -16,6 +16,44 @@ use crate::grid::Truth;
 use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::plan::{AStar, CostModel, DStarLite, Heuristic, Outcome, SearchStats};
 
+/// Whether `c` is a cell of `grid` that `model` lets a path enter.
+fn passable(grid: &OccupancyGrid, model: CostModel, c: Cell) -> bool {
+    grid.get(c).is_some_and(|s| model.passable(s))
+}
+
+/// The most cells [`escape`] looks through for a way out.
+const ESCAPE_SEARCH: usize = 1 << 16;
+
+/// The first move from `here` toward the nearest cell `model` lets a path
+/// enter (fewest 8-connected moves, through any cells; ties to the first
+/// found in the grid's neighbour order), or `None` when none is within
+/// [`ESCAPE_SEARCH`] cells.
+fn escape(grid: &OccupancyGrid, model: CostModel, here: Cell) -> Option<Cell> {
+    let mut from = std::collections::HashMap::new();
+    let mut queue = std::collections::VecDeque::from([here]);
+    from.insert(here, here);
+    while let Some(c) = queue.pop_front() {
+        if c != here && passable(grid, model, c) {
+            // Walk back to the move out of `here`.
+            let mut step = c;
+            while from[&step] != here {
+                step = from[&step];
+            }
+            return Some(step);
+        }
+        if from.len() > ESCAPE_SEARCH {
+            return None;
+        }
+        for n in grid.neighbours(c) {
+            if let std::collections::hash_map::Entry::Vacant(e) = from.entry(n) {
+                e.insert(c);
+                queue.push_back(n);
+            }
+        }
+    }
+    None
+}
+
 /// What a pilot decided.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Decision {
@@ -252,6 +290,15 @@ impl Pilot {
                 }
             }
         };
+        // A robot that ended a move inside its planning margin (a cell the
+        // cost model forbids, say an inflated one under `octile`) has no
+        // path from there: it heads for the nearest cell it may plan from.
+        let decision = match decision {
+            Decision::NoPath | Decision::Stuck if !passable(truth, model, here) => {
+                escape(truth, model, here).map_or(decision, Decision::Next)
+            }
+            d => d,
+        };
         self.chosen = match decision {
             Decision::Next(c) => Some(c),
             _ => None,
@@ -397,7 +444,9 @@ impl OnlineState {
             let i = truth.index(here);
             self.learned[i] = self.learned[i].max(value);
         }
-        self.visited[truth.index(next)] = true;
+        // Only cells the robot stood on count as visited (it marks `here`
+        // above): a robot that landed elsewhere than it was sent may still
+        // enter the cell it missed.
         Decision::Next(next)
     }
 }

@@ -22,14 +22,14 @@ use crate::grid::{Cell, CellState, OccupancyGrid};
 /// ```
 pub fn visible_cells(truth: &OccupancyGrid, from: Cell, range_cells: f64) -> Vec<Cell> {
     let mut out = Vec::new();
-    let reach = range_cells.max(0.0).ceil() as i64;
+    let (w, h) = (i64::from(truth.width()), i64::from(truth.height()));
+    // The window is clipped to the grid: a range past the grid's diagonal
+    // senses what the diagonal does.
+    let reach = range_cells.max(0.0).min((w + h) as f64).ceil() as i64;
     let (fx, fy) = (i64::from(from.ix), i64::from(from.iy));
-    for dy in -reach..=reach {
-        for dx in -reach..=reach {
+    for dy in (-reach).max(-fy)..=reach.min(h - 1 - fy) {
+        for dx in (-reach).max(-fx)..=reach.min(w - 1 - fx) {
             let (x, y) = (fx + dx, fy + dy);
-            if x < 0 || y < 0 || x >= i64::from(truth.width()) || y >= i64::from(truth.height()) {
-                continue;
-            }
             // Nearest point of the target cell to the robot's centre.
             let nx = (dx.abs() as f64 - 0.5).max(0.0);
             let ny = (dy.abs() as f64 - 0.5).max(0.0);

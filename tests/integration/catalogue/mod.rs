@@ -144,12 +144,12 @@ fn every_bad_input_is_refused_naming_what_is_wrong() {
         }
         let _ = std::fs::remove_dir_all(&dir);
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
     assert!(
         rows.len() >= 120,
         "the catalogue has {} rows, fewer than 120",
         rows.len()
     );
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
 /// Every file under `dir` with its bytes, sorted.

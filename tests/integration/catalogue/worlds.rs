@@ -1,7 +1,523 @@
-//! Bad inputs: worlds.
+//! Bad inputs: world files. Each row is ds1.toml with one edit (or a small
+//! world of its own), loaded by `grid`, `plan`, `run` or the main job; the
+//! message names the file and line, the field, the value and what was
+//! expected.
 
-use super::Bad;
+use super::{Bad, DS1, ds1_with};
 
+/// A row that writes `text` as `w.toml` and runs `args` on it.
+fn world(what: &'static str, text: String, args: &[&'static str], names: &[&'static str]) -> Bad {
+    let mut full = vec!["--world", "w.toml"];
+    full.extend_from_slice(args);
+    let leaked: &'static [&'static str] = Box::leak(full.into_boxed_slice());
+    Bad::new(what, leaked, names).file("w.toml", text)
+}
+
+const GRID: &[&str] = &["grid", "--grid", "fine"];
+const PLAN: &[&str] = &["plan", "--case", "fine-A"];
+const RUN: &[&str] = &["run", "--case", "fine-A"];
+
+#[expect(clippy::too_many_lines, reason = "a table: one row a line")]
 pub fn rows() -> Vec<Bad> {
-    vec![]
+    let edit = |from: &str, to: &str| ds1_with(from, to);
+    vec![
+        // Syntax and structure.
+        world("not TOML", "name = \n".into(), GRID, &["w.toml", "line 1"]),
+        world(
+            "an unknown key",
+            edit("[robot]", "[robot]\ncolour = \"red\""),
+            GRID,
+            &["w.toml", "colour"],
+        ),
+        world(
+            "an unknown table",
+            format!("{DS1}\n[wheels]\nn = 4\n"),
+            GRID,
+            &["w.toml", "wheels"],
+        ),
+        world(
+            "no bounds",
+            DS1.replace("[bounds]", "[bounds_]"),
+            GRID,
+            &["w.toml", "bounds"],
+        ),
+        world(
+            "no name",
+            DS1.replacen("name = \"ds1\"", "", 1),
+            GRID,
+            &["w.toml", "name"],
+        ),
+        world(
+            "an empty world name",
+            edit("name = \"ds1\"", "name = \"\""),
+            GRID,
+            &["w.toml:5", "name", "1 to 64"],
+        ),
+        world(
+            "a world name with a newline",
+            edit("name = \"ds1\"", "name = \"a\\nb\""),
+            GRID,
+            &["w.toml:5", "control character"],
+        ),
+        // Points: exactly two finite numbers.
+        world(
+            "a start with four elements",
+            edit("start = [0.5, -1.5]", "start = [0.75, 0.75, \"junk\", 7]"),
+            GRID,
+            &["w.toml", "line 41", "junk"],
+        ),
+        world(
+            "a start with three numbers",
+            edit("start = [0.5, -1.5]", "start = [0.5, -1.5, 7]"),
+            GRID,
+            &["w.toml", "line 41", "exactly two numbers"],
+        ),
+        world(
+            "a start with one number",
+            edit("start = [0.5, -1.5]", "start = [0.5]"),
+            GRID,
+            &["w.toml", "line 41", "invalid length 1"],
+        ),
+        world(
+            "a start outside the bounds",
+            edit("start = [0.5, -1.5]", "start = [50.5, -1.5]"),
+            GRID,
+            &["w.toml:41", "cases[0].start", "inside the world bounds"],
+        ),
+        world(
+            "a goal of NaN",
+            edit("goal = [0.5, 1.5]", "goal = [nan, 1.5]"),
+            GRID,
+            &["w.toml:42", "cases[0].goal", "finite"],
+        ),
+        world(
+            "a point obstacle at inf",
+            edit("at = [1.88032539, -5.57229508]", "at = [inf, -5.57229508]"),
+            GRID,
+            &["w.toml:78", "at"],
+        ),
+        world(
+            "a point obstacle with a third number",
+            edit("at = [1.88032539, -5.57229508]", "at = [1.88, -5.57, nan]"),
+            GRID,
+            &["w.toml", "line 78", "exactly two numbers"],
+        ),
+        // Bounds.
+        world(
+            "x_max of NaN",
+            edit("x_max = 5.0", "x_max = nan"),
+            GRID,
+            &["w.toml:10", "bounds.x_max", "NaN"],
+        ),
+        world(
+            "inverted bounds",
+            edit("x_max = 5.0", "x_max = -5.0"),
+            GRID,
+            &["w.toml:10", "bounds.x_max", "-5"],
+        ),
+        world(
+            "bounds of 1e308",
+            edit("x_max = 5.0", "x_max = 1e308"),
+            GRID,
+            &["w.toml:10", "x_max"],
+        ),
+        world(
+            "a string for y_min",
+            edit("y_min = -6.0", "y_min = \"low\""),
+            GRID,
+            &["w.toml", "line 11", "low"],
+        ),
+        // The robot.
+        world(
+            "a negative radius",
+            edit("radius = 0.04 ", "radius = -0.04 "),
+            GRID,
+            &["w.toml:21", "robot.radius", "-0.04"],
+        ),
+        world(
+            "a radius of 1e308",
+            edit("radius = 0.04 ", "radius = 1e308 "),
+            GRID,
+            &["w.toml:21", "robot.radius"],
+        ),
+        world(
+            "a max_speed of 0",
+            edit("max_speed = 0.5 ", "max_speed = 0 "),
+            GRID,
+            &["w.toml:23", "robot.max_speed"],
+        ),
+        world(
+            "a max_speed of 1e9",
+            edit("max_speed = 0.5 ", "max_speed = 1e9 "),
+            GRID,
+            &["w.toml:23", "robot.max_speed", "20"],
+        ),
+        world(
+            "a max_accel of NaN",
+            edit("max_accel = 0.288 ", "max_accel = nan "),
+            GRID,
+            &["w.toml:25", "robot.max_accel"],
+        ),
+        world(
+            "a heading of inf",
+            edit("start_heading = -1.5707963267948966", "start_heading = inf"),
+            GRID,
+            &["w.toml:22", "start_heading"],
+        ),
+        world(
+            "a mass of 0",
+            edit("max_alpha = 5.579 ", "mass = 0.0\nmax_alpha = 5.579 "),
+            RUN,
+            &["w.toml", "robot.mass", "0.01 to 10000"],
+        ),
+        // Grids.
+        world(
+            "a grid resolution of 0",
+            edit("resolution = 1.0 ", "resolution = 0.0 "),
+            GRID,
+            &["w.toml:30", "resolution"],
+        ),
+        world(
+            "a grid resolution of -1",
+            edit("resolution = 1.0 ", "resolution = -1.0 "),
+            GRID,
+            &["w.toml:30", "resolution", "-1"],
+        ),
+        world(
+            "a grid inflation of NaN",
+            edit("inflation = 0.0", "inflation = nan"),
+            GRID,
+            &["w.toml:31", "inflation"],
+        ),
+        world(
+            "a grid inflation of -0.3",
+            edit("inflation = 0.3 ", "inflation = -0.3 "),
+            GRID,
+            &["w.toml:36", "inflation", "-0.3"],
+        ),
+        world(
+            "an unknown inflation shape",
+            edit("inflation_shape = \"square\"", "inflation_shape = \"star\""),
+            GRID,
+            &["w.toml:37", "star", "square"],
+        ),
+        world(
+            "max_cells of 0",
+            edit("inflation = 0.0", "inflation = 0.0\nmax_cells = 0"),
+            GRID,
+            &["w.toml:32", "max_cells"],
+        ),
+        world(
+            "a grid named twice",
+            edit("name = \"fine\"", "name = \"coarse\""),
+            GRID,
+            &["w.toml:34", "coarse", "not used before"],
+        ),
+        world(
+            "an inflation of 1e308 in the world file",
+            edit("inflation = 0.3 ", "inflation = 1e308 "),
+            GRID,
+            &["inflation", "1e308", "leaves some cell free"],
+        ),
+        world(
+            "a grid too fine for max_cells",
+            edit("resolution = 0.1 ", "resolution = 1e-7 "),
+            GRID,
+            &["cells", "max_cells"],
+        ),
+        world(
+            "a grid coarser than the world",
+            edit("resolution = 1.0 ", "resolution = 1e9 "),
+            &["grid", "--grid", "coarse"],
+            &["resolution", "at least 2 x 2 cells"],
+        ),
+        // Cases: names become folder names.
+        world(
+            "a case named ..",
+            edit("name = \"fine-A\"", "name = \"..\""),
+            &[],
+            &["w.toml:58", "cases[3].name", "\"..\"", "file names"],
+        ),
+        world(
+            "a case named .",
+            edit("name = \"fine-A\"", "name = \".\""),
+            &[],
+            &["w.toml:58", "\".\""],
+        ),
+        world(
+            "a case named .hidden",
+            edit("name = \"fine-A\"", "name = \".hidden\""),
+            &[],
+            &["w.toml:58", ".hidden"],
+        ),
+        world(
+            "a case name with a slash",
+            edit("name = \"fine-A\"", "name = \"a/b\""),
+            &[],
+            &["w.toml:58", "a/b"],
+        ),
+        world(
+            "a case name of 100 letters",
+            edit(
+                "name = \"fine-A\"",
+                &format!("name = \"{}\"", "a".repeat(100)),
+            ),
+            &[],
+            &["w.toml:58", "1 to 64"],
+        ),
+        world(
+            "an empty case name",
+            edit("name = \"fine-A\"", "name = \"\""),
+            &[],
+            &["w.toml:58", "cases[3].name"],
+        ),
+        world(
+            "a case named twice",
+            edit("name = \"fine-A\"", "name = \"coarse-A\""),
+            &[],
+            &["w.toml:58", "coarse-A", "not used before"],
+        ),
+        world(
+            "a case on an unknown grid",
+            edit("grid = \"coarse\"", "grid = \"medium\""),
+            GRID,
+            &["w.toml", "medium", "coarse"],
+        ),
+        world(
+            "a world with no cases runs no main job",
+            {
+                let end = DS1.find("[[cases]]").unwrap();
+                let obstacles = DS1.find("[[obstacles]]").unwrap();
+                format!("{}{}", &DS1[..end], &DS1[obstacles..])
+            },
+            &[],
+            &["w.toml", "cases", "at least one [[cases]]"],
+        ),
+        world(
+            "a start inside an obstacle, in the run",
+            edit("start = [0.5, -1.5]", "start = [1.77, -2.44]"),
+            &["run", "--case", "coarse-A"],
+            &["w.toml", "case coarse-A", "start pose", "overlaps"],
+        ),
+        world(
+            "a start on an occupied cell under octile",
+            edit("start = [0.5, -1.5]", "start = [1.77, -2.44]"),
+            &["plan", "--case", "coarse-A", "--cost-model", "octile"],
+            &["w.toml", "case coarse-A", "start", "occupied"],
+        ),
+        // Obstacles.
+        world(
+            "an unknown obstacle kind",
+            edit("kind = \"point\"", "kind = \"blob\""),
+            GRID,
+            &["w.toml:76", "blob"],
+        ),
+        world(
+            "an obstacle id used twice",
+            edit("id = \"L6\"", "id = \"L11\""),
+            GRID,
+            &["w.toml", "L11", "not used before"],
+        ),
+        world(
+            "a circle of radius -1",
+            format!(
+                "{DS1}\n[[obstacles]]\nkind = \"circle\"\ncenter = [1.0, 1.0]\nradius = -1.0\n"
+            ),
+            GRID,
+            &["w.toml", "radius", "-1"],
+        ),
+        world(
+            "a rect with min above max",
+            format!("{DS1}\n[[obstacles]]\nkind = \"rect\"\nmin = [2.0, 2.0]\nmax = [1.0, 1.0]\n"),
+            GRID,
+            &["w.toml", "min", "max"],
+        ),
+        world(
+            "a point with a rectangle's corner",
+            edit(
+                "at = [1.88032539, -5.57229508]",
+                "at = [1.88032539, -5.57229508]\nmin = [0.0, 0.0]",
+            ),
+            GRID,
+            &["w.toml", "min"],
+        ),
+        world(
+            "bounds 1000 km wide",
+            edit("x_max = 5.0", "x_max = 1e6"),
+            GRID,
+            &["w.toml:10", "bounds.x_max", "1e5 m"],
+        ),
+        world(
+            "bounds at 1e300",
+            edit("x_min = -2.0", "x_min = -1e300"),
+            GRID,
+            &["w.toml:9", "bounds.x_min", "1e8"],
+        ),
+        // Control and noise.
+        world(
+            "a control period of 0",
+            format!("{DS1}\n[control]\nperiod = 0.0\n"),
+            RUN,
+            &["w.toml", "period"],
+        ),
+        world(
+            "a control period of 1e-7",
+            format!("{DS1}\n[control]\nperiod = 1e-7\n"),
+            RUN,
+            &["control period", "1e-7", "0.001 to 1 s"],
+        ),
+        world(
+            "an unknown controller",
+            format!("{DS1}\n[control]\ncontroller = \"pid\"\n"),
+            RUN,
+            &["w.toml", "pid", "p"],
+        ),
+        world(
+            "kp_v of -1",
+            format!("{DS1}\n[control]\nkp_v = -1.0\n"),
+            RUN,
+            &["w.toml", "kp_v", "-1"],
+        ),
+        world(
+            "kp_omega of 0",
+            format!("{DS1}\n[control]\nkp_omega = 0.0\n"),
+            RUN,
+            &["kp_omega", "never turns"],
+        ),
+        world(
+            "a goal tolerance of 1e308",
+            format!("{DS1}\n[control]\ngoal_tolerance = 1e308\n"),
+            RUN,
+            &["goal_tolerance", "1e308", "a tenth of the world"],
+        ),
+        world(
+            "a noise sigma of -1",
+            format!("{DS1}\n[noise]\nxy = -1.0\n"),
+            RUN,
+            &["w.toml", "xy", "-1"],
+        ),
+        world(
+            "an unknown noise key",
+            format!("{DS1}\n[noise]\nloud = 1.0\n"),
+            RUN,
+            &["w.toml", "loud"],
+        ),
+        world(
+            "a physics dt of 0",
+            format!("{DS1}\n[physics]\ndt = 0.0\n"),
+            RUN,
+            &["w.toml", "dt"],
+        ),
+        world(
+            "an unknown truth",
+            format!("{DS1}\n[physics]\ntruth = \"voxels\"\n"),
+            RUN,
+            &["w.toml", "voxels"],
+        ),
+        world(
+            "a slip of 5",
+            format!("{DS1}\n[physics_noise]\nslip = 5.0\n"),
+            RUN,
+            &["w.toml", "slip", "5"],
+        ),
+        // Events.
+        world(
+            "an event on an unknown obstacle",
+            format!("{DS1}\n[[events]]\nobstacle = \"L99\"\naction = \"vanish\"\nat = 1.0\n"),
+            PLAN,
+            &["w.toml", "L99"],
+        ),
+        world(
+            "an event with no trigger",
+            format!("{DS1}\n[[events]]\nobstacle = \"L6\"\naction = \"vanish\"\n"),
+            PLAN,
+            &["w.toml", "events[0].at", "missing", "a trigger"],
+        ),
+        world(
+            "an event with both triggers",
+            format!(
+                "{DS1}\n[[events]]\nobstacle = \"L6\"\naction = \"vanish\"\nat = 1.0\nwhen_robot_enters = {{ min = [0.0, 0.0], max = [1.0, 1.0] }}\n"
+            ),
+            PLAN,
+            &["w.toml", "events[0].at", "not both"],
+        ),
+        world(
+            "an event at a negative time",
+            format!("{DS1}\n[[events]]\nobstacle = \"L6\"\naction = \"vanish\"\nat = -1.0\n"),
+            PLAN,
+            &["w.toml", "events[0].at", "-1"],
+        ),
+        world(
+            "a move to a waypoint outside the world",
+            format!(
+                "{DS1}\n[[events]]\nobstacle = \"L6\"\naction = \"move\"\nat = 1.0\nwaypoints = [[1.0, 1.0], [100.0, 1.0]]\nspeed = 0.3\n"
+            ),
+            PLAN,
+            &[
+                "w.toml",
+                "events[0].waypoints",
+                "(100, 1)",
+                "inside the world bounds",
+            ],
+        ),
+        world(
+            "a move with no waypoints",
+            format!(
+                "{DS1}\n[[events]]\nobstacle = \"L6\"\naction = \"move\"\nat = 1.0\nwaypoints = []\nspeed = 0.3\n"
+            ),
+            PLAN,
+            &["w.toml", "events[0].waypoints", "no points"],
+        ),
+        world(
+            "a move at speed 0",
+            format!(
+                "{DS1}\n[[events]]\nobstacle = \"L6\"\naction = \"move\"\nat = 1.0\nwaypoints = [[1.0, 1.0]]\nspeed = 0.0\n"
+            ),
+            PLAN,
+            &["w.toml", "events[0].speed"],
+        ),
+        world(
+            "a vanish with waypoints",
+            format!(
+                "{DS1}\n[[events]]\nobstacle = \"L6\"\naction = \"vanish\"\nat = 1.0\nwaypoints = [[1.0, 1.0]]\n"
+            ),
+            PLAN,
+            &["w.toml", "events[0].waypoints", "no waypoints on a vanish"],
+        ),
+        world(
+            "an unknown action",
+            format!("{DS1}\n[[events]]\nobstacle = \"L6\"\naction = \"explode\"\nat = 1.0\n"),
+            PLAN,
+            &["w.toml", "explode"],
+        ),
+        world(
+            "a trigger region outside the world",
+            format!(
+                "{DS1}\n[[events]]\nobstacle = \"L6\"\naction = \"vanish\"\nwhen_robot_enters = {{ min = [0.0, 0.0], max = [100.0, 1.0] }}\n"
+            ),
+            PLAN,
+            &["w.toml", "when_robot_enters", "inside the world bounds"],
+        ),
+        // Files.
+        Bad::new(
+            "a world file that does not exist",
+            &["--world", "nope.toml", "grid", "--grid", "fine"],
+            &["nope.toml"],
+        ),
+        Bad::new(
+            "a world file that is a folder",
+            &["--world", "d", "grid", "--grid", "fine"],
+            &["d"],
+        )
+        .prepare(|dir| {
+            std::fs::create_dir_all(dir.join("d")).unwrap();
+        }),
+        world(
+            "a world file that is not UTF-8",
+            String::from_utf8_lossy(b"name = \"\xff\"").into_owned(),
+            GRID,
+            &["w.toml"],
+        )
+        .code(2),
+    ]
 }
