@@ -3,18 +3,25 @@
 //! Building both ways from the rows is what makes a redraw byte-identical:
 //! the CSV holds the shortest text that reads back as the same `f64`.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
 use super::rows::{ExpandedRow, GridCellRow, HeuristicRow, PathRow, ReplanRow, SummaryRow};
 use super::run_rows::{RunSummaryRow, TrajectoryRow, WaypointRow};
 use super::{plot, round_m};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::grid::OccupancyGrid;
 use crate::study::RunReport;
 use crate::world::{Scene, Shape, World};
+
+mod read_map;
+mod read_plan;
+mod read_run;
+mod table;
+
+pub use self::read_plan::MAX_HEURISTIC_BARS;
 
 /// `map.csv`: the map a figure is drawn on (one row).
 #[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
@@ -428,28 +435,29 @@ pub struct HeuristicsFigure {
 
 /// The heuristic figure of `heuristics.csv`'s rows.
 pub fn heuristics_figure(rows: &[HeuristicRow]) -> HeuristicsFigure {
+    // Each name's index, in the order of first appearance.
     let mut cases: Vec<String> = Vec::new();
     let mut heuristics: Vec<String> = Vec::new();
+    let mut case_at = HashMap::new();
+    let mut heuristic_at = HashMap::new();
+    let mut at = Vec::with_capacity(rows.len());
     for r in rows {
         let case = format!("{}@{}", r.case, r.grid);
-        if !cases.contains(&case) {
+        let c = *case_at.entry(case.clone()).or_insert_with(|| {
             cases.push(case);
-        }
-        if !heuristics.contains(&r.heuristic) {
+            cases.len() - 1
+        });
+        let h = *heuristic_at.entry(r.heuristic.as_str()).or_insert_with(|| {
             heuristics.push(r.heuristic.clone());
-        }
+            heuristics.len() - 1
+        });
+        at.push((c, h));
     }
     let mut costs = vec![vec![None; heuristics.len()]; cases.len()];
     let mut expanded = vec![vec![None; heuristics.len()]; cases.len()];
-    for r in rows {
-        let c = cases
-            .iter()
-            .position(|x| *x == format!("{}@{}", r.case, r.grid));
-        let h = heuristics.iter().position(|x| *x == r.heuristic);
-        if let (Some(c), Some(h)) = (c, h) {
-            costs[c][h] = r.cost;
-            expanded[c][h] = Some(r.expanded as f64);
-        }
+    for (r, &(c, h)) in rows.iter().zip(&at) {
+        costs[c][h] = r.cost;
+        expanded[c][h] = Some(r.expanded as f64);
     }
     let world = rows.first().map_or("", |r| r.world.as_str());
     let model = rows.first().map_or("", |r| r.cost_model.as_str());
@@ -464,88 +472,40 @@ pub fn heuristics_figure(rows: &[HeuristicRow]) -> HeuristicsFigure {
     }
 }
 
-/// Reads a CSV of `T` rows; errors name the file and the record's line.
-///
-/// # Errors
-/// [`Error::Io`] for an unreadable file, [`Error::Line`] for a bad record.
-pub fn read_rows<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>> {
-    let text = std::fs::read(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        source: e,
-    })?;
-    let mut reader = csv::Reader::from_reader(&text[..]);
-    let mut out = Vec::new();
-    for (i, rec) in reader.deserialize().enumerate() {
-        out.push(rec.map_err(|e| Error::Line {
-            file: path.display().to_string(),
-            line: i + 2,
-            message: e.to_string(),
-        })?);
-    }
-    Ok(out)
-}
-
-fn read_one<T: DeserializeOwned>(path: &Path) -> Result<T> {
-    read_rows(path)?
-        .into_iter()
-        .next()
-        .ok_or_else(|| Error::Line {
-            file: path.display().to_string(),
-            line: 2,
-            message: "expected one row under the header, found none".into(),
-        })
-}
-
-fn read_optional<T: DeserializeOwned>(path: &Path) -> Result<Vec<T>> {
-    if path.exists() {
-        read_rows(path)
-    } else {
-        Ok(Vec::new())
-    }
-}
-
 /// The figures of one folder written by `plan --svg`, `run --svg`,
 /// `heuristics --svg` or the main job, redrawn from its CSV files: the
-/// file names and SVG texts.
+/// file names and SVG texts. A folder with `summary.csv` and `map.csv` is
+/// a run's when the summary has a `mode` column, else a plan's; a folder
+/// with `heuristics.csv` holds the heuristic comparison. Nothing read is
+/// trusted: every row is checked (see the readers) before a figure is
+/// drawn, and the map's size against the grid's caps before any cell of
+/// it is allocated.
 ///
 /// # Errors
-/// A file missing or malformed, naming it.
+/// [`crate::Error::Io`] for a file missing, unreadable or not a regular
+/// file; [`crate::Error::Line`] for an empty file, a header without a
+/// column, a row of the wrong length, a missing row, a grid larger than
+/// gridnav builds; [`crate::Error::Field`] for a value outside its
+/// column's domain, naming the file, the line, the column, the value and
+/// what was expected.
 pub fn redraw_dir(dir: &Path) -> Result<Vec<(PathBuf, String)>> {
     let mut out = Vec::new();
+    // Present even as a dangling link: reading it then says so.
+    let present = |p: &Path| std::fs::symlink_metadata(p).is_ok();
     let summary = dir.join("summary.csv");
-    if summary.exists() && dir.join("map.csv").exists() {
-        let header = std::fs::read_to_string(&summary).map_err(|e| Error::Io {
-            path: summary.clone(),
-            source: e,
-        })?;
-        let first = header.lines().next().unwrap_or("");
-        let svgs = if first.split(',').any(|c| c == "mode") {
-            RunFiles {
-                summary: read_one(&summary)?,
-                map: read_one(&dir.join("map.csv"))?,
-                cells: read_rows(&dir.join("grid.csv"))?,
-                waypoints: read_rows(&dir.join("waypoints.csv"))?,
-                trajectory: read_rows(&dir.join("trajectory.csv"))?,
-                obstacles: read_optional(&dir.join("obstacles.csv"))?,
-                collisions: read_optional(&dir.join("collisions.csv"))?,
-            }
-            .svgs()?
+    let map = dir.join("map.csv");
+    if present(&summary) && present(&map) {
+        let map = read_map::read_map(&map)?;
+        let svgs = if table::has_column(&summary, "mode")? {
+            read_run::read_run(dir, &map)?.svgs()?
         } else {
-            PlanFiles {
-                summary: read_one(&summary)?,
-                map: read_one(&dir.join("map.csv"))?,
-                cells: read_rows(&dir.join("grid.csv"))?,
-                path: read_rows(&dir.join("path.csv"))?,
-                expanded: read_rows(&dir.join("expanded.csv"))?,
-                replans: read_optional(&dir.join("replans.csv"))?,
-            }
-            .svgs()?
+            read_plan::read_plan(dir, &map)?.svgs()?
         };
         out.extend(svgs.into_iter().map(|(n, s)| (dir.join(n), s)));
     }
     let h = dir.join("heuristics.csv");
-    if h.exists() {
-        let rows: Vec<HeuristicRow> = read_rows(&h)?;
+    if present(&h) {
+        let rows = read_plan::read_heuristics(&h)?;
         out.push((
             dir.join("heuristics.svg"),
             plot::heuristics_svg(&heuristics_figure(&rows))?,

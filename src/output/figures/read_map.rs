@@ -1,0 +1,284 @@
+//! Reading `map.csv` back, checked first of a plan's or run's files: its
+//! bounds finite and ordered, its resolution > 0, its width and height
+//! those of the grid the bounds make at that resolution, and their
+//! product within the grid's caps ([`HARD_MAX_CELLS`], with the planners'
+//! 32-bit indices) before any figure allocates a cell of it. The checked
+//! [`Map`] then checks the other files' cells and points against it.
+
+use std::path::Path;
+
+use super::MapRow;
+use super::table::{Record, Table, shown};
+use crate::error::{Error, Result};
+use crate::grid::{HARD_MAX_CELLS, snap};
+use crate::world::LIMIT_CAPS;
+
+/// A checked `map.csv`: its row, and the areas the other files' points
+/// must lie in.
+#[derive(Debug, Clone)]
+pub struct Map {
+    /// The row.
+    pub row: MapRow,
+    /// The grid's cells' cover, `[x0, x1, y0, y1]`, m (past the bounds'
+    /// upper edges when they are not a whole number of cells).
+    grid: [f64; 4],
+    /// The bounds grown by their size on every side, m: where a run's
+    /// points (the bodies, the targets, the obstacles) may be.
+    near: [f64; 4],
+}
+
+impl Map {
+    /// The cell of columns `ix` and `iy`, inside the map.
+    ///
+    /// # Errors
+    /// [`Error::Field`] for a field that is not a column (row) of the map.
+    pub fn cell(&self, r: &Record<'_>, ix: &str, iy: &str) -> Result<(u32, u32)> {
+        let index = |column: &str, n: u32, what: &str, size: &str| {
+            r.raw(column)
+                .parse::<u64>()
+                .ok()
+                .filter(|&v| v < u64::from(n))
+                .map(|v| v as u32)
+                .ok_or_else(|| {
+                    r.bad(
+                        column,
+                        format!(
+                            "a {what} of the map, 0 to {} (map.csv's {size} is {n})",
+                            n - 1
+                        ),
+                    )
+                })
+        };
+        Ok((
+            index(ix, self.row.width, "column", "width")?,
+            index(iy, self.row.height, "row", "height")?,
+        ))
+    }
+
+    /// The cell of `ix` and `iy`, or `None` when both are empty.
+    ///
+    /// # Errors
+    /// As [`Map::cell`]; one of the two empty without the other.
+    pub fn optional_cell(&self, r: &Record<'_>, ix: &str, iy: &str) -> Result<Option<(u32, u32)>> {
+        both_or_neither(r, ix, iy)?;
+        if r.is_empty(ix) {
+            Ok(None)
+        } else {
+            self.cell(r, ix, iy).map(Some)
+        }
+    }
+
+    /// The point of columns `x` and `y` on the map's grid (a cell centre,
+    /// a start or goal).
+    ///
+    /// # Errors
+    /// [`Error::Field`] for a coordinate that is not a finite number on
+    /// the grid.
+    pub fn on_grid(&self, r: &Record<'_>, x: &str, y: &str) -> Result<(f64, f64)> {
+        within(r, x, y, self.grid, "on the map's grid")
+    }
+
+    /// The point of columns `x` and `y` near the map (within its bounds
+    /// grown by their size on every side).
+    ///
+    /// # Errors
+    /// [`Error::Field`] for a coordinate that is not a finite number near
+    /// the map.
+    pub fn near(&self, r: &Record<'_>, x: &str, y: &str) -> Result<(f64, f64)> {
+        within(
+            r,
+            x,
+            y,
+            self.near,
+            "near the map (its bounds grown by their size)",
+        )
+    }
+
+    /// The point of `x` and `y` near the map, or `None` when both are empty.
+    ///
+    /// # Errors
+    /// As [`Map::near`]; one of the two empty without the other.
+    pub fn optional_near(&self, r: &Record<'_>, x: &str, y: &str) -> Result<Option<(f64, f64)>> {
+        both_or_neither(r, x, y)?;
+        if r.is_empty(x) {
+            Ok(None)
+        } else {
+            self.near(r, x, y).map(Some)
+        }
+    }
+
+    /// A distance between two points near the map, m: >= 0 and at most
+    /// the diagonal of that area.
+    ///
+    /// # Errors
+    /// [`Error::Field`] for anything else.
+    pub fn distance(&self, r: &Record<'_>, column: &str) -> Result<f64> {
+        let [x0, x1, y0, y1] = self.near;
+        let most = (x1 - x0).hypot(y1 - y0);
+        r.number_where(
+            column,
+            |v| (0.0..=most).contains(&v),
+            &format!("a distance >= 0 m and at most {most:?} m (across the area near the map)"),
+        )
+    }
+}
+
+/// Refuses one of columns `a` and `b` empty without the other.
+fn both_or_neither(r: &Record<'_>, a: &str, b: &str) -> Result<()> {
+    match (r.is_empty(a), r.is_empty(b)) {
+        (true, false) => Err(r.bad(a, format!("a value, as `{b}` has one (both or neither)"))),
+        (false, true) => Err(r.bad(b, format!("a value, as `{a}` has one (both or neither)"))),
+        _ => Ok(()),
+    }
+}
+
+/// The point of `x` and `y` inside `[x0, x1, y0, y1]` (`what` names it).
+fn within(r: &Record<'_>, x: &str, y: &str, area: [f64; 4], what: &str) -> Result<(f64, f64)> {
+    let [x0, x1, y0, y1] = area;
+    let inside = |lo: f64, hi: f64| {
+        let slack = 1e-9 * lo.abs().max(hi.abs()).max(1.0);
+        move |v: f64| v >= lo - slack && v <= hi + slack
+    };
+    Ok((
+        r.number_where(
+            x,
+            inside(x0, x1),
+            &format!("an x {what}, {x0:?} to {x1:?} m"),
+        )?,
+        r.number_where(
+            y,
+            inside(y0, y1),
+            &format!("a y {what}, {y0:?} to {y1:?} m"),
+        )?,
+    ))
+}
+
+/// Reads `map.csv`: one row, bounds finite and ordered, a resolution > 0,
+/// the width and height those make (as the grid counts them), at most
+/// [`HARD_MAX_CELLS`] cells, the robot's caps within the world file's.
+///
+/// # Errors
+/// As [`Table::open`]; [`Error::Field`] for a field out of its domain,
+/// [`Error::Line`] for a grid larger than gridnav builds.
+pub fn read_map(path: &Path) -> Result<Map> {
+    Table::open::<MapRow>(path)?.single(map)
+}
+
+fn map(r: &Record<'_>) -> Result<Map> {
+    let world = r.text("world")?;
+    let x_min = r.number("x_min")?;
+    let y_min = r.number("y_min")?;
+    let after = |lo: f64, name: &str| {
+        format!("a finite number > {name} ({lo:?}) at a finite distance from it")
+    };
+    let x_max = r.number_where(
+        "x_max",
+        |v| v > x_min && (v - x_min).is_finite(),
+        &after(x_min, "x_min"),
+    )?;
+    let y_max = r.number_where(
+        "y_max",
+        |v| v > y_min && (v - y_min).is_finite(),
+        &after(y_min, "y_min"),
+    )?;
+    let resolution = r.number_where("resolution", |v| v > 0.0, "a cell side > 0 m")?;
+    let width = cells_across(r, "width", ("x", "columns"), x_max - x_min, resolution)?;
+    let height = cells_across(r, "height", ("y", "rows"), y_max - y_min, resolution)?;
+    let cells = u128::from(width) * u128::from(height);
+    let padded = (u128::from(width) + 2) * (u128::from(height) + 2);
+    if cells > u128::from(HARD_MAX_CELLS) || padded > u128::from(u32::MAX) {
+        return Err(Error::Line {
+            file: r.file().to_string(),
+            line: r.line(),
+            message: format!(
+                "a grid of {width} x {height} = {cells} cells, more than the {HARD_MAX_CELLS} cells gridnav builds (HARD_MAX_CELLS, with a one-cell border in 32-bit indices)"
+            ),
+        });
+    }
+    let cap = |column: &str, most: f64, unit: &str| {
+        r.number_where(
+            column,
+            |v| v > 0.0 && v <= most,
+            &format!("a cap > 0 and <= {most} {unit}"),
+        )
+    };
+    let row = MapRow {
+        world,
+        x_min,
+        y_min,
+        x_max,
+        y_max,
+        resolution,
+        // Both at most u32::MAX: checked against the cap above.
+        width: width as u32,
+        height: height as u32,
+        max_speed: cap("max_speed", LIMIT_CAPS.max_speed, "m/s")?,
+        max_omega: cap("max_omega", LIMIT_CAPS.max_omega, "rad/s")?,
+    };
+    let (w, h) = (x_max - x_min, y_max - y_min);
+    Ok(Map {
+        grid: [
+            x_min,
+            x_min + f64::from(row.width) * resolution,
+            y_min,
+            y_min + f64::from(row.height) * resolution,
+        ],
+        // Saturated: a distance across it must stay finite when a figure
+        // scales it.
+        near: [x_min - w, x_max + w, y_min - h, y_max + h].map(|v| v.clamp(-1e300, 1e300)),
+        row,
+    })
+}
+
+/// The width (height) field: the cells `extent` makes at `resolution`,
+/// rounded up as the grid does.
+fn cells_across(
+    r: &Record<'_>,
+    column: &str,
+    (axis, what): (&str, &str),
+    extent: f64,
+    resolution: f64,
+) -> Result<u64> {
+    let n = snap(extent / resolution).ceil().max(1.0);
+    r.raw(column)
+        .parse::<u64>()
+        .ok()
+        .filter(|&v| n < 2f64.powi(64) && v == n as u64)
+        .ok_or_else(|| {
+            r.bad(
+                column,
+                format!(
+                    "{} {what}, ({axis}_max - {axis}_min) / resolution rounded up",
+                    count(n)
+                ),
+            )
+        })
+}
+
+/// A whole number of cells as a message shows it.
+fn count(n: f64) -> String {
+    if n < 1e15 {
+        format!("{}", n as u64)
+    } else {
+        format!("{n:e}")
+    }
+}
+
+/// The world and resolution of a summary, which must be the map's.
+pub fn same_as_map(r: &Record<'_>, map: &Map) -> Result<(String, f64)> {
+    let world = r.text("world")?;
+    if world != map.row.world {
+        return Err(r.bad(
+            "world",
+            format!("the world of map.csv, {}", shown(&map.row.world)),
+        ));
+    }
+    let res = map.row.resolution;
+    let resolution = r.number_where(
+        "resolution",
+        // The same f64, written by one command to both files.
+        |v| v.to_bits() == res.to_bits(),
+        &format!("the resolution of map.csv, {res:?}"),
+    )?;
+    Ok((world, resolution))
+}

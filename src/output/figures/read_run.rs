@@ -1,0 +1,269 @@
+//! Reading a run folder's files back (the run's `summary.csv`,
+//! `waypoints.csv`, `trajectory.csv`, `obstacles.csv`, `collisions.csv`;
+//! the map and grid through [`super::read_map`] and [`super::read_plan`]), every field checked:
+//! numbers finite and in their range, names from their lists, cells inside
+//! the map, points near it, times in order.
+
+use std::f64::consts::PI;
+use std::path::Path;
+
+use super::read_map::{Map, same_as_map};
+use super::read_plan::{Rising, read_grid};
+use super::table::{Record, Table};
+use super::{CollisionRow, ObstacleRow, RunFiles};
+use crate::error::{Error, Result};
+use crate::output::run_rows::{RunSummaryRow, TrajectoryRow, WaypointRow};
+use crate::plan::PlannerKind;
+use crate::sim::{DriveMode, DriveOutcome};
+use crate::study::{Bodies, CollisionPolicy};
+use crate::world::{ControllerKind, Noise, PhysicsNoise, TruthKind};
+
+/// Reads a run folder's files (the map already read).
+///
+/// # Errors
+/// As the files' readers: every field checked, naming file, line and
+/// column.
+pub fn read_run(dir: &Path, map: &Map) -> Result<RunFiles> {
+    let summary =
+        Table::open::<RunSummaryRow>(&dir.join("summary.csv"))?.single(|r| run_summary(r, map))?;
+    let mut index = Rising::new(true);
+    let mut t = Table::open::<WaypointRow>(&dir.join("waypoints.csv"))?;
+    let waypoints = t.rows(|r| {
+        let (x, y) = map.on_grid(r, "x", "y")?;
+        Ok(WaypointRow {
+            waypoint: index.next(r, "waypoint", r.whole("waypoint")?)?,
+            x,
+            y,
+        })
+    })?;
+    let Some(last) = waypoints.last().map(|w| w.waypoint) else {
+        return Err(t.no_rows("the start point and the waypoints driven to"));
+    };
+    let mut t = Table::open::<TrajectoryRow>(&dir.join("trajectory.csv"))?;
+    let mut time = Rising::new(false);
+    let trajectory = t.rows(|r| trajectory_row(r, map, last, &mut time))?;
+    if trajectory.is_empty() {
+        return Err(t.no_rows("a row per control period"));
+    }
+    let obstacles = match Table::open_optional::<ObstacleRow>(&dir.join("obstacles.csv"))? {
+        Some(mut t) => {
+            let mut time = Rising::new(false);
+            t.rows(|r| obstacle_row(r, map, &mut time))?
+        }
+        None => Vec::new(),
+    };
+    let collisions = match Table::open_optional::<CollisionRow>(&dir.join("collisions.csv"))? {
+        Some(mut t) => t.rows(|r| collision_row(r, map))?,
+        None => Vec::new(),
+    };
+    Ok(RunFiles {
+        summary,
+        map: map.row.clone(),
+        cells: read_grid(&dir.join("grid.csv"), map)?,
+        waypoints,
+        trajectory,
+        obstacles,
+        collisions,
+    })
+}
+
+/// A heading, rad in [-π, π] (as written, rounded to 1e-9).
+fn heading(r: &Record<'_>, column: &str) -> Result<f64> {
+    r.number_where(
+        column,
+        |v| v.abs() <= PI + 1e-6,
+        "a heading from -3.141592654 to 3.141592654 rad",
+    )
+}
+
+/// A command within the robot's cap of `map.csv` (`range`, the cap's
+/// `name`): the controller clamps every command to it.
+fn command(r: &Record<'_>, column: &str, (lo, hi): (f64, f64), name: &str) -> Result<f64> {
+    // The files hold values rounded to 1e-9.
+    r.number_where(
+        column,
+        |v| v >= lo - 1e-9 && v <= hi + 1e-9,
+        &format!("a command from {lo:?} to {hi:?} (map.csv's {name})"),
+    )
+}
+
+fn trajectory_row(
+    r: &Record<'_>,
+    map: &Map,
+    last_waypoint: usize,
+    time: &mut Rising<f64>,
+) -> Result<TrajectoryRow> {
+    let (x, y) = map.near(r, "x", "y")?;
+    let (target_x, target_y) = map.near(r, "target_x", "target_y")?;
+    let cell = map.optional_cell(r, "ix", "iy")?;
+    let reference = map.optional_near(r, "ref_x", "ref_y")?;
+    let waypoint = r.whole("waypoint")?;
+    if waypoint > last_waypoint {
+        return Err(r.bad(
+            "waypoint",
+            format!("an index of waypoints.csv, 0 to {last_waypoint}"),
+        ));
+    }
+    Ok(TrajectoryRow {
+        t: time.next(r, "t", r.non_negative("t")?)?,
+        x,
+        y,
+        theta: heading(r, "theta")?,
+        v: r.number("v")?,
+        omega: r.number("omega")?,
+        v_cmd: command(r, "v_cmd", (0.0, map.row.max_speed), "max_speed")?,
+        omega_cmd: command(
+            r,
+            "omega_cmd",
+            (-map.row.max_omega, map.row.max_omega),
+            "max_omega",
+        )?,
+        waypoint,
+        target_x,
+        target_y,
+        ix: cell.map(|c| c.0),
+        iy: cell.map(|c| c.1),
+        distance_error: map.distance(r, "distance_error")?,
+        heading_error: heading(r, "heading_error")?,
+        cross_track: map.distance(r, "cross_track")?,
+        contact: r.optional("contact", Record::flag)?,
+        clearance: r.optional("clearance", Record::number)?,
+        ref_x: reference.map(|p| p.0),
+        ref_y: reference.map(|p| p.1),
+        ref_theta: r.optional("ref_theta", heading)?,
+        ref_v: r.optional("ref_v", Record::number)?,
+        ref_omega: r.optional("ref_omega", Record::number)?,
+        divergence: r.optional("divergence", |r, c| map.distance(r, c))?,
+    })
+}
+
+fn obstacle_row(r: &Record<'_>, map: &Map, time: &mut Rising<f64>) -> Result<ObstacleRow> {
+    let (x_min, y_min) = map.near(r, "x_min", "y_min")?;
+    let (x_max, y_max) = map.near(r, "x_max", "y_max")?;
+    if x_max < x_min {
+        return Err(r.bad("x_max", format!("a number >= x_min ({x_min:?})")));
+    }
+    if y_max < y_min {
+        return Err(r.bad("y_max", format!("a number >= y_min ({y_min:?})")));
+    }
+    Ok(ObstacleRow {
+        t: time.next(r, "t", r.non_negative("t")?)?,
+        obstacle: r.whole("obstacle")?,
+        x_min,
+        y_min,
+        x_max,
+        y_max,
+    })
+}
+
+fn collision_row(r: &Record<'_>, map: &Map) -> Result<CollisionRow> {
+    let start = r.non_negative("start")?;
+    let (x, y) = map.near(r, "x", "y")?;
+    Ok(CollisionRow {
+        start,
+        end: r.number_where(
+            "end",
+            |v| v >= start,
+            &format!("a time >= start ({start:?} s)"),
+        )?,
+        x,
+        y,
+        max_penetration: r.non_negative("max_penetration")?,
+    })
+}
+
+/// `cells:RES` or `shapes:POST_RADIUS`, the value finite and > 0.
+fn truth(s: &str) -> Result<()> {
+    let bad = || {
+        Error::argument(
+            "truth",
+            s,
+            "cells:RESOLUTION or shapes:POST_RADIUS, a finite number > 0 m",
+        )
+    };
+    let (kind, v) = s.split_once(':').ok_or_else(bad)?;
+    kind.parse::<TruthKind>().map_err(|_| bad())?;
+    v.parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .map(|_| ())
+        .ok_or_else(bad)
+}
+
+/// `rectangles:N`, `voxels:N` or `shapes:N`.
+fn colliders(s: &str) -> Result<()> {
+    let bad = || Error::argument("colliders", s, "rectangles:N, voxels:N or shapes:N");
+    let (kind, n) = s.split_once(':').ok_or_else(bad)?;
+    if ["rectangles", "voxels", "shapes"].contains(&kind) && n.parse::<u64>().is_ok() {
+        Ok(())
+    } else {
+        Err(bad())
+    }
+}
+
+fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
+    let (world, resolution) = same_as_map(r, map)?;
+    let nn = |c: &str| r.non_negative(c);
+    let opt_nn = |c: &str| r.optional(c, Record::non_negative);
+    let opt_num = |c: &str| r.optional(c, Record::number);
+    Ok(RunSummaryRow {
+        world,
+        case: r.text("case")?,
+        grid: r.text("grid")?,
+        resolution,
+        planner: r.parsed("planner", str::parse::<PlannerKind>)?,
+        mode: r.parsed("mode", str::parse::<DriveMode>)?,
+        controller: r.parsed("controller", str::parse::<ControllerKind>)?,
+        noise: r.parsed("noise", |s| Noise::parse(s, "noise"))?,
+        seed: r.whole("seed")?,
+        outcome: r.parsed("outcome", str::parse::<DriveOutcome>)?,
+        success: r.optional("success", Record::flag)?,
+        time_to_goal: opt_nn("time_to_goal")?,
+        duration: nn("duration")?,
+        path_length: nn("path_length")?,
+        planned_length: nn("planned_length")?,
+        planned_cost: nn("planned_cost")?,
+        final_distance: nn("final_distance")?,
+        cross_track_rms: nn("cross_track_rms")?,
+        cross_track_max: nn("cross_track_max")?,
+        max_dv_dt: nn("max_dv_dt")?,
+        max_domega_dt: nn("max_domega_dt")?,
+        max_dv_dt_cmd: nn("max_dv_dt_cmd")?,
+        max_domega_dt_cmd: nn("max_domega_dt_cmd")?,
+        max_v: command(r, "max_v", (0.0, map.row.max_speed), "max_speed")?,
+        max_omega: command(r, "max_omega", (0.0, map.row.max_omega), "max_omega")?,
+        plans: r.whole("plans")?,
+        effort: r.whole("effort")?,
+        off_cell: r.whole("off_cell")?,
+        steps: r.whole("steps")?,
+        model: r.parsed("model", str::parse::<Bodies>)?,
+        physics_dt: r.optional("physics_dt", Record::positive)?,
+        truth: r.optional("truth", |r, c| r.parsed(c, truth))?,
+        truth_resolution: r.optional("truth_resolution", Record::positive)?,
+        physics_noise: r.optional("physics_noise", |r, c| {
+            r.parsed(c, |s| PhysicsNoise::parse(s, "physics_noise"))
+        })?,
+        colliders: r.optional("colliders", |r, c| r.parsed(c, colliders))?,
+        collision_policy: r.parsed("collision_policy", str::parse::<CollisionPolicy>)?,
+        collisions: r.optional("collisions", Record::whole)?,
+        contact_time: opt_nn("contact_time")?,
+        max_penetration: opt_nn("max_penetration")?,
+        min_clearance: opt_num("min_clearance")?,
+        first_collision_t: opt_nn("first_collision_t")?,
+        ref_outcome: r.optional("ref_outcome", |r, c| {
+            r.parsed(c, str::parse::<DriveOutcome>)
+        })?,
+        ref_time_to_goal: opt_nn("ref_time_to_goal")?,
+        ref_path_length: opt_nn("ref_path_length")?,
+        divergence_final: opt_nn("divergence_final")?,
+        divergence_spatial_mean: opt_nn("divergence_spatial_mean")?,
+        divergence_spatial_max: opt_nn("divergence_spatial_max")?,
+        divergence_lag_mean: opt_num("divergence_lag_mean")?,
+        divergence_lag_max: opt_num("divergence_lag_max")?,
+        mismatch_final: opt_nn("mismatch_final")?,
+        mismatch_max: opt_nn("mismatch_max")?,
+        time_to_goal_diff: opt_num("time_to_goal_diff")?,
+        path_length_diff: opt_num("path_length_diff")?,
+        run_ms: opt_nn("run_ms")?,
+    })
+}
