@@ -101,23 +101,30 @@ pub fn add_run_files(out: &mut Outputs, r: &RunReport, dir: &Path) -> Result<()>
 }
 
 /// The figures of `dir` and every folder below it, redrawn from their CSV
-/// files (`gridnav plot`).
+/// files (`gridnav plot`). Symbolic links to folders below `dir` are
+/// skipped, not followed (a link to a parent would loop); `dir` itself may
+/// be one.
 ///
 /// # Errors
 /// [`Error::Io`] for a folder that cannot be read; [`Error::Argument`] when
-/// there is no figure data at all; the figures' own errors.
+/// there is no figure data at all; the figures' own errors (every row read
+/// is checked, see [`figures::redraw_dir`]).
 pub fn redraw_folder(dir: &Path) -> Result<Outputs> {
     let mut dirs = vec![dir.to_path_buf()];
     let mut i = 0;
     while i < dirs.len() {
-        let mut subs: Vec<PathBuf> = std::fs::read_dir(&dirs[i])
-            .map_err(|source| Error::Io {
-                path: dirs[i].clone(),
-                source,
-            })?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.is_dir())
-            .collect();
+        let io = |source| Error::Io {
+            path: dirs[i].clone(),
+            source,
+        };
+        let mut subs = Vec::new();
+        for entry in std::fs::read_dir(&dirs[i]).map_err(io)? {
+            let entry = entry.map_err(io)?;
+            // The entry's own type: a symbolic link is not a folder here.
+            if entry.file_type().map_err(io)?.is_dir() {
+                subs.push(entry.path());
+            }
+        }
         subs.sort();
         dirs.extend(subs);
         i += 1;

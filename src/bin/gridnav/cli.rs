@@ -289,7 +289,9 @@ pub struct MergeArgs {
 /// `gridnav plot`.
 #[derive(Debug, Args)]
 pub struct PlotArgs {
-    /// The folder.
+    /// The folder. Its sub-folders are redrawn too; symbolic links to
+    /// folders are skipped, not followed. Every row read is checked first:
+    /// a bad one exits 2 naming the file, line, column and value.
     pub dir: PathBuf,
 }
 
