@@ -1,7 +1,792 @@
-//! Bad inputs: plot.
+//! Bad inputs: plot folders. Each row writes a folder that `gridnav plan
+//! --case fine-A --svg --out p` (or `run --case coarse-A --svg --out r`,
+//! `heuristics --svg --out h`) wrote, cut to a few rows, with one file
+//! edited, and runs `gridnav plot` on it: the refusal must name the file
+//! and line, the column and the value.
+
+use std::fmt::Write as _;
+use std::path::Path;
 
 use super::Bad;
 
+/// `plan --case fine-A --svg --out p --no-timing`'s files, each cut to a
+/// few rows (a subset of a file's rows still redraws).
+const PLAN: [(&str, &str); 5] = [
+    (
+        "p/map.csv",
+        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega\n\
+         ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0\n",
+    ),
+    (
+        "p/summary.csv",
+        "world,case,grid,resolution,inflation,inflation_shape,cost_model,heuristic,admissible,planner,outcome,start_x,start_y,goal_x,goal_y,start_ix,start_iy,goal_ix,goal_iy,cost,steps,length_m,blocked_cells,expanded,pushes,plan_ms,replans,path_switches,sensor_range_m\n\
+         ds1,fine-A,fine,0.1,0.3,square,course,chebyshev,true,offline,reached,2.45,-3.55,0.95,-1.55,44,24,29,44,23.0,23,2.797056275,0,93,224,,1,,\n",
+    ),
+    (
+        "p/grid.csv",
+        "ix,iy,x,y,state\n\
+         35,1,1.55,-5.85,inflated\n\
+         36,1,1.65,-5.85,inflated\n\
+         38,4,1.85,-5.55,occupied\n",
+    ),
+    (
+        "p/path.csv",
+        "step,ix,iy,x,y,state,step_cost,cost,t\n\
+         0,44,24,2.45,-3.55,free,0.0,0.0,0.0\n\
+         1,43,25,2.35,-3.45,free,1.0,1.0,0.282842712\n\
+         2,42,26,2.25,-3.35,free,1.0,2.0,0.565685425\n",
+    ),
+    (
+        "p/expanded.csv",
+        "order,ix,iy,x,y,g\n\
+         0,44,24,2.45,-3.55,0.0\n\
+         1,43,25,2.35,-3.45,1.0\n\
+         2,42,26,2.25,-3.35,2.0\n",
+    ),
+];
+
+/// `run --case coarse-A --truth-resolution 1 --svg --out r --no-timing`'s
+/// files, cut to a few rows.
+const RUN: [(&str, &str); 6] = [
+    (
+        "r/map.csv",
+        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega\n\
+         ds1,-2.0,-6.0,5.0,6.0,1.0,7,12,0.5,2.0\n",
+    ),
+    (
+        "r/summary.csv",
+        "world,case,grid,resolution,planner,mode,controller,noise,seed,outcome,success,time_to_goal,duration,path_length,planned_length,planned_cost,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,plans,effort,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms\n\
+         ds1,coarse-A,coarse,1.0,offline,plan-then-drive,pi,\"0.002,0.005,0,0\",1,stuck,false,,16.0,1.658596489,3.828427125,3.0,1.594443091,0.031830416,0.080267345,0.297983323,5.638647079,0.288,5.579,0.499999986,2.0,1,4,0,161,both,0.02,cells:1,1.0,\"0.005,0.01,0.005,0.01,0.02\",rectangles:14,record,2,9.84,0.00002072,-0.00002071,5.9,reached,11.8,3.869153624,1.583839452,0.004792392,0.044133238,3.477963198,10.426888265,5.113470466,5.113470466,,-2.210557134,\n",
+    ),
+    (
+        "r/grid.csv",
+        "ix,iy,x,y,state\n\
+         1,0,-0.5,-5.5,occupied\n\
+         3,0,1.5,-5.5,occupied\n",
+    ),
+    (
+        "r/waypoints.csv",
+        "waypoint,x,y\n0,0.5,-1.5\n1,0.5,-0.5\n2,-0.5,0.5\n3,0.5,1.5\n",
+    ),
+    (
+        "r/trajectory.csv",
+        "t,x,y,theta,v,omega,v_cmd,omega_cmd,waypoint,target_x,target_y,ix,iy,distance_error,heading_error,cross_track,contact,clearance,ref_x,ref_y,ref_theta,ref_v,ref_omega,divergence\n\
+         0.0,0.5,-1.5,-1.570796371,0.0,0.0,0.0,-0.5579,1,0.5,-0.5,2,4,1.0,-3.14159261,0.0,false,,0.5,-1.5,-1.570796327,0.0,0.0,0.0\n\
+         0.1,0.500001729,-1.499779463,-1.588213325,-0.003117797,-0.39196834,0.0,-1.1158,1,0.5,-0.5,2,4,0.999779463,-3.124173927,1.729e-6,false,0.667261503,0.503327254,-1.498518665,-1.515642037,0.0,0.5579,0.003556506\n\
+         0.2,0.500023782,-1.499314547,-1.64672482,-0.005261734,-0.810028672,0.0,-1.6737,1,0.5,-0.5,2,4,0.999314547,-3.065640362,0.000023782,false,0.667574844,0.502100893,-1.500338922,-1.394469829,0.0,1.1158,0.002315974\n",
+    ),
+    (
+        "r/collisions.csv",
+        "start,end,x,y,max_penetration\n\
+         5.9,5.98,0.084667087,-0.039987277,0.00002072\n\
+         6.28,16.0,0.086378336,-0.039996214,5.223e-6\n",
+    ),
+];
+
+/// `heuristics --svg --out h --no-timing`'s `heuristics.csv`, cut to three
+/// rows.
+const HEURISTICS: [(&str, &str); 1] = [(
+    "h/heuristics.csv",
+    "world,case,grid,cost_model,heuristic,admissible,outcome,cost,steps,expanded,optimal_cost,optimal,same_path_as_dijkstra,plan_ms\n\
+     ds1,coarse-A,coarse,course,zero,true,reached,3.0,3,20,3.0,true,true,\n\
+     ds1,coarse-A,coarse,course,chebyshev,true,reached,3.0,3,4,3.0,true,true,\n\
+     ds1,coarse-A,coarse,course,octile,false,reached,3.0,3,4,3.0,true,true,\n",
+)];
+
+/// The folder of `base` (its first path's folder, the command's argument)
+/// with `file` holding `text`.
+fn folder(
+    base: &[(&'static str, &'static str)],
+    what: &'static str,
+    file: &'static str,
+    text: &str,
+    names: &[&'static str],
+) -> Bad {
+    let dir: &'static str = base[0].0.split('/').next().unwrap();
+    assert!(base.iter().any(|(p, _)| *p == file), "no {file} in {dir}");
+    let mut bad = Bad::new(what, &["plot", dir], names);
+    for &(path, base_text) in base {
+        bad = bad.file(path, if path == file { text } else { base_text });
+    }
+    bad
+}
+
+/// `file` of `base` with each `(from, to)` replaced (once; `from` must
+/// occur).
+fn edited(base: &[(&'static str, &'static str)], file: &str, edits: &[(&str, &str)]) -> String {
+    let (_, text) = base.iter().find(|(p, _)| *p == file).unwrap();
+    let mut text = (*text).to_string();
+    for (from, to) in edits {
+        assert!(text.contains(from), "{file} has no {from:?}");
+        text = text.replacen(from, to, 1);
+    }
+    text
+}
+
+/// A row on the plan folder: `file` with `from` replaced by `to`.
+fn plan(
+    what: &'static str,
+    file: &'static str,
+    from: &str,
+    to: &str,
+    names: &[&'static str],
+) -> Bad {
+    folder(
+        &PLAN,
+        what,
+        file,
+        &edited(&PLAN, file, &[(from, to)]),
+        names,
+    )
+}
+
+/// A row on the run folder: `file` with `from` replaced by `to`.
+fn run(
+    what: &'static str,
+    file: &'static str,
+    from: &str,
+    to: &str,
+    names: &[&'static str],
+) -> Bad {
+    folder(&RUN, what, file, &edited(&RUN, file, &[(from, to)]), names)
+}
+
+/// A row on the heuristics folder: `heuristics.csv` with `from` replaced
+/// by `to`.
+fn heuristics(what: &'static str, from: &str, to: &str, names: &[&'static str]) -> Bad {
+    let file = "h/heuristics.csv";
+    let text = edited(&HEURISTICS, file, &[(from, to)]);
+    folder(&HEURISTICS, what, file, &text, names)
+}
+
+/// A heuristics.csv of 300 cases, each with a heuristic of its own.
+fn too_many_bars() -> String {
+    let mut text = HEURISTICS[0].1.lines().next().unwrap().to_string();
+    text.push('\n');
+    for k in 1..=300 {
+        let _ = writeln!(
+            text,
+            "ds1,c{k},coarse,course,zero*{k},false,reached,3.0,3,20,3.0,true,true,"
+        );
+    }
+    text
+}
+
+fn grid_is_a_folder(dir: &Path) {
+    std::fs::remove_file(dir.join("p/grid.csv")).unwrap();
+    std::fs::create_dir(dir.join("p/grid.csv")).unwrap();
+}
+
+fn no_path_csv(dir: &Path) {
+    std::fs::remove_file(dir.join("p/path.csv")).unwrap();
+}
+
+fn grid_not_utf8(dir: &Path) {
+    let mut bytes = std::fs::read(dir.join("p/grid.csv")).unwrap();
+    bytes.extend_from_slice(b"40,4,2.05,-5.55,occ\xffpied\n");
+    std::fs::write(dir.join("p/grid.csv"), bytes).unwrap();
+}
+
+#[cfg(unix)]
+fn grid_is_a_device(dir: &Path) {
+    std::fs::remove_file(dir.join("p/grid.csv")).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", dir.join("p/grid.csv")).unwrap();
+}
+
+#[cfg(unix)]
+fn links_loop_back(dir: &Path) {
+    std::os::unix::fs::symlink("..", dir.join("p/up")).unwrap();
+    std::os::unix::fs::symlink(".", dir.join("p/here")).unwrap();
+}
+
+#[cfg(unix)]
+fn figures_only_behind_a_link(dir: &Path) {
+    std::fs::create_dir(dir.join("q")).unwrap();
+    std::os::unix::fs::symlink("../p", dir.join("q/p")).unwrap();
+}
+
+fn map_rows() -> Vec<Bad> {
+    let map = "p/map.csv";
+    vec![
+        plan(
+            "a NaN resolution",
+            map,
+            ",0.1,70,",
+            ",NaN,70,",
+            &["p/map.csv:2", "`resolution`", "NaN", "a cell side > 0 m"],
+        ),
+        plan(
+            "a zero resolution",
+            map,
+            ",0.1,70,",
+            ",0,70,",
+            &["p/map.csv:2", "`resolution`", "is 0,", "> 0"],
+        ),
+        plan(
+            "inverted bounds",
+            map,
+            "-2.0,-6.0,5.0,",
+            "5.0,-6.0,-2.0,",
+            &["p/map.csv:2", "`x_max`", "-2.0", "> x_min (5.0)"],
+        ),
+        plan(
+            "an infinite bound",
+            map,
+            "ds1,-2.0,",
+            "ds1,-inf,",
+            &["p/map.csv:2", "`x_min`", "-inf", "a finite number"],
+        ),
+        plan(
+            "a width of 4e9 cells",
+            map,
+            ",70,120,",
+            ",4000000000,120,",
+            &["p/map.csv:2", "`width`", "4000000000", "70 columns"],
+        ),
+        plan(
+            "a height the bounds do not make",
+            map,
+            ",70,120,",
+            ",70,121,",
+            &["p/map.csv:2", "`height`", "121", "120 rows"],
+        ),
+        folder(
+            &PLAN,
+            "a grid past HARD_MAX_CELLS whose size matches its bounds",
+            map,
+            &edited(&PLAN, map, &[(",0.1,70,120,", ",0.0001,70000,120000,")]),
+            &["p/map.csv:2", "70000 x 120000", "HARD_MAX_CELLS"],
+        ),
+        plan(
+            "a speed cap of zero",
+            map,
+            ",0.5,2.0",
+            ",0,2.0",
+            &["p/map.csv:2", "`max_speed`", "is 0,", "<= 20 m/s"],
+        ),
+        plan(
+            "a world name with a control character",
+            map,
+            "ds1,",
+            "ds\u{7}1,",
+            &["p/map.csv:2", "`world`", "control characters"],
+        ),
+        folder(
+            &PLAN,
+            "two map rows",
+            map,
+            &format!("{}ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0\n", PLAN[0].1),
+            &["p/map.csv:3", "a second row"],
+        ),
+        folder(
+            &PLAN,
+            "a map.csv with its header only",
+            map,
+            &edited(
+                &PLAN,
+                map,
+                &[("ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0\n", "")],
+            ),
+            &["p/map.csv:2", "no row under the header"],
+        ),
+        folder(
+            &PLAN,
+            "an empty map.csv",
+            map,
+            "",
+            &["p/map.csv:1", "empty", "world,x_min"],
+        ),
+    ]
+}
+
+fn grid_rows() -> Vec<Bad> {
+    let grid = "p/grid.csv";
+    vec![
+        plan(
+            "an unknown cell state",
+            grid,
+            "inflated\n36",
+            "wall\n36",
+            &["p/grid.csv:2", "`state`", "wall", "inflated or occupied"],
+        ),
+        plan(
+            "a free cell in grid.csv",
+            grid,
+            "inflated\n36",
+            "free\n36",
+            &["p/grid.csv:2", "`state`", "free", "inflated or occupied"],
+        ),
+        plan(
+            "a cell above the map",
+            grid,
+            "35,1,",
+            "35,500,",
+            &["p/grid.csv:2", "`iy`", "500", "0 to 119"],
+        ),
+        plan(
+            "a negative cell column",
+            grid,
+            "36,1,",
+            "-36,1,",
+            &["p/grid.csv:3", "`ix`", "-36", "0 to 69"],
+        ),
+        plan(
+            "a cell listed twice",
+            grid,
+            "36,1,",
+            "35,1,",
+            &["p/grid.csv:3", "`iy`", "[35, 1]"],
+        ),
+        plan(
+            "a bad row after blank lines, named at its own line",
+            grid,
+            "occupied\n",
+            "occupied\n\n\n40,4,2.05,-5.55,wall\n",
+            &["p/grid.csv:7", "wall"],
+        ),
+        plan(
+            "a quoted field over two lines",
+            grid,
+            "36,1,1.65,-5.85,inflated",
+            "36,1,1.65,-5.85,\"infl\nated\"",
+            &["p/grid.csv:3", "infl\\nated"],
+        ),
+        folder(
+            &PLAN,
+            "CRLF line ends, a bad row named at its line",
+            grid,
+            &edited(&PLAN, grid, &[("occupied", "occ")]).replace('\n', "\r\n"),
+            &["p/grid.csv:4", "`state`", "occ"],
+        ),
+    ]
+}
+
+fn path_rows() -> Vec<Bad> {
+    let path = "p/path.csv";
+    let expanded = "p/expanded.csv";
+    vec![
+        plan(
+            "a NaN path point",
+            path,
+            "2.35,-3.45",
+            "NaN,-3.45",
+            &["p/path.csv:3", "`x`", "NaN", "on the map's grid"],
+        ),
+        plan(
+            "a path point off the map",
+            path,
+            "2.25,-3.35",
+            "2.25,40",
+            &["p/path.csv:4", "`y`", "40", "-6.0 to 6.0"],
+        ),
+        plan(
+            "a path row cut short",
+            path,
+            ",free,1.0,1.0,0.282842712",
+            "",
+            &["p/path.csv:3", "5 fields", "expected 9"],
+        ),
+        plan(
+            "path steps out of order",
+            path,
+            "2,42,26",
+            "1,42,26",
+            &[
+                "p/path.csv:4",
+                "`step`",
+                "is 1,",
+                "above the previous row's (1)",
+            ],
+        ),
+        plan(
+            "an unknown state on the path",
+            path,
+            "free,1.0,2.0",
+            "lava,1.0,2.0",
+            &[
+                "p/path.csv:4",
+                "`state`",
+                "lava",
+                "free, inflated or occupied",
+            ],
+        ),
+        plan(
+            "a negative step cost",
+            path,
+            "free,1.0,1.0",
+            "free,-1.0,1.0",
+            &["p/path.csv:3", "`step_cost`", "-1.0", ">= 0"],
+        ),
+        plan(
+            "expanded.csv without its g column",
+            expanded,
+            "order,ix,iy,x,y,g",
+            "order,ix,iy,x,y",
+            &["p/expanded.csv:1", "no column `g`"],
+        ),
+        plan(
+            "expanded.csv with a column of its own",
+            expanded,
+            "order,ix,iy,x,y,g",
+            "order,ix,iy,x,y,g,h",
+            &["p/expanded.csv:1", "column 7 is `h`"],
+        ),
+        plan(
+            "expanded.csv with a column twice",
+            expanded,
+            "order,ix,iy,x,y,g",
+            "order,ix,iy,x,x,g",
+            &["p/expanded.csv:1", "column 5 repeats column 4 (`x`)"],
+        ),
+        folder(
+            &PLAN,
+            "an empty expanded.csv",
+            expanded,
+            "",
+            &["p/expanded.csv:1", "empty"],
+        ),
+        plan(
+            "an infinite g",
+            expanded,
+            "-3.35,2.0",
+            "-3.35,inf",
+            &["p/expanded.csv:4", "`g`", "inf"],
+        ),
+    ]
+}
+
+fn summary_rows() -> Vec<Bad> {
+    let summary = "p/summary.csv";
+    vec![
+        plan(
+            "an unknown heuristic",
+            summary,
+            "course,chebyshev,",
+            "course,cheb,",
+            &["p/summary.csv:2", "`heuristic`", "cheb", "NAME/DIVISOR"],
+        ),
+        plan(
+            "an unknown planner",
+            summary,
+            ",offline,",
+            ",teleport,",
+            &["p/summary.csv:2", "`planner`", "teleport", "dstar-lite"],
+        ),
+        plan(
+            "another world than map.csv's",
+            summary,
+            "ds1,fine-A",
+            "ds2,fine-A",
+            &[
+                "p/summary.csv:2",
+                "`world`",
+                "ds2",
+                "the world of map.csv, ds1",
+            ],
+        ),
+        plan(
+            "another resolution than map.csv's",
+            summary,
+            "fine,0.1,",
+            "fine,0.2,",
+            &["p/summary.csv:2", "`resolution`", "0.2", "map.csv, 0.1"],
+        ),
+        plan(
+            "a start cell outside the map",
+            summary,
+            ",44,24,29,44,",
+            ",700,24,29,44,",
+            &["p/summary.csv:2", "`start_ix`", "700", "0 to 69"],
+        ),
+        plan(
+            "a boolean that is not one",
+            summary,
+            "chebyshev,true,",
+            "chebyshev,yes,",
+            &["p/summary.csv:2", "`admissible`", "yes", "true or false"],
+        ),
+        plan(
+            "a negative count",
+            summary,
+            ",93,224,",
+            ",-93,224,",
+            &["p/summary.csv:2", "`expanded`", "-93", "a whole number"],
+        ),
+    ]
+}
+
+fn trajectory_rows() -> Vec<Bad> {
+    let trajectory = "r/trajectory.csv";
+    vec![
+        run(
+            "a NaN position",
+            trajectory,
+            "0.1,0.500001729,",
+            "0.1,NaN,",
+            &["r/trajectory.csv:3", "`x`", "NaN", "near the map"],
+        ),
+        run(
+            "time running back",
+            trajectory,
+            "0.2,0.500023782,",
+            "0.05,0.500023782,",
+            &[
+                "r/trajectory.csv:4",
+                "`t`",
+                "0.05",
+                "at least the previous row's (0.1)",
+            ],
+        ),
+        run(
+            "a heading past pi",
+            trajectory,
+            "-1.588213325,",
+            "7,",
+            &["r/trajectory.csv:3", "`theta`", "is 7,", "heading"],
+        ),
+        run(
+            "a command above the speed cap",
+            trajectory,
+            "0.0,-1.1158,",
+            "9.0,-1.1158,",
+            &["r/trajectory.csv:3", "`v_cmd`", "9.0", "max_speed"],
+        ),
+        run(
+            "a cell column without its row",
+            trajectory,
+            "-0.5,2,4,0.999779463",
+            "-0.5,2,,0.999779463",
+            &["r/trajectory.csv:3", "`iy`", "empty", "both or neither"],
+        ),
+        run(
+            "a target waypoint beyond waypoints.csv",
+            trajectory,
+            "-1.6737,1,",
+            "-1.6737,9,",
+            &["r/trajectory.csv:4", "`waypoint`", "9", "0 to 3"],
+        ),
+        run(
+            "contact neither true nor false",
+            trajectory,
+            "false,0.667261503",
+            "maybe,0.667261503",
+            &["r/trajectory.csv:3", "`contact`", "maybe", "true or false"],
+        ),
+        run(
+            "a distance of 1e300 m",
+            trajectory,
+            "0.999779463,",
+            "1e300,",
+            &["r/trajectory.csv:3", "`distance_error`", "1e300"],
+        ),
+    ]
+}
+
+fn run_summary_rows() -> Vec<Bad> {
+    let summary = "r/summary.csv";
+    vec![
+        run(
+            "an unknown mode",
+            summary,
+            "plan-then-drive",
+            "plan-and-pray",
+            &["r/summary.csv:2", "`mode`", "plan-and-pray", "plan-while-drive"],
+        ),
+        run(
+            "a negative noise sigma",
+            summary,
+            "\"0.002,0.005,0,0\"",
+            "\"0.002,-1,0,0\"",
+            &["r/summary.csv:2", "`noise`", "0.002,-1,0,0", ">= 0"],
+        ),
+        run(
+            "an unknown body model",
+            summary,
+            ",161,both,",
+            ",161,bothh,",
+            &["r/summary.csv:2", "`model`", "bothh", "physics, kinematic or both"],
+        ),
+        run(
+            "a collision that ends before it starts",
+            "r/collisions.csv",
+            "5.9,5.98,",
+            "5.9,5.0,",
+            &["r/collisions.csv:2", "`end`", "5.0", ">= start (5.9 s)"],
+        ),
+        run(
+            "waypoints.csv with its header only",
+            "r/waypoints.csv",
+            "0,0.5,-1.5\n1,0.5,-0.5\n2,-0.5,0.5\n3,0.5,1.5\n",
+            "",
+            &["r/waypoints.csv:2", "no row under the header"],
+        ),
+        run(
+            "waypoints out of order",
+            "r/waypoints.csv",
+            "2,-0.5,",
+            "1,-0.5,",
+            &["r/waypoints.csv:4", "`waypoint`", "above the previous row's (1)"],
+        ),
+        RUN.iter().fold(
+            Bad::new(
+                "an obstacle box with its corners swapped",
+                &["plot", "r"],
+                &["r/obstacles.csv:3", "`x_max`", "0.5", ">= x_min (1.5)"],
+            )
+            .file(
+                "r/obstacles.csv",
+                "t,obstacle,x_min,y_min,x_max,y_max\n0.0,1,0.5,1.0,1.5,2.0\n1.0,1,1.5,1.0,0.5,2.0\n",
+            ),
+            |b, &(path, text)| b.file(path, text),
+        ),
+    ]
+}
+
+fn heuristic_rows() -> Vec<Bad> {
+    vec![
+        heuristics(
+            "a heuristic listed twice for a case",
+            "course,octile,false",
+            "course,zero,false",
+            &[
+                "h/heuristics.csv:4",
+                "`heuristic`",
+                "zero",
+                "not listed before",
+            ],
+        ),
+        heuristics(
+            "a second cost model",
+            "course,chebyshev",
+            "octile,chebyshev",
+            &["h/heuristics.csv:3", "`cost_model`", "octile", "course"],
+        ),
+        heuristics(
+            "an outcome a heuristic row cannot have",
+            "chebyshev,true,reached",
+            "chebyshev,true,stuck",
+            &[
+                "h/heuristics.csv:3",
+                "`outcome`",
+                "stuck",
+                "reached or no-path",
+            ],
+        ),
+        heuristics(
+            "a NaN cost",
+            "zero,true,reached,3.0",
+            "zero,true,reached,NaN",
+            &["h/heuristics.csv:2", "`cost`", "NaN"],
+        ),
+        folder(
+            &HEURISTICS,
+            "more bars than a figure draws",
+            "h/heuristics.csv",
+            &too_many_bars(),
+            &[
+                "h/heuristics.csv:258",
+                "257 cases x 257 heuristics",
+                "65536",
+            ],
+        ),
+    ]
+}
+
+/// The plan folder as written, `args` run on it, `prepare` run first.
+fn plan_folder(
+    what: &'static str,
+    args: &[&'static str],
+    prepare: fn(&Path),
+    names: &[&'static str],
+) -> Bad {
+    let mut b = Bad::new(what, args, names).prepare(prepare);
+    for (path, text) in PLAN {
+        b = b.file(path, text);
+    }
+    b
+}
+
+fn file_rows() -> Vec<Bad> {
+    let p = &["plot", "p"];
+    #[cfg_attr(not(unix), expect(unused_mut, reason = "no links to make"))]
+    let mut rows = vec![
+        plan_folder(
+            "grid.csv is a folder",
+            p,
+            grid_is_a_folder,
+            &["p/grid.csv", "not a regular file"],
+        ),
+        plan_folder(
+            "path.csv missing",
+            p,
+            no_path_csv,
+            &["p/path.csv", "No such file"],
+        ),
+        plan_folder(
+            "a field that is not UTF-8",
+            p,
+            grid_not_utf8,
+            &["p/grid.csv:5", "invalid UTF-8"],
+        ),
+    ];
+    #[cfg(unix)]
+    rows.extend([
+        plan_folder(
+            "grid.csv a link to /dev/zero",
+            p,
+            grid_is_a_device,
+            &["p/grid.csv", "not a regular file"],
+        ),
+        folder(
+            &PLAN,
+            "links that loop back, and a bad map: the walk ends, the map is refused",
+            "p/map.csv",
+            &edited(&PLAN, "p/map.csv", &[(",0.1,70,", ",-0.1,70,")]),
+            &["p/map.csv:2", "`resolution`", "-0.1"],
+        )
+        .prepare(links_loop_back),
+        plan_folder(
+            "figure data only behind a symbolic link, which is not followed",
+            &["plot", "q"],
+            figures_only_behind_a_link,
+            &["folder is q", "a folder with figure data"],
+        ),
+    ]);
+    rows
+}
+
 pub fn rows() -> Vec<Bad> {
-    vec![]
+    let mut rows = map_rows();
+    rows.extend(grid_rows());
+    rows.extend(path_rows());
+    rows.extend(summary_rows());
+    rows.extend(trajectory_rows());
+    rows.extend(run_summary_rows());
+    rows.extend(heuristic_rows());
+    rows.extend(file_rows());
+    rows
+}
+
+/// The base folders, unedited, redraw: each row fails for its edit alone.
+#[test]
+fn plot_redraws_the_catalogues_base_folders() {
+    let dir = crate::support::scratch("catalogue-plot-base");
+    for (path, text) in PLAN.iter().chain(&RUN).chain(&HEURISTICS) {
+        let p = dir.join(path);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(p, text).unwrap();
+    }
+    for sub in ["p", "r", "h"] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_gridnav"))
+            .args(["plot", sub])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "plot {sub}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
