@@ -1,7 +1,10 @@
 //! Figures and the report page: every SVG parses and draws what the run
 //! holds (paths, markers), `gridnav plot` redraws the same bytes from the
-//! CSV files, the report page is well-formed and inlines every figure it
-//! names, and a 1000 x 1000 grid stays a small SVG.
+//! CSV files (a whole main job's tree too), skips symbolic links to
+//! folders and draws extreme values in range without panicking (its
+//! refusals are rows of `catalogue/plot.rs`), the report page is
+//! well-formed and inlines every figure it names, and a 1000 x 1000 grid
+//! stays a small SVG.
 
 use std::path::Path;
 use std::process::Command;
@@ -305,4 +308,129 @@ fn a_1000_by_1000_grid_stays_a_small_svg() {
     let size = std::fs::metadata(dir.join("b/plan.svg")).unwrap().len();
     assert!(size < 5_000_000, "{size} bytes");
     elements(&read(&dir.join("b/plan.svg")));
+}
+
+/// The SVG files `gridnav plot` redraws under `dir`, with their text.
+fn redrawn_figures(dir: &Path) -> Vec<(std::path::PathBuf, String)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            let name = e.file_name().to_string_lossy().to_string();
+            if e.file_type().unwrap().is_dir() {
+                stack.push(p);
+            } else if ["plan.svg", "run.svg", "run-series.svg", "heuristics.svg"]
+                .contains(&name.as_str())
+            {
+                out.push((p.clone(), read(&p)));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn plot_redraws_every_figure_of_a_main_job_with_changing_obstacles_byte_for_byte() {
+    let dir = scratch("fig-main-redraw");
+    let world = crate::support::root().join("worlds/door.toml");
+    gridnav(
+        &[
+            "--world",
+            world.to_str().unwrap(),
+            "--out",
+            "o",
+            "--no-timing",
+        ],
+        &dir,
+    );
+    let before = redrawn_figures(&dir.join("o"));
+    assert!(before.len() >= 10, "{} figures", before.len());
+    let obstacles = before
+        .iter()
+        .filter(|(p, _)| p.ends_with("run.svg") && p.with_file_name("obstacles.csv").exists())
+        .count();
+    assert!(obstacles >= 1, "a run with obstacles.csv is redrawn");
+    for (p, _) in &before {
+        std::fs::remove_file(p).unwrap();
+    }
+    gridnav(&["plot", "o"], &dir);
+    assert_eq!(redrawn_figures(&dir.join("o")), before);
+}
+
+#[cfg(unix)]
+#[test]
+fn plot_skips_symbolic_links_to_folders_instead_of_following_them() {
+    use std::os::unix::fs::symlink;
+    let dir = scratch("fig-links");
+    gridnav(
+        &[
+            "plan",
+            "--case",
+            "fine-A",
+            "--out",
+            "p",
+            "--svg",
+            "--no-timing",
+        ],
+        &dir,
+    );
+    // Links that would loop, and one to a folder with figure data.
+    symlink("..", dir.join("p/up")).unwrap();
+    symlink(".", dir.join("p/here")).unwrap();
+    std::fs::create_dir(dir.join("q")).unwrap();
+    symlink("../p", dir.join("q/p")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_gridnav"))
+        .args(["plot", "p"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("redrew 1 figures"));
+    // A link given as DIR itself is followed: the user named it.
+    gridnav(&["plot", "q/p"], &dir);
+    let o = Command::new(env!("CARGO_BIN_EXE_gridnav"))
+        .args(["plot", "q"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("a folder with figure data"));
+}
+
+#[test]
+fn plot_draws_extreme_numbers_in_range_without_panicking() {
+    let dir = scratch("fig-extreme");
+    let p = dir.join("p");
+    std::fs::create_dir(&p).unwrap();
+    let files = [
+        (
+            "map.csv",
+            "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega\n\
+             huge,0,0,1e300,1e300,1e299,10,10,20,100\n",
+        ),
+        (
+            "summary.csv",
+            "world,case,grid,resolution,inflation,inflation_shape,cost_model,heuristic,admissible,planner,outcome,start_x,start_y,goal_x,goal_y,start_ix,start_iy,goal_ix,goal_iy,cost,steps,length_m,blocked_cells,expanded,pushes,plan_ms,replans,path_switches,sensor_range_m\n\
+             huge,far,custom,1e299,0,square,course,zero,true,offline,reached,0,0,1e300,1e300,0,0,9,9,1e308,4000000000,1e308,0,18446744073709551615,0,,1,,\n",
+        ),
+        (
+            "grid.csv",
+            "ix,iy,x,y,state\n0,9,5e298,9.5e299,occupied\n9,0,9.5e299,5e298,inflated\n",
+        ),
+        (
+            "path.csv",
+            "step,ix,iy,x,y,state,step_cost,cost,t\n0,0,0,0,0,free,0,0,0\n4000000000,9,9,1e300,1e300,occupied,1e308,1e308,1e308\n",
+        ),
+        (
+            "expanded.csv",
+            "order,ix,iy,x,y,g\n0,0,0,5e298,5e298,1e308\n",
+        ),
+    ];
+    for (name, text) in files {
+        std::fs::write(p.join(name), text).unwrap();
+    }
+    gridnav(&["plot", "p"], &dir);
+    elements(&read(&p.join("plan.svg")));
 }
