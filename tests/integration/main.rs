@@ -8,6 +8,7 @@ mod digest;
 mod driving;
 mod events;
 mod figures;
+mod fuzz;
 mod grids;
 mod heuristics;
 mod layers;
