@@ -371,7 +371,7 @@ fn draw_panel(area: &Area<'_>, t_end: f64, p: Panel<'_>) -> Result<()> {
         .margin(8)
         .x_label_area_size(30)
         .y_label_area_size(55)
-        .build_cartesian_2d(0.0..t_end, p.lo..p.hi)
+        .build_cartesian_2d(axis(0.0, t_end), axis(p.lo, p.hi))
         .map_err(plot_error)?;
     chart
         .configure_mesh()
@@ -509,7 +509,7 @@ pub fn heuristics_svg(f: &HeuristicsFigure) -> Result<String> {
                 .margin(10)
                 .x_label_area_size(30)
                 .y_label_area_size(60)
-                .build_cartesian_2d(-0.5..(nc as f64 - 0.5), 0.0..top)
+                .build_cartesian_2d(-0.5..(nc as f64 - 0.5), axis(0.0, top))
                 .map_err(plot_error)?;
             chart
                 .configure_mesh()
@@ -572,6 +572,24 @@ const PALETTE: [RGBColor; 10] = [
 
 /// The smallest and largest x and y of `points`, `[x0, x1, y0, y1]`
 /// (`empty` when there are none).
+/// The largest |value| an axis spans: past it plotters' tick arithmetic
+/// overflows or never ends.
+const AXIS_LIMIT: f64 = 1e15;
+
+/// An axis range from `lo` to `hi` that plotters can draw: NaN read as 0,
+/// both ends within [`AXIS_LIMIT`], and `hi` above `lo`.
+fn axis(lo: f64, hi: f64) -> std::ops::Range<f64> {
+    let clamp = |v: f64| {
+        if v.is_nan() {
+            0.0
+        } else {
+            v.clamp(-AXIS_LIMIT, AXIS_LIMIT)
+        }
+    };
+    let (lo, hi) = (clamp(lo), clamp(hi));
+    if hi > lo { lo..hi } else { lo..lo + 1.0 }
+}
+
 fn extent(points: impl Iterator<Item = (f64, f64)>, empty: [f64; 4]) -> [f64; 4] {
     let e = points.fold(
         [
@@ -606,7 +624,10 @@ pub fn band_svg(f: &super::figures::BandFigure) -> Result<String> {
             .margin(10)
             .x_label_area_size(35)
             .y_label_area_size(60)
-            .build_cartesian_2d(((x0 / 1.3)..(x1 * 1.3)).log_scale(), (y0 - pad)..(y1 + pad))
+            .build_cartesian_2d(
+                axis(x0 / 1.3, x1 * 1.3).log_scale(),
+                axis(y0 - pad, y1 + pad),
+            )
             .map_err(plot_error)?;
         chart
             .configure_mesh()
@@ -672,7 +693,7 @@ pub fn scatter_svg(f: &super::figures::ScatterFigure) -> Result<String> {
             .margin(10)
             .x_label_area_size(35)
             .y_label_area_size(60)
-            .build_cartesian_2d((x0 - px)..(x1 + px), (y0 - py)..(y1 + py))
+            .build_cartesian_2d(axis(x0 - px, x1 + px), axis(y0 - py, y1 + py))
             .map_err(plot_error)?;
         chart
             .configure_mesh()

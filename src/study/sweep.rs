@@ -174,12 +174,6 @@ impl SweepSpec {
                 ));
             }
         }
-        self.check_distinct()?;
-        for i in self.inflations.iter().flatten() {
-            if !(i.is_finite() && *i >= 0.0) {
-                return Err(Error::argument("sweep inflations", i, "radii >= 0 m"));
-            }
-        }
         let n = self.len();
         if n > MAX_RUNS {
             return Err(Error::argument(
@@ -187,6 +181,12 @@ impl SweepSpec {
                 format!("{n} runs"),
                 format!("at most {MAX_RUNS} runs (fewer values on some axis)"),
             ));
+        }
+        self.check_distinct()?;
+        for i in self.inflations.iter().flatten() {
+            if !(i.is_finite() && *i >= 0.0) {
+                return Err(Error::argument("sweep inflations", i, "radii >= 0 m"));
+            }
         }
         // Every distinct (case, resolution, inflation) builds its grid once
         // here, so that a bad combination fails before any run.
@@ -211,8 +211,10 @@ impl SweepSpec {
     /// twice).
     fn check_distinct(&self) -> Result<()> {
         fn dup(name: &str, texts: &[String]) -> Result<()> {
-            for (k, t) in texts.iter().enumerate() {
-                if texts[..k].contains(t) {
+            // A set, not a scan per value: an axis may hold a million seeds.
+            let mut seen = std::collections::HashSet::with_capacity(texts.len());
+            for t in texts {
+                if !seen.insert(t) {
                     return Err(Error::argument(
                         format!("sweep {name}"),
                         t,

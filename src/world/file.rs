@@ -469,17 +469,20 @@ fn control(ctx: &Ctx, r: &RawControl) -> Result<ControlParams> {
 
 fn noise(ctx: &Ctx, r: &RawNoise) -> Result<Noise> {
     let d = Noise::DEFAULT;
-    let sigma = |s: &Option<Spanned<f64>>, name: &str, default: f64| match s {
-        Some(s) => ctx.number(s, &format!("noise.{name}"), "a finite sigma >= 0", |v| {
-            v >= 0.0
-        }),
+    let sigma = |s: &Option<Spanned<f64>>, name: &str, default: f64, cap: f64, unit: &str| match s {
+        Some(s) => ctx.number(
+            s,
+            &format!("noise.{name}"),
+            &format!("a sigma from 0 to {cap} {unit}"),
+            |v| (0.0..=cap).contains(&v),
+        ),
         None => Ok(default),
     };
     Ok(Noise {
-        xy: sigma(&r.xy, "xy", d.xy)?,
-        theta: sigma(&r.theta, "theta", d.theta)?,
-        v: sigma(&r.v, "v", d.v)?,
-        omega: sigma(&r.omega, "omega", d.omega)?,
+        xy: sigma(&r.xy, "xy", d.xy, 1.0, "m")?,
+        theta: sigma(&r.theta, "theta", d.theta, std::f64::consts::PI, "rad")?,
+        v: sigma(&r.v, "v", d.v, 20.0, "m/s")?,
+        omega: sigma(&r.omega, "omega", d.omega, 100.0, "rad/s")?,
     })
 }
 

@@ -306,30 +306,34 @@ impl Noise {
                 .filter(|x| x.is_finite() && *x >= 0.0)
                 .ok_or_else(|| Error::argument(what, s, expected))?;
         }
-        Ok(Noise {
+        let noise = Noise {
             xy: v[0],
             theta: v[1],
             v: v[2],
             omega: v[3],
-        })
+        };
+        noise.validate()?;
+        Ok(noise)
     }
 
-    /// Checks that every sigma is finite and ≥ 0.
+    /// Checks that every sigma is finite, ≥ 0 and at most its cap: 1 m
+    /// and π rad per 0.1 s on the pose, 20 m/s and 100 rad/s on the
+    /// commands (the speed caps' own limits).
     ///
     /// # Errors
     /// [`Error::Argument`] naming the sigma.
     pub fn validate(&self) -> Result<()> {
-        for (name, v) in [
-            ("xy", self.xy),
-            ("theta", self.theta),
-            ("v", self.v),
-            ("omega", self.omega),
+        for (name, v, cap, unit) in [
+            ("xy", self.xy, 1.0, "m"),
+            ("theta", self.theta, std::f64::consts::PI, "rad"),
+            ("v", self.v, 20.0, "m/s"),
+            ("omega", self.omega, 100.0, "rad/s"),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
+            if !(v.is_finite() && (0.0..=cap).contains(&v)) {
                 return Err(Error::argument(
                     format!("noise {name}"),
                     v,
-                    "a finite sigma >= 0",
+                    format!("a sigma from 0 to {cap} {unit}"),
                 ));
             }
         }

@@ -434,21 +434,48 @@ fn cli_course_start_on_a_landmark_is_legal_and_costs() {
 #[test]
 fn cli_outputs_are_byte_identical_without_timing() {
     let dir = scratch("determinism");
-    for run in ["a", "b"] {
-        let o = gridnav(&["--no-timing", "--out", run], &dir);
+    let mut printed = Vec::new();
+    // The second run on one thread: the thread count changes nothing.
+    for (run, threads) in [("a", "2"), ("b", "1")] {
+        std::fs::create_dir_all(dir.join(run)).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_gridnav"))
+            .args(["--no-timing", "--out", "out"])
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(dir.join(run))
+            .output()
+            .unwrap();
         assert!(o.status.success());
+        printed.push(o.stdout);
     }
-    for file in [
-        "summary.csv",
-        "heuristics.csv",
-        "plans/fine-B/expanded.csv",
-        "plans/coarse-C@fine/path.csv",
-    ] {
-        let a = std::fs::read(dir.join("a").join(file)).unwrap();
-        let b = std::fs::read(dir.join("b").join(file)).unwrap();
-        assert_eq!(a, b, "{file}");
+    assert_eq!(printed[0], printed[1], "the printed tables differ");
+    // Every file of the two folders, byte for byte.
+    let tree = |root: &Path| {
+        let mut files = Vec::new();
+        let mut stack = vec![root.to_path_buf()];
+        while let Some(d) = stack.pop() {
+            for e in std::fs::read_dir(&d).unwrap().flatten() {
+                let p = e.path();
+                if p.is_dir() {
+                    stack.push(p);
+                } else {
+                    let rel = p.strip_prefix(root).unwrap().display().to_string();
+                    files.push((rel, std::fs::read(&p).unwrap()));
+                }
+            }
+        }
+        files.sort();
+        files
+    };
+    let (a, b) = (tree(&dir.join("a/out")), tree(&dir.join("b/out")));
+    assert!(a.len() > 50, "{} files", a.len());
+    assert_eq!(
+        a.iter().map(|f| &f.0).collect::<Vec<_>>(),
+        b.iter().map(|f| &f.0).collect::<Vec<_>>()
+    );
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        assert!(x == y, "{name} differs between two runs");
     }
-    let s = rows(&dir.join("a/summary.csv"));
+    let s = rows(&dir.join("a/out/summary.csv"));
     assert!(s.iter().all(|r| r["plan_ms"].is_empty()));
 }
 

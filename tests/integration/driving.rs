@@ -305,3 +305,45 @@ fn plan_while_drive_follows_the_offline_plan_about_as_fast_as_plan_then_drive() 
         "plan-while-drive {meanwhile:.1} s in all against {then:.1} s"
     );
 }
+
+/// A robot that cuts a corner into an inflated cell, which `octile` forbids,
+/// heads for the nearest cell it may plan from and reaches the goal that
+/// `plan` reaches: a reachable goal is never `no-path` (issue 16).
+#[test]
+fn a_robot_inside_its_planning_margin_finds_its_way_out() {
+    let world = World::ds1();
+    for planner in [PlannerKind::Offline, PlannerKind::Online] {
+        let mut q = RunQuery::for_case(&world, "fine-C", None).unwrap();
+        q.plan.params.resolution = 0.02;
+        q.plan.params.inflation = 0.3;
+        q.plan.grid = "custom".into();
+        q.plan.model = gridnav::plan::CostModel::Octile;
+        q.plan.heuristic = q.plan.model.default_heuristic();
+        q.plan.set_planner(planner);
+        q.mode = DriveMode::PlanWhileDrive;
+        q.model = Bodies::Physics;
+        let r = run_query(&world, &q).unwrap();
+        assert_eq!(r.drive.outcome, DriveOutcome::Reached, "{planner}");
+        assert!(
+            r.drive.off_cell > 0,
+            "{planner}: the robot never left its cells"
+        );
+    }
+}
+
+/// A run with no path stands at its start: its final distance is the start's
+/// distance to the goal, its planned length 0 (not NaN, not -0).
+#[test]
+fn a_run_with_no_path_reports_where_the_robot_stands() {
+    let text = include_str!("../../worlds/trap.toml").to_string()
+        + "\n[[obstacles]]\nkind = \"rect\"\nid = \"lid\"\nmin = [0.0, 1.0]\nmax = [1.0, 4.0]\n";
+    let world = World::from_toml_str(&text, "closed trap").unwrap();
+    let mut q = RunQuery::for_case(&world, "escape", None).unwrap();
+    q.plan.model = gridnav::plan::CostModel::Octile;
+    q.plan.heuristic = q.plan.model.default_heuristic();
+    let r = run_query(&world, &q).unwrap();
+    assert_eq!(r.drive.outcome, DriveOutcome::NoPath);
+    let case = world.case("escape").unwrap();
+    assert!((r.metrics.final_distance - case.start.distance(case.goal)).abs() < 1e-12);
+    assert!(r.drive.planned_length().to_bits() == 0.0f64.to_bits());
+}

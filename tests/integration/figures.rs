@@ -380,7 +380,7 @@ fn plot_skips_symbolic_links_to_folders_instead_of_following_them() {
     symlink("..", dir.join("p/up")).unwrap();
     symlink(".", dir.join("p/here")).unwrap();
     std::fs::create_dir(dir.join("q")).unwrap();
-    symlink("../p", dir.join("q/p")).unwrap();
+    symlink(Path::new("..").join("p"), dir.join("q/p")).unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_gridnav"))
         .args(["plot", "p"])
         .current_dir(&dir)

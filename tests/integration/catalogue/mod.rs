@@ -17,7 +17,8 @@ mod specs;
 mod worlds;
 
 use std::path::Path;
-use std::process::Command;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 use crate::support::scratch;
 
@@ -85,11 +86,18 @@ pub const DS1: &str = include_str!("../../../worlds/ds1.toml");
 
 fn all_rows() -> Vec<Bad> {
     let mut rows = Vec::new();
-    rows.extend(worlds::rows());
-    rows.extend(movingai::rows());
-    rows.extend(specs::rows());
-    rows.extend(plot::rows());
-    rows.extend(flags::rows());
+    let mut counts = Vec::new();
+    for (table, part) in [
+        ("world files", worlds::rows()),
+        ("MovingAI files", movingai::rows()),
+        ("sweep specs", specs::rows()),
+        ("plot folders", plot::rows()),
+        ("flags", flags::rows()),
+    ] {
+        counts.push(format!("{} {table}", part.len()));
+        rows.extend(part);
+    }
+    eprintln!("catalogue: {} rows ({})", rows.len(), counts.join(", "));
     rows
 }
 
@@ -108,19 +116,10 @@ fn every_bad_input_is_refused_naming_what_is_wrong() {
             f(&dir);
         }
         let before = listing(&dir);
-        let out = Command::new(env!("CARGO_BIN_EXE_gridnav"))
-            .args(&row.args)
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
+        let (status, err) = run_bounded(&row.args, &dir);
         let mut wrong = Vec::new();
-        if out.status.code() != Some(row.code) {
-            wrong.push(format!(
-                "exit {:?}, expected {}",
-                out.status.code(),
-                row.code
-            ));
+        if status != Some(row.code) {
+            wrong.push(format!("exit {status:?}, expected {}", row.code));
         }
         for name in &row.names {
             if !err.contains(name) {
@@ -151,6 +150,44 @@ fn every_bad_input_is_refused_naming_what_is_wrong() {
         rows.len()
     );
 }
+
+/// Runs gridnav with `args` in `dir`; its exit status (`None` when it was
+/// killed after [`ROW_BUDGET`]: a refusal must be quick) and its stderr.
+fn run_bounded(args: &[&str], dir: &Path) -> (Option<i32>, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gridnav"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stderr = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = std::io::Read::read_to_string(&mut stderr, &mut s);
+        s
+    });
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s.code();
+        }
+        if t0.elapsed() > ROW_BUDGET {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let mut err = reader.join().unwrap();
+    if status.is_none() {
+        err.push_str("\n(killed after ROW_BUDGET: it hangs)");
+    }
+    (status, err)
+}
+
+/// How long a refusal may take (debug build, a shared machine).
+const ROW_BUDGET: Duration = Duration::from_secs(60);
 
 /// Every file under `dir` with its bytes, sorted.
 fn listing(dir: &Path) -> Vec<(String, Vec<u8>)> {

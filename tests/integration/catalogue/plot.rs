@@ -202,7 +202,8 @@ fn links_loop_back(dir: &Path) {
 #[cfg(unix)]
 fn figures_only_behind_a_link(dir: &Path) {
     std::fs::create_dir(dir.join("q")).unwrap();
-    std::os::unix::fs::symlink("../p", dir.join("q/p")).unwrap();
+    // A relative link up and back down (the link text is not a path of ours).
+    std::os::unix::fs::symlink(Path::new("..").join("p"), dir.join("q/p")).unwrap();
 }
 
 fn map_rows() -> Vec<Bad> {
