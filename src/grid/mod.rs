@@ -42,16 +42,25 @@ pub const MOVES: [(i32, i32); 8] = [
 /// The memory a grid and its search buffers may take: 8 GiB.
 pub const MEMORY_CAP: u64 = 8 << 30;
 
-/// What one cell costs at most, bytes, over the grids a run keeps (the
-/// truth, the planning grid, what the robot has observed) and the largest
-/// planner's per-cell buffers (D* Lite's g, rhs and queue slot; A*'s g,
-/// parent, meta and touched marks) and the inflation's prefix sums.
-pub const BYTES_PER_CELL: u64 = 48;
+/// What one cell costs at the least, bytes: the grid and offline A*'s
+/// buffers (g, parent, meta and touched marks; 14 bytes measured). Each
+/// planner's own need is checked against [`MEMORY_CAP`] before a query
+/// runs (`PlannerKind::bytes_per_cell`).
+pub const BYTES_PER_CELL: u64 = 16;
 
 /// The largest grid gridnav builds whatever `max_cells` says: what
-/// [`MEMORY_CAP`] holds at [`BYTES_PER_CELL`] (about 179 million cells),
+/// [`MEMORY_CAP`] holds at [`BYTES_PER_CELL`] (about 537 million cells),
 /// checked before anything is allocated.
 pub const HARD_MAX_CELLS: u64 = MEMORY_CAP / BYTES_PER_CELL;
+
+/// The columns and rows of a grid of `resolution` over `bounds` (as
+/// floating point: a count past `u32` is refused by its caller).
+pub fn grid_size(bounds: &Bounds, resolution: f64) -> (f64, f64) {
+    (
+        snap(bounds.width() / resolution).ceil().max(1.0),
+        snap(bounds.height() / resolution).ceil().max(1.0),
+    )
+}
 
 /// What to do about a grid over `cap`: coarsen, or raise `max_cells` up to
 /// the memory cap.
@@ -335,8 +344,7 @@ impl OccupancyGrid {
                 ),
             ));
         }
-        let w = snap(b.width() / res).ceil().max(1.0);
-        let h = snap(b.height() / res).ceil().max(1.0);
+        let (w, h) = grid_size(&b, res);
         let cap = params.max_cells.min(HARD_MAX_CELLS);
         if w * h > cap as f64 {
             return Err(Error::GridTooLarge {

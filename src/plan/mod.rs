@@ -147,6 +147,22 @@ named_enum! {
     }
 }
 
+impl PlannerKind {
+    /// The memory a query of this planner needs per grid cell, bytes, over
+    /// its grids and buffers, measured on a 23-million-cell ds1 grid (peak
+    /// RSS of `plan` and `run`, with a margin): offline and online A* 14
+    /// and 14, online-revisit 21 (its learned costs), replan-astar 25 (the
+    /// known map and a second A*), D* Lite 116 (g, rhs, the queued keys).
+    pub fn bytes_per_cell(self) -> u64 {
+        match self {
+            PlannerKind::Offline | PlannerKind::Online => 16,
+            PlannerKind::OnlineRevisit => 24,
+            PlannerKind::ReplanAStar => 32,
+            PlannerKind::DStarLite => 128,
+        }
+    }
+}
+
 /// A path of cells from start to goal, each 8-adjacent to the next.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Path {

@@ -240,9 +240,44 @@ impl PlanReport {
 pub fn plan_query(world: &World, query: &PlanQuery) -> Result<PlanReport> {
     query.validate()?;
     world.robot.limits.validate()?;
+    check_memory(world, query)?;
     let grid = OccupancyGrid::from_world(world, &query.params)?;
     let mut astar = AStar::new(&grid, query.model);
     plan_on(world, &grid, &mut astar, query)
+}
+
+/// Refuses a query whose grid and planner need more than the memory cap,
+/// before anything is allocated.
+///
+/// # Errors
+/// [`Error::Argument`] naming the planner, the cells and the memory.
+pub(super) fn check_memory(world: &World, query: &PlanQuery) -> Result<()> {
+    use crate::grid::MEMORY_CAP;
+    if !(query.params.resolution.is_finite() && query.params.resolution > 0.0) {
+        return Ok(()); // refused with its own error when the grid is built
+    }
+    let (w, h) = crate::grid::grid_size(&world.bounds, query.params.resolution);
+    if w * h > query.params.max_cells as f64 {
+        return Ok(()); // refused against max_cells when the grid is built
+    }
+    let per_cell = query.planner.bytes_per_cell();
+    let need = w * h * per_cell as f64;
+    if need > MEMORY_CAP as f64 {
+        return Err(Error::argument(
+            "resolution",
+            crate::error::shown(query.params.resolution),
+            format!(
+                "a grid the {} planner can search within the {} GiB memory cap: {} x {} cells at about {per_cell} bytes a cell need {:.1} GiB (at most {} cells)",
+                query.planner,
+                MEMORY_CAP >> 30,
+                crate::error::count(w),
+                crate::error::count(h),
+                need / f64::from(1u32 << 30),
+                MEMORY_CAP / per_cell
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Plans `query` with a planner already built for `grid`.

@@ -317,6 +317,7 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
 /// plans) and returns its time limit, s.
 fn checked_time_limit(world: &World, query: &RunQuery) -> Result<f64> {
     query.plan.validate()?;
+    super::plan::check_memory(world, &query.plan)?;
     query.control.validate()?;
     query.noise.validate()?;
     world.robot.limits.validate()?;

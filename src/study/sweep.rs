@@ -199,8 +199,12 @@ impl SweepSpec {
                         inflation,
                         ..self.point(0)
                     };
-                    let q = self.query(world, &p)?;
+                    let mut q = self.query(world, &p)?;
                     crate::grid::OccupancyGrid::from_world(world, &q.plan.params)?;
+                    for &planner in &self.planners {
+                        q.plan.planner = planner;
+                        super::plan::check_memory(world, &q.plan)?;
+                    }
                 }
             }
         }
