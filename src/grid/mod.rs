@@ -62,6 +62,21 @@ pub fn grid_size(bounds: &Bounds, resolution: f64) -> (f64, f64) {
     )
 }
 
+/// The most cells the obstacles of one grid may fill in all (overlaps
+/// counted each time): ten times the default cell cap.
+pub const MAX_FILL_CELLS: f64 = 2.5e8;
+
+/// The cells `shape`'s bounding box spans at `res` m cells, at most the
+/// grid's `w` x `h`.
+fn shape_cells_estimate(shape: &Shape, res: f64, w: f64, h: f64) -> f64 {
+    let (dx, dy) = match *shape {
+        Shape::Point { .. } => return 1.0,
+        Shape::Circle { radius, .. } => (2.0 * radius, 2.0 * radius),
+        Shape::Rect { min, max } => (max.x - min.x, max.y - min.y),
+    };
+    ((dx / res).ceil() + 1.0).min(w) * ((dy / res).ceil() + 1.0).min(h)
+}
+
 /// What to do about a grid over `cap`: coarsen, or raise `max_cells` up to
 /// the memory cap.
 fn grid_advice(cap: u64) -> String {
@@ -355,6 +370,27 @@ impl OccupancyGrid {
                 cap,
                 advice: grid_advice(cap),
             });
+        }
+        let shapes: Vec<&Shape> = shapes.collect();
+        // Filling a shape costs its cells: the total is bounded (a world of
+        // 30 000 overlapping boxes on a fine grid would fill for hours).
+        let work: f64 = shapes
+            .iter()
+            .map(|s| shape_cells_estimate(s, res, w, h))
+            .sum();
+        if work > MAX_FILL_CELLS {
+            return Err(Error::argument(
+                "obstacles",
+                format!(
+                    "{} shapes covering {} cells",
+                    shapes.len(),
+                    crate::error::count(work)
+                ),
+                format!(
+                    "at most {} cells filled in all at {res} m cells (coarsen the resolution, or merge overlapping shapes)",
+                    crate::error::count(MAX_FILL_CELLS)
+                ),
+            ));
         }
         let mut grid = OccupancyGrid::new(b.min, res, w as u32, h as u32, cap)?;
         for shape in shapes {

@@ -150,17 +150,42 @@ impl Outputs {
         }
         let mut made_dirs: Vec<PathBuf> = Vec::new();
         let mut temps: Vec<PathBuf> = Vec::new();
-        let staged = self.stage(&mut made_dirs, &mut temps);
-        let result = staged.and_then(|()| {
+        // Targets that existed, moved aside (target, where it is now), and
+        // the new files put in place: what an error undoes.
+        let mut aside: Vec<(PathBuf, PathBuf)> = Vec::new();
+        let mut placed: Vec<PathBuf> = Vec::new();
+        let io = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| Error::Io { path, source }
+        };
+        let result = self.stage(&mut made_dirs, &mut temps).and_then(|()| {
+            // Every old file moves aside first (a file that cannot be
+            // replaced fails here, before anything new is in place) ...
+            for (path, _) in &self.files {
+                if path.exists() {
+                    let old = side_path(path, "old");
+                    std::fs::rename(path, &old).map_err(io(path))?;
+                    aside.push((path.clone(), old));
+                }
+            }
+            // ... then every new file takes its place.
             for ((path, _), tmp) in self.files.iter().zip(&temps) {
-                std::fs::rename(tmp, path).map_err(|source| Error::Io {
-                    path: path.clone(),
-                    source,
-                })?;
+                std::fs::rename(tmp, path).map_err(io(path))?;
+                placed.push(path.clone());
             }
             Ok(())
         });
-        if result.is_err() {
+        if result.is_ok() {
+            for (_, old) in &aside {
+                let _ = std::fs::remove_file(old);
+            }
+        } else {
+            for path in &placed {
+                let _ = std::fs::remove_file(path);
+            }
+            for (path, old) in &aside {
+                let _ = std::fs::rename(old, path);
+            }
             for tmp in &temps {
                 let _ = std::fs::remove_file(tmp);
             }
@@ -188,12 +213,14 @@ impl Outputs {
                     made_dirs.push(d.to_path_buf());
                 }
             }
+            // Recorded before it is written: a write that fails half-way
+            // (a full disk) leaves a file to remove.
             let tmp = temp_path(path);
+            temps.push(tmp.clone());
             std::fs::write(&tmp, bytes).map_err(|source| Error::Io {
-                path: tmp.clone(),
+                path: path.clone(),
                 source,
             })?;
-            temps.push(tmp);
         }
         Ok(())
     }
@@ -201,9 +228,15 @@ impl Outputs {
 
 /// The temporary file beside `path` that is renamed into it.
 fn temp_path(path: &Path) -> PathBuf {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    PathBuf::from(tmp)
+    side_path(path, "tmp")
+}
+
+/// `path` with `.suffix` appended: a file beside it.
+fn side_path(path: &Path, suffix: &str) -> PathBuf {
+    let mut p = path.as_os_str().to_owned();
+    p.push(".");
+    p.push(suffix);
+    PathBuf::from(p)
 }
 
 /// Writes `bytes` to `path` through a temporary file and a rename.
@@ -219,7 +252,13 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         std::fs::create_dir_all(dir).map_err(io(dir))?;
     }
     let tmp = temp_path(path);
-    std::fs::write(&tmp, bytes).map_err(io(&tmp))?;
+    if let Err(source) = std::fs::write(&tmp, bytes) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(Error::Io {
+            path: path.to_path_buf(),
+            source,
+        });
+    }
     std::fs::rename(&tmp, path).map_err(|source| {
         let _ = std::fs::remove_file(&tmp);
         Error::Io {

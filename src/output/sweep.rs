@@ -644,15 +644,18 @@ pub fn write_aggregate(dir: &Path, spec: &SweepSpec) -> Result<String> {
         })
     });
     let agg = aggregate(rows, spec)?;
-    write_atomic(&dir.join("aggregate.csv"), &aggregate_csv(&agg)?)?;
     let title = format!(
         "gridnav sweep: {} runs",
         agg.iter().map(|a| a.runs).sum::<usize>()
     );
-    write_atomic(
-        &dir.join("sweep.html"),
-        super::sweep_page::sweep_page(&title, &agg)?.as_bytes(),
-    )?;
+    // Both files or neither.
+    let mut out = super::Outputs::new();
+    out.add(dir.join("aggregate.csv"), aggregate_csv(&agg)?);
+    out.add(
+        dir.join("sweep.html"),
+        super::sweep_page::sweep_page(&title, &agg)?.into_bytes(),
+    );
+    out.write()?;
     Ok(aggregate_table(&agg))
 }
 

@@ -148,13 +148,18 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
             c.contact_time,
             c.max_penetration,
             if c.min_clearance.is_finite() {
-                format!("{:.4} m", c.min_clearance)
+                // A clearance is >= 0 (contact is the penetration's story).
+                format!("{:.4} m", c.min_clearance.max(0.0))
             } else {
                 "- (no obstacle in range)".to_string()
             }
         );
         if let Some(e) = c.episodes.first() {
-            let _ = write!(s, "; first at t {:.2} s at {}", e.start, e.at);
+            let _ = write!(
+                s,
+                "; first at t {:.2} s at ({:.3}, {:.3})",
+                e.start, e.at.x, e.at.y
+            );
         }
         s.push('\n');
     }

@@ -27,6 +27,9 @@ fn expanded_cells(v: Vec<(Cell, f64)>) -> Vec<ExpandedCell> {
         .collect()
 }
 
+/// The longest sensor range, in cells of the planning grid.
+pub const MAX_SENSOR_CELLS: f64 = 64.0;
+
 /// One planning query on a world.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlanQuery {
@@ -128,6 +131,19 @@ impl PlanQuery {
         if let Some(r) = self.sensor_range {
             if !(r.is_finite() && r > 0.0) {
                 return Err(Error::argument("sensor range", r, "a range > 0 m"));
+            }
+            // Each step senses (and checks the line of sight to) every cell
+            // in range: the range is bounded in cells.
+            let res = self.params.resolution;
+            if res > 0.0 && r / res > MAX_SENSOR_CELLS {
+                return Err(Error::argument(
+                    "sensor range",
+                    format!("{} m", crate::error::shown(r)),
+                    format!(
+                        "a range of at most {MAX_SENSOR_CELLS} cells ({} m at {res} m cells): each step senses every cell in range",
+                        MAX_SENSOR_CELLS * res
+                    ),
+                ));
             }
             if !matches!(
                 self.planner,

@@ -333,7 +333,7 @@ impl SweepSpec {
     pub fn command(&self, world: Option<&str>, q: &RunQuery, p: &SweepPoint) -> String {
         let mut s = String::from("gridnav");
         if let Some(w) = world {
-            let _ = write!(s, " --world {w}");
+            let _ = write!(s, " --world {}", shell_word(w));
         }
         let _ = write!(s, " run --case {}", p.case);
         if p.resolution.is_some() || p.inflation.is_some() {

@@ -15,6 +15,10 @@ const MAX_COORDINATE: f64 = 1e8;
 /// The longest side of a world, m.
 const MAX_SIDE: f64 = 1e5;
 
+/// The smallest robot radius, m: below it the body's inertia and the
+/// wheels' lever arms vanish in `f32`.
+const MIN_RADIUS: f64 = 0.001;
+
 /// The longest name of a case, grid or obstacle.
 const MAX_NAME: usize = 64;
 
@@ -302,7 +306,7 @@ impl Ctx<'_> {
         // Names become file and folder names (the main job's `plans/<case>`):
         // no separators, and no name that is `.`, `..` or hidden.
         let valid = (1..=MAX_NAME).contains(&n.len())
-            && !n.starts_with('.')
+            && n.starts_with(|c: char| c.is_ascii_alphanumeric())
             && n.chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.');
         if !valid {
@@ -311,12 +315,19 @@ impl Ctx<'_> {
                 field,
                 format!("{:?}", shorten(n)),
                 &format!(
-                    "a name of 1 to {MAX_NAME} letters, digits, '-', '_' or '.', not starting with '.' (names become file names)"
+                    "a name of 1 to {MAX_NAME} letters, digits, '-', '_' or '.', starting with a letter or digit (names become file names and flag values)"
                 ),
             ));
         }
-        if !seen.insert(n.clone()) {
-            return Err(self.err(s, field, format!("{n:?}"), "a name not used before"));
+        // Names that differ only in case would share a folder on a file
+        // system that ignores case.
+        if !seen.insert(n.to_ascii_lowercase()) {
+            return Err(self.err(
+                s,
+                field,
+                format!("{n:?}"),
+                "a name not used before (ignoring case)",
+            ));
         }
         Ok(n.clone())
     }
@@ -625,13 +636,20 @@ fn robot(ctx: &Ctx, r: &RawRobot, bounds: &Bounds) -> Result<Robot> {
         Some(s) => ctx.number(
             s,
             "robot.radius",
-            &format!("a radius > 0 m that fits in the world (< {half_span} m)"),
-            |v| v > 0.0 && v < half_span,
+            &format!(
+                "a radius of at least {MIN_RADIUS} m that fits in the world (< {half_span} m)"
+            ),
+            |v| v >= MIN_RADIUS && v < half_span,
         )?,
         None => d.radius.min(0.5 * half_span),
     };
     let start_heading = match &r.start_heading {
-        Some(s) => ctx.number(s, "robot.start_heading", "a finite angle in rad", |_| true)?,
+        Some(s) => ctx.number(
+            s,
+            "robot.start_heading",
+            "an angle from -2 pi to 2 pi rad",
+            |v| v.abs() <= std::f64::consts::TAU,
+        )?,
         None => d.start_heading,
     };
     // Each value as written (finite), then each struct's own check; an

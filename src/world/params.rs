@@ -205,6 +205,25 @@ impl ControlParams {
                 ));
             }
         }
+        if self.turn_in_place > std::f64::consts::PI {
+            return Err(Error::argument(
+                "control turn_in_place",
+                self.turn_in_place,
+                "an angle of at most pi rad (a heading error is never larger: the robot would never turn in place)",
+            ));
+        }
+        for (name, v) in [
+            ("integral_limit_v", self.integral_limit_v),
+            ("integral_limit_omega", self.integral_limit_omega),
+        ] {
+            if v > MAX_GAIN {
+                return Err(Error::argument(
+                    format!("control {name}"),
+                    v,
+                    format!("at most {MAX_GAIN}"),
+                ));
+            }
+        }
         if !(MIN_PERIOD..=MAX_PERIOD).contains(&self.period) {
             return Err(Error::argument(
                 "control period",

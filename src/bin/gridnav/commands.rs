@@ -40,6 +40,12 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
             out.display()
         );
     }
+    if let (Some(w), Some(Command::Scen(_) | Command::Plot(_))) = (&cli.main.world, &cli.command) {
+        bail!(
+            "--world {} is not read by this subcommand (scen reads MovingAI files, plot the CSV files of a folder): drop it",
+            w.display()
+        );
+    }
     let code = match &cli.command {
         None => main_job(
             &world()?,
@@ -164,6 +170,11 @@ fn plan_query_from(world: &World, a: &QueryArgs) -> Result<PlanQuery> {
 
 fn plan(world: &World, a: &PlanArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
     let mut q = plan_query_from(world, &a.query)?;
+    if q.max_steps.is_some() && q.planner == gridnav::plan::PlannerKind::Offline {
+        bail!(
+            "--max-steps is the loop guard of the online planners: the offline planner walks its one path (drop --max-steps or give --planner)"
+        );
+    }
     q.record_expanded = a.out.is_some() || a.ascii;
     warn_if_inadmissible(q.heuristic, q.model);
     let report = study::plan_query(world, &q)?;

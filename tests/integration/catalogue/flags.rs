@@ -143,7 +143,15 @@ pub fn rows() -> Vec<Bad> {
         ),
         Bad::new(
             "max steps of 0",
-            &["plan", "--case", "fine-A", "--max-steps", "0"],
+            &[
+                "plan",
+                "--case",
+                "fine-A",
+                "--planner",
+                "online",
+                "--max-steps",
+                "0",
+            ],
             &["max steps", "0"],
         ),
         Bad::new(
@@ -358,6 +366,36 @@ pub fn rows() -> Vec<Bad> {
             &["--colour"],
         ),
         Bad::new("an unknown subcommand", &["fly"], &["fly"]),
+        Bad::new(
+            "a sensor range past 64 cells",
+            &[
+                "plan",
+                "--case",
+                "fine-A",
+                "--planner",
+                "dstar-lite",
+                "--sensor-range",
+                "20",
+                "--resolution",
+                "0.01",
+            ],
+            &["sensor range", "20 m", "64 cells"],
+        ),
+        Bad::new(
+            "--max-steps with the offline planner",
+            &["plan", "--case", "fine-A", "--max-steps", "5"],
+            &["--max-steps", "offline"],
+        ),
+        Bad::new(
+            "--world with scen",
+            &["--world", "w.toml", "scen", "a.map", "a.scen"],
+            &["--world", "not read"],
+        ),
+        Bad::new(
+            "--world with plot",
+            &["--world", "w.toml", "plot", "p"],
+            &["--world", "not read"],
+        ),
         // Sweeps, merges and tuning.
         Bad::new(
             "--jobs 0",

@@ -159,6 +159,45 @@ pub fn rows() -> Vec<Bad> {
             &["w.toml:25", "robot.max_accel"],
         ),
         world(
+            "a heading of 1e300",
+            edit(
+                "start_heading = -1.5707963267948966",
+                "start_heading = 1e300",
+            ),
+            GRID,
+            &["w.toml:22", "start_heading", "2 pi"],
+        ),
+        world(
+            "a radius of 1e-9",
+            edit("radius = 0.04 ", "radius = 1e-9 "),
+            GRID,
+            &["w.toml:21", "robot.radius", "at least 0.001"],
+        ),
+        world(
+            "a case named -x",
+            edit("name = \"fine-A\"", "name = \"-x\""),
+            GRID,
+            &["w.toml:58", "\"-x\"", "starting with a letter or digit"],
+        ),
+        world(
+            "cases differing only in case",
+            edit("name = \"fine-A\"", "name = \"FINE-B\""),
+            GRID,
+            &["w.toml:64", "fine-B", "ignoring case"],
+        ),
+        world(
+            "turn_in_place above pi",
+            format!("{DS1}\n[control]\nturn_in_place = 100.0\n"),
+            RUN,
+            &["turn_in_place", "pi"],
+        ),
+        world(
+            "an integral limit of 1e300",
+            format!("{DS1}\n[control]\nintegral_limit_v = 1e300\n"),
+            RUN,
+            &["integral_limit_v", "1000"],
+        ),
+        world(
             "a heading of inf",
             edit("start_heading = -1.5707963267948966", "start_heading = inf"),
             GRID,
@@ -352,6 +391,22 @@ pub fn rows() -> Vec<Bad> {
             edit("x_min = -2.0", "x_min = -1e300"),
             GRID,
             &["w.toml:9", "bounds.x_min", "1e8"],
+        ),
+        world(
+            "30 000 boxes filling the grid again and again",
+            {
+                let mut t = String::from(
+                    "name = \"many\"\n[bounds]\nx_min = 0.0\nx_max = 10.0\ny_min = 0.0\ny_max = 10.0\n",
+                );
+                for _ in 0..30_000 {
+                    t.push_str(
+                        "[[obstacles]]\nkind = \"rect\"\nmin = [0.3, 0.3]\nmax = [9.7, 9.7]\n",
+                    );
+                }
+                t
+            },
+            &["grid", "--resolution", "0.01"],
+            &["obstacles", "30000 shapes", "cells filled"],
         ),
         // Control and noise.
         world(
