@@ -115,6 +115,16 @@ pub fn parse_movingai_map(text: &str, file: &str) -> Result<MovingAiMap> {
     let (Some(w), Some(h)) = (width, height) else {
         return Err(err(n, "the header lacks `height` or `width`".into()));
     };
+    let cells = u64::from(w) * u64::from(h);
+    if cells > super::DEFAULT_MAX_CELLS {
+        return Err(err(
+            n,
+            format!(
+                "the header's map is {w} x {h} = {cells} cells, more than the {} cells gridnav reads from a MovingAI map",
+                super::DEFAULT_MAX_CELLS
+            ),
+        ));
+    }
     let mut grid = OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, w, h, super::DEFAULT_MAX_CELLS)
         .map_err(|e| err(n, e.to_string()))?;
     let mut rows = 0u32;
@@ -189,7 +199,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("x.map:4:"), "{e}");
-        assert!(e.contains("more than the cap"), "{e}");
+        assert!(e.contains("more than the 25000000 cells gridnav reads"), "{e}");
     }
 
     #[test]

@@ -369,10 +369,15 @@ fn checked_time_limit(world: &World, query: &RunQuery) -> Result<f64> {
         let dt = query.physics.dt;
         if time_limit / dt > MAX_PHYSICS_STEPS {
             return Err(Error::argument(
-                "time limit",
-                crate::error::shown(time_limit),
+                "time limit and physics dt",
                 format!(
-                    "at most {MAX_PHYSICS_STEPS} physics steps of {dt} s ({} s)",
+                    "{} s and {} s ({} steps)",
+                    crate::error::shown(time_limit),
+                    crate::error::shown(dt),
+                    crate::error::count((time_limit / dt).ceil())
+                ),
+                format!(
+                    "at most {MAX_PHYSICS_STEPS} physics steps: a time limit of at most {} s at this dt, or a longer dt",
                     crate::error::shown(MAX_PHYSICS_STEPS * dt)
                 ),
             ));

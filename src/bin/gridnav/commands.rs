@@ -273,7 +273,9 @@ fn with_limits(world: &World, a: &RunArgs) -> Result<World> {
 fn run_case(world: &World, a: &RunArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
     let limited = with_limits(world, a)?;
     let world = &limited;
-    let q = run_query_from(world, a)?;
+    let mut q = run_query_from(world, a)?;
+    // The plan's expanded.csv is written with the run's files.
+    q.plan.record_expanded = a.out.is_some();
     warn_if_inadmissible(q.plan.heuristic, q.plan.model);
     let report = study::run_query(world, &q)?;
     text.push_str(&output::text::describe_run(world, &report, timing));

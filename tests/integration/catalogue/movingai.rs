@@ -49,7 +49,7 @@ pub fn rows() -> Vec<Bad> {
             "a width of 4e9 cells",
             &map("width 4", "width 4000000000"),
             SCEN,
-            &["m.map", "cells", "more than the cap"],
+            &["m.map:4", "4000000000 x 3", "25000000 cells"],
         ),
         scen(
             "a width that is no number",
