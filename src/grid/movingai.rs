@@ -199,7 +199,10 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("x.map:4:"), "{e}");
-        assert!(e.contains("more than the 25000000 cells gridnav reads"), "{e}");
+        assert!(
+            e.contains("more than the 25000000 cells gridnav reads"),
+            "{e}"
+        );
     }
 
     #[test]
