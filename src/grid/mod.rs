@@ -23,7 +23,9 @@ use crate::world::{Bounds, Point2, Scene, Shape, World};
 
 pub use self::movingai::{MovingAiMap, parse_movingai_map};
 pub use self::truth::Truth;
-pub use crate::world::{DEFAULT_MAX_CELLS, GridParams, InflationShape};
+pub use crate::world::{
+    BYTES_PER_CELL, DEFAULT_MAX_CELLS, GridParams, HARD_MAX_CELLS, InflationShape, MEMORY_CAP,
+};
 
 /// The 8 moves between cells as (dx, dy): E, W, N, S, then NE, NW, SE, SW.
 /// Every planner iterates them in this order (determinism); the diagonals
@@ -38,20 +40,6 @@ pub const MOVES: [(i32, i32); 8] = [
     (1, -1),
     (-1, -1),
 ];
-
-/// The memory a grid and its search buffers may take: 8 GiB.
-pub const MEMORY_CAP: u64 = 8 << 30;
-
-/// What one cell costs at the least, bytes: the grid and offline A*'s
-/// buffers (g, parent, meta and touched marks; 14 bytes measured). Each
-/// planner's own need is checked against [`MEMORY_CAP`] before a query
-/// runs (`PlannerKind::bytes_per_cell`).
-pub const BYTES_PER_CELL: u64 = 16;
-
-/// The largest grid gridnav builds whatever `max_cells` says: what
-/// [`MEMORY_CAP`] holds at [`BYTES_PER_CELL`] (about 537 million cells),
-/// checked before anything is allocated.
-pub const HARD_MAX_CELLS: u64 = MEMORY_CAP / BYTES_PER_CELL;
 
 /// The columns and rows of a grid of `resolution` over `bounds` (as
 /// floating point: a count past `u32` is refused by its caller).

@@ -289,8 +289,9 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
             metrics,
         }
     });
-    let divergence = reference
-        .as_ref()
+    // No divergence from a truth that never moved.
+    let divergence = (reference.as_ref())
+        .filter(|_| !truth.drive.samples.is_empty())
         .map(|r| divergence(&truth.drive, &metrics, &r.drive, &r.metrics));
     let mismatch = contacts
         .as_ref()

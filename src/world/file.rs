@@ -1018,8 +1018,16 @@ fn grid(ctx: &Ctx, i: usize, g: &RawGrid, names: &mut HashSet<String>) -> Result
         None => 0.0,
     };
     let max_cells = match &g.max_cells {
-        Some(s) if *s.get_ref() == 0 => {
-            return Err(ctx.err(s, &field("max_cells"), 0, "a cap >= 1"));
+        Some(s) if *s.get_ref() == 0 || *s.get_ref() > super::HARD_MAX_CELLS => {
+            return Err(ctx.err(
+                s,
+                &field("max_cells"),
+                s.get_ref(),
+                &format!(
+                    "a cap from 1 to {} cells (the memory cap)",
+                    super::HARD_MAX_CELLS
+                ),
+            ));
         }
         Some(s) => *s.get_ref(),
         None => d.max_cells,

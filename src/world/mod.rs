@@ -17,8 +17,8 @@ use std::path::Path;
 use crate::error::{Error, Result};
 
 pub use self::params::{
-    ControlParams, ControllerKind, DEFAULT_MAX_CELLS, GridParams, InflationShape, MAX_GAIN,
-    MAX_PERIOD, MIN_PERIOD, NOISE_PERIOD, Noise,
+    BYTES_PER_CELL, ControlParams, ControllerKind, DEFAULT_MAX_CELLS, GridParams, HARD_MAX_CELLS,
+    InflationShape, MAX_GAIN, MAX_PERIOD, MEMORY_CAP, MIN_PERIOD, NOISE_PERIOD, Noise,
 };
 pub use self::physics::{
     DEFAULT_PHYSICS_DT, DEFAULT_POST_RADIUS, DriveTrain, GRAVITY, MAX_SUBSTEPS_PER_PERIOD,

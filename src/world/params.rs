@@ -13,6 +13,20 @@ use crate::named::named_enum;
 /// A* search buffers at 15 bytes per cell).
 pub const DEFAULT_MAX_CELLS: u64 = 25_000_000;
 
+/// The memory a grid and its search buffers may take: 8 GiB.
+pub const MEMORY_CAP: u64 = 8 << 30;
+
+/// What one cell costs at the least, bytes: the grid and offline A*'s
+/// buffers (g, parent, meta and touched marks; 14 bytes measured). Each
+/// planner's own need is checked against [`MEMORY_CAP`] before a query
+/// runs (`crate::plan::PlannerKind::bytes_per_cell`).
+pub const BYTES_PER_CELL: u64 = 16;
+
+/// The largest grid gridnav builds whatever `max_cells` says: what
+/// [`MEMORY_CAP`] holds at [`BYTES_PER_CELL`] (about 537 million cells),
+/// checked before anything is allocated.
+pub const HARD_MAX_CELLS: u64 = MEMORY_CAP / BYTES_PER_CELL;
+
 named_enum! {
     /// How inflation grows around an occupied cell.
     #[derive(Default)]

@@ -408,6 +408,15 @@ pub fn rows() -> Vec<Bad> {
             &["grid", "--resolution", "0.01"],
             &["obstacles", "30000 shapes", "cells filled"],
         ),
+        world(
+            "max_cells above the memory cap",
+            edit(
+                "inflation = 0.0",
+                "inflation = 0.0\nmax_cells = 10000000000",
+            ),
+            GRID,
+            &["w.toml:32", "max_cells", "10000000000", "memory cap"],
+        ),
         // Control and noise.
         world(
             "a control period of 0",
