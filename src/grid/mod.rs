@@ -65,11 +65,12 @@ fn shape_cells_estimate(shape: &Shape, res: f64, w: f64, h: f64) -> f64 {
     ((dx / res).ceil() + 1.0).min(w) * ((dy / res).ceil() + 1.0).min(h)
 }
 
-/// What to do about a grid over `cap`: coarsen, or raise `max_cells` up to
-/// the memory cap.
-fn grid_advice(cap: u64) -> String {
+/// The error for a grid of `w` x `h` cells of `resolution` m over `cap`,
+/// with what to do about it: coarsen, or raise `max_cells` up to the memory
+/// cap.
+fn too_large(w: f64, h: f64, resolution: f64, cap: u64) -> Error {
     let gib = MEMORY_CAP >> 30;
-    if cap >= HARD_MAX_CELLS {
+    let advice = if cap >= HARD_MAX_CELLS {
         format!(
             "that is the most gridnav's memory cap allows ({gib} GiB at {BYTES_PER_CELL} bytes a cell for the grids and the search buffers): coarsen the resolution"
         )
@@ -77,6 +78,14 @@ fn grid_advice(cap: u64) -> String {
         format!(
             "coarsen the resolution, or raise the grid's `max_cells` (up to {HARD_MAX_CELLS}: {gib} GiB at {BYTES_PER_CELL} bytes a cell)"
         )
+    };
+    Error::GridTooLarge {
+        width: w,
+        height: h,
+        resolution,
+        cells: w * h,
+        cap,
+        advice,
     }
 }
 
@@ -178,14 +187,12 @@ impl OccupancyGrid {
         let max_cells = max_cells.min(HARD_MAX_CELLS);
         let padded = (u64::from(width) + 2) * (u64::from(height) + 2);
         if cells > max_cells || padded > u64::from(u32::MAX) {
-            return Err(Error::GridTooLarge {
-                width: width.into(),
-                height: height.into(),
+            return Err(too_large(
+                f64::from(width),
+                f64::from(height),
                 resolution,
-                cells: cells as f64,
-                cap: max_cells,
-                advice: grid_advice(max_cells),
-            });
+                max_cells,
+            ));
         }
         Ok(OccupancyGrid {
             origin,
@@ -350,14 +357,7 @@ impl OccupancyGrid {
         let (w, h) = grid_size(&b, res);
         let cap = params.max_cells.min(HARD_MAX_CELLS);
         if w * h > cap as f64 {
-            return Err(Error::GridTooLarge {
-                width: w,
-                height: h,
-                resolution: res,
-                cells: w * h,
-                cap,
-                advice: grid_advice(cap),
-            });
+            return Err(too_large(w, h, res, cap));
         }
         let shapes: Vec<&Shape> = shapes.collect();
         // Filling a shape costs its cells: the total is bounded (a world of

@@ -211,7 +211,7 @@ struct ClosedLoop {
 /// [`super::plan_query`] for the endpoints and the grid.
 pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     let t0 = Instant::now();
-    let time_limit = checked_time_limit(world, query)?;
+    let time_limit = checked_run(world, query)?;
     let q = &query.plan;
     let grid = OccupancyGrid::from_world(world, &q.params)?;
     let start = endpoint(world, &grid, q.model, "start", q.start)
@@ -314,9 +314,12 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     })
 }
 
-/// Checks the run's own parameters (the planning half is checked as it
-/// plans) and returns its time limit, s.
-fn checked_time_limit(world: &World, query: &RunQuery) -> Result<f64> {
+/// Checks everything a run is given before it allocates or drives: the
+/// query's parameters, the grid's memory, the controller, the noise, the
+/// limits, the tolerances against the world, the substeps and the physics
+/// step, and the periods and physics steps its time limit makes; returns
+/// the time limit, s.
+fn checked_run(world: &World, query: &RunQuery) -> Result<f64> {
     query.plan.validate()?;
     super::plan::check_memory(world, &query.plan)?;
     query.control.validate()?;

@@ -242,10 +242,9 @@ impl Pilot {
                 }
             }
             Inner::Online(state) => {
-                let passable = |c: Cell| truth.get(c).is_some_and(|s| model.passable(s));
                 if here == goal {
                     Decision::Arrived
-                } else if first && (!passable(here) || !passable(goal)) {
+                } else if first && !(passable(truth, model, here) && passable(truth, model, goal)) {
                     Decision::NoPath
                 } else {
                     state.step(truth, model, goal, here)
