@@ -20,8 +20,16 @@ fn dash(v: Option<String>) -> String {
     v.unwrap_or_else(|| "-".into())
 }
 
+/// `v` with `d` decimals; a value that rounds to zero prints without a
+/// sign (a penetration of 1e-6 m is not "-0.0000").
 fn fixed(v: Option<f64>, d: usize) -> String {
-    dash(v.map(|x| format!("{x:.d$}")))
+    dash(v.map(|x| {
+        let t = format!("{x:.d$}");
+        match t.strip_prefix('-') {
+            Some(u) if u.bytes().all(|b| b == b'0' || b == b'.') => u.to_string(),
+            _ => t,
+        }
+    }))
 }
 
 /// The plan table: one row per plan.
@@ -233,6 +241,7 @@ pub fn render_text<R>(columns: &[Column<R>], rows: &[R], extra: Extra<'_, R>) ->
 /// The table as the report page's cells.
 pub fn render_cells<R>(columns: &[Column<R>], rows: &[&R]) -> super::report::Table {
     super::report::Table {
+        caption: String::new(),
         head: columns.iter().map(|c| c.head.to_string()).collect(),
         rows: rows
             .iter()

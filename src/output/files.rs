@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use super::anim::Drive;
 use super::text;
 use super::{Outputs, figures};
 use crate::error::{Error, Result};
@@ -157,33 +158,8 @@ pub fn main_job_outputs(
     dir: &Path,
     timing: bool,
 ) -> Result<(String, Outputs)> {
-    let mut text = String::new();
+    let mut text = main_text(world, job, timing);
     let text = &mut text;
-    say!(
-        text,
-        "gridnav main job on world {} ({})",
-        world.name,
-        world.source
-    );
-    say!(
-        text,
-        "Offline and online A* (course cost model, Chebyshev heuristic):"
-    );
-    text.push_str(&text::plan_table(world, &job.plans, timing));
-    text.push('\n');
-    say!(
-        text,
-        "Driven by the {} controller on the rapier2d body, the noisy kinematic unicycle beside it (see runs.csv):",
-        world.control.kind.as_str().to_uppercase()
-    );
-    text.push_str(&text::run_table(world, &job.runs, timing));
-    text.push('\n');
-    say!(
-        text,
-        "Heuristics over {} cases (see heuristics.csv):",
-        world.cases.len()
-    );
-    text.push_str(&text::heuristic_summary(&job.heuristics));
     let mut out = Outputs::new();
     let summary: Vec<_> = job
         .plans
@@ -216,13 +192,7 @@ pub fn main_job_outputs(
         .map(|r| super::run_summary_row(world, r, timing))
         .collect();
     out.add_csv(dir.join("mismatch.csv"), &mismatch_rows)?;
-    let mut run_files = Vec::new();
-    for r in &job.runs {
-        let sub: PathBuf = dir.join("runs").join(r.query.label(world));
-        let files = figures::run_files(world, r, timing);
-        files.add_to(&mut out, &sub)?;
-        run_files.push(files);
-    }
+    let run_files = add_runs(world, &job.runs, &dir.join("runs"), timing, &mut out)?;
     let hrows: Vec<_> = job
         .heuristics
         .iter()
@@ -241,18 +211,297 @@ pub fn main_job_outputs(
             svg.clone().into_bytes(),
         );
     }
-    let sweep_figures = add_resolution_sweep(world, job, dir, timing, &mut out, text)?;
-    let page = super::report::main_job_page(
+    let (sweep_figures, sweep_answer) =
+        add_resolution_sweep(world, job, dir, timing, &mut out, text)?;
+    let q = add_questions(world, job, dir, timing, &mut out, text)?;
+    let mismatch_figure = mismatch_figure(&mismatch_rows, dir, &mut out)?;
+    let (drives, dynamic_drives, off_cell) = drives(world, job, &run_files, &q);
+    let page = super::report::main_job_page(&super::report::MainPage {
         world,
-        &plan_files,
-        &run_files,
-        &heuristics_svg,
-        &resolution,
-        &mismatch_rows,
-        &sweep_figures,
-    )?;
+        plans: &plan_files,
+        runs: &drives,
+        heuristics: &hrows,
+        heuristic_figures: vec![super::report::Figure::new(
+            "Cost and expanded cells per heuristic and case.",
+            heuristics_svg,
+        )],
+        resolution: &resolution,
+        mismatch: &mismatch_rows,
+        mismatch_figure,
+        controllers: &q.controllers,
+        controllers_figure: q.controllers_figure.clone(),
+        off_cell: (off_cell, job.off_cell.tried),
+        dynamic: job
+            .dynamic
+            .as_ref()
+            .map(|d| (&d.world, dynamic_drives.as_slice())),
+        sweep: &sweep_figures,
+        sweep_answer,
+    })?;
     out.add(dir.join("index.html"), page.into_bytes());
     Ok((std::mem::take(text), out))
+}
+
+/// The main job's printed text before its sweep and questions: the plans,
+/// the drives and the heuristics.
+fn main_text(world: &World, job: &MainJob, timing: bool) -> String {
+    let mut text = String::new();
+    let text = &mut text;
+    say!(
+        text,
+        "gridnav main job on world {} ({})",
+        world.name,
+        world.source
+    );
+    say!(
+        text,
+        "Offline and online A* (course cost model, Chebyshev heuristic):"
+    );
+    text.push_str(&text::plan_table(world, &job.plans, timing));
+    text.push('\n');
+    say!(
+        text,
+        "Driven by the {} controller on the rapier2d body, the noisy kinematic unicycle beside it (see runs.csv):",
+        world.control.kind.as_str().to_uppercase()
+    );
+    text.push_str(&text::run_table(world, &job.runs, timing));
+    text.push('\n');
+    say!(
+        text,
+        "Heuristics over {} cases (see heuristics.csv):",
+        world.cases.len()
+    );
+    text.push_str(&text::heuristic_summary(&job.heuristics));
+    std::mem::take(text)
+}
+
+/// Question 12's model-mismatch figure, `mismatch.svg`.
+fn mismatch_figure(
+    mismatch_rows: &[super::RunSummaryRow],
+    dir: &Path,
+    out: &mut Outputs,
+) -> Result<super::report::Figure> {
+    let mismatch_figure = scatter_figure(
+        mismatch_rows,
+        "model mismatch: the reference's mean distance from the body's path against the replayed commands' final gap",
+        "reference from the body's path, mean (m)",
+        "replayed commands' final gap (m)",
+        |r| {
+            Some((
+                r.divergence_spatial_mean?,
+                r.mismatch_final?,
+                format!(
+                    "truth noise {}",
+                    if r.physics_noise.as_deref() == Some("0,0,0,0,0") {
+                        "off"
+                    } else {
+                        "on"
+                    }
+                ),
+            ))
+        },
+    )?;
+    out.add(
+        dir.join("mismatch.svg"),
+        mismatch_figure.svg.clone().into_bytes(),
+    );
+    Ok(mismatch_figure)
+}
+
+/// The page's drives: the main runs', the dynamic world's and the off-cell
+/// example's.
+fn drives<'a>(
+    world: &World,
+    job: &MainJob,
+    run_files: &'a [figures::RunFiles],
+    q: &'a Questions,
+) -> (Vec<Drive<'a>>, Vec<Drive<'a>>, Option<Drive<'a>>) {
+    let drives: Vec<Drive> = run_files
+        .iter()
+        .zip(&job.runs)
+        .map(|(f, r)| drive_of(world, f, r))
+        .collect();
+    let dynamic_drives: Vec<Drive> = match (&job.dynamic, &q.dynamic) {
+        (Some(d), Some(fs)) => fs
+            .iter()
+            .zip(&d.runs)
+            .map(|(f, r)| drive_of(&d.world, f, r))
+            .collect(),
+        _ => Vec::new(),
+    };
+    let off_cell = match (&job.off_cell.run, &q.off_cell) {
+        (Some(r), Some(f)) => Some(drive_of(world, f, r)),
+        _ => None,
+    };
+    (drives, dynamic_drives, off_cell)
+}
+
+/// A run's drive for the page's players: its robot's radius, and the
+/// square its planner senses at each decision (the 8 neighbours for the
+/// online A*s, the sensor range for the replanners).
+fn drive_of<'a>(world: &World, files: &'a figures::RunFiles, r: &RunReport) -> Drive<'a> {
+    let res = r.grid.resolution();
+    let sensed = match r.query.plan.planner {
+        PlannerKind::Offline => 0,
+        PlannerKind::Online | PlannerKind::OnlineRevisit => 1,
+        PlannerKind::DStarLite | PlannerKind::ReplanAStar => {
+            let range = r.query.plan.sensor_range.unwrap_or(res);
+            ((range / res).ceil() as u32).max(1)
+        }
+    };
+    Drive {
+        files,
+        radius: world.robot.radius,
+        sensed,
+    }
+}
+
+/// Each run's files (CSVs and figures) under `dir`, a folder per run.
+fn add_runs(
+    world: &World,
+    runs: &[RunReport],
+    dir: &Path,
+    timing: bool,
+    out: &mut Outputs,
+) -> Result<Vec<figures::RunFiles>> {
+    let mut run_files = Vec::new();
+    for r in runs {
+        let files = figures::run_files(world, r, timing);
+        files.add_to(out, &dir.join(r.query.label(world)))?;
+        run_files.push(files);
+    }
+    Ok(run_files)
+}
+
+/// A scatter figure of `rows`, a point per row that `point` gives
+/// (x, y, label).
+fn scatter_figure<R>(
+    rows: &[R],
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    point: impl Fn(&R) -> Option<(f64, f64, String)>,
+) -> Result<super::report::Figure> {
+    let f = figures::ScatterFigure {
+        title: title.into(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+        points: rows
+            .iter()
+            .filter_map(|r| point(r).map(|(x, y, label)| figures::ScatterPoint { label, x, y }))
+            .collect(),
+    };
+    Ok(super::report::Figure::new(
+        format!("{title}: a point per case."),
+        super::scatter_svg(&f)?,
+    ))
+}
+
+/// The files of questions 9, 10 and 12 beyond the main runs.
+struct Questions {
+    /// `controllers.csv`'s rows.
+    controllers: Vec<super::RunSummaryRow>,
+    /// `controllers.svg`.
+    controllers_figure: super::report::Figure,
+    /// The off-cell example's files.
+    off_cell: Option<figures::RunFiles>,
+    /// The dynamic world's runs' files.
+    dynamic: Option<Vec<figures::RunFiles>>,
+}
+
+/// Question 9's `controllers.csv` and `controllers.svg`, question 10's
+/// `off-cell/`, question 12's `dynamic.csv` and `dynamic/`.
+fn add_questions(
+    world: &World,
+    job: &MainJob,
+    dir: &Path,
+    timing: bool,
+    out: &mut Outputs,
+    text: &mut String,
+) -> Result<Questions> {
+    let controllers: Vec<_> = job
+        .controllers
+        .iter()
+        .map(|r| super::run_summary_row(world, r, timing))
+        .collect();
+    out.add_csv(dir.join("controllers.csv"), &controllers)?;
+    let controllers_figure = scatter_figure(
+        &controllers,
+        "question 9: P against PI, noise on and off: time to goal against tracking error",
+        "time to goal (s)",
+        "cross-track RMS (m)",
+        |r| {
+            let quiet = r
+                .noise
+                .split(',')
+                .all(|v| v.parse::<f64>().is_ok_and(|v| v == 0.0));
+            Some((
+                r.time_to_goal?,
+                r.cross_track_rms,
+                format!(
+                    "{}, noise {}",
+                    r.controller.to_uppercase(),
+                    if quiet { "off" } else { "on" }
+                ),
+            ))
+        },
+    )?;
+    out.add(
+        dir.join("controllers.svg"),
+        controllers_figure.svg.clone().into_bytes(),
+    );
+    text.push('\n');
+    say!(
+        text,
+        "Question 9, P against PI with the noise on and off (see controllers.csv):"
+    );
+    text.push_str(&text::run_table(world, &job.controllers, timing));
+    let off_cell = match &job.off_cell.run {
+        Some(r) => {
+            let f = figures::run_files(world, r, timing);
+            f.add_to(out, &dir.join("off-cell").join(r.query.label(world)))?;
+            say!(
+                text,
+                "\nQuestion 10, a robot landing in another cell: {} seed {}, {} off-cell legs (see off-cell/)",
+                r.query.plan.case,
+                r.query.seed,
+                r.drive.off_cell
+            );
+            Some(f)
+        }
+        None => None,
+    };
+    let dynamic = match &job.dynamic {
+        Some(d) => {
+            let rows: Vec<_> = d
+                .runs
+                .iter()
+                .map(|r| super::run_summary_row(&d.world, r, timing))
+                .collect();
+            out.add_csv(dir.join("dynamic.csv"), &rows)?;
+            text.push('\n');
+            say!(
+                text,
+                "Question 12, changing obstacles in {} (see dynamic.csv):",
+                d.world.name
+            );
+            text.push_str(&text::run_table(&d.world, &d.runs, timing));
+            Some(add_runs(
+                &d.world,
+                &d.runs,
+                &dir.join("dynamic"),
+                timing,
+                out,
+            )?)
+        }
+        None => None,
+    };
+    Ok(Questions {
+        controllers,
+        controllers_figure,
+        off_cell,
+        dynamic,
+    })
 }
 
 /// The heuristic comparison's files under `dir`: `heuristics.csv`, and with
@@ -304,7 +553,7 @@ fn add_resolution_sweep(
     timing: bool,
     out: &mut Outputs,
     text: &mut String,
-) -> Result<Vec<super::report::Figure>> {
+) -> Result<(Vec<super::report::Figure>, String)> {
     // What resolution buys: the sweep's files and figures.
     let sweep = &job.resolution_sweep;
     let sweep_rows: Vec<_> = sweep
@@ -328,5 +577,17 @@ fn add_resolution_sweep(
             .join(", ")
     );
     text.push_str(&super::sweep::aggregate_table(&agg));
-    Ok(sweep_figures)
+    let mut resolutions: Vec<f64> = agg.iter().map(|a| a.resolution).collect();
+    resolutions.sort_by(|a, b| b.total_cmp(a));
+    resolutions.dedup();
+    let answer = resolutions
+        .iter()
+        .map(|&res| {
+            let at = agg.iter().filter(|a| a.resolution.total_cmp(&res).is_eq());
+            let (ok, n) = at.fold((0, 0), |(ok, n), a| (ok + a.successes, n + a.runs));
+            format!("{res} m: {ok} of {n} runs succeeded")
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
+    Ok((sweep_figures, answer))
 }

@@ -13,12 +13,14 @@ macro_rules! say {
     }};
 }
 
+mod anim;
 mod ascii;
 pub mod columns;
 pub mod figures;
 pub mod files;
 mod plot;
 pub mod report;
+pub mod report_page;
 mod rows;
 mod run_rows;
 pub mod sweep;

@@ -1,123 +1,16 @@
-//! The main job's report page: one self-contained HTML file (the SVG
-//! figures inline, no scripts, no network), one section per question of the
-//! assignment with its figure and its table. The markup is well-formed XML,
-//! so it can be checked by any XML parser.
+//! The main job's report page: a summary of every question's answer in
+//! numbers, then one section per question of the assignment with its
+//! prose (from the world and the measured numbers), its figures, its
+//! animated drives and its tables. The frame is [`super::report_page`].
 
 use std::fmt::Write as _;
 
+use super::anim::{self, Drive};
 use super::figures::{PlanFiles, RunFiles};
-use super::{RunSummaryRow, SummaryRow};
+pub use super::report_page::{Answer, Figure, Section, Table, escape, html};
+use super::{HeuristicRow, RunSummaryRow, SummaryRow};
 use crate::error::Result;
 use crate::world::World;
-
-/// One section of the report.
-#[derive(Debug, Clone, Default)]
-pub struct Section {
-    /// Heading.
-    pub title: String,
-    /// A paragraph of text under the heading.
-    pub text: String,
-    /// Figures.
-    pub figures: Vec<Figure>,
-    /// A table.
-    pub table: Option<Table>,
-}
-
-/// A figure of the page.
-#[derive(Debug, Clone, Default)]
-pub struct Figure {
-    /// What it shows.
-    pub caption: String,
-    /// The SVG text.
-    pub svg: String,
-}
-
-impl Figure {
-    fn new(caption: impl Into<String>, svg: impl Into<String>) -> Figure {
-        Figure {
-            caption: caption.into(),
-            svg: svg.into(),
-        }
-    }
-}
-
-/// A table of the page.
-#[derive(Debug, Clone, Default)]
-pub struct Table {
-    /// The heading cells.
-    pub head: Vec<String>,
-    /// The rows of cells.
-    pub rows: Vec<Vec<String>>,
-}
-
-/// Escapes text for HTML/XML.
-pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
-/// The page.
-pub fn html(title: &str, intro: &str, sections: &[Section]) -> String {
-    let mut s = String::new();
-    let _ = writeln!(s, "<!DOCTYPE html>");
-    let _ = writeln!(s, "<html lang=\"en\">");
-    let _ = writeln!(
-        s,
-        "<head><meta charset=\"utf-8\"/><title>{}</title>",
-        escape(title)
-    );
-    let _ = writeln!(
-        s,
-        "<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}}\
-table{{border-collapse:collapse;margin:1em 0;font-size:0.85em}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:right}}\
-th{{background:#eee}}figure{{display:inline-block;margin:0.5em;vertical-align:top}}figcaption{{font-size:0.85em;color:#555}}\
-svg{{max-width:100%;height:auto}}nav a{{margin-right:0.8em}}</style></head>"
-    );
-    let _ = writeln!(s, "<body>");
-    let _ = writeln!(s, "<h1>{}</h1>", escape(title));
-    let _ = writeln!(s, "<p>{}</p>", escape(intro));
-    let _ = write!(s, "<nav>");
-    for (i, sec) in sections.iter().enumerate() {
-        let _ = write!(s, "<a href=\"#s{i}\">{}</a>", escape(&sec.title));
-    }
-    let _ = writeln!(s, "</nav>");
-    for (i, sec) in sections.iter().enumerate() {
-        let _ = writeln!(s, "<section id=\"s{i}\">");
-        let _ = writeln!(s, "<h2>{}</h2>", escape(&sec.title));
-        if !sec.text.is_empty() {
-            let _ = writeln!(s, "<p>{}</p>", escape(&sec.text));
-        }
-        for f in &sec.figures {
-            let _ = writeln!(
-                s,
-                "<figure>{}<figcaption>{}</figcaption></figure>",
-                f.svg.trim(),
-                escape(&f.caption)
-            );
-        }
-        if let Some(Table { head, rows }) = &sec.table {
-            let _ = write!(s, "<table><tr>");
-            for h in head {
-                let _ = write!(s, "<th>{}</th>", escape(h));
-            }
-            let _ = writeln!(s, "</tr>");
-            for r in rows {
-                let _ = write!(s, "<tr>");
-                for c in r {
-                    let _ = write!(s, "<td>{}</td>", escape(c));
-                }
-                let _ = writeln!(s, "</tr>");
-            }
-            let _ = writeln!(s, "</table>");
-        }
-        let _ = writeln!(s, "</section>");
-    }
-    let _ = writeln!(s, "</body>");
-    let _ = writeln!(s, "</html>");
-    s
-}
 
 /// The coarse-vs-fine figures: each case driven by the online A*
 /// (planning while driving) on its own grid and on every finer one, side by
@@ -169,20 +62,78 @@ fn run_table(runs: &[&RunFiles]) -> Table {
     super::columns::render_cells(&super::columns::RUN_COLUMNS, &rows)
 }
 
+/// What the main job's page is made of.
+#[derive(Debug, Clone)]
+pub struct MainPage<'a> {
+    /// The world.
+    pub world: &'a World,
+    /// Every plan's files, in the job's order.
+    pub plans: &'a [PlanFiles],
+    /// Every drive of the job's runs, in the job's order.
+    pub runs: &'a [Drive<'a>],
+    /// `heuristics.csv`.
+    pub heuristics: &'a [HeuristicRow],
+    /// The heuristic figures.
+    pub heuristic_figures: Vec<Figure>,
+    /// The coarse-against-fine figures: case and SVG.
+    pub resolution: &'a [(String, String)],
+    /// `mismatch.csv`.
+    pub mismatch: &'a [RunSummaryRow],
+    /// The model-mismatch figure.
+    pub mismatch_figure: Figure,
+    /// `controllers.csv`: question 9's table.
+    pub controllers: &'a [RunSummaryRow],
+    /// Its figure.
+    pub controllers_figure: Figure,
+    /// Question 10's off-cell example, and how many runs its search drove.
+    pub off_cell: (Option<Drive<'a>>, usize),
+    /// Question 12's world with changing obstacles and its drives.
+    pub dynamic: Option<(&'a World, &'a [Drive<'a>])>,
+    /// The resolution sweep's figures.
+    pub sweep: &'a [Figure],
+    /// The resolution sweep's answer in numbers.
+    pub sweep_answer: String,
+}
+
+/// The smallest of some values, or `None`.
+fn min_of(v: impl Iterator<Item = f64>) -> Option<f64> {
+    v.fold(None, |m, x| Some(m.map_or(x, |m: f64| m.min(x))))
+}
+
+/// The largest of some values, or `None`.
+fn max_of(v: impl Iterator<Item = f64>) -> Option<f64> {
+    v.fold(None, |m, x| Some(m.map_or(x, |m: f64| m.max(x))))
+}
+
+/// The mean of some values, or `None`.
+fn mean_of(v: impl Iterator<Item = f64>) -> Option<f64> {
+    let (n, sum) = v.fold((0usize, 0.0), |(n, s), x| (n + 1, s + x));
+    (n > 0).then(|| sum / n as f64)
+}
+
+fn metres(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".to_string(), |x| format!("{x:.3} m"))
+}
+
+fn seconds(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".to_string(), |x| format!("{x:.1} s"))
+}
+
+/// A cost, as the files print it.
+fn cost(v: Option<f64>) -> String {
+    v.map_or_else(|| "none".to_string(), |c| format!("{c}"))
+}
+
 /// The world's grids in words, for the page's prose.
 struct Prose {
     /// "The 1 m grid (coarse)", or the coarse presets listed.
     coarse: String,
     /// "The 0.1 m grid (fine)".
     fine: String,
-    /// "the 0.1 m grid (fine)".
-    fine_lower: String,
     /// The finest preset's inflation, m.
     fine_inflation: f64,
     /// Its inflation shape.
     fine_shape: String,
-    /// Question 9's paragraph: the world's controller driving the plans.
-    drive: String,
 }
 
 impl Prose {
@@ -197,7 +148,6 @@ impl Prose {
         };
         let coarse = match coarse.as_slice() {
             [] => "No grid coarser than the finest".to_string(),
-            [one] => format!("The {}", name(one)),
             many => format!(
                 "The {}",
                 many.iter()
@@ -209,83 +159,597 @@ impl Prose {
         Prose {
             coarse,
             fine: fine.map_or_else(|| "No grid".into(), |g| format!("The {}", name(g))),
-            fine_lower: fine.map_or_else(|| "no grid".into(), |g| format!("the {}", name(g))),
             fine_inflation: fine.map_or(0.0, |g| g.params.inflation),
             fine_shape: fine.map_or_else(String::new, |g| g.params.inflation_shape.to_string()),
-            drive: format!(
-                "The {} controller under the acceleration limits drives each offline plan on the rapier2d body (the truth), the noisy kinematic unicycle beside it; heading arrows every second; the time series show v and omega against their caps.",
-                world.control.kind.as_str().to_uppercase()
-            ),
         }
     }
 }
 
-/// The online A*'s drives while planning of the cases driven on more than
-/// one grid (question 11): `own` on their own grid, then `other` on another.
-fn across_grid_runs<'a>(
-    own: Vec<&'a RunFiles>,
-    other: Vec<&'a RunFiles>,
-    runs: &[RunFiles],
-) -> Vec<&'a RunFiles> {
-    own.into_iter()
-        .chain(other)
-        .filter(|r| {
-            runs.iter()
-                .filter(|o| o.summary.case == r.summary.case && o.summary.planner == "online")
-                .filter(|o| o.summary.mode == "plan-while-drive")
-                .count()
-                > 1
+/// The plans' numbers in words: "coarse-A cost 4 (7 expanded)", ...
+fn plan_numbers(ps: &[&PlanFiles]) -> String {
+    ps.iter()
+        .map(|p| {
+            let s = &p.summary;
+            format!(
+                "{} cost {} in {} moves ({} expanded)",
+                s.case,
+                cost(s.cost),
+                s.steps.map_or_else(|| "-".into(), |n| n.to_string()),
+                s.expanded
+            )
         })
-        .collect()
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
-/// "What resolution buys": the main job's sweep's first figures.
-fn resolution_section(sweep: &[Figure]) -> Section {
-    Section {
-        title: "What resolution buys".into(),
-        text: format!(
-            "Every case planned at {} m (each with its grid's inflation) and driven plan then drive, seeds 1 to 3, in the one physical world: the success rate with its 95 % interval and each metric's median with its p10-p90 band against the planning resolution (sweep/ has every run and the aggregate).",
-            crate::study::SWEEP_RESOLUTIONS
-                .map(|r| r.to_string())
-                .join(", ")
-        ),
-        figures: sweep.iter().take(4).cloned().collect(),
-        table: None,
+/// A grid's cells in words: "7 x 12 cells, 15 occupied".
+fn grid_numbers(p: Option<&&PlanFiles>) -> String {
+    p.map_or_else(
+        || "no plan on it".into(),
+        |p| {
+            let n = |st: &str| p.cells.iter().filter(|c| c.state == st).count();
+            let inflated = n("inflated");
+            format!(
+                "{} x {} cells of {} m, {} occupied{}",
+                p.map.width,
+                p.map.height,
+                p.map.resolution,
+                n("occupied"),
+                if inflated > 0 {
+                    format!(", {inflated} inflated")
+                } else {
+                    String::new()
+                }
+            )
+        },
+    )
+}
+
+/// The online plans against the offline ones, case by case.
+fn online_against_offline(online: &[&PlanFiles], offline: &[&PlanFiles]) -> String {
+    online
+        .iter()
+        .map(|p| {
+            let s = &p.summary;
+            let off = offline.iter().find(|o| o.summary.case == s.case);
+            format!(
+                "{} {} in {} moves, cost {} (offline: {} in {} moves)",
+                s.case,
+                s.outcome,
+                s.steps.map_or_else(|| "-".into(), |n| n.to_string()),
+                cost(s.cost),
+                off.map_or_else(|| "-".into(), |o| cost(o.summary.cost)),
+                off.and_then(|o| o.summary.steps)
+                    .map_or_else(|| "-".into(), |n| n.to_string()),
+            )
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// What to see in a plan's figure.
+fn plan_caption(p: &PlanFiles) -> String {
+    let s = &p.summary;
+    let what = if s.planner == "offline" {
+        format!("the path and the {} cells A* expanded", s.expanded)
+    } else {
+        "the cells visited (the path) and the 8 cells sensed around each".into()
+    };
+    format!(
+        "{} on {} ({}): {} {}, cost {}; {what}.",
+        s.case,
+        s.grid,
+        s.planner,
+        s.outcome,
+        s.steps
+            .map_or_else(String::new, |n| format!("in {n} moves")),
+        cost(s.cost)
+    )
+}
+
+fn plan_section(id: &str, title: &str, text: Vec<String>, ps: &[&PlanFiles]) -> Result<Section> {
+    let mut figures = Vec::new();
+    for p in ps {
+        for (_, svg) in p.svgs()? {
+            figures.push(Figure::new(plan_caption(p), svg));
+        }
+    }
+    Ok(Section {
+        id: id.into(),
+        title: title.into(),
+        text,
+        figures,
+        tables: vec![plan_table(ps)],
+        ..Section::default()
+    })
+}
+
+/// What to see in a run's figure.
+fn run_caption(r: &RunFiles, name: &str) -> String {
+    let s = &r.summary;
+    let head = format!("{} on {} ({}, {})", s.case, s.grid, s.planner, s.mode);
+    if name == "run.svg" {
+        format!(
+            "{head}: {}, time to goal {}, cross-track RMS {:.3} m, {} collisions, smallest clearance {}; the body's path (black) against the plan, the reference's (green), heading arrows every second.",
+            s.outcome,
+            seconds(s.time_to_goal),
+            s.cross_track_rms,
+            s.collisions.map_or_else(|| "-".into(), |c| c.to_string()),
+            metres(s.min_clearance),
+        )
+    } else {
+        format!(
+            "{head}: v and omega, commanded and executed, against their caps; executed |dv/dt| up to {:.3} m/s^2, |domega/dt| up to {:.3} rad/s^2.",
+            s.max_dv_dt, s.max_domega_dt
+        )
     }
 }
 
-/// Question 12's sections: collisions and divergence over every drive,
-/// then the model mismatch with the truth's noise on and off.
-fn question_12(runs: &[RunFiles], mismatch: &[RunSummaryRow]) -> [Section; 2] {
-    [
-        Section {
-            title: "12. Collisions and model divergence".into(),
-            text: divergence_text(runs),
-            figures: Vec::new(),
-            table: Some(run_table(&runs.iter().collect::<Vec<_>>())),
+fn run_figures(rs: &[&RunFiles], series: bool) -> Result<Vec<Figure>> {
+    let mut figures = Vec::new();
+    for r in rs {
+        for (name, svg) in r.svgs()? {
+            if name == "run.svg" || series {
+                figures.push(Figure::new(run_caption(r, name), svg));
+            }
+        }
+    }
+    Ok(figures)
+}
+
+/// A player of `drives` captioned `caption`, or none when there is no drive.
+fn players(id: &str, caption: &str, drives: &[Drive]) -> Vec<String> {
+    if drives.is_empty() {
+        Vec::new()
+    } else {
+        vec![anim::player(id, caption, drives)]
+    }
+}
+
+/// "n of m reached, k touched an obstacle".
+fn outcomes(rs: &[&RunFiles]) -> String {
+    let ok = rs
+        .iter()
+        .filter(|r| r.summary.success == Some(true))
+        .count();
+    let touched = rs
+        .iter()
+        .filter(|r| r.summary.collisions.unwrap_or(0) > 0)
+        .count();
+    format!(
+        "{ok} of {} drives succeeded (reached, no collision), {touched} touched an obstacle",
+        rs.len()
+    )
+}
+
+/// The drives of the page, picked by planner, mode and whether on the
+/// case's own grid.
+struct Pick<'p, 'a> {
+    page: &'p MainPage<'a>,
+}
+
+impl<'p, 'a> Pick<'p, 'a> {
+    fn own(&self, case: &str, grid: &str) -> bool {
+        self.page.world.case(case).is_ok_and(|c| c.grid == grid)
+    }
+
+    /// The plans of `planner` on the cases' own grids, coarse or fine.
+    fn plans(&self, coarse: bool, planner: &str) -> Vec<&'p PlanFiles> {
+        let finest = self.page.world.finest_resolution().unwrap_or(f64::INFINITY);
+        self.page
+            .plans
+            .iter()
+            .filter(|p| {
+                let s = &p.summary;
+                self.own(&s.case, &s.grid)
+                    && (s.resolution > finest) == coarse
+                    && s.planner == planner
+            })
+            .collect()
+    }
+
+    /// The drives of `planner` in `mode`, on the cases' own grids or not.
+    fn drives(&self, planner: &str, mode: &str, on_own: bool) -> Vec<Drive<'a>> {
+        self.page
+            .runs
+            .iter()
+            .filter(|d| {
+                let s = &d.files.summary;
+                s.planner == planner && s.mode == mode && self.own(&s.case, &s.grid) == on_own
+            })
+            .copied()
+            .collect()
+    }
+}
+
+fn files<'a>(ds: &[Drive<'a>]) -> Vec<&'a RunFiles> {
+    ds.iter().map(|d| d.files).collect()
+}
+
+/// Question 2's table: each heuristic on each case.
+fn heuristics_table(rows: &[HeuristicRow]) -> Table {
+    let head = [
+        "case",
+        "heuristic",
+        "admissible",
+        "cost",
+        "optimal",
+        "expanded",
+        "optimal?",
+    ];
+    Table {
+        caption: "Each heuristic on each case (heuristics.csv).".into(),
+        head: head.iter().map(ToString::to_string).collect(),
+        rows: rows
+            .iter()
+            .map(|r| {
+                vec![
+                    format!("{}@{}", r.case, r.grid),
+                    r.heuristic.clone(),
+                    super::text::yes_no(Some(r.admissible)).into(),
+                    cost(r.cost),
+                    cost(r.optimal_cost),
+                    r.expanded.to_string(),
+                    super::text::yes_no(Some(r.optimal)).into(),
+                ]
+            })
+            .collect(),
+    }
+}
+
+/// Question 2: the heuristic comparison.
+fn heuristics_section(page: &MainPage) -> (Section, Answer) {
+    let rows = page.heuristics;
+    let mut names: Vec<(&str, bool)> = Vec::new();
+    for r in rows {
+        if !names.iter().any(|(n, _)| *n == r.heuristic) {
+            names.push((&r.heuristic, r.admissible));
+        }
+    }
+    let model = rows.first().map_or("", |r| r.cost_model.as_str());
+    let list = |adm: bool| {
+        names
+            .iter()
+            .filter(|(_, a)| *a == adm)
+            .map(|(n, _)| *n)
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let expanded = |name: &str| -> u64 {
+        rows.iter()
+            .filter(|r| r.heuristic == name)
+            .map(|r| r.expanded)
+            .sum()
+    };
+    let worse: Vec<String> = rows
+        .iter()
+        .filter(|r| !r.optimal && r.cost.is_some())
+        .map(|r| {
+            format!(
+                "{} on {}@{} costs {} against {}",
+                r.heuristic,
+                r.case,
+                r.grid,
+                cost(r.cost),
+                cost(r.optimal_cost)
+            )
+        })
+        .collect();
+    let totals = names
+        .iter()
+        .map(|(n, _)| format!("{n} {}", expanded(n)))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let answer = format!(
+        "admissible under {model}: {}; not: {}; cells expanded over every case: {totals}; {}",
+        list(true),
+        list(false),
+        if worse.is_empty() {
+            "every heuristic found an optimal path on these cases".to_string()
+        } else {
+            format!("paths not optimal: {}", worse.join("; "))
+        }
+    );
+    let table = heuristics_table(rows);
+    let section = Section {
+        id: "q2".into(),
+        title: "2. Heuristics".into(),
+        text: vec![format!(
+            "A heuristic is admissible when it never over-estimates the cost to go. Under the {model} cost model a diagonal move costs what a straight one does, so the Chebyshev distance is the tight admissible heuristic; {} over-estimate on diagonals and may cost optimality. Cells expanded over every case: {totals}. {}",
+            list(false),
+            if worse.is_empty() {
+                "On these cases every heuristic still found an optimal path.".to_string()
+            } else {
+                format!("Paths that are not optimal: {}.", worse.join("; "))
+            }
+        )],
+        figures: page.heuristic_figures.clone(),
+        tables: vec![table],
+        ..Section::default()
+    };
+    (
+        section,
+        Answer {
+            question: "2. Admissible heuristic; heuristics compared".into(),
+            answer,
+            id: "q2".into(),
         },
-        Section {
-            title: "12. Model mismatch, with the truth's noise on and off".into(),
-            text: mismatch_text(mismatch),
-            figures: Vec::new(),
-            table: Some(mismatch_table(mismatch)),
+    )
+}
+
+/// Question 9's table: each case by P and PI, noise on and off.
+fn controllers_table(rows: &[RunSummaryRow]) -> Table {
+    let head = [
+        "case",
+        "controller",
+        "noise",
+        "outcome",
+        "time_s",
+        "xtrack_rms_m",
+        "xtrack_max_m",
+        "final_m",
+        "max_dv_dt",
+        "max_domega_dt",
+        "ref_time_s",
+    ];
+    let f = |v: f64, d: usize| format!("{v:.d$}");
+    Table {
+        caption: "Table 1: each case driven plan then drive by the P and the PI controller, with the noise (the reference's and the truth's) on and off (controllers.csv).".into(),
+        head: head.iter().map(ToString::to_string).collect(),
+        rows: rows
+            .iter()
+            .map(|s| {
+                vec![
+                    s.case.clone(),
+                    s.controller.clone(),
+                    noise_label(s).into(),
+                    s.outcome.clone(),
+                    seconds(s.time_to_goal),
+                    f(s.cross_track_rms, 4),
+                    f(s.cross_track_max, 4),
+                    f(s.final_distance, 4),
+                    f(s.max_dv_dt, 3),
+                    f(s.max_domega_dt, 3),
+                    seconds(s.ref_time_to_goal),
+                ]
+            })
+            .collect(),
+    }
+}
+
+/// "on" or "off": whether a run had noise (on the reference or the truth).
+fn noise_label(s: &RunSummaryRow) -> &'static str {
+    let quiet = |v: &str| {
+        v.split(',')
+            .all(|x| x.parse::<f64>().is_ok_and(|x| x == 0.0))
+    };
+    if quiet(&s.noise) && s.physics_noise.as_deref().is_none_or(quiet) {
+        "off"
+    } else {
+        "on"
+    }
+}
+
+/// Question 9's table in words: each variant's means over the cases.
+fn controllers_text(rows: &[RunSummaryRow]) -> String {
+    let mut parts = Vec::new();
+    for kind in ["p", "pi"] {
+        for noise in ["off", "on"] {
+            let of: Vec<&RunSummaryRow> = rows
+                .iter()
+                .filter(|s| s.controller == kind && noise_label(s) == noise)
+                .collect();
+            if of.is_empty() {
+                continue;
+            }
+            let ok = of.iter().filter(|s| s.success == Some(true)).count();
+            parts.push(format!(
+                "{} with noise {noise}: {ok} of {} reached, mean time {}, mean cross-track RMS {}, mean final distance {}",
+                kind.to_uppercase(),
+                of.len(),
+                seconds(mean_of(of.iter().filter_map(|s| s.time_to_goal))),
+                metres(mean_of(of.iter().map(|s| s.cross_track_rms))),
+                metres(mean_of(of.iter().map(|s| s.final_distance))),
+            ));
+        }
+    }
+    parts.join("; ")
+}
+
+/// Questions 8 and 9: the controller driving the planned paths.
+fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Answer; 2])> {
+    let w = page.world;
+    let lim = &w.robot.limits;
+    let offline = pick.drives("offline", "plan-then-drive", true);
+    let online = pick.drives("online", "plan-then-drive", true);
+    let all: Vec<Drive> = offline.iter().chain(&online).copied().collect();
+    let rs = files(&all);
+    let peak = |g: fn(&RunSummaryRow) -> f64| max_of(rs.iter().map(|r| g(&r.summary)));
+    let ctrl = format!(
+        "The {} controller (kp_v {}, ki_v {}, kp_omega {}, ki_omega {}, period {} s) turns the distance and heading to the next waypoint into (v, omega), rate-limited to the acceleration limits ({} m/s^2, {} rad/s^2) and capped at {} m/s and {} rad/s",
+        w.control.kind.as_str().to_uppercase(),
+        w.control.kp_v,
+        w.control.ki_v,
+        w.control.kp_omega,
+        w.control.ki_omega,
+        w.control.period,
+        lim.max_accel,
+        lim.max_alpha,
+        lim.max_speed,
+        lim.max_omega
+    );
+    let executed = format!(
+        "the body's executed |dv/dt| peaked at {:.3} m/s^2 and |domega/dt| at {:.3} rad/s^2 over these drives (the motors and traction, not the command, set the last few per cent)",
+        peak(|s| s.max_dv_dt).unwrap_or(0.0),
+        peak(|s| s.max_domega_dt).unwrap_or(0.0)
+    );
+    let q9 = format!(
+        "Every case's offline plan and its online A* path (question 7's) driven plan then drive on the rapier2d body with its noise, the noisy kinematic reference beside it: {}; time to goal {} to {}.",
+        outcomes(&rs),
+        seconds(min_of(rs.iter().filter_map(|r| r.summary.time_to_goal))),
+        seconds(max_of(rs.iter().filter_map(|r| r.summary.time_to_goal)))
+    );
+    let mut figures = run_figures(&files(&offline), true)?;
+    figures.extend(run_figures(&files(&online), false)?);
+    figures.push(page.controllers_figure.clone());
+    let table1 = controllers_text(page.controllers);
+    let section = Section {
+        id: "q9".into(),
+        title: "8, 9. The controller driving the planned paths".into(),
+        text: vec![
+            format!("{ctrl}; {executed}."),
+            q9.clone(),
+            format!("Table 1 (below): {table1}."),
+        ],
+        players: players(
+            "play-q9",
+            "Play a drive: the body (orange disk, red in contact) with its heading and trail, the plan (dashed blue), the kinematic reference's ghost (green). Choose the drive above.",
+            &all,
+        ),
+        figures,
+        tables: vec![run_table(&rs), controllers_table(page.controllers)],
+        ..Section::default()
+    };
+    Ok((
+        section,
+        [
+            Answer {
+                question: "8. A controller to a target under the acceleration limits".into(),
+                answer: format!("{ctrl}; {executed}"),
+                id: "q9".into(),
+            },
+            Answer {
+                question: "9. The planned paths driven, with motion noise".into(),
+                answer: format!("{q9} Table 1: {table1}"),
+                id: "q9".into(),
+            },
+        ],
+    ))
+}
+
+/// Question 10's off-cell landings in words.
+fn off_cell_text(d: &Drive) -> String {
+    let f = d.files;
+    let events: Vec<String> = anim::decisions(f)
+        .iter()
+        .filter(|e| e.off_cell())
+        .map(|e| {
+            let (jx, jy) = e.intended.unwrap_or(e.at);
+            format!(
+                "at t = {:.1} s it was sent to cell ({jx}, {jy}) and landed in ({}, {})",
+                f.trajectory[e.row].t, e.at.0, e.at.1
+            )
+        })
+        .collect();
+    let s = &f.summary;
+    format!(
+        "{} on {}, seed {}, truth noise {}: {}; each time the online A* decided its next move from the cell the robot was in, and the run ended {} after {} decisions.",
+        s.case,
+        s.grid,
+        s.seed,
+        s.physics_noise.as_deref().unwrap_or("-"),
+        events.join("; "),
+        s.outcome,
+        s.plans
+    )
+}
+
+/// Question 10: planning while driving.
+fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Answer)> {
+    let ds = pick.drives("online", "plan-while-drive", true);
+    let rs = files(&ds);
+    let off: usize = rs.iter().map(|r| r.summary.off_cell).sum();
+    let (example, tried) = &page.off_cell;
+    let (wind, slip) = crate::study::OFF_CELL_NOISE;
+    let example_text = example.as_ref().map_or_else(
+        || format!("None of the {tried} runs of the search (the online A* planning while driving on the finest grid's cases, seeds {}..={}, the truth's wheel-speed noise {wind} m/s and slip {slip} a period) landed in another cell.", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end()),
+        |d| format!("To show that branch, the main job searched (the cases on the finest grid, seeds {}..={}, the truth's wheel-speed noise raised to {wind} m/s and its slip to {slip} a period) and took the first of its {tried} runs whose robot landed elsewhere: {}", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end(), off_cell_text(d)),
+    );
+    let main = format!(
+        "The online A* decides one cell at a time; the robot drives to it and the planner decides again from the cell the robot ended in. With the default noise: {}, {} decisions in all, and {off} landings in a cell other than the one decided.",
+        outcomes(&rs),
+        rs.iter().map(|r| r.summary.plans).sum::<usize>()
+    );
+    let mut figures = run_figures(&rs, false)?;
+    let mut all = ds.clone();
+    if let Some(d) = example {
+        figures.extend(run_figures(&[d.files], false)?);
+        all.insert(0, *d);
+    }
+    let section = Section {
+        id: "q10".into(),
+        title: "10. Planning while driving".into(),
+        text: vec![main.clone(), example_text.clone()],
+        players: players(
+            "play-q10",
+            "Play a drive planned while driving: the cells decided so far (dashed blue) and the target (blue ring), the 8 cells sensed at each decision (yellow), and a landing in another cell (red: the cell it was sent to, dashed: where it landed). The first drive is the off-cell example.",
+            &all,
+        ),
+        figures,
+        tables: vec![run_table(&all.iter().map(|d| d.files).collect::<Vec<_>>())],
+        ..Section::default()
+    };
+    Ok((
+        section,
+        Answer {
+            question: "10. Plan while driving; replan from where the robot lands".into(),
+            answer: format!("{main} {example_text}"),
+            id: "q10".into(),
         },
-    ]
+    ))
 }
 
-/// The smallest of some values, or `None`.
-fn min_of(v: impl Iterator<Item = f64>) -> Option<f64> {
-    v.fold(None, |m, x| Some(m.map_or(x, |m: f64| m.min(x))))
-}
-
-/// The mean of some values, or `None`.
-fn mean_of(v: impl Iterator<Item = f64>) -> Option<f64> {
-    let (n, sum) = v.fold((0usize, 0.0), |(n, s), x| (n + 1, s + x));
-    (n > 0).then(|| sum / n as f64)
-}
-
-fn metres(v: Option<f64>) -> String {
-    v.map_or_else(|| "-".to_string(), |x| format!("{x:.3} m"))
+/// Question 11: the cases driven on more than one grid.
+fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Answer) {
+    let on_more = |d: &Drive| {
+        page.runs
+            .iter()
+            .filter(|o| {
+                let (a, b) = (&o.files.summary, &d.files.summary);
+                a.case == b.case && a.planner == "online" && a.mode == "plan-while-drive"
+            })
+            .count()
+            > 1
+    };
+    let ds: Vec<Drive> = pick
+        .drives("online", "plan-while-drive", true)
+        .into_iter()
+        .chain(pick.drives("online", "plan-while-drive", false))
+        .filter(on_more)
+        .collect();
+    let rs = files(&ds);
+    let text = across_grids_text(&rs);
+    let section = Section {
+        id: "q11".into(),
+        title: "11. Coarse against fine".into(),
+        text: vec![text.clone()],
+        players: players(
+            "play-q11",
+            "Play a coarse case planned while driving on its own grid and on the finest.",
+            &ds,
+        ),
+        figures: page
+            .resolution
+            .iter()
+            .map(|(c, svg)| {
+                Figure::new(
+                    format!("{c} planned while driving on each grid, side by side: the same physical world, the planning cells differ."),
+                    svg.clone(),
+                )
+            })
+            .collect(),
+        tables: vec![run_table(&rs)],
+        ..Section::default()
+    };
+    (
+        section,
+        Answer {
+            question: "11. The coarse cases driven while planning on the fine and the coarse grid"
+                .into(),
+            answer: text,
+            id: "q11".into(),
+        },
+    )
 }
 
 /// Question 11's paragraph, from the drives on more than one grid.
@@ -305,48 +769,34 @@ fn across_grids_text(runs: &[&RunFiles]) -> String {
         "Each case whose grid is coarser than the finest preset, planned while driving by the online A* on its own grid and on the finest, in one physical world (obstacles as {truth}, whatever the planning grid)."
     );
     for (g, res) in grids {
-        let on: Vec<&RunSummaryRow> = runs
+        let on: Vec<&RunFiles> = runs
             .iter()
-            .map(|r| &r.summary)
-            .filter(|s| s.grid == g)
+            .copied()
+            .filter(|r| r.summary.grid == g)
             .collect();
-        let touched = on.iter().filter(|s| s.collisions.unwrap_or(0) > 0).count();
-        let ok = on.iter().filter(|s| s.success == Some(true)).count();
-        let clear = min_of(on.iter().filter_map(|s| s.min_clearance));
-        let time = mean_of(on.iter().filter_map(|s| s.time_to_goal));
         let _ = write!(
             text,
-            " On {g} ({res} m cells): {ok} of {n} drives succeeded, {touched} touched an obstacle, the smallest clearance was {}, the mean time to goal {}.",
-            metres(clear),
-            time.map_or_else(|| "-".to_string(), |t| format!("{t:.1} s")),
-            n = on.len()
+            " On {g} ({res} m cells): {}, the smallest clearance was {}, the mean time to goal {}.",
+            outcomes(&on),
+            metres(min_of(on.iter().filter_map(|r| r.summary.min_clearance))),
+            seconds(mean_of(on.iter().filter_map(|r| r.summary.time_to_goal))),
         );
     }
     text
 }
 
 /// Question 12's paragraph on collisions and divergence over every drive.
-fn divergence_text(runs: &[RunFiles]) -> String {
+fn divergence_text(runs: &[&RunFiles]) -> String {
     let s: Vec<&RunSummaryRow> = runs.iter().map(|r| &r.summary).collect();
-    let touched = s.iter().filter(|r| r.collisions.unwrap_or(0) > 0).count();
-    let ok = s.iter().filter(|r| r.success == Some(true)).count();
     format!(
-        "Every drive: {ok} of {n} succeeded (reached without a collision), {touched} touched an obstacle (real contact, not rapier's speculative margin). The kinematic reference, running its own closed loop, stays on average {} from the body's path (largest {}), and the body lags it along the path by {} on average; the body's own commands replayed on the noise-free unicycle end on average {} from the body (largest {}): that gap is the model mismatch alone.",
+        "Every drive of the sections above: {}. The kinematic reference, running its own closed loop, stays on average {} from the body's path (largest {}), and the body lags it along the path by {} on average; the body's own commands replayed on the noise-free unicycle end on average {} from the body (largest {}): that gap is the model mismatch alone.",
+        outcomes(runs),
         metres(mean_of(s.iter().filter_map(|r| r.divergence_spatial_mean))),
-        metres(
-            s.iter()
-                .filter_map(|r| r.divergence_spatial_max)
-                .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))))
-        ),
+        metres(max_of(s.iter().filter_map(|r| r.divergence_spatial_max))),
         mean_of(s.iter().filter_map(|r| r.divergence_lag_mean))
             .map_or_else(|| "-".to_string(), |x| format!("{x:.2} s")),
         metres(mean_of(s.iter().filter_map(|r| r.mismatch_final))),
-        metres(
-            s.iter()
-                .filter_map(|r| r.mismatch_max)
-                .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))))
-        ),
-        n = s.len()
+        metres(max_of(s.iter().filter_map(|r| r.mismatch_max))),
     )
 }
 
@@ -404,160 +854,239 @@ fn mismatch_table(rows: &[RunSummaryRow]) -> Table {
         })
         .collect();
     Table {
+        caption: "Model mismatch per case, the truth's noise on and off (mismatch.csv).".into(),
         head: head.iter().map(ToString::to_string).collect(),
         rows: body,
     }
 }
 
-fn plan_section(title: &str, text: &str, ps: &[&PlanFiles]) -> Result<Section> {
-    let mut figures = Vec::new();
-    for p in ps {
-        for (_, svg) in p.svgs()? {
-            let s = &p.summary;
-            figures.push(Figure::new(
-                format!("{} on {} ({})", s.case, s.grid, s.planner),
-                svg,
-            ));
+/// Question 12's changing obstacles.
+fn dynamic_section(page: &MainPage) -> Result<Option<(Section, Answer)>> {
+    let Some((world, ds)) = page.dynamic else {
+        return Ok(None);
+    };
+    let rs = files(ds);
+    let mut cases: Vec<&str> = Vec::new();
+    for r in &rs {
+        if !cases.contains(&r.summary.case.as_str()) {
+            cases.push(&r.summary.case);
         }
     }
-    Ok(Section {
-        title: title.into(),
-        text: text.into(),
-        figures,
-        table: Some(plan_table(ps)),
-    })
-}
-
-fn run_section(title: &str, text: &str, rs: &[&RunFiles], series: bool) -> Result<Section> {
-    let mut figures = Vec::new();
-    for r in rs {
-        for (name, svg) in r.svgs()? {
-            if name == "run.svg" || series {
-                let s = &r.summary;
-                let caption = format!(
-                    "{} on {} ({}, {}): {name}",
-                    s.case, s.grid, s.planner, s.mode
-                );
-                figures.push(Figure::new(caption, svg));
+    // The cases where the planners' outcomes differ are the ones to see.
+    let differs = |case: &str| {
+        let of: Vec<&&RunFiles> = rs.iter().filter(|r| r.summary.case == case).collect();
+        of.iter()
+            .any(|r| r.summary.success != of[0].summary.success)
+    };
+    let shown: Vec<&str> = cases.iter().copied().filter(|c| differs(c)).collect();
+    let per_case: Vec<String> = cases
+        .iter()
+        .map(|c| {
+            let of: Vec<String> = rs
+                .iter()
+                .filter(|r| r.summary.case == *c)
+                .map(|r| {
+                    let s = &r.summary;
+                    format!(
+                        "{} {}{}",
+                        s.planner,
+                        s.outcome,
+                        s.collisions
+                            .filter(|&n| n > 0)
+                            .map_or_else(String::new, |n| format!(" ({n} collisions)"))
+                    )
+                })
+                .collect();
+            format!("{c}: {}", of.join(", "))
+        })
+        .collect();
+    let figures = run_figures(
+        &rs.iter()
+            .copied()
+            .filter(|r| shown.is_empty() || shown.contains(&r.summary.case.as_str()))
+            .collect::<Vec<_>>(),
+        false,
+    )?;
+    let answer = format!(
+        "In {} ({}): {}.",
+        world.name,
+        world.description,
+        per_case.join("; ")
+    );
+    let section = Section {
+        id: "q12d".into(),
+        title: "12. Changing obstacles".into(),
+        nav: "12 changing obstacles".into(),
+        text: vec![format!(
+            "{answer} The offline plan is made once with the obstacles of t = 0 and driven blind; the course's online A* senses its 8 neighbours each move; D* Lite senses within one cell and repairs its plan as the obstacles it sees change. The figures are the cases where the planners' outcomes differ ({}).",
+            if shown.is_empty() {
+                "none: all shown".to_string()
+            } else {
+                shown.join(", ")
             }
-        }
-    }
-    Ok(Section {
-        title: title.into(),
-        text: text.into(),
+        )],
+        players: players(
+            "play-q12",
+            "Play a drive among changing obstacles (brown: where they are at that time).",
+            ds,
+        ),
         figures,
-        table: Some(run_table(rs)),
-    })
+        tables: vec![run_table(&rs)],
+    };
+    Ok(Some((
+        section,
+        Answer {
+            question: "12. Changing obstacles: offline, online A*, D* Lite".into(),
+            answer,
+            id: "q12d".into(),
+        },
+    )))
 }
 
-/// The report page of the main job: the study of `world`, one section per
-/// question group of the assignment, each with its figures and its table.
+/// Questions 1 to 7: the grids and the plans, with their answers.
+fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Answer>)> {
+    let prose = Prose::of(page.world);
+    let coarse_off = pick.plans(true, "offline");
+    let coarse_on = pick.plans(true, "online");
+    let fine_off = pick.plans(false, "offline");
+    let fine_on = pick.plans(false, "online");
+    let q1 = format!("{}: {}", prose.coarse, grid_numbers(coarse_off.first()));
+    let q3 = plan_numbers(&coarse_off);
+    let q5 = online_against_offline(&coarse_on, &coarse_off);
+    let q6 = format!(
+        "{}, inflated by {} m ({}): {}",
+        prose.fine,
+        prose.fine_inflation,
+        prose.fine_shape,
+        grid_numbers(fine_off.first())
+    );
+    let q7 = online_against_offline(&fine_on, &fine_off);
+    let online_text = "The course's online A*: the robot senses only its 8 neighbouring cells, moves to the best of them by cost so far plus heuristic, and never returns; the open set does not accumulate and the path is the cells visited.";
+    let sections = vec![
+        plan_section(
+            "q1",
+            "1, 3. The coarse grid and offline A*",
+            vec![format!(
+                "{q1}. Offline A* under the course cost model (Chebyshev heuristic) with full knowledge: {q3}."
+            )],
+            &coarse_off,
+        )?,
+        plan_section(
+            "q4",
+            "4, 5. Online A* on the coarse cases",
+            vec![format!("{online_text} {q5}.")],
+            &coarse_on,
+        )?,
+        plan_section(
+            "q6",
+            &format!("6. The fine grid with {} m inflation", prose.fine_inflation),
+            vec![format!(
+                "{q6}: each obstacle's cells occupied and the cells within {} m inflated, so that a path through free cells keeps the robot clear. Offline A*: {}.",
+                prose.fine_inflation,
+                plan_numbers(&fine_off)
+            )],
+            &fine_off,
+        )?,
+        plan_section(
+            "q7",
+            "7. Online A* on the fine cases",
+            vec![format!("{online_text} {q7}.")],
+            &fine_on,
+        )?,
+    ];
+    let answer = |q: &str, a: String, id: &str| Answer {
+        question: q.into(),
+        answer: a,
+        id: id.into(),
+    };
+    let answers = vec![
+        answer("1. The coarse grid, landmark cells marked", q1, "q1"),
+        answer("3. Offline A* on the coarse cases", q3, "q1"),
+        answer("4, 5. Online A* on the coarse cases", q5, "q4"),
+        answer("6. The fine grid with inflation", q6, "q6"),
+        answer("7. Online A* on the fine cases", q7, "q7"),
+    ];
+    Ok((sections, answers))
+}
+
+/// The report page of the main job: the summary, then one section per
+/// question group of the assignment with its prose, figures, drives and
+/// tables.
 ///
 /// # Errors
 /// As the figures' drawing.
-pub fn main_job_page(
-    world: &World,
-    plans: &[PlanFiles],
-    runs: &[RunFiles],
-    heuristics_svg: &str,
-    resolution: &[(String, String)],
-    mismatch: &[RunSummaryRow],
-    sweep: &[Figure],
-) -> Result<String> {
-    let own = |case: &str, grid: &str| world.case(case).is_ok_and(|c| c.grid == grid);
-    // The finest preset is "fine", every other "coarse" (ds1: 1 m and 0.1 m).
-    let finest = world.finest_resolution().unwrap_or(f64::INFINITY);
-    let pick_plans = |coarse: bool, planner: &str| -> Vec<&PlanFiles> {
-        plans
-            .iter()
-            .filter(|p| {
-                let s = &p.summary;
-                own(&s.case, &s.grid) && (s.resolution > finest) == coarse && s.planner == planner
-            })
-            .collect()
-    };
-    let prose = Prose::of(world);
-    let pick_runs = |planner: &str, mode: &str, on_own: bool| -> Vec<&RunFiles> {
-        runs.iter()
-            .filter(|r| {
-                let s = &r.summary;
-                s.planner == planner && s.mode == mode && own(&s.case, &s.grid) == on_own
-            })
-            .collect()
-    };
-    let across_grids = across_grid_runs(
-        pick_runs("online", "plan-while-drive", true),
-        pick_runs("online", "plan-while-drive", false),
-        runs,
-    );
-    let sections = [
-        plan_section(
-            "1, 3. The coarse grid and offline A*",
-            &format!(
-                "{} with the obstacle cells occupied; offline A* under the course cost model (Chebyshev heuristic), its path and expanded cells.",
-                prose.coarse
-            ),
-            &pick_plans(true, "offline"),
-        )?,
-        Section {
-            title: "2. Heuristics".into(),
-            text: "Cost and expanded cells per heuristic and case. Under the course cost model Chebyshev is the tight admissible heuristic; euclidean and manhattan over-estimate on diagonals (heuristics.csv has admissibility and optimality).".into(),
-            figures: vec![Figure::new("heuristics", heuristics_svg)],
-            table: None,
-        },
-        plan_section(
-            "4, 5. Online A* on the coarse cases",
-            "The course's online A*: the robot senses its 8 neighbours, moves to the best, never returns; the path is the cells visited.",
-            &pick_plans(true, "online"),
-        )?,
-        plan_section(
-            &format!("6. The fine grid with {} m inflation", prose.fine_inflation),
-            &format!(
-                "{}: each obstacle's cells occupied and the cells within {} m ({}) inflated; offline A* on the fine cases.",
-                prose.fine, prose.fine_inflation, prose.fine_shape
-            ),
-            &pick_plans(false, "offline"),
-        )?,
-        plan_section(
-            "7. Online A* on the fine cases",
-            &format!("The course's online A* on {}.", prose.fine_lower),
-            &pick_plans(false, "online"),
-        )?,
-        run_section(
-            "8, 9. The controller driving the planned paths",
-            &prose.drive,
-            &pick_runs("offline", "plan-then-drive", true),
-            true,
-        )?,
-        run_section(
-            "10. Planning while driving",
-            "The online A* decides one cell at a time; the robot drives to it and the planner decides again from the cell it ended in.",
-            &pick_runs("online", "plan-while-drive", true),
-            false,
-        )?,
-        Section {
-            title: "11. Coarse against fine".into(),
-            text: across_grids_text(&across_grids),
-            figures: resolution
-                .iter()
-                .map(|(c, svg)| Figure::new(format!("{c}: coarse and fine"), svg.clone()))
-                .collect(),
-            table: Some(run_table(&across_grids)),
-        },
-    ]
-    .into_iter()
-    .chain(question_12(runs, mismatch))
-    .chain(std::iter::once(resolution_section(sweep)))
-    .collect::<Vec<_>>();
+pub fn main_job_page(page: &MainPage) -> Result<String> {
+    let pick = Pick { page };
+    let (mut sections, mut answers) = plan_sections(page, &pick)?;
+    let (heuristics, h_answer) = heuristics_section(page);
+    sections.insert(1, heuristics);
+    answers.insert(1, h_answer);
+    let (drive, drive_answers) = drive_section(page, &pick)?;
+    sections.push(drive);
+    answers.extend(drive_answers);
+    let (planning, p_answer) = planning_section(page, &pick)?;
+    sections.push(planning);
+    answers.push(p_answer);
+    let (across, a_answer) = across_grids_section(page, &pick);
+    sections.push(across);
+    answers.push(a_answer);
+    let every: Vec<&RunFiles> = page.runs.iter().map(|d| d.files).collect();
+    let divergence = divergence_text(&every);
+    sections.push(Section {
+        id: "q12".into(),
+        title: "12. Collisions and model divergence".into(),
+        nav: "12 collisions".into(),
+        text: vec![divergence.clone()],
+        tables: vec![run_table(&every)],
+        ..Section::default()
+    });
+    let mismatch = mismatch_text(page.mismatch);
+    sections.push(Section {
+        id: "q12m".into(),
+        title: "12. Model mismatch, with the truth's noise on and off".into(),
+        nav: "12 mismatch".into(),
+        text: vec![mismatch],
+        figures: vec![page.mismatch_figure.clone()],
+        tables: vec![mismatch_table(page.mismatch)],
+        ..Section::default()
+    });
+    answers.push(Answer {
+        question: "12. Collisions, noise and model mismatch".into(),
+        answer: divergence,
+        id: "q12".into(),
+    });
+    if let Some((dynamic, d_answer)) = dynamic_section(page)? {
+        sections.push(dynamic);
+        answers.push(d_answer);
+    }
+    sections.push(Section {
+        id: "res".into(),
+        title: "What resolution buys".into(),
+        nav: "resolution".into(),
+        text: vec![format!(
+            "Every case planned at {} m (each with its grid's inflation) and driven plan then drive, seeds 1 to 3, in the one physical world: the success rate with its 95 % interval and each metric's median with its p10-p90 band against the planning resolution (sweep/ has every run and the aggregate). {}",
+            crate::study::SWEEP_RESOLUTIONS.map(|r| r.to_string()).join(", "),
+            page.sweep_answer
+        )],
+        figures: page.sweep.iter().take(4).cloned().collect(),
+        ..Section::default()
+    });
+    answers.push(Answer {
+        question: "What resolution buys".into(),
+        answer: page.sweep_answer.clone(),
+        id: "res".into(),
+    });
+    let w = page.world;
     Ok(html(
-        &format!("gridnav: the {} study", world.name),
+        &format!("gridnav: the {} study", w.name),
         &format!(
-            "World {} ({}): {}. Produced by gridnav {} (the main job); every figure is also an SVG file under this folder, and every number is in its CSV files.",
-            world.name,
-            world.source,
-            world.description,
+            "World {} from {}: {}. Produced by gridnav {} (the main job); every figure is also an SVG file under this folder, and every number is in its CSV files.",
+            w.name,
+            w.source,
+            w.description,
             env!("CARGO_PKG_VERSION")
         ),
+        &answers,
         &sections,
     ))
 }

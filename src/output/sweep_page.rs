@@ -77,18 +77,18 @@ pub fn sweep_page(title: &str, agg: &[AggregateRow]) -> Result<String> {
     let sections = vec![
         Section {
             title: "What resolution buys".into(),
-            text: "Each figure puts a metric against the planning resolution (coarse on the right), a line per group of the sweep's other axes; the physical world is the same for every resolution.".into(),
+            text: vec!["Each figure puts a metric against the planning resolution (coarse on the right), a line per group of the sweep's other axes; the physical world is the same for every resolution.".into()],
             figures,
-            table: None,
+            ..Section::default()
         },
         Section {
             title: "Aggregate".into(),
-            text: "aggregate.csv has every statistic; runs.csv every run and the command that repeats it.".into(),
-            figures: Vec::new(),
-            table: Some(table),
+            text: vec!["aggregate.csv has every statistic; runs.csv every run and the command that repeats it.".into()],
+            tables: vec![table],
+            ..Section::default()
         },
     ];
-    Ok(html(title, "A gridnav sweep.", &sections))
+    Ok(html(title, "A gridnav sweep.", &[], &sections))
 }
 
 /// The sweep's figures: the success rate and each metric against
@@ -170,6 +170,7 @@ pub fn sweep_figures(agg: &[AggregateRow]) -> Result<Vec<Figure>> {
 fn aggregate_html(agg: &[AggregateRow]) -> Table {
     let f = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |x| format!("{x:.4}"));
     Table {
+        caption: String::new(),
         head: [
             "resolution",
             "group",

@@ -9,7 +9,7 @@ use super::{
 use crate::error::{Error, Result};
 use crate::plan::{CostModel, PlannerKind};
 use crate::sim::DriveMode;
-use crate::world::World;
+use crate::world::{ControllerKind, Noise, PhysicsNoise, World};
 
 /// What the main job computed.
 #[derive(Debug, Clone)]
@@ -33,6 +33,62 @@ pub struct MainJob {
     /// What resolution buys: every case planned at 1, 0.5, 0.25, 0.1 and
     /// 0.05 m (its grid's inflation) and driven, seeds 1 to 3.
     pub resolution_sweep: ResolutionSweep,
+    /// Question 9's table: each case on the finest grid (every case when
+    /// none is) planned offline and driven plan then drive by the P and by
+    /// the PI controller, each with the noise on (the reference's and the
+    /// truth's, the world's) and off: [`CONTROLLER_VARIANTS`] in order.
+    pub controllers: Vec<RunReport>,
+    /// Question 10's example of a robot landing in a cell it was not sent
+    /// to, and the online A* carrying on from there.
+    pub off_cell: OffCellExample,
+    /// Question 12's changing obstacles: a world with events, every case
+    /// of it driven by [`DYNAMIC_PLANNERS`].
+    pub dynamic: Option<DynamicStudy>,
+}
+
+/// Question 9's controller variants, in order: the controller and whether
+/// the noise is on.
+pub const CONTROLLER_VARIANTS: [(ControllerKind, bool); 4] = [
+    (ControllerKind::P, false),
+    (ControllerKind::P, true),
+    (ControllerKind::Pi, false),
+    (ControllerKind::Pi, true),
+];
+
+/// The truth's noise of question 10's search: the world's, with the wheel
+/// speed noise raised to 5 cm/s and the slip to 5 % a period.
+pub const OFF_CELL_NOISE: (f64, f64) = (0.05, 0.05);
+
+/// The seeds question 10's search tries, in order, on each case.
+pub const OFF_CELL_SEEDS: std::ops::RangeInclusive<u64> = 1..=20;
+
+/// Question 10's example.
+#[derive(Debug, Clone)]
+pub struct OffCellExample {
+    /// The first run of the search (cases on the finest grid in order,
+    /// then seeds [`OFF_CELL_SEEDS`]; the course's online A* planning while
+    /// driving, with [`OFF_CELL_NOISE`]) whose robot landed in another
+    /// cell than the one decided; `None` when no run of the search did.
+    pub run: Option<RunReport>,
+    /// How many runs the search drove.
+    pub tried: usize,
+}
+
+/// The planners and modes of question 12's dynamic runs, in order.
+pub const DYNAMIC_PLANNERS: [(PlannerKind, DriveMode); 3] = [
+    (PlannerKind::Offline, DriveMode::PlanThenDrive),
+    (PlannerKind::Online, DriveMode::PlanWhileDrive),
+    (PlannerKind::DStarLite, DriveMode::PlanWhileDrive),
+];
+
+/// Question 12's runs in a world whose obstacles change.
+#[derive(Debug, Clone)]
+pub struct DynamicStudy {
+    /// The world (with events).
+    pub world: World,
+    /// Every case of it on its own grid by each of [`DYNAMIC_PLANNERS`], in
+    /// case order then planner order.
+    pub runs: Vec<RunReport>,
 }
 
 /// The main job's resolution sweep.
@@ -95,16 +151,26 @@ impl MainJob {
 /// The main job: offline A* under `course` on every case of the world (the
 /// expanded cells recorded), the course's online A* on every case, every
 /// case again on the finest grid preset when its own is coarser, the
-/// heuristic comparison, and the drives of [`MainJob::runs`].
+/// heuristic comparison, the drives of [`MainJob::runs`], question 9's
+/// controller table, question 10's off-cell example and question 12's
+/// changing obstacles in `dynamic` (a world with events; `None` runs them
+/// in `world` when it has events, else skips them).
 ///
 /// # Errors
-/// As [`plan_query`].
-pub fn main_job(world: &World) -> Result<MainJob> {
+/// As [`plan_query`]; `dynamic` without events.
+pub fn main_job(world: &World, dynamic: Option<&World>) -> Result<MainJob> {
     if world.cases.is_empty() {
         return Err(Error::argument(
             format!("{}: cases", world.source),
             "none",
             "at least one [[cases]] table: the main job plans and drives every case",
+        ));
+    }
+    if let Some(d) = dynamic.filter(|d| d.events.is_empty()) {
+        return Err(Error::argument(
+            format!("{}: events", d.source),
+            "none",
+            "a world with [[events]]: question 12 drives it to see obstacles change",
         ));
     }
     let model = CostModel::Course;
@@ -180,5 +246,90 @@ pub fn main_job(world: &World) -> Result<MainJob> {
         runs,
         noise_off,
         resolution_sweep,
+        controllers: controller_runs(world)?,
+        off_cell: off_cell_example(world)?,
+        dynamic: dynamic_study(world, dynamic)?,
     })
+}
+
+/// The cases on the world's finest grid preset (every case when none is).
+fn finest_cases(world: &World) -> Vec<&str> {
+    let finest = world.finest_resolution();
+    let on_finest: Vec<&str> = world
+        .cases
+        .iter()
+        .filter(|c| {
+            world
+                .grid(&c.grid)
+                .is_ok_and(|g| Some(g.params.resolution) == finest)
+        })
+        .map(|c| c.name.as_str())
+        .collect();
+    if on_finest.is_empty() {
+        world.cases.iter().map(|c| c.name.as_str()).collect()
+    } else {
+        on_finest
+    }
+}
+
+/// Question 9's table: [`MainJob::controllers`].
+fn controller_runs(world: &World) -> Result<Vec<RunReport>> {
+    let mut runs = Vec::new();
+    for case in finest_cases(world) {
+        for (kind, noisy) in CONTROLLER_VARIANTS {
+            let mut q = RunQuery::for_case(world, case, None)?;
+            q.control.kind = kind;
+            if !noisy {
+                q.noise = Noise::NONE;
+                q.physics.noise = PhysicsNoise::NONE;
+            }
+            runs.push(run_query(world, &q)?);
+        }
+    }
+    Ok(runs)
+}
+
+/// Question 10's search: [`OffCellExample`].
+fn off_cell_example(world: &World) -> Result<OffCellExample> {
+    let mut tried = 0;
+    for case in finest_cases(world) {
+        for seed in OFF_CELL_SEEDS {
+            let mut q = RunQuery::for_case(world, case, None)?;
+            q.plan.planner = PlannerKind::Online;
+            q.mode = DriveMode::PlanWhileDrive;
+            q.seed = seed;
+            (q.physics.noise.wheel_speed, q.physics.noise.slip) = OFF_CELL_NOISE;
+            let r = run_query(world, &q)?;
+            tried += 1;
+            if r.drive.off_cell > 0 {
+                return Ok(OffCellExample {
+                    run: Some(r),
+                    tried,
+                });
+            }
+        }
+    }
+    Ok(OffCellExample { run: None, tried })
+}
+
+/// Question 12's changing obstacles: [`MainJob::dynamic`].
+fn dynamic_study(world: &World, dynamic: Option<&World>) -> Result<Option<DynamicStudy>> {
+    let dynamic = match dynamic {
+        Some(d) => d,
+        None if world.events.is_empty() => return Ok(None),
+        None => world,
+    };
+    let mut runs = Vec::new();
+    for case in &dynamic.cases {
+        for (planner, mode) in DYNAMIC_PLANNERS {
+            let mut q = RunQuery::for_case(dynamic, &case.name, None)?;
+            q.plan.planner = planner;
+            q.mode = mode;
+            runs.push(run_query(dynamic, &q)?);
+        }
+    }
+    Ok(Some(DynamicStudy {
+        world: dynamic.clone(),
+        runs,
+    }))
 }

@@ -24,7 +24,10 @@ pub use self::heuristics::{
     Effort, HeuristicComparison, ReplannerEffort, compare_heuristics, compare_replanners,
     default_heuristics,
 };
-pub use self::main_job::{MainJob, ResolutionSweep, SWEEP_RESOLUTIONS, main_job};
+pub use self::main_job::{
+    CONTROLLER_VARIANTS, DYNAMIC_PLANNERS, DynamicStudy, MainJob, OFF_CELL_NOISE, OFF_CELL_SEEDS,
+    OffCellExample, ResolutionSweep, SWEEP_RESOLUTIONS, main_job,
+};
 pub use self::plan::{ExpandedCell, PlanQuery, PlanReport, plan_query};
 use self::plan::{endpoint, in_case, plan_on, sensing_of};
 pub use self::scen::{ScenJob, scen_job};

@@ -33,6 +33,13 @@ pub const DS1_TOML: &str = include_str!("../../worlds/ds1.toml");
 /// The label under which the embedded ds1 world reports its errors.
 pub const DS1_LABEL: &str = "worlds/ds1.toml (embedded)";
 
+/// The ds1 world with changing obstacles, embedded for the main job's
+/// question 12.
+pub const DS1_DYNAMIC_TOML: &str = include_str!("../../worlds/ds1-dynamic.toml");
+
+/// The label under which the embedded ds1-dynamic world reports its errors.
+pub const DS1_DYNAMIC_LABEL: &str = "worlds/ds1-dynamic.toml (embedded)";
+
 /// The world's rectangle, m. Invariant: `min.x < max.x`, `min.y < max.y`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bounds {
@@ -371,6 +378,15 @@ impl World {
     /// Never in a released build: the embedded file is validated by the tests.
     pub fn ds1() -> World {
         World::from_toml_str(DS1_TOML, DS1_LABEL).expect("the embedded ds1 world is valid")
+    }
+
+    /// The embedded ds1 world with changing obstacles (`ds1-dynamic`).
+    ///
+    /// # Panics
+    /// Never in a released build: the embedded file is validated by the tests.
+    pub fn ds1_dynamic() -> World {
+        World::from_toml_str(DS1_DYNAMIC_TOML, DS1_DYNAMIC_LABEL)
+            .expect("the embedded ds1-dynamic world is valid")
     }
 
     /// The case named `name`.

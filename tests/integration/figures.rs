@@ -220,14 +220,49 @@ fn the_report_page_is_well_formed_and_inlines_every_figure_it_names() {
         },
     )
     .expect("well-formed");
-    assert!(!page.contains("<script"), "no scripts");
-    assert!(
-        !page.contains("http://") || !page.contains("src=\"http"),
-        "nothing from the network"
-    );
+    // Scripts are inline: the players' one script and each player's data.
+    for s in doc.descendants().filter(|n| n.has_tag_name("script")) {
+        assert!(s.attribute("src").is_none(), "an inline script");
+        assert!(!s.text().unwrap_or("").trim().is_empty());
+    }
+    assert!(!page.contains("src=\"http"), "nothing from the network");
+    let players: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("figure") && n.attribute("class") == Some("player"))
+        .collect();
+    assert!(players.len() >= 4, "{} players", players.len());
+    for p in &players {
+        let options = p.descendants().filter(|n| n.has_tag_name("option")).count();
+        let data = p
+            .children()
+            .find(|c| c.has_tag_name("script"))
+            .and_then(|c| c.text())
+            .expect("the player's data");
+        // One drive's record per option of its choice (3 speed options).
+        assert_eq!(data.matches("\"mode\":").count(), options - 3);
+        assert!(p.descendants().any(|n| n.has_tag_name("button")));
+    }
+    // The summary links every answer to a section of the page.
+    let ids: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("section"))
+        .filter_map(|n| n.attribute("id"))
+        .collect();
+    let summary = doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("summary"))
+        .expect("a summary");
+    let links: Vec<&str> = summary
+        .descendants()
+        .filter_map(|n| n.attribute("href"))
+        .collect();
+    assert!(links.len() >= 12, "{links:?}");
+    for l in &links {
+        assert!(ids.contains(&l.trim_start_matches('#')), "{l} in {ids:?}");
+    }
     let figures: Vec<_> = doc
         .descendants()
-        .filter(|n| n.has_tag_name("figure"))
+        .filter(|n| n.has_tag_name("figure") && n.attribute("class").is_none())
         .collect();
     assert!(figures.len() >= 20, "{} figures", figures.len());
     for f in &figures {
@@ -247,7 +282,17 @@ fn the_report_page_is_well_formed_and_inlines_every_figure_it_names() {
         .filter_map(|n| n.text())
         .collect();
     for q in [
-        "1, 3.", "2.", "4, 5.", "6.", "7.", "8, 9.", "10.", "11.", "12.",
+        "1, 3.",
+        "2.",
+        "4, 5.",
+        "6.",
+        "7.",
+        "8, 9.",
+        "10.",
+        "11.",
+        "12. Collisions",
+        "12. Model mismatch",
+        "12. Changing obstacles",
     ] {
         assert!(
             headings.iter().any(|h| h.starts_with(q)),

@@ -557,7 +557,7 @@ fn every_drive_of_the_main_job_stays_within_the_bodys_limits() {
     // max_alpha m_nominal / m_drawn track_drawn / track_nominal), plus the
     // rolling-resistance feed-forward's error. f32 rounding: 1 %.
     let w = World::ds1();
-    let job = gridnav::study::main_job(&w).unwrap();
+    let job = gridnav::study::main_job(&w, None).unwrap();
     let (l, d) = (&w.robot.limits, &w.robot.drive);
     let mut with_noise = 0;
     for r in &job.runs {

@@ -45,6 +45,13 @@ pub struct MainArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 
+    /// The main job's world with changing obstacles for question 12 (a
+    /// world file with [[events]]); default: the world itself when it has
+    /// events, else the embedded ds1-dynamic with the embedded ds1, else
+    /// none.
+    #[arg(long, value_name = "FILE")]
+    pub dynamic: Option<PathBuf>,
+
     /// Leave timing columns empty so that the files are byte-identical
     /// from run to run.
     #[arg(long, global = true)]

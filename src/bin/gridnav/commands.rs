@@ -40,6 +40,12 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
             out.display()
         );
     }
+    if let (Some(d), Some(_)) = (&cli.main.dynamic, &cli.command) {
+        bail!(
+            "--dynamic {} is read by the main job only (question 12's world with changing obstacles): drop it, or drop the subcommand",
+            d.display()
+        );
+    }
     if let (Some(w), Some(Command::Scen(_) | Command::Plot(_))) = (&cli.main.world, &cli.command) {
         bail!(
             "--world {} is not read by this subcommand (scen reads MovingAI files, plot the CSV files of a folder): drop it",
@@ -49,6 +55,7 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
     let code = match &cli.command {
         None => main_job(
             &world()?,
+            dynamic_world(cli.main.world.as_deref(), cli.main.dynamic.as_deref())?.as_ref(),
             cli.main.out.as_deref().unwrap_or(Path::new("out")),
             timing,
             text_ref,
@@ -363,8 +370,25 @@ fn grid(world: &World, a: &GridArgs, text: &mut String) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn main_job(world: &World, dir: &Path, timing: bool, text: &mut String) -> Result<ExitCode> {
-    let job = study::main_job(world)?;
+/// The main job's world with changing obstacles: `--dynamic`, else the
+/// embedded ds1-dynamic beside the embedded ds1, else none (the world's own
+/// events, if any).
+fn dynamic_world(world: Option<&Path>, dynamic: Option<&Path>) -> Result<Option<World>> {
+    Ok(match (world, dynamic) {
+        (_, Some(p)) => Some(World::load(p)?),
+        (None, None) => Some(World::ds1_dynamic()),
+        (Some(_), None) => None,
+    })
+}
+
+fn main_job(
+    world: &World,
+    dynamic: Option<&World>,
+    dir: &Path,
+    timing: bool,
+    text: &mut String,
+) -> Result<ExitCode> {
+    let job = study::main_job(world, dynamic)?;
     let (main_text, out) = output::files::main_job_outputs(world, &job, dir, timing)?;
     text.push_str(&main_text);
     out.write()?;

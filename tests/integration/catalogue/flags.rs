@@ -229,6 +229,17 @@ pub fn rows() -> Vec<Bad> {
             &["--out x", "before the subcommand"],
         ),
         Bad::new(
+            "--dynamic with a subcommand",
+            &["--dynamic", "d.toml", "plan", "--case", "fine-A"],
+            &["--dynamic d.toml", "main job only"],
+        ),
+        Bad::new(
+            "--dynamic naming a world without events",
+            &["--dynamic", "d.toml", "--out", "o"],
+            &["d.toml", "events", "none", "[[events]]"],
+        )
+        .file("d.toml", gridnav::world::DS1_TOML),
+        Bad::new(
             "--out naming a file",
             &["run", "--case", "fine-A", "--out", "f"],
             &["f", "is a file, expected a folder"],

@@ -1,0 +1,209 @@
+//! The page's frame: sections, figures, tables, the summary and the
+//! navigation bar, as one self-contained HTML file (the SVG figures
+//! inline, the players' data and their one small script inline, nothing
+//! from the network). The markup is well-formed XML, so it can be checked
+//! by any XML parser.
+
+use std::fmt::Write as _;
+
+/// One section of a page.
+#[derive(Debug, Clone, Default)]
+pub struct Section {
+    /// Its anchor (`#id`); empty: numbered `s0`, `s1`, ...
+    pub id: String,
+    /// Heading.
+    pub title: String,
+    /// Its label in the navigation bar (empty: the heading up to its
+    /// first ". ").
+    pub nav: String,
+    /// Paragraphs under the heading.
+    pub text: Vec<String>,
+    /// Animated drives (HTML from [`super::anim::player`]).
+    pub players: Vec<String>,
+    /// Figures, in a responsive grid.
+    pub figures: Vec<Figure>,
+    /// Tables.
+    pub tables: Vec<Table>,
+}
+
+/// A figure of the page.
+#[derive(Debug, Clone, Default)]
+pub struct Figure {
+    /// What it shows, and what to see in it.
+    pub caption: String,
+    /// The SVG text.
+    pub svg: String,
+}
+
+impl Figure {
+    /// A figure.
+    pub fn new(caption: impl Into<String>, svg: impl Into<String>) -> Figure {
+        Figure {
+            caption: caption.into(),
+            svg: svg.into(),
+        }
+    }
+}
+
+/// A table of the page.
+#[derive(Debug, Clone, Default)]
+pub struct Table {
+    /// What it holds (empty: no caption).
+    pub caption: String,
+    /// The heading cells.
+    pub head: Vec<String>,
+    /// The rows of cells.
+    pub rows: Vec<Vec<String>>,
+}
+
+/// A row of the page's summary: a question, its answer in numbers, and the
+/// section that shows it.
+#[derive(Debug, Clone, Default)]
+pub struct Answer {
+    /// The question, short.
+    pub question: String,
+    /// Its answer in numbers.
+    pub answer: String,
+    /// The section's anchor.
+    pub id: String,
+}
+
+/// Escapes text for HTML/XML.
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+const STYLE: &str = "body{font-family:sans-serif;margin:0;color:#222;line-height:1.4;background:#fafafa}\
+header,main{max-width:1500px;margin:0 auto;padding:0 1.2em}\
+nav{position:sticky;top:0;z-index:2;background:#f0f2f5;border-bottom:1px solid #ccc;padding:.45em 1.2em;white-space:nowrap;overflow-x:auto;font-size:.9em}\
+nav a{margin-right:1em;text-decoration:none;color:#1f4e8c}\
+section{scroll-margin-top:2.6em;margin-bottom:2em}\
+.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(340px,1fr));gap:1em;align-items:start}\
+figure{margin:0;border:1px solid #e0e0e0;padding:.4em;background:#fff}\
+figure svg{width:100%;height:auto;display:block}\
+figcaption{font-size:.85em;color:#444;margin-top:.3em}\
+figure.player{margin:1em 0;max-width:920px}\
+.bar{display:flex;gap:.6em;align-items:center;flex-wrap:wrap;margin-bottom:.3em;font-size:.9em}\
+.bar input{flex:1;min-width:120px}\
+.wide{overflow-x:auto}\
+table{border-collapse:collapse;margin:.6em 0;font-size:.82em;background:#fff}\
+caption{text-align:left;font-size:.95em;padding:.2em 0;color:#444}\
+td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}\
+th{background:#eee}td.l,th.l{text-align:left}";
+
+fn table_html(s: &mut String, t: &Table) {
+    let _ = write!(s, "<div class=\"wide\"><table>");
+    if !t.caption.is_empty() {
+        let _ = write!(s, "<caption>{}</caption>", escape(&t.caption));
+    }
+    let _ = write!(s, "<tr>");
+    for h in &t.head {
+        let _ = write!(s, "<th>{}</th>", escape(h));
+    }
+    let _ = writeln!(s, "</tr>");
+    for r in &t.rows {
+        let _ = write!(s, "<tr>");
+        for c in r {
+            let _ = write!(s, "<td>{}</td>", escape(c));
+        }
+        let _ = writeln!(s, "</tr>");
+    }
+    let _ = writeln!(s, "</table></div>");
+}
+
+fn anchor(i: usize, sec: &Section) -> String {
+    if sec.id.is_empty() {
+        format!("s{i}")
+    } else {
+        sec.id.clone()
+    }
+}
+
+/// The page: a header with `intro`, a navigation bar, the summary (when
+/// there is one), then the sections; with players, their script once.
+pub fn html(title: &str, intro: &str, summary: &[Answer], sections: &[Section]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "<!DOCTYPE html>");
+    let _ = writeln!(s, "<html lang=\"en\">");
+    let _ = writeln!(
+        s,
+        "<head><meta charset=\"utf-8\"/><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/><title>{}</title><style>{STYLE}</style></head>",
+        escape(title)
+    );
+    let _ = writeln!(s, "<body>");
+    let _ = writeln!(
+        s,
+        "<header><h1>{}</h1><p>{}</p></header>",
+        escape(title),
+        escape(intro)
+    );
+    let _ = write!(s, "<nav>");
+    if !summary.is_empty() {
+        let _ = write!(s, "<a href=\"#summary\">Summary</a>");
+    }
+    for (i, sec) in sections.iter().enumerate() {
+        let _ = write!(
+            s,
+            "<a href=\"#{}\">{}</a>",
+            anchor(i, sec),
+            escape(if sec.nav.is_empty() {
+                sec.title.split(". ").next().unwrap_or(&sec.title)
+            } else {
+                &sec.nav
+            })
+        );
+    }
+    let _ = writeln!(s, "</nav><main>");
+    if !summary.is_empty() {
+        let _ = writeln!(
+            s,
+            "<section id=\"summary\"><h2>Summary: each question and its answer</h2><div class=\"wide\"><table><tr><th class=\"l\">question</th><th class=\"l\">answer</th></tr>"
+        );
+        for a in summary {
+            let _ = writeln!(
+                s,
+                "<tr><td class=\"l\"><a href=\"#{}\">{}</a></td><td class=\"l\">{}</td></tr>",
+                a.id,
+                escape(&a.question),
+                escape(&a.answer)
+            );
+        }
+        let _ = writeln!(s, "</table></div></section>");
+    }
+    for (i, sec) in sections.iter().enumerate() {
+        let _ = writeln!(s, "<section id=\"{}\">", anchor(i, sec));
+        let _ = writeln!(s, "<h2>{}</h2>", escape(&sec.title));
+        for p in &sec.text {
+            let _ = writeln!(s, "<p>{}</p>", escape(p));
+        }
+        for p in &sec.players {
+            let _ = writeln!(s, "{p}");
+        }
+        if !sec.figures.is_empty() {
+            let _ = writeln!(s, "<div class=\"grid\">");
+            for f in &sec.figures {
+                let _ = writeln!(
+                    s,
+                    "<figure>{}<figcaption>{}</figcaption></figure>",
+                    f.svg.trim(),
+                    escape(&f.caption)
+                );
+            }
+            let _ = writeln!(s, "</div>");
+        }
+        for t in &sec.tables {
+            table_html(&mut s, t);
+        }
+        let _ = writeln!(s, "</section>");
+    }
+    let _ = writeln!(s, "</main>");
+    if sections.iter().any(|sec| !sec.players.is_empty()) {
+        let _ = writeln!(s, "<script>{}</script>", super::anim::SCRIPT);
+    }
+    let _ = writeln!(s, "</body>");
+    let _ = writeln!(s, "</html>");
+    s
+}
