@@ -4,7 +4,7 @@
 
 use super::{
     HeuristicComparison, PlanQuery, PlanReport, RunQuery, RunReport, compare_heuristics,
-    default_heuristics, plan_query, run_query,
+    default_heuristics, plan_query,
 };
 use crate::error::{Error, Result};
 use crate::plan::{CostModel, PlannerKind};
@@ -115,13 +115,12 @@ fn resolution_sweep(world: &World) -> Result<ResolutionSweep> {
         ..SweepFile::default()
     };
     let spec = file.resolve(world)?;
-    let jobs = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
     let mut runs = Vec::new();
     run_sweep(
         world,
         &spec,
         0..spec.len(),
-        jobs,
+        jobs(),
         |r| r,
         |r| {
             runs.push(r);
@@ -226,19 +225,20 @@ pub fn main_job(world: &World, dynamic: Option<&World>) -> Result<MainJob> {
         q.plan.planner = PlannerKind::Online;
         drives.push(q);
     }
-    let runs = drives
-        .iter()
-        .map(|q| run_query(world, q))
-        .collect::<Result<Vec<_>>>()?;
-    let noise_off = world
-        .cases
-        .iter()
-        .map(|case| {
-            let mut q = RunQuery::for_case(world, &case.name, None)?;
-            q.physics.noise = crate::world::PhysicsNoise::NONE;
-            run_query(world, &q)
-        })
-        .collect::<Result<Vec<_>>>()?;
+    // Every drive of the world at once, on every core; the reports come
+    // back in the queries' order.
+    let n_runs = drives.len();
+    for case in &world.cases {
+        let mut q = RunQuery::for_case(world, &case.name, None)?;
+        q.physics.noise = crate::world::PhysicsNoise::NONE;
+        drives.push(q);
+    }
+    let n_noise_off = world.cases.len();
+    drives.extend(controller_queries(world)?);
+    let mut reports = super::sweep::run_all(world, &drives, jobs())?;
+    let controllers = reports.split_off(n_runs + n_noise_off);
+    let noise_off = reports.split_off(n_runs);
+    let runs = reports;
     let resolution_sweep = resolution_sweep(world)?;
     Ok(MainJob {
         plans,
@@ -246,7 +246,7 @@ pub fn main_job(world: &World, dynamic: Option<&World>) -> Result<MainJob> {
         runs,
         noise_off,
         resolution_sweep,
-        controllers: controller_runs(world)?,
+        controllers,
         off_cell: off_cell_example(world)?,
         dynamic: dynamic_study(world, dynamic)?,
     })
@@ -272,8 +272,13 @@ fn finest_cases(world: &World) -> Vec<&str> {
     }
 }
 
-/// Question 9's table: [`MainJob::controllers`].
-fn controller_runs(world: &World) -> Result<Vec<RunReport>> {
+/// The threads of the main job's runs: every core.
+fn jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZero::get)
+}
+
+/// Question 9's table's queries: [`MainJob::controllers`].
+fn controller_queries(world: &World) -> Result<Vec<RunQuery>> {
     let mut runs = Vec::new();
     for case in finest_cases(world) {
         for (kind, noisy) in CONTROLLER_VARIANTS {
@@ -283,7 +288,7 @@ fn controller_runs(world: &World) -> Result<Vec<RunReport>> {
                 q.noise = Noise::NONE;
                 q.physics.noise = PhysicsNoise::NONE;
             }
-            runs.push(run_query(world, &q)?);
+            runs.push(q);
         }
     }
     Ok(runs)
@@ -291,7 +296,7 @@ fn controller_runs(world: &World) -> Result<Vec<RunReport>> {
 
 /// Question 10's search: [`OffCellExample`].
 fn off_cell_example(world: &World) -> Result<OffCellExample> {
-    let mut tried = 0;
+    let mut queries = Vec::new();
     for case in finest_cases(world) {
         for seed in OFF_CELL_SEEDS {
             let mut q = RunQuery::for_case(world, case, None)?;
@@ -299,7 +304,14 @@ fn off_cell_example(world: &World) -> Result<OffCellExample> {
             q.mode = DriveMode::PlanWhileDrive;
             q.seed = seed;
             (q.physics.noise.wheel_speed, q.physics.noise.slip) = OFF_CELL_NOISE;
-            let r = run_query(world, &q)?;
+            queries.push(q);
+        }
+    }
+    // In batches of a run a thread, in order: the first landing found is
+    // the same whatever the number of threads.
+    let mut tried = 0;
+    for batch in queries.chunks(jobs()) {
+        for r in super::sweep::run_all(world, batch, jobs())? {
             tried += 1;
             if r.drive.off_cell > 0 {
                 return Ok(OffCellExample {
@@ -319,17 +331,17 @@ fn dynamic_study(world: &World, dynamic: Option<&World>) -> Result<Option<Dynami
         None if world.events.is_empty() => return Ok(None),
         None => world,
     };
-    let mut runs = Vec::new();
+    let mut queries = Vec::new();
     for case in &dynamic.cases {
         for (planner, mode) in DYNAMIC_PLANNERS {
             let mut q = RunQuery::for_case(dynamic, &case.name, None)?;
             q.plan.planner = planner;
             q.mode = mode;
-            runs.push(run_query(dynamic, &q)?);
+            queries.push(q);
         }
     }
     Ok(Some(DynamicStudy {
         world: dynamic.clone(),
-        runs,
+        runs: super::sweep::run_all(dynamic, &queries, jobs())?,
     }))
 }
