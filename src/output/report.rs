@@ -167,6 +167,9 @@ impl Prose {
 
 /// The plans' numbers in words: "coarse-A cost 4 (7 expanded)", ...
 fn plan_numbers(ps: &[&PlanFiles]) -> String {
+    if ps.is_empty() {
+        return "no case on such a grid".into();
+    }
     ps.iter()
         .map(|p| {
             let s = &p.summary;
@@ -207,6 +210,9 @@ fn grid_numbers(p: Option<&&PlanFiles>) -> String {
 
 /// The online plans against the offline ones, case by case.
 fn online_against_offline(online: &[&PlanFiles], offline: &[&PlanFiles]) -> String {
+    if online.is_empty() {
+        return "no case on such a grid".into();
+    }
     online
         .iter()
         .map(|p| {
@@ -1000,7 +1006,7 @@ fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Answ
         id: id.into(),
     };
     let answers = vec![
-        answer("1. The coarse grid, landmark cells marked", q1, "q1"),
+        answer("1. The coarse grid, obstacle cells marked", q1, "q1"),
         answer("3. Offline A* on the coarse cases", q3, "q1"),
         answer("4, 5. Online A* on the coarse cases", q5, "q4"),
         answer("6. The fine grid with inflation", q6, "q6"),
