@@ -20,7 +20,29 @@ const MAX_SIDE: f64 = 1e5;
 const MIN_RADIUS: f64 = 0.001;
 
 /// The longest name of a case, grid or obstacle.
-const MAX_NAME: usize = 64;
+pub const MAX_NAME: usize = 64;
+
+/// What a name of a case, grid or obstacle must be, as messages say it.
+pub const NAME_RULE: &str = "a name of 1 to 64 letters, digits, '-', '_' or '.', starting with a letter or digit (names become file names and flag values)";
+
+/// What a world's name must be, as messages say it.
+pub const WORLD_NAME_RULE: &str = "a world name of 1 to 64 characters, none a control character";
+
+/// Whether `n` is a valid world name ([`WORLD_NAME_RULE`]): it is shown, not
+/// made a file name.
+pub fn is_valid_world_name(n: &str) -> bool {
+    (1..=MAX_NAME).contains(&n.chars().count()) && !n.chars().any(char::is_control)
+}
+
+/// Whether `n` is a valid name of a case, grid or obstacle ([`NAME_RULE`]):
+/// names become file and folder names (the main job's `plans/<case>`), so
+/// no separators, and no name that is `.`, `..` or hidden.
+pub fn is_valid_name(n: &str) -> bool {
+    (1..=MAX_NAME).contains(&n.len())
+        && n.starts_with(|c: char| c.is_ascii_alphanumeric())
+        && n.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
+}
 
 /// `s` cut to 40 characters for a message.
 fn shorten(s: &str) -> String {
@@ -303,21 +325,8 @@ impl Ctx<'_> {
 
     fn name(&self, s: &Spanned<String>, field: &str, seen: &mut HashSet<String>) -> Result<String> {
         let n = s.get_ref();
-        // Names become file and folder names (the main job's `plans/<case>`):
-        // no separators, and no name that is `.`, `..` or hidden.
-        let valid = (1..=MAX_NAME).contains(&n.len())
-            && n.starts_with(|c: char| c.is_ascii_alphanumeric())
-            && n.chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.');
-        if !valid {
-            return Err(self.err(
-                s,
-                field,
-                format!("{:?}", shorten(n)),
-                &format!(
-                    "a name of 1 to {MAX_NAME} letters, digits, '-', '_' or '.', starting with a letter or digit (names become file names and flag values)"
-                ),
-            ));
+        if !is_valid_name(n) {
+            return Err(self.err(s, field, format!("{:?}", shorten(n)), NAME_RULE));
         }
         // Names that differ only in case would share a folder on a file
         // system that ignores case.
@@ -393,12 +402,12 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         &bounds,
     )?;
     let name = raw.name.get_ref();
-    if !(1..=MAX_NAME).contains(&name.chars().count()) || name.chars().any(char::is_control) {
+    if !is_valid_world_name(name) {
         return Err(ctx.err(
             &raw.name,
             "name",
             format!("{:?}", shorten(name)),
-            &format!("a world name of 1 to {MAX_NAME} characters, none a control character"),
+            WORLD_NAME_RULE,
         ));
     }
     Ok(World {

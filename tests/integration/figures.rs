@@ -421,7 +421,7 @@ fn plot_draws_extreme_numbers_in_range_without_panicking() {
         ),
         (
             "path.csv",
-            "step,ix,iy,x,y,state,step_cost,cost,t\n0,0,0,0,0,free,0,0,0\n4000000000,9,9,1e300,1e300,occupied,1e308,1e308,1e308\n",
+            "step,ix,iy,x,y,state,step_cost,cost,t\n0,0,0,5e298,5e298,free,0,0,0\n4000000000,9,9,9.5e299,9.5e299,occupied,1e308,1e308,1e308\n",
         ),
         (
             "expanded.csv",
@@ -433,4 +433,33 @@ fn plot_draws_extreme_numbers_in_range_without_panicking() {
     }
     gridnav(&["plot", "p"], &dir);
     elements(&read(&p.join("plan.svg")));
+}
+
+#[test]
+fn plot_skips_a_byte_order_mark_and_blank_lines_in_every_file() {
+    let dir = scratch("fig-bom");
+    gridnav(
+        &[
+            "run",
+            "--case",
+            "coarse-A",
+            "--out",
+            "r",
+            "--svg",
+            "--no-timing",
+        ],
+        &dir,
+    );
+    let figure = read(&dir.join("r/run.svg"));
+    for entry in std::fs::read_dir(dir.join("r")).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "csv") {
+            // A mark at the start, a blank line after the header, one at the end.
+            let text = read(&path).replacen('\n', "\n\n", 1);
+            std::fs::write(&path, format!("\u{feff}{text}\n")).unwrap();
+        }
+    }
+    std::fs::remove_file(dir.join("r/run.svg")).unwrap();
+    gridnav(&["plot", "r"], &dir);
+    assert_eq!(read(&dir.join("r/run.svg")), figure);
 }

@@ -8,10 +8,10 @@
 use std::path::Path;
 
 use super::MapRow;
-use super::table::{Record, Table, shown};
+use super::table::{Record, Table, parse_plain, shown};
 use crate::error::{Error, Result};
 use crate::grid::{HARD_MAX_CELLS, snap};
-use crate::world::LIMIT_CAPS;
+use crate::world::{LIMIT_CAPS, NAME_RULE, WORLD_NAME_RULE, is_valid_name, is_valid_world_name};
 
 /// A checked `map.csv`: its row, and the areas the other files' points
 /// must lie in.
@@ -34,9 +34,7 @@ impl Map {
     /// [`Error::Field`] for a field that is not a column (row) of the map.
     pub fn cell(&self, r: &Record<'_>, ix: &str, iy: &str) -> Result<(u32, u32)> {
         let index = |column: &str, n: u32, what: &str, size: &str| {
-            r.raw(column)
-                .parse::<u64>()
-                .ok()
+            parse_plain::<u64>(r.raw(column))
                 .filter(|&v| v < u64::from(n))
                 .map(|v| v as u32)
                 .ok_or_else(|| {
@@ -76,6 +74,75 @@ impl Map {
     /// the grid.
     pub fn on_grid(&self, r: &Record<'_>, x: &str, y: &str) -> Result<(f64, f64)> {
         within(r, x, y, self.grid, "on the map's grid")
+    }
+
+    /// The cell of columns `ix` and `iy` and its centre, columns `x` and
+    /// `y`: the point must be the centre of the cell under map.csv's
+    /// geometry (`x_min + (ix + 0.5) * resolution`, as written: rounded to
+    /// 1e-9 m).
+    ///
+    /// # Errors
+    /// As [`Map::cell`] and [`Map::on_grid`]; [`Error::Field`] for a point
+    /// that is not the cell's centre.
+    pub fn cell_centre(
+        &self,
+        r: &Record<'_>,
+        [ix, iy, x, y]: [&str; 4],
+    ) -> Result<((u32, u32), (f64, f64))> {
+        let cell = self.cell(r, ix, iy)?;
+        let point = self.on_grid(r, x, y)?;
+        let res = self.row.resolution;
+        for (column, v, index, lo, name) in [
+            (x, point.0, cell.0, self.row.x_min, ix),
+            (y, point.1, cell.1, self.row.y_min, iy),
+        ] {
+            let centre = lo + (f64::from(index) + 0.5) * res;
+            if (v - centre).abs() > written_slack(centre, res) {
+                return Err(r.bad(
+                    column,
+                    format!(
+                        "{} m, the centre of the cell's {name} {index} under map.csv's geometry ({axis}_min + ({name} + 0.5) * resolution)",
+                        shown_m(centre),
+                        axis = &column[column.len() - 1..],
+                    ),
+                ));
+            }
+        }
+        Ok((cell, point))
+    }
+
+    /// Refuses a point `(x, y)` read from columns `columns` (x then y)
+    /// that is not inside `cell` (with the slack of written values).
+    ///
+    /// # Errors
+    /// [`Error::Field`] naming the coordinate outside the cell.
+    pub fn check_in_cell(
+        &self,
+        r: &Record<'_>,
+        columns: [&str; 2],
+        point: (f64, f64),
+        cell: (u32, u32),
+    ) -> Result<()> {
+        let res = self.row.resolution;
+        for (column, v, index, lo) in [
+            (columns[0], point.0, cell.0, self.row.x_min),
+            (columns[1], point.1, cell.1, self.row.y_min),
+        ] {
+            let from = lo + f64::from(index) * res;
+            let to = from + res;
+            let slack = written_slack(from.abs().max(to.abs()), res);
+            if v < from - slack || v > to + slack {
+                return Err(r.bad(
+                    column,
+                    format!(
+                        "a coordinate in its cell's span, {} to {} m under map.csv's geometry",
+                        shown_m(from),
+                        shown_m(to)
+                    ),
+                ));
+            }
+        }
+        Ok(())
     }
 
     /// The point of columns `x` and `y` near the map (within its bounds
@@ -123,6 +190,23 @@ impl Map {
     }
 }
 
+/// How far a written coordinate near `v` may be from its exact value: the
+/// 1e-9 m the files round to, the rounding of `v` itself and a thousandth
+/// of a cell.
+fn written_slack(v: f64, resolution: f64) -> f64 {
+    2e-9 + 1e-12 * v.abs() + resolution * 1e-3
+}
+
+/// A computed coordinate as a message shows it: rounded to the 1e-9 m
+/// the files are written to (never `0.30000000000000004`).
+pub fn shown_m(v: f64) -> String {
+    crate::error::shown(if v.abs() < 1e6 {
+        crate::output::round_m(v)
+    } else {
+        v
+    })
+}
+
 /// Refuses one of columns `a` and `b` empty without the other.
 fn both_or_neither(r: &Record<'_>, a: &str, b: &str) -> Result<()> {
     match (r.is_empty(a), r.is_empty(b)) {
@@ -166,6 +250,9 @@ pub fn read_map(path: &Path) -> Result<Map> {
 
 fn map(r: &Record<'_>) -> Result<Map> {
     let world = r.text("world")?;
+    if !is_valid_world_name(&world) {
+        return Err(r.bad("world", WORLD_NAME_RULE));
+    }
     let x_min = r.number("x_min")?;
     let y_min = r.number("y_min")?;
     let after = |lo: f64, name: &str| {
@@ -240,9 +327,7 @@ fn cells_across(
     resolution: f64,
 ) -> Result<u64> {
     let n = snap(extent / resolution).ceil().max(1.0);
-    r.raw(column)
-        .parse::<u64>()
-        .ok()
+    parse_plain::<u64>(r.raw(column))
         .filter(|&v| n < 2f64.powi(64) && v == n as u64)
         .ok_or_else(|| {
             r.bad(
@@ -261,6 +346,20 @@ fn count(n: f64) -> String {
         format!("{}", n as u64)
     } else {
         format!("{n:e}")
+    }
+}
+
+/// The text of column `column` (a case or grid name): a valid name, as a
+/// world file's (`custom` for a query of its own).
+///
+/// # Errors
+/// [`Error::Field`] for anything else (`../../etc`, an empty name).
+pub fn name(r: &Record<'_>, column: &str) -> Result<String> {
+    let n = r.text(column)?;
+    if is_valid_name(&n) {
+        Ok(n)
+    } else {
+        Err(r.bad(column, NAME_RULE))
     }
 }
 

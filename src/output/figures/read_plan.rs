@@ -9,13 +9,13 @@ use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
 use super::PlanFiles;
-use super::read_map::{Map, same_as_map};
+use super::read_map::{Map, name, same_as_map};
 use super::table::{Record, Table, shown};
 use crate::error::{Error, Result};
 use crate::grid::CellState;
 use crate::output::rows::{ExpandedRow, GridCellRow, HeuristicRow, PathRow, ReplanRow, SummaryRow};
 use crate::plan::{CostModel, Heuristic, Outcome, PlannerKind};
-use crate::world::InflationShape;
+use crate::world::{InflationShape, WORLD_NAME_RULE, is_valid_world_name};
 
 /// The most bars (cases x heuristics) one heuristic figure draws.
 pub const MAX_HEURISTIC_BARS: usize = 1 << 16;
@@ -56,6 +56,9 @@ impl<T: PartialOrd + Copy> Rising<T> {
     }
 }
 
+/// The columns of a row's cell and its centre.
+const CELL: [&str; 4] = ["ix", "iy", "x", "y"];
+
 /// The states a cell of `grid.csv` or `path.csv` may have.
 fn states(all: bool) -> Vec<&'static str> {
     [CellState::Free, CellState::Inflated, CellState::Occupied]
@@ -74,14 +77,13 @@ pub fn read_grid(path: &Path, map: &Map) -> Result<Vec<GridCellRow>> {
     let mut seen = HashSet::new();
     let listed = states(false);
     Table::open::<GridCellRow>(path)?.rows(|r| {
-        let (ix, iy) = map.cell(r, "ix", "iy")?;
+        let ((ix, iy), (x, y)) = map.cell_centre(r, CELL)?;
         if !seen.insert((ix, iy)) {
             return Err(r.bad(
                 "iy",
                 format!("a cell not listed before (cell [{ix}, {iy}] is)"),
             ));
         }
-        let (x, y) = map.on_grid(r, "x", "y")?;
         Ok(GridCellRow {
             ix,
             iy,
@@ -103,9 +105,20 @@ pub fn read_plan(dir: &Path, map: &Map) -> Result<PlanFiles> {
         Table::open::<SummaryRow>(&dir.join("summary.csv"))?.single(|r| plan_summary(r, map))?;
     let mut step = Rising::new(true);
     let all = states(true);
-    let path = Table::open::<PathRow>(&dir.join("path.csv"))?.rows(|r| {
-        let (ix, iy) = map.cell(r, "ix", "iy")?;
-        let (x, y) = map.on_grid(r, "x", "y")?;
+    let mut t = Table::open::<PathRow>(&dir.join("path.csv"))?;
+    let mut last_line = 0;
+    let path = t.rows(|r| {
+        let ((ix, iy), (x, y)) = map.cell_centre(r, CELL)?;
+        if last_line == 0 && (ix, iy) != (summary.start_ix, summary.start_iy) {
+            return Err(r.bad(
+                "ix",
+                format!(
+                    "the start cell of summary.csv, [{}, {}] (a path begins there): ix {ix}, iy {iy}",
+                    summary.start_ix, summary.start_iy
+                ),
+            ));
+        }
+        last_line = r.line();
         Ok(PathRow {
             step: step.next(r, "step", r.whole("step")?)?,
             ix,
@@ -118,10 +131,10 @@ pub fn read_plan(dir: &Path, map: &Map) -> Result<PlanFiles> {
             t: r.non_negative("t")?,
         })
     })?;
+    path_ends(&t, &summary, path.last().map(|p| ((p.ix, p.iy), last_line)))?;
     let mut order = Rising::new(true);
     let expanded = Table::open::<ExpandedRow>(&dir.join("expanded.csv"))?.rows(|r| {
-        let (ix, iy) = map.cell(r, "ix", "iy")?;
-        let (x, y) = map.on_grid(r, "x", "y")?;
+        let ((ix, iy), (x, y)) = map.cell_centre(r, CELL)?;
         Ok(ExpandedRow {
             order: order.next(r, "order", r.whole("order")?)?,
             ix,
@@ -148,8 +161,7 @@ pub fn read_plan(dir: &Path, map: &Map) -> Result<PlanFiles> {
 fn read_replans(t: &mut Table, map: &Map) -> Result<Vec<ReplanRow>> {
     let mut step = Rising::new(false);
     t.rows(|r| {
-        let (ix, iy) = map.cell(r, "ix", "iy")?;
-        let (x, y) = map.on_grid(r, "x", "y")?;
+        let ((ix, iy), (x, y)) = map.cell_centre(r, CELL)?;
         Ok(ReplanRow {
             step: step.next(r, "step", r.whole("step")?)?,
             ix,
@@ -164,22 +176,79 @@ fn read_replans(t: &mut Table, map: &Map) -> Result<Vec<ReplanRow>> {
     })
 }
 
+/// Refuses a path whose last cell (and its line) is not the summary's goal
+/// when the summary says `reached`, or a reached plan without a path.
+fn path_ends(t: &Table, s: &SummaryRow, last: Option<((u32, u32), usize)>) -> Result<()> {
+    if s.outcome != Outcome::Reached.as_str() {
+        return Ok(());
+    }
+    match last {
+        None => Err(t.no_rows("the path's cells, as summary.csv's outcome is reached")),
+        Some((cell, line)) if cell != (s.goal_ix, s.goal_iy) => Err(Error::Line {
+            file: t.file().to_string(),
+            line,
+            message: format!(
+                "the last cell of the path is [{}, {}], expected the goal cell of summary.csv, [{}, {}], as its outcome is reached",
+                cell.0, cell.1, s.goal_ix, s.goal_iy
+            ),
+        }),
+        Some(_) => Ok(()),
+    }
+}
+
+/// The `admissible` column of `r`, which must be what the heuristic and
+/// cost model it names make it.
+fn admissible(r: &Record<'_>, heuristic: &str, model: &str) -> Result<bool> {
+    let flag = r.flag("admissible")?;
+    if let (Ok(h), Ok(m)) = (heuristic.parse::<Heuristic>(), model.parse::<CostModel>()) {
+        let is = h.is_admissible(m);
+        if flag != is {
+            return Err(r.bad(
+                "admissible",
+                format!(
+                    "{is}: heuristic {h} {} under the {m} cost model",
+                    if is {
+                        "never over-estimates"
+                    } else {
+                        "over-estimates"
+                    }
+                ),
+            ));
+        }
+    }
+    Ok(flag)
+}
+
 fn plan_summary(r: &Record<'_>, map: &Map) -> Result<SummaryRow> {
     let (world, resolution) = same_as_map(r, map)?;
     let (start_x, start_y) = map.on_grid(r, "start_x", "start_y")?;
     let (goal_x, goal_y) = map.on_grid(r, "goal_x", "goal_y")?;
     let (start_ix, start_iy) = map.cell(r, "start_ix", "start_iy")?;
     let (goal_ix, goal_iy) = map.cell(r, "goal_ix", "goal_iy")?;
+    map.check_in_cell(
+        r,
+        ["start_x", "start_y"],
+        (start_x, start_y),
+        (start_ix, start_iy),
+    )?;
+    map.check_in_cell(
+        r,
+        ["goal_x", "goal_y"],
+        (goal_x, goal_y),
+        (goal_ix, goal_iy),
+    )?;
+    let cost_model = r.parsed("cost_model", str::parse::<CostModel>)?;
+    let heuristic = r.parsed("heuristic", str::parse::<Heuristic>)?;
     Ok(SummaryRow {
         world,
-        case: r.text("case")?,
-        grid: r.text("grid")?,
+        case: name(r, "case")?,
+        grid: name(r, "grid")?,
         resolution,
         inflation: r.non_negative("inflation")?,
         inflation_shape: r.parsed("inflation_shape", str::parse::<InflationShape>)?,
-        cost_model: r.parsed("cost_model", str::parse::<CostModel>)?,
-        heuristic: r.parsed("heuristic", str::parse::<Heuristic>)?,
-        admissible: r.flag("admissible")?,
+        admissible: admissible(r, &heuristic, &cost_model)?,
+        cost_model,
+        heuristic,
         planner: r.parsed("planner", str::parse::<PlannerKind>)?,
         outcome: r.parsed("outcome", str::parse::<Outcome>)?,
         start_x,
@@ -267,13 +336,19 @@ pub fn read_heuristics(path: &Path) -> Result<Vec<HeuristicRow>> {
 }
 
 fn heuristic_row(r: &Record<'_>) -> Result<HeuristicRow> {
+    let world = r.text("world")?;
+    if !is_valid_world_name(&world) {
+        return Err(r.bad("world", WORLD_NAME_RULE));
+    }
+    let cost_model = r.parsed("cost_model", str::parse::<CostModel>)?;
+    let heuristic = r.parsed("heuristic", str::parse::<Heuristic>)?;
     Ok(HeuristicRow {
-        world: r.text("world")?,
-        case: r.text("case")?,
-        grid: r.text("grid")?,
-        cost_model: r.parsed("cost_model", str::parse::<CostModel>)?,
-        heuristic: r.parsed("heuristic", str::parse::<Heuristic>)?,
-        admissible: r.flag("admissible")?,
+        world,
+        case: name(r, "case")?,
+        grid: name(r, "grid")?,
+        admissible: admissible(r, &heuristic, &cost_model)?,
+        cost_model,
+        heuristic,
         outcome: r.one_of(
             "outcome",
             &[Outcome::Reached.as_str(), Outcome::NoPath.as_str()],

@@ -7,7 +7,7 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use super::read_map::{Map, same_as_map};
+use super::read_map::{Map, name, same_as_map, shown_m};
 use super::read_plan::{Rising, read_grid};
 use super::table::{Record, Table};
 use super::{CollisionRow, ObstacleRow, RunFiles};
@@ -41,19 +41,21 @@ pub fn read_run(dir: &Path, map: &Map) -> Result<RunFiles> {
     };
     let mut t = Table::open::<TrajectoryRow>(&dir.join("trajectory.csv"))?;
     let mut time = Rising::new(false);
-    let trajectory = t.rows(|r| trajectory_row(r, map, last, &mut time))?;
+    let bounds = Bounds::of(&summary, map);
+    let trajectory = t.rows(|r| trajectory_row(r, map, (last, &bounds), &mut time))?;
     if trajectory.is_empty() {
         return Err(t.no_rows("a row per control period"));
     }
     let obstacles = match Table::open_optional::<ObstacleRow>(&dir.join("obstacles.csv"))? {
         Some(mut t) => {
             let mut time = Rising::new(false);
-            t.rows(|r| obstacle_row(r, map, &mut time))?
+            let mut at = (f64::NAN, None);
+            t.rows(|r| obstacle_row(r, map, (&bounds, &mut at), &mut time))?
         }
         None => Vec::new(),
     };
     let collisions = match Table::open_optional::<CollisionRow>(&dir.join("collisions.csv"))? {
-        Some(mut t) => t.rows(|r| collision_row(r, map))?,
+        Some(mut t) => t.rows(|r| collision_row(r, map, &bounds))?,
         None => Vec::new(),
     };
     Ok(RunFiles {
@@ -65,6 +67,65 @@ pub fn read_run(dir: &Path, map: &Map) -> Result<RunFiles> {
         obstacles,
         collisions,
     })
+}
+
+/// How many times its cap (plus ten sigmas of the speed noise) a measured
+/// speed may be: the bodies overshoot their commands a little (a few per
+/// cent in the shipped worlds), never by this much.
+const SPEED_FACTOR: f64 = 10.0;
+
+/// What the summary bounds in the other files: the run's duration, the
+/// measured speeds, the clearance.
+struct Bounds {
+    /// The run's duration, s (collision episodes and obstacle rows lie in
+    /// it).
+    duration: f64,
+    /// The largest measured |v|, m/s.
+    speed: f64,
+    /// The least clearance of the run, m, when the summary has one.
+    min_clearance: Option<f64>,
+}
+
+impl Bounds {
+    fn of(s: &RunSummaryRow, map: &Map) -> Bounds {
+        let noise = Noise::parse(&s.noise, "noise").map_or(0.0, |n| n.v);
+        let wheels = s
+            .physics_noise
+            .as_deref()
+            .and_then(|p| PhysicsNoise::parse(p, "physics_noise").ok())
+            .map_or(0.0, |n| n.wheel_speed);
+        Bounds {
+            duration: s.duration,
+            speed: SPEED_FACTOR * (map.row.max_speed + noise + wheels),
+            min_clearance: s.min_clearance,
+        }
+    }
+
+    /// A measured speed (`v`, `ref_v`), m/s.
+    fn speed(&self, r: &Record<'_>, column: &str) -> Result<f64> {
+        let most = self.speed;
+        r.number_where(
+            column,
+            |v| v.abs() <= most,
+            &format!(
+                "a speed of at most {} m/s in magnitude ({SPEED_FACTOR} times map.csv's max_speed plus summary.csv's speed noise sigmas)",
+                shown_m(most)
+            ),
+        )
+    }
+
+    /// A time within the run, s.
+    fn time(&self, r: &Record<'_>, column: &str) -> Result<f64> {
+        let d = self.duration;
+        r.number_where(
+            column,
+            |v| v >= 0.0 && v <= d + 1e-9,
+            &format!(
+                "a time from 0 to the run's duration, {} s (summary.csv)",
+                shown_m(d)
+            ),
+        )
+    }
 }
 
 /// A heading, rad in [-π, π] (as written, rounded to 1e-9).
@@ -90,12 +151,28 @@ fn command(r: &Record<'_>, column: &str, (lo, hi): (f64, f64), name: &str) -> Re
 fn trajectory_row(
     r: &Record<'_>,
     map: &Map,
-    last_waypoint: usize,
+    (last_waypoint, bounds): (usize, &Bounds),
     time: &mut Rising<f64>,
 ) -> Result<TrajectoryRow> {
     let (x, y) = map.near(r, "x", "y")?;
     let (target_x, target_y) = map.near(r, "target_x", "target_y")?;
     let cell = map.optional_cell(r, "ix", "iy")?;
+    if let Some(c) = cell {
+        // The robot's cell: the one its centre is in.
+        map.check_in_cell(r, ["x", "y"], (x, y), c)?;
+    }
+    let clearance = r.optional("clearance", Record::number)?;
+    if let (Some(c), Some(least)) = (clearance, bounds.min_clearance)
+        && c < least - 1e-9
+    {
+        return Err(r.bad(
+            "clearance",
+            format!(
+                "a clearance of at least summary.csv's min_clearance, {} m",
+                shown_m(least)
+            ),
+        ));
+    }
     let reference = map.optional_near(r, "ref_x", "ref_y")?;
     let waypoint = r.whole("waypoint")?;
     if waypoint > last_waypoint {
@@ -109,7 +186,7 @@ fn trajectory_row(
         x,
         y,
         theta: heading(r, "theta")?,
-        v: r.number("v")?,
+        v: bounds.speed(r, "v")?,
         omega: r.number("omega")?,
         v_cmd: command(r, "v_cmd", (0.0, map.row.max_speed), "max_speed")?,
         omega_cmd: command(
@@ -127,17 +204,25 @@ fn trajectory_row(
         heading_error: heading(r, "heading_error")?,
         cross_track: map.distance(r, "cross_track")?,
         contact: r.optional("contact", Record::flag)?,
-        clearance: r.optional("clearance", Record::number)?,
+        clearance,
         ref_x: reference.map(|p| p.0),
         ref_y: reference.map(|p| p.1),
         ref_theta: r.optional("ref_theta", heading)?,
-        ref_v: r.optional("ref_v", Record::number)?,
+        ref_v: r.optional("ref_v", |r, c| bounds.speed(r, c))?,
         ref_omega: r.optional("ref_omega", Record::number)?,
         divergence: r.optional("divergence", |r, c| map.distance(r, c))?,
     })
 }
 
-fn obstacle_row(r: &Record<'_>, map: &Map, time: &mut Rising<f64>) -> Result<ObstacleRow> {
+/// An `obstacles.csv` row; `at` is the time of the last row and the last
+/// obstacle listed at it: within one time each obstacle is listed once, in
+/// rising order (as gridnav replays them).
+fn obstacle_row(
+    r: &Record<'_>,
+    map: &Map,
+    (bounds, at): (&Bounds, &mut (f64, Option<usize>)),
+    time: &mut Rising<f64>,
+) -> Result<ObstacleRow> {
     let (x_min, y_min) = map.near(r, "x_min", "y_min")?;
     let (x_max, y_max) = map.near(r, "x_max", "y_max")?;
     if x_max < x_min {
@@ -146,9 +231,21 @@ fn obstacle_row(r: &Record<'_>, map: &Map, time: &mut Rising<f64>) -> Result<Obs
     if y_max < y_min {
         return Err(r.bad("y_max", format!("a number >= y_min ({y_min:?})")));
     }
+    let t = time.next(r, "t", bounds.time(r, "t")?)?;
+    let obstacle = r.whole("obstacle")?;
+    if t.to_bits() == at.0.to_bits()
+        && let Some(last) = at.1
+        && obstacle <= last
+    {
+        return Err(r.bad(
+            "obstacle",
+            format!("an obstacle above the one listed before at the same time ({last})"),
+        ));
+    }
+    *at = (t, Some(obstacle));
     Ok(ObstacleRow {
-        t: time.next(r, "t", r.non_negative("t")?)?,
-        obstacle: r.whole("obstacle")?,
+        t,
+        obstacle,
         x_min,
         y_min,
         x_max,
@@ -156,16 +253,16 @@ fn obstacle_row(r: &Record<'_>, map: &Map, time: &mut Rising<f64>) -> Result<Obs
     })
 }
 
-fn collision_row(r: &Record<'_>, map: &Map) -> Result<CollisionRow> {
-    let start = r.non_negative("start")?;
+fn collision_row(r: &Record<'_>, map: &Map, bounds: &Bounds) -> Result<CollisionRow> {
+    let start = bounds.time(r, "start")?;
     let (x, y) = map.near(r, "x", "y")?;
+    let end = bounds.time(r, "end")?;
+    if end < start {
+        return Err(r.bad("end", format!("a time >= start ({start:?} s)")));
+    }
     Ok(CollisionRow {
         start,
-        end: r.number_where(
-            "end",
-            |v| v >= start,
-            &format!("a time >= start ({start:?} s)"),
-        )?,
+        end,
         x,
         y,
         max_penetration: r.non_negative("max_penetration")?,
@@ -208,8 +305,8 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
     let opt_num = |c: &str| r.optional(c, Record::number);
     Ok(RunSummaryRow {
         world,
-        case: r.text("case")?,
-        grid: r.text("grid")?,
+        case: name(r, "case")?,
+        grid: name(r, "grid")?,
         resolution,
         planner: r.parsed("planner", str::parse::<PlannerKind>)?,
         mode: r.parsed("mode", str::parse::<DriveMode>)?,
@@ -248,7 +345,20 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
         collisions: r.optional("collisions", Record::whole)?,
         contact_time: opt_nn("contact_time")?,
         max_penetration: opt_nn("max_penetration")?,
-        min_clearance: opt_num("min_clearance")?,
+        min_clearance: r.optional("min_clearance", |r, c| {
+            // At worst the robot's centre is inside an obstacle: -radius,
+            // and a robot's radius is below half the world's smaller side.
+            let [x0, x1, y0, y1] = [map.row.x_min, map.row.x_max, map.row.y_min, map.row.y_max];
+            let half = 0.5 * (x1 - x0).min(y1 - y0);
+            r.number_where(
+                c,
+                |v| v >= -half,
+                &format!(
+                    "a clearance of at least -{} m (minus the largest robot radius map.csv's bounds hold)",
+                    shown_m(half)
+                ),
+            )
+        })?,
         first_collision_t: opt_nn("first_collision_t")?,
         ref_outcome: r.optional("ref_outcome", |r, c| {
             r.parsed(c, str::parse::<DriveOutcome>)

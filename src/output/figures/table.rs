@@ -4,6 +4,13 @@
 //! one field per column, and every field is read through a checked
 //! accessor that names the file, the line, the column, the value as read
 //! and what was expected when it refuses it.
+//!
+//! Three liberties of hand-edited files are decided once, here, for every
+//! file: a UTF-8 byte order mark at the start is skipped (spreadsheets
+//! write one); blank lines are skipped wherever they stand (a record's
+//! line is still its own line in the file); a number with a leading `+`
+//! (`+0.28`) is refused, as gridnav never writes one, like any other text
+//! that is not a number as gridnav writes it.
 
 use std::collections::HashMap;
 use std::io::Cursor;
@@ -142,6 +149,11 @@ impl Table {
         Ok(value)
     }
 
+    /// The file's name as errors print it.
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+
     /// The error for a file without the rows it needs (`what`: "one row").
     pub fn no_rows(&self, what: &str) -> Error {
         Error::Line {
@@ -149,6 +161,19 @@ impl Table {
             line: 2,
             message: format!("no row under the header, expected {what}"),
         }
+    }
+}
+
+/// The UTF-8 byte order mark.
+const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// `raw` parsed as `T` if it is written as gridnav writes numbers: no
+/// leading `+` (which Rust's parsers accept).
+pub fn parse_plain<T: std::str::FromStr>(raw: &str) -> Option<T> {
+    if raw.starts_with('+') {
+        None
+    } else {
+        raw.parse().ok()
     }
 }
 
@@ -166,7 +191,11 @@ fn reader(path: &Path) -> Result<csv::Reader<Cursor<Vec<u8>>>> {
             "not a regular file (a folder, a device or a pipe)",
         )));
     }
-    let bytes = std::fs::read(path).map_err(io)?;
+    let mut bytes = std::fs::read(path).map_err(io)?;
+    if bytes.starts_with(BOM) {
+        // Skipped, with the line numbers as they were: the mark is no line.
+        bytes.drain(..BOM.len());
+    }
     Ok(csv::ReaderBuilder::new()
         .flexible(true)
         .from_reader(Cursor::new(bytes)))
@@ -373,9 +402,7 @@ impl Record<'_> {
     /// # Errors
     /// [`Error::Field`] for anything else, or one too large for `T`.
     pub fn whole<T: TryFrom<u64>>(&self, column: &str) -> Result<T> {
-        self.raw(column)
-            .parse::<u64>()
-            .ok()
+        parse_plain::<u64>(self.raw(column))
             .and_then(|v| T::try_from(v).ok())
             .ok_or_else(|| self.bad(column, "a whole number >= 0"))
     }
@@ -385,9 +412,7 @@ impl Record<'_> {
     /// # Errors
     /// [`Error::Field`] for text that is not a number, NaN or an infinity.
     pub fn number(&self, column: &str) -> Result<f64> {
-        self.raw(column)
-            .parse::<f64>()
-            .ok()
+        parse_plain::<f64>(self.raw(column))
             .filter(|v| v.is_finite())
             .ok_or_else(|| self.bad(column, "a finite number"))
     }
@@ -402,8 +427,8 @@ impl Record<'_> {
         ok: impl FnOnce(f64) -> bool,
         expected: &str,
     ) -> Result<f64> {
-        match self.raw(column).parse::<f64>() {
-            Ok(v) if v.is_finite() && ok(v) => Ok(v),
+        match parse_plain::<f64>(self.raw(column)) {
+            Some(v) if v.is_finite() && ok(v) => Ok(v),
             _ => Err(self.bad(column, expected)),
         }
     }

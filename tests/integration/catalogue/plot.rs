@@ -10,7 +10,8 @@ use std::path::Path;
 use super::Bad;
 
 /// `plan --case fine-A --svg --out p --no-timing`'s files, each cut to a
-/// few rows (a subset of a file's rows still redraws).
+/// few rows (a subset of a file's rows still redraws, if the path keeps
+/// its first and last cells).
 const PLAN: [(&str, &str); 5] = [
     (
         "p/map.csv",
@@ -34,7 +35,8 @@ const PLAN: [(&str, &str); 5] = [
         "step,ix,iy,x,y,state,step_cost,cost,t\n\
          0,44,24,2.45,-3.55,free,0.0,0.0,0.0\n\
          1,43,25,2.35,-3.45,free,1.0,1.0,0.282842712\n\
-         2,42,26,2.25,-3.35,free,1.0,2.0,0.565685425\n",
+         2,42,26,2.25,-3.35,free,1.0,2.0,0.565685425\n\
+         23,29,44,0.95,-1.55,free,1.0,23.0,6.5\n",
     ),
     (
         "p/expanded.csv",
@@ -166,7 +168,7 @@ fn too_many_bars() -> String {
     for k in 1..=300 {
         let _ = writeln!(
             text,
-            "ds1,c{k},coarse,course,zero*{k},false,reached,3.0,3,20,3.0,true,true,"
+            "ds1,c{k},coarse,course,zero*{k},true,reached,3.0,3,20,3.0,true,true,"
         );
     }
     text
@@ -334,8 +336,8 @@ fn grid_rows() -> Vec<Bad> {
         plan(
             "a cell listed twice",
             grid,
-            "36,1,",
-            "35,1,",
+            "36,1,1.65,",
+            "35,1,1.55,",
             &["p/grid.csv:3", "`iy`", "[35, 1]"],
         ),
         plan(
@@ -648,7 +650,7 @@ fn heuristic_rows() -> Vec<Bad> {
         heuristics(
             "a heuristic listed twice for a case",
             "course,octile,false",
-            "course,zero,false",
+            "course,zero,true",
             &[
                 "h/heuristics.csv:4",
                 "`heuristic`",
@@ -689,6 +691,231 @@ fn heuristic_rows() -> Vec<Bad> {
                 "257 cases x 257 heuristics",
                 "65536",
             ],
+        ),
+    ]
+}
+
+/// Rows that are each well formed but contradict another row or file.
+fn contradiction_rows() -> Vec<Bad> {
+    let (summary, path) = ("p/summary.csv", "p/path.csv");
+    vec![
+        plan(
+            "a grid cell whose x is another column's centre",
+            "p/grid.csv",
+            "36,1,1.65,",
+            "36,1,1.75,",
+            &["p/grid.csv:3", "`x`", "1.75", "1.65 m, the centre"],
+        ),
+        plan(
+            "a path cell whose y is another row's centre",
+            path,
+            "1,43,25,2.35,-3.45,",
+            "1,43,25,2.35,-3.35,",
+            &["p/path.csv:3", "`y`", "-3.35", "-3.45 m, the centre"],
+        ),
+        plan(
+            "an expanded cell whose iy disagrees with its y",
+            "p/expanded.csv",
+            "1,43,25,2.35,-3.45,1.0",
+            "1,43,26,2.35,-3.45,1.0",
+            &["p/expanded.csv:3", "`y`", "-3.45", "-3.35 m, the centre"],
+        ),
+        plan(
+            "a start point outside the start cell",
+            summary,
+            ",2.45,-3.55,0.95,",
+            ",2.95,-3.55,0.95,",
+            &["p/summary.csv:2", "`start_x`", "2.95", "2.4 to 2.5 m"],
+        ),
+        folder(
+            &PLAN,
+            "a path that does not begin at the summary's start",
+            summary,
+            &edited(
+                &PLAN,
+                summary,
+                &[
+                    (",2.45,-3.55,0.95,", ",2.55,-3.55,0.95,"),
+                    (",44,24,29,44,", ",45,24,29,44,"),
+                ],
+            ),
+            &[
+                "p/path.csv:2",
+                "`ix`",
+                "start cell of summary.csv, [45, 24]",
+            ],
+        ),
+        plan(
+            "a reached plan whose path does not end at the goal",
+            path,
+            "23,29,44,0.95,-1.55,free,1.0,23.0,6.5\n",
+            "",
+            &[
+                "p/path.csv:4",
+                "last cell of the path is [42, 26]",
+                "[29, 44]",
+            ],
+        ),
+        folder(
+            &PLAN,
+            "a reached plan without a path",
+            path,
+            "step,ix,iy,x,y,state,step_cost,cost,t\n",
+            &["p/path.csv:2", "no row under the header", "reached"],
+        ),
+    ]
+}
+
+/// Rows whose flags, names or numbers are not what gridnav writes.
+fn flag_and_name_rows() -> Vec<Bad> {
+    let (summary, path) = ("p/summary.csv", "p/path.csv");
+    vec![
+        plan(
+            "admissible false for a heuristic that never over-estimates",
+            summary,
+            "chebyshev,true,",
+            "chebyshev,false,",
+            &[
+                "p/summary.csv:2",
+                "`admissible`",
+                "chebyshev never over-estimates",
+            ],
+        ),
+        heuristics(
+            "admissible true for a heuristic that over-estimates",
+            "course,octile,false",
+            "course,octile,true",
+            &[
+                "h/heuristics.csv:4",
+                "`admissible`",
+                "octile over-estimates",
+            ],
+        ),
+        plan(
+            "a case name that climbs out of the folder",
+            summary,
+            ",fine-A,fine,",
+            ",../../etc,fine,",
+            &[
+                "p/summary.csv:2",
+                "`case`",
+                "../../etc",
+                "starting with a letter or digit",
+            ],
+        ),
+        run(
+            "a hidden grid name",
+            "r/summary.csv",
+            ",coarse-A,coarse,",
+            ",coarse-A,.coarse,",
+            &["r/summary.csv:2", "`grid`", ".coarse", "1 to 64 letters"],
+        ),
+        heuristics(
+            "a case name with a slash in heuristics.csv",
+            "ds1,coarse-A,coarse,course,zero",
+            "ds1,coarse/A,coarse,course,zero",
+            &["h/heuristics.csv:2", "`case`", "coarse/A"],
+        ),
+        plan(
+            "a time with a plus sign",
+            path,
+            "1.0,1.0,0.282842712",
+            "1.0,1.0,+0.282842712",
+            &["p/path.csv:3", "`t`", "+0.282842712", ">= 0"],
+        ),
+        plan(
+            "a step with a plus sign",
+            path,
+            "1,43,25,",
+            "+1,43,25,",
+            &["p/path.csv:3", "`step`", "+1", "a whole number"],
+        ),
+    ]
+}
+
+/// Run rows with values no run makes, or that contradict the summary.
+fn impossible_run_rows() -> Vec<Bad> {
+    let (trajectory, collisions) = ("r/trajectory.csv", "r/collisions.csv");
+    let obstacles = |what, text: &str, names| {
+        RUN.iter().fold(
+            Bad::new(what, &["plot", "r"], names).file("r/obstacles.csv", text),
+            |b, &(path, text)| b.file(path, text),
+        )
+    };
+    vec![
+        run(
+            "a speed of 1e300 m/s",
+            trajectory,
+            "-0.003117797,",
+            "1e300,",
+            &[
+                "r/trajectory.csv:3",
+                "`v`",
+                "1e300",
+                "at most 5.05 m/s",
+                "max_speed",
+            ],
+        ),
+        run(
+            "a reference speed past ten times the cap",
+            trajectory,
+            "0.0,0.5579,0.003556506",
+            "90.0,0.5579,0.003556506",
+            &["r/trajectory.csv:3", "`ref_v`", "90.0", "5.05 m/s"],
+        ),
+        run(
+            "a clearance below the summary's least",
+            trajectory,
+            "false,0.667261503",
+            "false,-0.5",
+            &[
+                "r/trajectory.csv:3",
+                "`clearance`",
+                "-0.5",
+                "min_clearance, -0.00002071 m",
+            ],
+        ),
+        run(
+            "a least clearance deeper than any robot",
+            "r/summary.csv",
+            ",-0.00002071,",
+            ",-9,",
+            &["r/summary.csv:2", "`min_clearance`", "-9", "-3.5 m"],
+        ),
+        run(
+            "a robot cell that does not hold its centre",
+            trajectory,
+            "-0.5,2,4,0.999779463",
+            "-0.5,3,4,0.999779463",
+            &["r/trajectory.csv:3", "`x`", "0.500001729", "1 to 2 m"],
+        ),
+        run(
+            "a collision ending after the run",
+            collisions,
+            "6.28,16.0,",
+            "6.28,17.0,",
+            &["r/collisions.csv:3", "`end`", "17.0", "duration, 16 s"],
+        ),
+        run(
+            "a collision starting after the run",
+            collisions,
+            "5.9,5.98,",
+            "25.9,25.98,",
+            &["r/collisions.csv:2", "`start`", "25.9", "duration, 16 s"],
+        ),
+        obstacles(
+            "an obstacle listed twice at one time",
+            "t,obstacle,x_min,y_min,x_max,y_max\n0.0,1,0.5,1.0,1.5,2.0\n0.0,1,0.5,1.0,1.5,2.0\n",
+            &[
+                "r/obstacles.csv:3",
+                "`obstacle`",
+                "above the one listed before",
+            ],
+        ),
+        obstacles(
+            "an obstacle row after the run",
+            "t,obstacle,x_min,y_min,x_max,y_max\n0.0,1,0.5,1.0,1.5,2.0\n20.0,1,0.5,1.0,1.5,2.0\n",
+            &["r/obstacles.csv:3", "`t`", "20.0", "duration, 16 s"],
         ),
     ]
 }
@@ -765,6 +992,9 @@ pub fn rows() -> Vec<Bad> {
     rows.extend(run_summary_rows());
     rows.extend(heuristic_rows());
     rows.extend(file_rows());
+    rows.extend(contradiction_rows());
+    rows.extend(flag_and_name_rows());
+    rows.extend(impossible_run_rows());
     rows
 }
 
