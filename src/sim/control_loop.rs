@@ -78,7 +78,10 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
         if target.is_final && step.distance <= self.config.control.goal_tolerance {
             return Tick::Reached;
         }
-        if self.t > self.config.time_limit {
+        let dt = self.config.control.period;
+        // A drive stops at or before its limit: not one period past it
+        // (the slack absorbs the rounding of `steps * dt`).
+        if self.t + dt > self.config.time_limit + 1e-9 * dt {
             return Tick::Ended(DriveOutcome::Timeout);
         }
         if self.config.stop_on_collision && self.body.in_contact() {
@@ -89,7 +92,6 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
         } else if self.t - self.moved.1 > STUCK_TIME {
             return Tick::Ended(DriveOutcome::Stuck);
         }
-        let dt = self.config.control.period;
         self.body.step(step.command, dt, self.truth.scene());
         self.steps += 1;
         self.t = self.steps as f64 * dt;

@@ -353,7 +353,9 @@ pub(super) fn plan_on(
         let mut truth = Truth::of_world(world, &query.params)?;
         let walk = follow_path(&mut truth, query.model, &planned.cells, &limits);
         report.outcome = walk.outcome;
-        report.path = Some(if truth.is_dynamic() {
+        // The path walked when the world changed it or the time limit cut
+        // it short: the report never shows cells the robot did not reach.
+        report.path = Some(if truth.is_dynamic() || walk.outcome != Outcome::Reached {
             Path {
                 cells: walk.cells.clone(),
                 cost: walk.cost,

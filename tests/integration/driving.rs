@@ -120,7 +120,47 @@ fn a_time_limit_too_short_ends_with_timeout() {
     let r = run_query(&world, &q).unwrap();
     assert_eq!(r.drive.outcome, DriveOutcome::Timeout);
     assert!(r.metrics.time_to_goal.is_none());
-    assert!(r.drive.samples.last().unwrap().t <= 3.0 + 0.1 + 1e-9);
+    assert!(r.drive.samples.last().unwrap().t <= 3.0 + 1e-9);
+}
+
+#[test]
+fn a_drive_stops_at_or_before_its_time_limit_whatever_the_period() {
+    let world = World::ds1();
+    for (limit, period) in [(1.0, 0.1), (1.0, 0.3), (0.9, 0.3), (1.05, 0.1), (0.5, 0.02)] {
+        let mut q = RunQuery::for_case(&world, "fine-A", None).unwrap();
+        q.plan.time_limit = Some(limit);
+        q.control.period = period;
+        let r = run_query(&world, &q).unwrap();
+        assert_eq!(r.drive.outcome, DriveOutcome::Timeout, "{limit} {period}");
+        let last = r.drive.samples.last().unwrap().t;
+        // At or before the limit, and the next period would pass it.
+        assert!(last <= limit + 1e-9, "{limit} {period}: {last}");
+        assert!(last + period > limit + 1e-9, "{limit} {period}: {last}");
+        let reference = r.reference.as_ref().unwrap();
+        assert_eq!(reference.drive.outcome, DriveOutcome::Timeout);
+        assert!(reference.drive.samples.last().unwrap().t <= limit + 1e-9);
+    }
+}
+
+#[test]
+fn an_offline_plan_cut_by_its_time_limit_reports_the_cells_it_reached() {
+    let world = World::ds1();
+    let mut q = gridnav::study::PlanQuery::for_case(
+        &world,
+        "fine-A",
+        None,
+        gridnav::plan::CostModel::Course,
+    )
+    .unwrap();
+    q.time_limit = Some(3.0);
+    let r = gridnav::study::plan_query(&world, &q).unwrap();
+    assert_eq!(r.outcome, Outcome::Timeout);
+    let path = r.path.as_ref().unwrap();
+    assert_eq!(path.cells.len(), r.times.len());
+    assert_eq!(path.cells.len(), r.step_costs.len());
+    assert!(r.times.iter().all(|&t| t <= 3.0), "{:?}", r.times);
+    assert!(r.step_costs[1..].iter().all(|&c| c > 0.0));
+    assert!((path.cost - r.step_costs.iter().sum::<f64>()).abs() < 1e-9);
 }
 
 #[test]

@@ -77,7 +77,8 @@ impl Walk {
 
     /// Moves to `next` at a cost of `step`: the clock advances by the
     /// move's time and the world with it. Returns `false` (outcome
-    /// `Timeout`) when that passes the time limit.
+    /// `Timeout`, the move not made) when it would end past the time
+    /// limit: a walk stops at or before its limit.
     pub(super) fn step(
         &mut self,
         truth: &mut Truth,
@@ -88,16 +89,16 @@ impl Walk {
         let here = *self.cells.last().unwrap_or(&next);
         let t =
             self.times.last().copied().unwrap_or(0.0) + limits.step_time(truth.grid(), here, next);
+        if limits.time_limit.is_some_and(|limit| t > limit) {
+            self.outcome = Outcome::Timeout;
+            return false;
+        }
         truth.advance(t, next);
         self.cost += step;
         self.step_costs.push(step);
         self.cells.push(next);
         self.times.push(t);
         self.states.push(truth.grid().state(next));
-        if limits.time_limit.is_some_and(|limit| t > limit) {
-            self.outcome = Outcome::Timeout;
-            return false;
-        }
         true
     }
 }
@@ -238,6 +239,9 @@ mod tests {
         };
         let w = run(&g, CostModel::Octile, s, t, OnlineVariant::Revisit, &limits);
         assert_eq!(w.outcome, Outcome::Timeout);
-        assert!(*w.times.last().unwrap() > 2.5);
+        let last = *w.times.last().unwrap();
+        // The last move made ends within the limit; the next would not.
+        let longest = g.resolution() * std::f64::consts::SQRT_2 / LIMITS.speed;
+        assert!(last <= 2.5 && last + longest > 2.5, "{last}");
     }
 }
