@@ -136,6 +136,18 @@ pub fn shown(v: f64) -> String {
     }
 }
 
+/// A number computed from others (a bound such as `1e6 * 0.0001`) as a
+/// message shows it: rounded to 12 significant digits, so the float noise
+/// of the arithmetic (`100.00000000000001`) is not shown, then as
+/// [`shown`]. A number the user typed is shown with [`shown`] itself: its
+/// shortest round-trip form is what was typed.
+pub fn derived(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return shown(v);
+    }
+    shown(format!("{v:.11e}").parse().unwrap_or(v))
+}
+
 /// `Result` with gridnav's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 

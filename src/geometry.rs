@@ -77,6 +77,17 @@ impl Twist {
     }
 }
 
+/// Snaps `q` to the nearest integer when it is within 1e-9 (relative) of
+/// it (a count of cells that floating point left a hair off a whole one).
+pub(crate) fn snap(q: f64) -> f64 {
+    let r = q.round();
+    if (q - r).abs() <= 1e-9 * r.abs().max(1.0) {
+        r
+    } else {
+        q
+    }
+}
+
 /// Wraps an angle to (-π, π].
 pub fn wrap_angle(a: f64) -> f64 {
     let w = a.rem_euclid(2.0 * PI);

@@ -44,10 +44,7 @@ pub const MOVES: [(i32, i32); 8] = [
 /// The columns and rows of a grid of `resolution` over `bounds` (as
 /// floating point: a count past `u32` is refused by its caller).
 pub fn grid_size(bounds: &Bounds, resolution: f64) -> (f64, f64) {
-    (
-        snap(bounds.width() / resolution).ceil().max(1.0),
-        snap(bounds.height() / resolution).ceil().max(1.0),
-    )
+    bounds.grid_size(resolution)
 }
 
 /// The most cells the obstacles of one grid may fill in all (overlaps
@@ -134,15 +131,7 @@ impl CellState {
     }
 }
 
-/// Snaps `q` to the nearest integer when it is within 1e-9 (relative) of it.
-pub(crate) fn snap(q: f64) -> f64 {
-    let r = q.round();
-    if (q - r).abs() <= 1e-9 * r.abs().max(1.0) {
-        r
-    } else {
-        q
-    }
-}
+pub(crate) use crate::geometry::snap;
 
 /// A rectangular grid of cells in the world frame.
 #[derive(Debug, Clone, PartialEq)]

@@ -187,12 +187,19 @@ impl Manifest {
         world_arg: Option<&str>,
     ) -> Manifest {
         let mut h = 0xcbf2_9ce4_8422_2325u64;
-        // The world's every value but where it was read from.
+        // The world's every value but where it was read from and its
+        // warnings (which the values make): printed as before the world
+        // carried warnings, so older sweep folders still resume.
         let world = World {
             source: String::new(),
+            warnings: Vec::new(),
             ..world.clone()
         };
-        for b in format!("{world:?}|{spec:?}").bytes() {
+        let values = format!("{world:?}");
+        let values = values
+            .strip_suffix(", warnings: [] }")
+            .map_or(values.clone(), |v| format!("{v} }}"));
+        for b in format!("{values}|{spec:?}").bytes() {
             h ^= u64::from(b);
             h = h.wrapping_mul(0x0100_0000_01b3);
         }

@@ -325,23 +325,9 @@ fn checked_run(world: &World, query: &RunQuery) -> Result<f64> {
     query.control.validate()?;
     query.noise.validate()?;
     world.robot.limits.validate()?;
-    // A tolerance as wide as the world makes "reached" meaningless.
-    let side = world.bounds.width().min(world.bounds.height());
-    for (name, v) in [
-        ("goal_tolerance", query.control.goal_tolerance),
-        ("waypoint_tolerance", query.control.waypoint_tolerance),
-    ] {
-        if v > side / 10.0 {
-            return Err(Error::argument(
-                format!("control {name}"),
-                crate::error::shown(v),
-                format!(
-                    "at most a tenth of the world's smaller side ({} m)",
-                    side / 10.0
-                ),
-            ));
-        }
-    }
+    query
+        .control
+        .check_tolerances(world.bounds.width().min(world.bounds.height()))?;
     if !(1..=MAX_SUBSTEPS).contains(&query.substeps) {
         return Err(Error::argument(
             "substeps",
@@ -363,7 +349,7 @@ fn checked_run(world: &World, query: &RunQuery) -> Result<f64> {
             crate::error::shown(time_limit),
             format!(
                 "at most {MAX_PERIODS} control periods of {period} s ({} s); {} periods are too many to record",
-                crate::error::shown(MAX_PERIODS * period),
+                crate::error::derived(MAX_PERIODS * period),
                 crate::error::count(periods.ceil())
             ),
         ));
@@ -382,7 +368,7 @@ fn checked_run(world: &World, query: &RunQuery) -> Result<f64> {
                 ),
                 format!(
                     "at most {MAX_PHYSICS_STEPS} physics steps: a time limit of at most {} s at this dt, or a longer dt",
-                    crate::error::shown(MAX_PHYSICS_STEPS * dt)
+                    crate::error::derived(MAX_PHYSICS_STEPS * dt)
                 ),
             ));
         }

@@ -15,8 +15,9 @@ const MAX_COORDINATE: f64 = 1e8;
 /// The longest side of a world, m.
 const MAX_SIDE: f64 = 1e5;
 
-/// The smallest robot radius, m: below it the body's inertia and the
-/// wheels' lever arms vanish in `f32`.
+/// The smallest robot or obstacle radius, m: below it the body's inertia
+/// and the wheels' lever arms vanish in `f32`, and a collider is no
+/// obstacle to the physics.
 const MIN_RADIUS: f64 = 0.001;
 
 /// The longest name of a case, grid or obstacle.
@@ -232,7 +233,7 @@ struct RawGrid {
     #[serde(default)]
     inflation_shape: Option<Spanned<String>>,
     #[serde(default)]
-    inflate_bounds: bool,
+    inflate_bounds: Option<Spanned<bool>>,
     #[serde(default)]
     max_cells: Option<Spanned<u64>>,
 }
@@ -358,11 +359,12 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         .map(|(i, o)| obstacle(&ctx, i, o, &bounds, &mut ids))
         .collect::<Result<Vec<_>>>()?;
     let mut names = HashSet::new();
+    let mut warnings = Vec::new();
     let grids = raw
         .grids
         .iter()
         .enumerate()
-        .map(|(i, g)| grid(&ctx, i, g, &mut names))
+        .map(|ig| grid(&ctx, ig, &bounds, &mut names, &mut warnings))
         .collect::<Result<Vec<_>>>()?;
     let mut names = HashSet::new();
     let mut cases = Vec::with_capacity(raw.cases.len());
@@ -391,7 +393,20 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         .enumerate()
         .map(|(i, e)| event(&ctx, i, e, &obstacles, &bounds))
         .collect::<Result<Vec<_>>>()?;
-    let control = control(&ctx, &raw.control)?;
+    let control = control(&ctx, &raw.control, &bounds)?;
+    if let Some(s) = &raw.control.corner_speed
+        && control.corner_speed > robot.limits.max_speed
+    {
+        return Err(ctx.err(
+            s,
+            "control.corner_speed",
+            crate::error::shown(control.corner_speed),
+            &format!(
+                "a speed of at most robot.max_speed ({} m/s): the robot never drives faster",
+                crate::error::shown(robot.limits.max_speed)
+            ),
+        ));
+    }
     let noise = noise(&ctx, &raw.noise)?;
     let physics = physics(
         &ctx,
@@ -423,10 +438,65 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         robot,
         grids,
         cases,
+        warnings,
     })
 }
 
-fn control(ctx: &Ctx, r: &RawControl) -> Result<ControlParams> {
+fn control(ctx: &Ctx, r: &RawControl, bounds: &Bounds) -> Result<ControlParams> {
+    let params = control_fields(ctx, r)?;
+    // The checks that weigh fields together or against the world, named
+    // at the line of the field they refuse.
+    let side = bounds.width().min(bounds.height());
+    params
+        .validate()
+        .and_then(|()| params.check_tolerances(side))
+        .map_err(|e| at_control_line(ctx, r, e))?;
+    Ok(params)
+}
+
+/// `e`, an error of [`ControlParams`]'s checks naming `control NAME`, as
+/// the error of the line of `control.NAME` in the file.
+fn at_control_line(ctx: &Ctx, r: &RawControl, e: Error) -> Error {
+    let Error::Argument {
+        name,
+        value,
+        expected,
+    } = e
+    else {
+        return e;
+    };
+    let field = name.strip_prefix("control ").unwrap_or(&name);
+    let span = match field {
+        "kp_v" => &r.kp_v,
+        "ki_v" => &r.ki_v,
+        "kp_omega" => &r.kp_omega,
+        "ki_omega" => &r.ki_omega,
+        "integral_limit_v" => &r.integral_limit_v,
+        "integral_limit_omega" => &r.integral_limit_omega,
+        "period" => &r.period,
+        "waypoint_tolerance" => &r.waypoint_tolerance,
+        "goal_tolerance" => &r.goal_tolerance,
+        "turn_in_place" => &r.turn_in_place,
+        "corner_speed" => &r.corner_speed,
+        _ => &None,
+    };
+    match span {
+        Some(s) => Error::Field {
+            file: ctx.file.to_string(),
+            line: ctx.line(s),
+            field: format!("control.{field}"),
+            value,
+            expected,
+        },
+        None => Error::Argument {
+            name,
+            value,
+            expected,
+        },
+    }
+}
+
+fn control_fields(ctx: &Ctx, r: &RawControl) -> Result<ControlParams> {
     let d = ControlParams::default();
     let value = |s: &Option<Spanned<f64>>, name: &str, default: f64, strict: bool| match s {
         Some(s) => ctx.number(
@@ -798,14 +868,24 @@ fn obstacle(
             match radius {
                 Some(r) if *r.get_ref() != 0.0 => Shape::Circle {
                     center: at,
-                    radius: ctx.number(r, &field("radius"), "a radius >= 0 m", |v| v >= 0.0)?,
+                    radius: ctx.number(
+                        r,
+                        &field("radius"),
+                        &format!("a radius of 0 (a point) or at least {MIN_RADIUS} m"),
+                        |v| v >= MIN_RADIUS,
+                    )?,
                 },
                 _ => Shape::Point { at },
             }
         }
         ("circle", _, Some(center), Some(radius), _, _) => Shape::Circle {
             center: ctx.point(center, &field("center"))?,
-            radius: ctx.number(radius, &field("radius"), "a radius > 0 m", |v| v > 0.0)?,
+            radius: ctx.number(
+                radius,
+                &field("radius"),
+                &format!("a radius of at least {MIN_RADIUS} m"),
+                |v| v >= MIN_RADIUS,
+            )?,
         },
         ("rect", _, _, _, Some(min), Some(max)) => {
             let lo = ctx.point(min, &field("min"))?;
@@ -1012,7 +1092,13 @@ fn overlaps_bounds(shape: &Shape, b: &Bounds) -> bool {
     }
 }
 
-fn grid(ctx: &Ctx, i: usize, g: &RawGrid, names: &mut HashSet<String>) -> Result<GridPreset> {
+fn grid(
+    ctx: &Ctx,
+    (i, g): (usize, &RawGrid),
+    bounds: &Bounds,
+    names: &mut HashSet<String>,
+    warnings: &mut Vec<String>,
+) -> Result<GridPreset> {
     let field = |f: &str| format!("grids[{i}].{f}");
     let d = GridParams::default();
     let name = ctx.name(&g.name, &field("name"), names)?;
@@ -1052,6 +1138,23 @@ fn grid(ctx: &Ctx, i: usize, g: &RawGrid, names: &mut HashSet<String>) -> Result
         })?,
         None => d.inflation_shape,
     };
+    // Every preset, used by a case or not, fits the memory cap.
+    let (w, h) = bounds.grid_size(resolution);
+    if w * h > super::HARD_MAX_CELLS as f64 {
+        return Err(ctx.err(
+            &g.resolution,
+            &field("resolution"),
+            crate::error::shown(resolution),
+            &format!(
+                "a cell side that makes at most {} cells (the memory cap) over the world's bounds: {} x {} cells here",
+                super::HARD_MAX_CELLS,
+                crate::error::count(w),
+                crate::error::count(h)
+            ),
+        ));
+    }
+    let inflate_bounds = g.inflate_bounds.as_ref().is_some_and(|s| *s.get_ref());
+    grid_warnings(ctx, (i, g), (resolution, inflation), warnings);
     Ok(GridPreset {
         name,
         params: GridParams {
@@ -1059,7 +1162,49 @@ fn grid(ctx: &Ctx, i: usize, g: &RawGrid, names: &mut HashSet<String>) -> Result
             inflation,
             inflation_shape,
             max_cells,
-            inflate_bounds: g.inflate_bounds,
+            inflate_bounds,
         },
     })
+}
+
+/// The warnings of a grid preset whose fields mean nothing: an inflation
+/// shape or inflated bounds with no inflation, an inflation under one cell
+/// side (it marks no cell beyond the obstacles' own).
+fn grid_warnings(
+    ctx: &Ctx,
+    (i, g): (usize, &RawGrid),
+    (resolution, inflation): (f64, f64),
+    warnings: &mut Vec<String>,
+) {
+    let at = |line: usize, field: &str, what: String| {
+        format!("{}:{line}: field `grids[{i}].{field}` {what}", ctx.file)
+    };
+    if inflation == 0.0 {
+        if let Some(s) = &g.inflation_shape {
+            warnings.push(at(
+                ctx.line(s),
+                "inflation_shape",
+                format!("is {:?} with no inflation: it has no effect", s.get_ref()),
+            ));
+        }
+        if let Some(s) = g.inflate_bounds.as_ref().filter(|s| *s.get_ref()) {
+            warnings.push(at(
+                ctx.line(s),
+                "inflate_bounds",
+                "is true with no inflation: it has no effect".into(),
+            ));
+        }
+    } else if crate::geometry::snap(inflation / resolution) < 1.0
+        && let Some(s) = &g.inflation
+    {
+        warnings.push(at(
+            ctx.line(s),
+            "inflation",
+            format!(
+                "is {} m, under the cell side {} m: it inflates no cell beyond the obstacles' own (inflation is measured between cell centres)",
+                crate::error::shown(inflation),
+                crate::error::shown(resolution)
+            ),
+        ));
+    }
 }

@@ -44,6 +44,20 @@ pub struct Bounds {
 }
 
 impl Bounds {
+    /// The columns and rows of a grid of `resolution` m cells over the
+    /// bounds, as the grid counts them (as floating point: a count past
+    /// `u32` is refused by its caller).
+    pub fn grid_size(&self, resolution: f64) -> (f64, f64) {
+        (
+            crate::geometry::snap(self.width() / resolution)
+                .ceil()
+                .max(1.0),
+            crate::geometry::snap(self.height() / resolution)
+                .ceil()
+                .max(1.0),
+        )
+    }
+
     /// Whether `p` lies in the closed rectangle.
     pub fn contains(&self, p: Point2) -> bool {
         p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
@@ -327,6 +341,11 @@ pub struct World {
     /// The physical world of runs (`[physics]`, `[physics_noise]`): the
     /// same for every planning grid.
     pub physics: PhysicsParams,
+    /// What the file holds that means nothing (an inflation shape with no
+    /// inflation, an inflation under one cell): each a message naming the
+    /// file, line and field, which the binary prints once as `warning: ...`
+    /// on stderr. Empty for the embedded ds1.
+    pub warnings: Vec<String>,
 }
 
 impl World {

@@ -257,6 +257,31 @@ impl ControlParams {
         Ok(())
     }
 
+    /// Checks the tolerances against a world whose smaller side is `side`
+    /// m: each at most a tenth of it (a tolerance as wide as the world makes
+    /// "reached" meaningless).
+    ///
+    /// # Errors
+    /// [`Error::Argument`] naming the tolerance.
+    pub fn check_tolerances(&self, side: f64) -> Result<()> {
+        for (name, v) in [
+            ("goal_tolerance", self.goal_tolerance),
+            ("waypoint_tolerance", self.waypoint_tolerance),
+        ] {
+            if v > side / 10.0 {
+                return Err(Error::argument(
+                    format!("control {name}"),
+                    crate::error::shown(v),
+                    format!(
+                        "at most a tenth of the world's smaller side ({} m)",
+                        crate::error::derived(side / 10.0)
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// The speed through a turn of `angle` rad at a waypoint, under `limits`.
     pub fn corner_speed_for(&self, angle: f64, limits: &RobotLimits) -> f64 {
         let angle = angle.abs();

@@ -13,6 +13,7 @@ fn worlds_every_shipped_world_parses_and_plans_its_cases() {
         if path.extension().is_some_and(|e| e == "toml") {
             let w = World::load(&path).unwrap_or_else(|e| panic!("{e}"));
             assert!(!w.cases.is_empty(), "{}", path.display());
+            assert!(w.warnings.is_empty(), "{:?}", w.warnings);
             for c in &w.cases {
                 let q = gridnav::study::PlanQuery::for_case(
                     &w,
@@ -96,7 +97,7 @@ fn world_error_nan_and_infinite_name_line_and_field() {
     let e = error_of(&GOOD.replace("radius = 1.0", "radius = nan"));
     assert_eq!(
         e,
-        "bad.toml:15: field `obstacles[0].radius` is NaN, expected a radius > 0 m"
+        "bad.toml:15: field `obstacles[0].radius` is NaN, expected a radius of at least 0.001 m"
     );
     let e = error_of(&GOOD.replace("y_max = 5.0", "y_max = inf"));
     assert!(
@@ -250,4 +251,46 @@ fn world_built_in_code_with_absurd_limits_is_refused_by_every_job() {
     let r = gridnav::study::RunQuery::for_case(&w, "fine-A", None).unwrap();
     let e = gridnav::study::run_query(&w, &r).unwrap_err().to_string();
     assert!(e.contains("robot.max_speed is 0"), "{e}");
+}
+
+#[test]
+fn worlds_fields_that_mean_nothing_are_warned_about_with_their_line() {
+    let ds1 = gridnav::world::DS1_TOML;
+    let warnings = |text: &str| World::from_toml_str(text, "w.toml").unwrap().warnings;
+    assert!(warnings(ds1).is_empty());
+    let coarse = "resolution = 1.0         # m; 7 x 12 cells\ninflation = 0.0\n";
+    assert!(ds1.contains(coarse));
+    let shaped = ds1.replace(
+        coarse,
+        &format!("{coarse}inflation_shape = \"disk\"\ninflate_bounds = true\n"),
+    );
+    assert_eq!(
+        warnings(&shaped),
+        [
+            "w.toml:32: field `grids[0].inflation_shape` is \"disk\" with no inflation: it has no effect",
+            "w.toml:33: field `grids[0].inflate_bounds` is true with no inflation: it has no effect",
+        ]
+    );
+    let thin = ds1.replace(
+        "inflation = 0.3          # m",
+        "inflation = 0.05          # m",
+    );
+    assert_eq!(
+        warnings(&thin),
+        [
+            "w.toml:36: field `grids[1].inflation` is 0.05 m, under the cell side 0.1 m: it inflates no cell beyond the obstacles' own (inflation is measured between cell centres)"
+        ]
+    );
+    // The binary prints each once, and goes on.
+    let dir = crate::support::scratch("world-warnings");
+    std::fs::write(dir.join("w.toml"), &shaped).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gridnav"))
+        .args(["--world", "w.toml", "plan", "--case", "coarse-A"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.matches("warning: w.toml:").count(), 2, "{err}");
+    assert_eq!(err.matches("inflation_shape").count(), 1, "{err}");
 }

@@ -68,9 +68,19 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
 
 fn load_world(path: Option<&Path>) -> Result<World> {
     Ok(match path {
-        Some(p) => World::load(p)?,
+        Some(p) => loaded_world(p)?,
         None => World::ds1(),
     })
+}
+
+/// The world file at `p`, its warnings printed on stderr (once: a world is
+/// loaded once a command).
+fn loaded_world(p: &Path) -> Result<World> {
+    let world = World::load(p)?;
+    for w in &world.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(world)
 }
 
 /// Applies `--grid`, `--resolution`, `--inflation`, ... to `params`
@@ -480,7 +490,7 @@ fn sweep(
         let m = Manifest::read(dir)?;
         // The world it was run on, unless --world names it now.
         if world_path.is_none() && !m.world_arg.is_empty() {
-            loaded = World::load(Path::new(&m.world_arg))?;
+            loaded = loaded_world(Path::new(&m.world_arg))?;
             world = &loaded;
         }
         (dir.clone(), m)

@@ -17,8 +17,91 @@ const GRID: &[&str] = &["grid", "--grid", "fine"];
 const PLAN: &[&str] = &["plan", "--case", "fine-A"];
 const RUN: &[&str] = &["run", "--case", "fine-A"];
 
-#[expect(clippy::too_many_lines, reason = "a table: one row a line")]
 pub fn rows() -> Vec<Bad> {
+    let mut rows = table();
+    rows.extend(meaningless_rows());
+    rows
+}
+
+/// Fields that would mean nothing, or a value no case would notice.
+fn meaningless_rows() -> Vec<Bad> {
+    let edit = |from: &str, to: &str| ds1_with(from, to);
+    let unused_grid = |resolution: &str| {
+        format!("{DS1}\n[[grids]]\nname = \"unused\"\nresolution = {resolution}\n")
+    };
+    vec![
+        world(
+            "an obstacle point's radius of 1e-300 m",
+            edit("id = \"L6\"\n", "id = \"L6\"\nradius = 1e-300\n"),
+            GRID,
+            &[
+                "w.toml:78",
+                "`obstacles[0].radius`",
+                "1e-300",
+                "at least 0.001 m",
+            ],
+        ),
+        world(
+            "a circle of radius 1e-5 m",
+            format!("{DS1}\n[[obstacles]]\nkind = \"circle\"\ncenter = [0, 0]\nradius = 1e-5\n"),
+            GRID,
+            &["`obstacles[", "].radius`", "0.00001", "at least 0.001 m"],
+        ),
+        world(
+            "a preset no case uses, past the memory cap",
+            unused_grid("1e-6"),
+            PLAN,
+            &[
+                "w.toml:",
+                "`grids[2].resolution`",
+                "0.000001",
+                "the memory cap",
+            ],
+        ),
+        world(
+            "a corner speed above the speed cap",
+            format!("{DS1}\n[control]\ncorner_speed = 0.6\n"),
+            RUN,
+            &[
+                "w.toml:151",
+                "`control.corner_speed`",
+                "0.6",
+                "robot.max_speed (0.5 m/s)",
+            ],
+        ),
+        world(
+            "a goal tolerance wider than a tenth of the world",
+            format!("{DS1}\n[control]\ngoal_tolerance = 5\n"),
+            RUN,
+            &[
+                "w.toml:151",
+                "`control.goal_tolerance`",
+                "is 5,",
+                "a tenth of the world's smaller side (0.7 m)",
+            ],
+        ),
+        world(
+            "a proportional gain past the cap",
+            format!("{DS1}\n[control]\nkp_omega = 2000\n"),
+            RUN,
+            &["w.toml:151", "`control.kp_omega`", "2000", "at most 1000"],
+        ),
+        world(
+            "integral limits past the cap",
+            format!("{DS1}\n[control]\nintegral_limit_v = 5000\n"),
+            GRID,
+            &[
+                "w.toml:151",
+                "`control.integral_limit_v`",
+                "5000",
+                "at most 1000",
+            ],
+        ),
+    ]
+}
+
+#[expect(clippy::too_many_lines, reason = "a table: one row a line")]
+fn table() -> Vec<Bad> {
     let edit = |from: &str, to: &str| ds1_with(from, to);
     vec![
         // Syntax and structure.
@@ -260,9 +343,21 @@ pub fn rows() -> Vec<Bad> {
         ),
         world(
             "a grid too fine for max_cells",
-            edit("resolution = 0.1 ", "resolution = 1e-7 "),
+            edit("resolution = 0.1 ", "resolution = 0.001 "),
             GRID,
             &["cells", "max_cells"],
+        ),
+        world(
+            "a grid past the memory cap, refused at load",
+            edit("resolution = 0.1 ", "resolution = 1e-7 "),
+            GRID,
+            &[
+                "w.toml:35",
+                "`grids[1].resolution`",
+                "1e-7",
+                "the memory cap",
+                "70000000 x 120000000",
+            ],
         ),
         world(
             "a grid coarser than the world",
@@ -428,7 +523,7 @@ pub fn rows() -> Vec<Bad> {
             "a control period of 1e-7",
             format!("{DS1}\n[control]\nperiod = 1e-7\n"),
             RUN,
-            &["control period", "1e-7", "0.001 to 1 s"],
+            &["w.toml:151", "`control.period`", "1e-7", "0.001 to 1 s"],
         ),
         world(
             "an unknown controller",
