@@ -9,7 +9,7 @@ use std::path::Path;
 
 use super::MapRow;
 use super::table::{Record, Table, parse_plain, shown};
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, derived};
 use crate::grid::{HARD_MAX_CELLS, snap};
 use crate::world::{LIMIT_CAPS, NAME_RULE, WORLD_NAME_RULE, is_valid_name, is_valid_world_name};
 
@@ -185,7 +185,10 @@ impl Map {
         r.number_where(
             column,
             |v| (0.0..=most).contains(&v),
-            &format!("a distance >= 0 m and at most {most:?} m (across the area near the map)"),
+            &format!(
+                "a distance >= 0 m and at most {} m (across the area near the map)",
+                derived(most)
+            ),
         )
     }
 }
@@ -227,12 +230,12 @@ fn within(r: &Record<'_>, x: &str, y: &str, area: [f64; 4], what: &str) -> Resul
         r.number_where(
             x,
             inside(x0, x1),
-            &format!("an x {what}, {x0:?} to {x1:?} m"),
+            &format!("an x {what}, {} to {} m", derived(x0), derived(x1)),
         )?,
         r.number_where(
             y,
             inside(y0, y1),
-            &format!("a y {what}, {y0:?} to {y1:?} m"),
+            &format!("a y {what}, {} to {} m", derived(y0), derived(y1)),
         )?,
     ))
 }

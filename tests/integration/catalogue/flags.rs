@@ -129,6 +129,22 @@ pub fn rows() -> Vec<Bad> {
             &["time limit", "physics steps"],
         ),
         Bad::new(
+            "a physics step whose budget is a float-noisy product",
+            &[
+                "run",
+                "--case",
+                "fine-A",
+                "--time-limit",
+                "200",
+                "--physics-dt",
+                "0.00001",
+            ],
+            &[
+                "200 s and 0.00001 s",
+                "a time limit of at most 100 s at this dt",
+            ],
+        ),
+        Bad::new(
             "max steps past the walk cap",
             &[
                 "plan",

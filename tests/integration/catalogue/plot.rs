@@ -380,7 +380,7 @@ fn path_rows() -> Vec<Bad> {
             path,
             "2.25,-3.35",
             "2.25,40",
-            &["p/path.csv:4", "`y`", "40", "-6.0 to 6.0"],
+            &["p/path.csv:4", "`y`", "40", "-6 to 6 m"],
         ),
         plan(
             "a path row cut short",
