@@ -267,11 +267,111 @@ pub fn shard_len(total: u64, (i, n): (u64, u64)) -> u64 {
 }
 
 /// A sweep folder being written: its `runs.csv` open for appending.
+///
+/// A sweep that starts a folder (a new one, or with `--force` over another
+/// sweep's) is all or nothing: the other sweep's files are moved aside,
+/// and unless [`SweepFolder::finish`] succeeds, dropping the folder (an
+/// error on the way) removes the new files, puts the old ones back and
+/// removes the folders it made. A killed sweep keeps its rows (`--resume`
+/// finishes it; the files it replaced stay beside them as `NAME.replaced`
+/// until then).
 pub struct SweepFolder {
     dir: PathBuf,
     writer: csv::Writer<std::fs::File>,
     /// Rows in `runs.csv`.
     pub done: u64,
+    /// What dropping the folder undoes (`None` once finished, or for a
+    /// resumed folder, whose rows are the same sweep's).
+    undo: Option<Undo>,
+}
+
+/// The files of a sweep folder.
+const FOLDER_FILES: [&str; 4] = ["runs.csv", "aggregate.csv", "sweep.html", "sweep.toml"];
+
+/// What a sweep that started a folder undoes when it fails.
+#[derive(Default)]
+struct Undo {
+    /// The folders it made, deepest first.
+    made: Vec<PathBuf>,
+    /// The other sweep's files it moved aside: (file, where it is now).
+    aside: Vec<(PathBuf, PathBuf)>,
+}
+
+impl Undo {
+    /// Moves the files of a sweep in `dir` aside and makes `dir` (and the
+    /// folders above it that are missing). On an error, what was done is
+    /// undone.
+    fn start(dir: &Path) -> Result<Undo> {
+        let io = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| Error::Io { path, source }
+        };
+        // No target may be a folder: refused before anything changes.
+        for f in FOLDER_FILES {
+            let path = dir.join(f);
+            if path.is_dir() {
+                return Err(Error::Io {
+                    path,
+                    source: std::io::Error::other("is a folder, expected a file to write"),
+                });
+            }
+        }
+        let mut undo = Undo {
+            made: dir
+                .ancestors()
+                .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
+                .map(Path::to_path_buf)
+                .collect(),
+            aside: Vec::new(),
+        };
+        let moved = (|| {
+            for f in FOLDER_FILES {
+                let path = dir.join(f);
+                if path.exists() {
+                    let old = super::side_path(&path, "replaced");
+                    std::fs::rename(&path, &old).map_err(io(&path))?;
+                    undo.aside.push((path, old));
+                }
+            }
+            std::fs::create_dir_all(dir).map_err(io(dir))
+        })();
+        match moved {
+            Ok(()) => Ok(undo),
+            Err(e) => {
+                undo.rollback(dir);
+                Err(e)
+            }
+        }
+    }
+
+    /// Removes the new files, puts the old ones back, removes the folders
+    /// made.
+    fn rollback(&self, dir: &Path) {
+        for f in FOLDER_FILES {
+            let _ = std::fs::remove_file(dir.join(f));
+        }
+        for (path, old) in &self.aside {
+            let _ = std::fs::rename(old, path);
+        }
+        for d in &self.made {
+            let _ = std::fs::remove_dir(d);
+        }
+    }
+
+    /// Deletes the files moved aside: the new sweep replaced them.
+    fn commit(&self) {
+        for (_, old) in &self.aside {
+            let _ = std::fs::remove_file(old);
+        }
+    }
+}
+
+impl Drop for SweepFolder {
+    fn drop(&mut self) {
+        if let Some(undo) = self.undo.take() {
+            undo.rollback(&self.dir);
+        }
+    }
 }
 
 /// How many rows a sweep folder's `runs.csv` of shard `(i, n)` holds and
@@ -366,6 +466,11 @@ impl SweepFolder {
                 }
                 let _ = std::fs::remove_file(dir.join("aggregate.csv"));
                 let _ = std::fs::remove_file(dir.join("sweep.html"));
+                // A killed --force sweep's replaced files: resuming it
+                // keeps the new sweep.
+                for f in FOLDER_FILES {
+                    let _ = std::fs::remove_file(super::side_path(&dir.join(f), "replaced"));
+                }
                 let writer = csv::WriterBuilder::new()
                     .has_headers(false)
                     .from_writer(file);
@@ -373,6 +478,7 @@ impl SweepFolder {
                     dir: dir.to_path_buf(),
                     writer,
                     done,
+                    undo: None,
                 });
             }
             Some(_) if !force => {
@@ -401,20 +507,27 @@ impl SweepFolder {
             }
             _ => {}
         }
-        for f in ["runs.csv", "aggregate.csv", "sweep.html", "sweep.toml"] {
-            let _ = std::fs::remove_file(dir.join(f));
+        let text = manifest.text()?;
+        let undo = Undo::start(dir)?;
+        let started = write_atomic(&dir.join("sweep.toml"), text.as_bytes()).and_then(|()| {
+            let mut file = std::fs::File::create(&runs).map_err(io(&runs))?;
+            file.write_all(&runs_header()).map_err(io(&runs))?;
+            Ok(file)
+        });
+        match started {
+            Ok(file) => Ok(SweepFolder {
+                dir: dir.to_path_buf(),
+                writer: csv::WriterBuilder::new()
+                    .has_headers(false)
+                    .from_writer(file),
+                done: 0,
+                undo: Some(undo),
+            }),
+            Err(e) => {
+                undo.rollback(dir);
+                Err(e)
+            }
         }
-        std::fs::create_dir_all(dir).map_err(io(dir))?;
-        write_atomic(&dir.join("sweep.toml"), manifest.text()?.as_bytes())?;
-        let mut file = std::fs::File::create(&runs).map_err(io(&runs))?;
-        file.write_all(&runs_header()).map_err(io(&runs))?;
-        Ok(SweepFolder {
-            dir: dir.to_path_buf(),
-            writer: csv::WriterBuilder::new()
-                .has_headers(false)
-                .from_writer(file),
-            done: 0,
-        })
     }
 
     /// Appends one row and flushes it to the file.
@@ -434,18 +547,23 @@ impl SweepFolder {
         Ok(())
     }
 
-    /// Writes `aggregate.csv` from `runs.csv` and returns the printed table.
+    /// Writes `aggregate.csv` from `runs.csv` and returns the printed table;
+    /// a sweep that started its folder is then kept (see [`SweepFolder`]).
     ///
     /// # Errors
-    /// I/O and CSV errors.
+    /// I/O and CSV errors (the folder is then put back as it was).
     pub fn finish(mut self, spec: &SweepSpec) -> Result<String> {
         let path = self.dir.join("runs.csv");
         self.writer.flush().map_err(|source| Error::Io {
             path: path.clone(),
             source,
         })?;
-        drop(self.writer);
-        write_aggregate(&self.dir, spec)
+        let table = write_aggregate(&self.dir, spec)?;
+        // Done: the files replaced go, and dropping undoes nothing.
+        if let Some(undo) = self.undo.take() {
+            undo.commit();
+        }
+        Ok(table)
     }
 }
 

@@ -17,5 +17,5 @@ mod physics;
 mod replanning;
 mod standalone;
 mod support;
-mod sweep;
+pub mod sweep;
 mod worlds;

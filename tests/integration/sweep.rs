@@ -414,3 +414,75 @@ fn a_sweep_of_a_world_file_resumes_on_that_world() {
     ok(&["sweep", "--resume", "w"], &dir);
     assert_eq!(before, files(&dir.join("w")));
 }
+
+/// A sweep whose runs of fine-A pass and whose later run of fine-B is
+/// refused (its start is inflated under octile), after rows were written.
+pub const LATE_FAILING_SWEEP: [&str; 10] = [
+    "sweep",
+    "--cases",
+    "all",
+    "--cost-model",
+    "octile",
+    "--inflations",
+    "0,0.6",
+    "--no-timing",
+    "--jobs",
+    "1",
+];
+
+/// Every entry of `dir` with its bytes (a folder as none), by name.
+fn everything(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
+    let mut out: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let p = e.unwrap().path();
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            (name, std::fs::read(&p).ok())
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn a_sweep_or_merge_that_fails_late_leaves_the_folder_as_it_was() {
+    let dir = scratch("sweep-late");
+    let one = [
+        "--cases",
+        "fine-A",
+        "--seeds",
+        "1..2",
+        "--no-timing",
+        "--jobs",
+        "1",
+    ];
+    let mut args = vec!["sweep", "--out", "s"];
+    args.extend(one);
+    ok(&args, &dir);
+    let before = everything(&dir.join("s"));
+    // Runs of fine-A pass, a later run of fine-B is refused (its start is
+    // inflated under octile): after it wrote rows.
+    for out in [&["--out", "s", "--force"][..], &["--out", "new"][..]] {
+        let mut args = LATE_FAILING_SWEEP.to_vec();
+        args.extend(out);
+        let o = gridnav(&args, &dir);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(err.contains("fine-B"), "{err}");
+    }
+    assert_eq!(everything(&dir.join("s")), before);
+    assert!(!dir.join("new").exists());
+    // merge --force into a sweep folder it cannot finish: refused before
+    // anything changed.
+    let mut p1 = vec!["sweep", "--out", "p1", "--shard", "1/1"];
+    p1.extend(one);
+    ok(&p1, &dir);
+    std::fs::create_dir(dir.join("s/sweep.html.d")).unwrap();
+    std::fs::rename(dir.join("s/sweep.html"), dir.join("s/sweep.html.f")).unwrap();
+    std::fs::rename(dir.join("s/sweep.html.d"), dir.join("s/sweep.html")).unwrap();
+    let listing = everything(&dir.join("s"));
+    let o = gridnav(&["merge", "s", "p1", "--force"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is a folder"));
+    assert_eq!(everything(&dir.join("s")), listing);
+}

@@ -129,6 +129,11 @@ pub fn rows() -> Vec<Bad> {
             &["time limit", "physics steps"],
         ),
         Bad::new(
+            "a sweep whose later run is refused (an inflated start under octile): no sweep/ left",
+            &crate::sweep::LATE_FAILING_SWEEP,
+            &["case fine-B", "start is (4.95, -0.05)", "inflated"],
+        ),
+        Bad::new(
             "a physics step whose budget is a float-noisy product",
             &[
                 "run",
