@@ -129,6 +129,27 @@ pub fn rows() -> Vec<Bad> {
             &["time limit", "physics steps"],
         ),
         Bad::new(
+            "a sweep whose later run is refused (an inflated start under octile): no sweep/ left",
+            &crate::sweep::LATE_FAILING_SWEEP,
+            &["case fine-B", "start is (4.95, -0.05)", "inflated"],
+        ),
+        Bad::new(
+            "a physics step whose budget is a float-noisy product",
+            &[
+                "run",
+                "--case",
+                "fine-A",
+                "--time-limit",
+                "200",
+                "--physics-dt",
+                "0.00001",
+            ],
+            &[
+                "200 s and 0.00001 s",
+                "a time limit of at most 100 s at this dt",
+            ],
+        ),
+        Bad::new(
             "max steps past the walk cap",
             &[
                 "plan",
