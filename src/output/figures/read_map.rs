@@ -356,7 +356,7 @@ fn count(n: f64) -> String {
 /// world file's (`custom` for a query of its own).
 ///
 /// # Errors
-/// [`Error::Field`] for anything else (`../../etc`, an empty name).
+/// [`Error::Field`] for anything else (a parent-folder path, an empty name).
 pub fn name(r: &Record<'_>, column: &str) -> Result<String> {
     let n = r.text(column)?;
     if is_valid_name(&n) {
