@@ -18,6 +18,7 @@ pub mod columns;
 pub mod figures;
 pub mod files;
 mod plot;
+pub mod png;
 pub mod report;
 mod rows;
 mod run_rows;

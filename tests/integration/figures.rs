@@ -11,7 +11,8 @@ use std::process::Command;
 
 use crate::support::scratch;
 
-fn gridnav(args: &[&str], dir: &Path) {
+/// Runs gridnav in `dir` and asserts it succeeded.
+pub(crate) fn gridnav(args: &[&str], dir: &Path) {
     let o = Command::new(env!("CARGO_BIN_EXE_gridnav"))
         .args(args)
         .current_dir(dir)

@@ -14,6 +14,7 @@ mod heuristics;
 mod layers;
 mod movingai;
 mod physics;
+mod png;
 mod replanning;
 mod standalone;
 mod support;

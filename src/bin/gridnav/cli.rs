@@ -49,6 +49,13 @@ pub struct MainArgs {
     /// from run to run.
     #[arg(long, global = true)]
     pub no_timing: bool,
+
+    /// Also write a PNG beside each of the main job's SVG figures
+    /// (`plan.svg` -> `plan.png`), rendered at twice the SVG's size with
+    /// the embedded DejaVu Sans. A subcommand takes its own `--png` after
+    /// its name.
+    #[arg(long)]
+    pub png: bool,
 }
 
 /// The subcommands.
@@ -294,6 +301,12 @@ pub struct PlotArgs {
     /// folders are skipped, not followed. Every row read is checked first:
     /// a bad one exits 2 naming the file, line, column and value.
     pub dir: PathBuf,
+
+    /// Also write a PNG beside each SVG redrawn (`plan.svg` ->
+    /// `plan.png`), rendered at twice the SVG's size with the embedded
+    /// DejaVu Sans.
+    #[arg(long)]
+    pub png: bool,
 }
 
 /// Which grid to plan on.
@@ -391,6 +404,11 @@ pub struct PlanArgs {
     /// plot` can redraw it); needs --out.
     #[arg(long)]
     pub svg: bool,
+
+    /// Also write a PNG beside each SVG (plan.png), rendered at twice
+    /// the SVG's size with the embedded DejaVu Sans; implies --svg.
+    #[arg(long)]
+    pub png: bool,
 
     /// Folder for summary.csv, path.csv and expanded.csv.
     #[arg(long, value_name = "DIR")]
@@ -521,6 +539,11 @@ pub struct RunArgs {
     #[arg(long)]
     pub svg: bool,
 
+    /// Also write a PNG beside each SVG (run.png, run-series.png), rendered at twice
+    /// the SVG's size with the embedded DejaVu Sans; implies --svg.
+    #[arg(long)]
+    pub png: bool,
+
     /// Folder for trajectory.csv and summary.csv (and the plan's path.csv).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -549,6 +572,11 @@ pub struct HeuristicsArgs {
     /// Also write heuristics.svg; needs --out.
     #[arg(long)]
     pub svg: bool,
+
+    /// Also write a PNG beside each SVG (heuristics.png), rendered at twice
+    /// the SVG's size with the embedded DejaVu Sans; implies --svg.
+    #[arg(long)]
+    pub png: bool,
 
     /// Folder for heuristics.csv.
     #[arg(long, value_name = "DIR")]

@@ -40,6 +40,18 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
             out.display()
         );
     }
+    if let (true, Some(c)) = (cli.main.png, &cli.command) {
+        match c {
+            Command::Plan(_) | Command::Run(_) | Command::Heuristics(_) | Command::Plot(_) => {
+                bail!(
+                    "--png comes before the subcommand, where it asks for the main job's PNG figures: put it after the subcommand's name"
+                )
+            }
+            _ => bail!(
+                "--png renders SVG figures, which only plan, run, heuristics, plot and the main job write (scen, grid, sweep, merge and tune write none; a sweep's figures are inline in sweep.html): drop it"
+            ),
+        }
+    }
     if let (Some(w), Some(Command::Scen(_) | Command::Plot(_))) = (&cli.main.world, &cli.command) {
         bail!(
             "--world {} is not read by this subcommand (scen reads MovingAI files, plot the CSV files of a folder): drop it",
@@ -51,6 +63,7 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
             &world()?,
             cli.main.out.as_deref().unwrap_or(Path::new("out")),
             timing,
+            cli.main.png,
             text_ref,
         ),
         Some(Command::Plan(a)) => plan(&world()?, a, timing, text_ref),
@@ -64,6 +77,26 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
         Some(Command::Tune(a)) => tune(&world()?, a, text_ref),
     }?;
     Ok((code, text))
+}
+
+/// The figures asked for: `--png` implies `--svg`; either needs `--out`.
+fn figures_wanted(out: Option<&Path>, svg: bool, png: bool) -> Result<bool> {
+    if out.is_none() && (svg || png) {
+        bail!(
+            "--{} writes the figures beside the CSV files: give --out DIR too",
+            if png { "png" } else { "svg" }
+        );
+    }
+    Ok(svg || png)
+}
+
+/// Writes `out`, with a PNG beside each SVG when `png`.
+fn write_outputs(mut out: Outputs, png: bool) -> Result<Outputs> {
+    if png {
+        out.add_pngs()?;
+    }
+    out.write()?;
+    Ok(out)
 }
 
 fn load_world(path: Option<&Path>) -> Result<World> {
@@ -176,6 +209,7 @@ fn plan(world: &World, a: &PlanArgs, timing: bool, text: &mut String) -> Result<
         );
     }
     q.record_expanded = a.out.is_some() || a.ascii;
+    let svg = figures_wanted(a.out.as_deref(), a.svg, a.png)?;
     warn_if_inadmissible(q.heuristic, q.model);
     let report = study::plan_query(world, &q)?;
     text.push_str(&output::text::describe_plan(world, &report, timing));
@@ -183,10 +217,9 @@ fn plan(world: &World, a: &PlanArgs, timing: bool, text: &mut String) -> Result<
         text.push_str(&output::text::plan_ascii(&report));
     }
     if let Some(dir) = &a.out {
-        output::files::plan_outputs(world, &report, dir, a.svg, timing)?.write()?;
+        let out = output::files::plan_outputs(world, &report, dir, svg, timing)?;
+        write_outputs(out, a.png)?;
         say!(text, "wrote {}", dir.display());
-    } else if a.svg {
-        bail!("--svg writes the figures beside the CSV files: give --out DIR too");
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -276,14 +309,14 @@ fn run_case(world: &World, a: &RunArgs, timing: bool, text: &mut String) -> Resu
     let mut q = run_query_from(world, a)?;
     // The plan's expanded.csv is written with the run's files.
     q.plan.record_expanded = a.out.is_some();
+    let svg = figures_wanted(a.out.as_deref(), a.svg, a.png)?;
     warn_if_inadmissible(q.plan.heuristic, q.plan.model);
     let report = study::run_query(world, &q)?;
     text.push_str(&output::text::describe_run(world, &report, timing));
     if let Some(dir) = &a.out {
-        output::files::run_outputs(world, &report, dir, a.svg, timing)?.write()?;
+        let out = output::files::run_outputs(world, &report, dir, svg, timing)?;
+        write_outputs(out, a.png)?;
         say!(text, "wrote {}", dir.display());
-    } else if a.svg {
-        bail!("--svg writes the figures beside the CSV files: give --out DIR too");
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -311,24 +344,25 @@ fn heuristics(
     } else {
         a.heuristics.clone()
     };
+    let svg = figures_wanted(a.out.as_deref(), a.svg, a.png)?;
     let rows = study::compare_heuristics(world, &queries, &hs)?;
     text.push_str(&output::text::heuristic_table(&rows, timing));
     if let Some(dir) = &a.out {
-        output::files::heuristics_outputs(world, &rows, dir, a.svg, timing)?.write()?;
+        let out = output::files::heuristics_outputs(world, &rows, dir, svg, timing)?;
+        write_outputs(out, a.png)?;
         say!(text, "wrote {}", dir.join("heuristics.csv").display());
-    } else if a.svg {
-        bail!("--svg writes the figures beside the CSV files: give --out DIR too");
     }
     Ok(ExitCode::SUCCESS)
 }
 
 fn plot(a: &PlotArgs, text: &mut String) -> Result<ExitCode> {
     let out = output::files::redraw_folder(&a.dir)?;
-    out.write()?;
+    let figures = out.paths().count();
+    write_outputs(out, a.png)?;
     say!(
         text,
-        "redrew {} figures under {}",
-        out.paths().count(),
+        "redrew {figures} figures{} under {}",
+        if a.png { " and their PNG copies" } else { "" },
         a.dir.display()
     );
     Ok(ExitCode::SUCCESS)
@@ -363,11 +397,17 @@ fn grid(world: &World, a: &GridArgs, text: &mut String) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn main_job(world: &World, dir: &Path, timing: bool, text: &mut String) -> Result<ExitCode> {
+fn main_job(
+    world: &World,
+    dir: &Path,
+    timing: bool,
+    png: bool,
+    text: &mut String,
+) -> Result<ExitCode> {
     let job = study::main_job(world)?;
     let (main_text, out) = output::files::main_job_outputs(world, &job, dir, timing)?;
     text.push_str(&main_text);
-    out.write()?;
+    let out = write_outputs(out, png)?;
     text.push('\n');
     say!(
         text,

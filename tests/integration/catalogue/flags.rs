@@ -356,6 +356,35 @@ pub fn rows() -> Vec<Bad> {
             &["--svg", "--out"],
         ),
         Bad::new(
+            "--png without --out",
+            &["heuristics", "--png"],
+            &["--png", "--out"],
+        ),
+        Bad::new(
+            "--png before a subcommand that draws figures",
+            &["--png", "run", "--case", "fine-A"],
+            &[
+                "--png",
+                "before the subcommand",
+                "after the subcommand's name",
+            ],
+        ),
+        Bad::new(
+            "--png before a subcommand without figures",
+            &["--png", "scen", "a.map", "a.map.scen"],
+            &["--png", "scen", "write none", "drop it"],
+        ),
+        Bad::new(
+            "--png on a sweep, whose figures are inline in sweep.html",
+            &["sweep", "--cases", "fine-A", "--png"],
+            &["--png"],
+        ),
+        Bad::new(
+            "--png on grid, which draws no figure",
+            &["grid", "--grid", "fine", "--png"],
+            &["--png"],
+        ),
+        Bad::new(
             "a seed that is not a number",
             &["run", "--case", "fine-A", "--seed", "x"],
             &["--seed", "x"],
