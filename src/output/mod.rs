@@ -19,6 +19,7 @@ pub mod columns;
 pub mod figures;
 pub mod files;
 mod plot;
+pub mod png;
 pub mod report;
 pub mod report_page;
 mod rows;
