@@ -354,6 +354,7 @@ fn checked_run(world: &World, query: &RunQuery) -> Result<f64> {
             ),
         ));
     }
+    check_obstacle_rows(world, time_limit)?;
     if query.model != Bodies::Kinematic {
         query.physics.validate(period)?;
         let dt = query.physics.dt;
@@ -374,6 +375,32 @@ fn checked_run(world: &World, query: &RunQuery) -> Result<f64> {
         }
     }
     Ok(time_limit)
+}
+
+/// The most rows the changing obstacles of a run make in `obstacles.csv`
+/// (one per obstacle every second; each is also a box of `run.svg`, about
+/// 30 bytes of CSV and 90 of SVG): 200 000, about 6 MB and 19 MB.
+pub const MAX_OBSTACLE_ROWS: f64 = 2e5;
+
+/// Refuses a time limit at which the obstacles the world's events change
+/// would make more than [`MAX_OBSTACLE_ROWS`] rows (and boxes of
+/// `run.svg`).
+fn check_obstacle_rows(world: &World, time_limit: f64) -> Result<()> {
+    let mut changing: Vec<usize> = world.events.iter().map(|e| e.obstacle).collect();
+    changing.sort_unstable();
+    changing.dedup();
+    let n = changing.len() as f64;
+    if n * (time_limit.floor() + 1.0) <= MAX_OBSTACLE_ROWS {
+        return Ok(());
+    }
+    Err(Error::argument(
+        "time limit",
+        crate::error::shown(time_limit),
+        format!(
+            "at most {} s with the {n} obstacles the world's events change: each is a row of obstacles.csv every second, at most {MAX_OBSTACLE_ROWS} rows",
+            (MAX_OBSTACLE_ROWS / n).floor() - 1.0
+        ),
+    ))
 }
 
 /// What every closed loop of one run shares.

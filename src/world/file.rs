@@ -387,6 +387,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
             grid: grid_name.clone(),
         });
     }
+    check_event_counts(&ctx, &raw.events)?;
     let events = raw
         .events
         .iter()
@@ -915,6 +916,56 @@ fn obstacle(
         shape,
         present: o.present.unwrap_or(true),
     })
+}
+
+/// The most events a world has: each changing obstacle is a row of
+/// `obstacles.csv` and a box of `run.svg` every second of a run.
+pub const MAX_EVENTS: usize = 100;
+
+/// The most waypoints of one move.
+pub const MAX_MOVE_WAYPOINTS: usize = 100;
+
+/// The most waypoints of all moves of a world.
+pub const MAX_WAYPOINTS: usize = 1000;
+
+/// Refuses more than [`MAX_EVENTS`] events, a move of more than
+/// [`MAX_MOVE_WAYPOINTS`] waypoints, or more than [`MAX_WAYPOINTS`] in all,
+/// at the line of the first past the bound.
+fn check_event_counts(ctx: &Ctx, events: &[RawEvent]) -> Result<()> {
+    if let Some(e) = events.get(MAX_EVENTS) {
+        return Err(ctx.err(
+            &e.action,
+            &format!("events[{MAX_EVENTS}]"),
+            format!("event {} of {}", MAX_EVENTS + 1, events.len()),
+            &format!(
+                "at most {MAX_EVENTS} events (each changing obstacle is drawn every second of a run: more make outputs of unbounded size)"
+            ),
+        ));
+    }
+    let mut total = 0;
+    for (i, e) in events.iter().enumerate() {
+        let Some(w) = &e.waypoints else { continue };
+        let n = w.get_ref().len();
+        total += n;
+        let field = format!("events[{i}].waypoints");
+        if n > MAX_MOVE_WAYPOINTS {
+            return Err(ctx.err(
+                w,
+                &field,
+                format!("{n} points"),
+                &format!("at most {MAX_MOVE_WAYPOINTS} waypoints in one move"),
+            ));
+        }
+        if total > MAX_WAYPOINTS {
+            return Err(ctx.err(
+                w,
+                &field,
+                format!("{n} points, {total} in all so far"),
+                &format!("at most {MAX_WAYPOINTS} waypoints in all the moves of a world"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn event(

@@ -16,7 +16,10 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 
-pub use self::file::{MAX_NAME, NAME_RULE, WORLD_NAME_RULE, is_valid_name, is_valid_world_name};
+pub use self::file::{
+    MAX_EVENTS, MAX_MOVE_WAYPOINTS, MAX_NAME, MAX_WAYPOINTS, NAME_RULE, WORLD_NAME_RULE,
+    is_valid_name, is_valid_world_name,
+};
 pub use self::params::{
     BYTES_PER_CELL, ControlParams, ControllerKind, DEFAULT_MAX_CELLS, GridParams, HARD_MAX_CELLS,
     InflationShape, MAX_GAIN, MAX_PERIOD, MEMORY_CAP, MIN_PERIOD, NOISE_PERIOD, Noise,

@@ -20,7 +20,78 @@ const RUN: &[&str] = &["run", "--case", "fine-A"];
 pub fn rows() -> Vec<Bad> {
     let mut rows = table();
     rows.extend(meaningless_rows());
+    rows.extend(event_rows());
     rows
+}
+
+/// ds1 with `n` circles in its top-left corner, each moved by an event
+/// through `per` waypoints.
+fn moving(n: usize, per: usize) -> String {
+    use std::fmt::Write as _;
+    let mut text = DS1.to_string();
+    for k in 0..n {
+        let _ = write!(
+            text,
+            "\n[[obstacles]]\nkind = \"circle\"\nid = \"m{k}\"\ncenter = [-1.5, 5.5]\nradius = 0.05\n"
+        );
+    }
+    let points = vec!["[-1.5, 5.5]"; per].join(", ");
+    for k in 0..n {
+        let _ = write!(
+            text,
+            "\n[[events]]\nobstacle = \"m{k}\"\naction = \"move\"\nat = 0.5\nwaypoints = [{points}]\nspeed = 0.1\n"
+        );
+    }
+    text
+}
+
+/// Events past what a world may have, and a time limit past the rows its
+/// changing obstacles may make.
+fn event_rows() -> Vec<Bad> {
+    vec![
+        world(
+            "101 events",
+            moving(101, 1),
+            GRID,
+            &[
+                "w.toml:",
+                "`events[100]`",
+                "event 101 of 101",
+                "at most 100 events",
+            ],
+        ),
+        world(
+            "a move through 101 waypoints",
+            moving(1, 101),
+            GRID,
+            &[
+                "w.toml:",
+                "`events[0].waypoints`",
+                "101 points",
+                "at most 100 waypoints in one move",
+            ],
+        ),
+        world(
+            "1020 waypoints in all",
+            moving(17, 60),
+            GRID,
+            &[
+                "`events[16].waypoints`",
+                "1020 in all",
+                "at most 1000 waypoints in all",
+            ],
+        ),
+        world(
+            "a time limit at which 100 moving obstacles make too many rows",
+            moving(100, 2),
+            &["run", "--case", "fine-A", "--time-limit", "2000"],
+            &[
+                "time limit is 2000",
+                "at most 1999 s with the 100 obstacles",
+                "200000 rows",
+            ],
+        ),
+    ]
 }
 
 /// Fields that would mean nothing, or a value no case would notice.
