@@ -61,8 +61,8 @@ use crate::error::{Error, Result};
 use crate::geometry::{Pose, Twist};
 use crate::grid::{Cell, GridParams, OccupancyGrid};
 use crate::world::{
-    DriveTrain, GRAVITY, PhysicsNoise, PhysicsParams, Point2, RobotLimits, Scene, Shape,
-    TruthGeometry, World,
+    DriveTrain, GRAVITY, NOISE_PERIOD, PhysicsNoise, PhysicsParams, Point2, RobotLimits, Scene,
+    Shape, TruthGeometry, World,
 };
 
 /// Above this many merged rectangles, a static world uses a voxels collider.
@@ -168,9 +168,13 @@ pub struct Physics {
     drawn: BodyDraw,
     noise: PhysicsNoise,
     rng: StdRng,
-    /// This period's wheel-speed offsets and slips (left, right).
+    /// The wheel-speed offsets and slips (left, right) in force: each
+    /// draw held for [`NOISE_PERIOD`] of simulated time.
     wheel_noise: [f64; 2],
     slip: [f64; 2],
+    /// Draws of the wheel noise made: the next is due at
+    /// `draws * NOISE_PERIOD` s.
+    draws: u64,
     last_command: Twist,
     /// The velocity change contacts gave the body in the last step, m/s
     /// (world frame): traction holds against it in the next step.
@@ -324,6 +328,7 @@ impl Physics {
             rng,
             wheel_noise: [0.0; 2],
             slip: [0.0; 2],
+            draws: 0,
             last_command: Twist::default(),
             contact_dv: [0.0; 2],
             h: dt,
@@ -660,8 +665,27 @@ impl Physics {
         }
     }
 
-    /// Draws this control period's wheel-speed noise and slip.
-    fn draw_period_noise(&mut self) {
+    /// Draws the wheel-speed noise and slip when the last draw has been
+    /// held for [`NOISE_PERIOD`] (checked before each physics step, so
+    /// that the noise a drive feels does not depend on its control period:
+    /// at a 0.1 s period this is one draw at the start of each period, at
+    /// 0.01 s one every ten periods, at 0.3 s three a period).
+    fn draw_due_noise(&mut self) {
+        #[expect(clippy::cast_precision_loss, reason = "draws stay below 2^52")]
+        let due = self.draws as f64 * NOISE_PERIOD;
+        // Half a step of slack: the clock sums steps in floating point.
+        if self.t + 0.5 * self.h < due {
+            return;
+        }
+        // The next is due at the next multiple of NOISE_PERIOD after now
+        // (a step longer than it draws once a step).
+        #[expect(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            reason = "a time >= 0 over 0.1 s, below 2^52"
+        )]
+        let now = ((self.t + 0.5 * self.h) / NOISE_PERIOD).floor() as u64;
+        self.draws = now + 1;
         let n = self.noise;
         for k in 0..2 {
             self.wheel_noise[k] = n.wheel_speed * clipped_normal(&mut self.rng);
@@ -708,10 +732,10 @@ impl Body for Physics {
         if let Some(scene) = scene {
             self.sync(scene);
         }
-        self.draw_period_noise();
         let n = (dt / self.h).round().max(1.0) as u32;
         let from = self.last_command;
         for k in 1..=n {
+            self.draw_due_noise();
             let f = f64::from(k) / f64::from(n);
             let c = Twist::new(
                 from.v + (command.v - from.v) * f,

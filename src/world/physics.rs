@@ -187,10 +187,12 @@ impl fmt::Display for TruthGeometry {
 /// the run's seed. Per-run draws are clipped at ±3 σ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PhysicsNoise {
-    /// Noise on each wheel's speed setpoint, m/s, drawn per control period.
+    /// Noise on each wheel's speed setpoint, m/s, each draw held for
+    /// [`super::NOISE_PERIOD`] (0.1 s) of simulated time whatever the
+    /// control period, so a short period does not average it away.
     pub wheel_speed: f64,
     /// Longitudinal slip of each wheel (fraction of its rolling speed lost,
-    /// `|N(0, σ)|`), drawn per control period.
+    /// `|N(0, σ)|`), drawn with the wheel-speed noise.
     pub slip: f64,
     /// Error of each wheel's radius against the nominal one (fraction),
     /// drawn per run: unequal wheels drive a curve.

@@ -631,3 +631,36 @@ fn the_kinematic_model_alone_cannot_tell_success() {
         None
     );
 }
+
+#[test]
+fn wheel_speed_noise_does_not_average_away_at_short_periods() {
+    // The physics body's drift from the textbook model under wheel-speed
+    // noise alone, over seeds: about the same at 0.02 s as at 0.1 s (each
+    // draw is held for 0.1 s; drawn once a period it fell by about
+    // sqrt(5): 1.05 m against 1.76 m).
+    let world = World::ds1();
+    let drift = |period: f64| {
+        let mut sum = 0.0;
+        for seed in 1..=6 {
+            let mut q = RunQuery::for_case(&world, "fine-A", None).unwrap();
+            q.noise = Noise::NONE;
+            q.physics.noise = PhysicsNoise {
+                wheel_speed: 0.05,
+                ..PhysicsNoise::NONE
+            };
+            q.control.period = period;
+            q.seed = seed;
+            sum += run_query(&world, &q)
+                .unwrap()
+                .mismatch
+                .unwrap()
+                .max_distance;
+        }
+        sum / 6.0
+    };
+    let (long, short) = (drift(0.1), drift(0.02));
+    assert!(
+        (0.75..1.35).contains(&(short / long)),
+        "drift {short} m at 0.02 s, {long} m at 0.1 s"
+    );
+}
