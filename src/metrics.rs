@@ -171,7 +171,9 @@ impl<'a> PathIndex<'a> {
     }
 
     /// The nearest point of the path to `q`: its distance and arc length.
-    fn nearest(&self, q: Point2) -> (f64, f64) {
+    /// `order` is scratch space (the blocks by distance), kept by the
+    /// caller so that a query allocates nothing once it has grown.
+    fn nearest(&self, q: Point2, order: &mut Vec<(f64, usize)>) -> (f64, f64) {
         match self.points {
             [] => return (f64::NAN, f64::NAN),
             [p] => return (p.distance(q), 0.0),
@@ -182,16 +184,19 @@ impl<'a> PathIndex<'a> {
             let dy = (lo.y - q.y).max(q.y - hi.y).max(0.0);
             dx.hypot(dy)
         };
-        let mut order: Vec<(f64, usize)> = self
-            .boxes
-            .iter()
-            .enumerate()
-            .map(|(b, &bx)| (box_distance(bx), b))
-            .collect();
-        order.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        order.clear();
+        order.extend(
+            self.boxes
+                .iter()
+                .enumerate()
+                .map(|(b, &bx)| (box_distance(bx), b)),
+        );
+        // Keys are unique (the block breaks ties): an unstable sort, which
+        // allocates nothing, gives the one order.
+        order.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
         let (mut best, mut best_arc) = (f64::INFINITY, 0.0);
         let segs = self.points.len() - 1;
-        for (lower, b) in order {
+        for &(lower, b) in order.iter() {
             if lower > best {
                 break;
             }
@@ -251,8 +256,9 @@ pub fn divergence(a: &Drive, ma: &DriveMetrics, b: &Drive, mb: &DriveMetrics) ->
     let times: Vec<f64> = b.samples.iter().map(|s| s.t).collect();
     let index = PathIndex::new(&pb);
     let (mut sum, mut max, mut lag_sum, mut lag_max) = (0.0, 0.0f64, 0.0, 0.0f64);
+    let mut order = Vec::new();
     for (s, p) in a.samples.iter().zip(&pa) {
-        let (d, arc) = index.nearest(*p);
+        let (d, arc) = index.nearest(*p, &mut order);
         sum += d;
         max = max.max(d);
         // While `b` stood still at that distance, any time of the stay will
@@ -309,14 +315,19 @@ mod tests {
             })
             .collect();
         let idx = PathIndex::new(&pts);
+        let mut order = Vec::new();
+        let mut grown = None;
         for k in 0..400 {
             let q = Point2::new(
                 (f64::from(k) * 0.37).sin() * 4.0,
                 (f64::from(k) * 0.71).cos() * 4.0,
             );
-            let (d, arc) = idx.nearest(q);
+            let (d, arc) = idx.nearest(q, &mut order);
             assert!((d - brute(&pts, q)).abs() < 1e-12, "{k}");
             assert!((0.0..=idx.arc[499] + 1e-12).contains(&arc));
+            // The scratch space grows once, at the first query.
+            let (cap, ptr) = (order.capacity(), order.as_ptr());
+            assert_eq!(*grown.get_or_insert((cap, ptr)), (cap, ptr), "{k}");
         }
         assert!(idx.indices_at_arc(0.0).0.abs() < 1e-12);
         assert!((idx.indices_at_arc(idx.arc[10]).0 - 10.0).abs() < 1e-9);

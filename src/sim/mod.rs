@@ -60,6 +60,13 @@ pub trait Body {
     fn ray_hit(&self, _from: Point2, _to: Point2) -> Option<Point2> {
         None
     }
+    /// The largest executed |dv/dt| (m/s²) and |dω/dt| (rad/s²) the body
+    /// measured itself, finer than its samples (the physics body: at every
+    /// step, outside contact); `None`: the metrics take them from the
+    /// samples' velocities, one a period.
+    fn executed_accelerations(&self) -> Option<(f64, f64)> {
+        None
+    }
 }
 
 named_enum! {

@@ -761,6 +761,10 @@ impl Body for Physics {
         true
     }
 
+    fn executed_accelerations(&self) -> Option<(f64, f64)> {
+        Some((self.report.max_dv_dt, self.report.max_domega_dt))
+    }
+
     fn ray_hit(&self, from: Point2, to: Point2) -> Option<Point2> {
         let frame = self.frame();
         let (o, t) = (frame.vec(from), frame.vec(to));

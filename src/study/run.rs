@@ -263,25 +263,23 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     };
     let kinematic =
         |query: &RunQuery| Kinematic::new(pose, query.noise, query.seed, query.substeps);
-    let (truth, reference, contacts) = match physics {
-        Some(mut p) => {
-            let truth = run(&mut p)?;
-            let reference = if query.model == Bodies::Both {
-                Some(run(&mut kinematic(query))?)
-            } else {
-                None
-            };
-            (truth, reference, Some(p.report().clone()))
-        }
-        None => (run(&mut kinematic(query))?, None, None),
+    // The accelerations the truth measured itself, when it does.
+    let (truth, reference, contacts, executed) = if let Some(mut p) = physics {
+        let truth = run(&mut p)?;
+        let both = query.model == Bodies::Both;
+        let reference = both.then(|| run(&mut kinematic(query))).transpose()?;
+        (
+            truth,
+            reference,
+            Some(p.report().clone()),
+            p.executed_accelerations(),
+        )
+    } else {
+        let mut k = kinematic(query);
+        (run(&mut k)?, None, None, k.executed_accelerations())
     };
     let period = query.control.period;
-    let mut metrics = drive_metrics(&truth.drive, q.goal, period);
-    if let Some(c) = &contacts {
-        // The physics body measures its accelerations at every step.
-        metrics.max_dv_dt = c.max_dv_dt;
-        metrics.max_domega_dt = c.max_domega_dt;
-    }
+    let metrics = truth_metrics(&truth.drive, q.goal, period, executed);
     let reference = reference.map(|r| {
         let metrics = drive_metrics(&r.drive, q.goal, period);
         ReferenceDrive {
@@ -312,6 +310,23 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         effort: truth.effort,
         elapsed: t0.elapsed(),
     })
+}
+
+/// The metrics of the truth's `drive`, with the accelerations the body
+/// measured itself (`executed`, [`Body::executed_accelerations`]) in place
+/// of those of its samples.
+fn truth_metrics(
+    drive: &crate::sim::Drive,
+    goal: crate::geometry::Point2,
+    period: f64,
+    executed: Option<(f64, f64)>,
+) -> DriveMetrics {
+    let mut metrics = drive_metrics(drive, goal, period);
+    if let Some((dv, domega)) = executed {
+        metrics.max_dv_dt = dv;
+        metrics.max_domega_dt = domega;
+    }
+    metrics
 }
 
 /// Checks everything a run is given before it allocates or drives: the
