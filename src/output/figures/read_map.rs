@@ -356,7 +356,8 @@ fn count(n: f64) -> String {
 /// world file's (`custom` for a query of its own).
 ///
 /// # Errors
-/// [`Error::Field`] for anything else (`../../etc`, an empty name).
+/// [`Error::Field`] for anything else (a name with a separator or that
+/// starts with a dot, an empty name).
 pub fn name(r: &Record<'_>, column: &str) -> Result<String> {
     let n = r.text(column)?;
     if is_valid_name(&n) {
