@@ -16,8 +16,8 @@ mod scen;
 pub mod sweep;
 
 pub use self::run::{
-    Bodies, CollisionPolicy, DEFAULT_RUN_TIME_LIMIT, Mismatch, ReferenceDrive, RunQuery, RunReport,
-    model_mismatch, run_query,
+    Bodies, CollisionPolicy, DEFAULT_RUN_TIME_LIMIT, MAX_OBSTACLE_ROWS, MAX_PERIODS, Mismatch,
+    ReferenceDrive, RunQuery, RunReport, model_mismatch, run_query,
 };
 
 pub use self::heuristics::{

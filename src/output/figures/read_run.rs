@@ -4,6 +4,7 @@
 //! numbers finite and in their range, names from their lists, cells inside
 //! the map, points near it, times in order.
 
+use std::collections::HashSet;
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -15,8 +16,8 @@ use crate::error::{Error, Result};
 use crate::output::run_rows::{RunSummaryRow, TrajectoryRow, WaypointRow};
 use crate::plan::PlannerKind;
 use crate::sim::{DriveMode, DriveOutcome};
-use crate::study::{Bodies, CollisionPolicy};
-use crate::world::{ControllerKind, Noise, PhysicsNoise, TruthKind};
+use crate::study::{Bodies, CollisionPolicy, MAX_OBSTACLE_ROWS, MAX_PERIODS};
+use crate::world::{ControllerKind, MAX_EVENTS, Noise, PhysicsNoise, TruthKind};
 
 /// Reads a run folder's files (the map already read).
 ///
@@ -42,15 +43,29 @@ pub fn read_run(dir: &Path, map: &Map) -> Result<RunFiles> {
     let mut t = Table::open::<TrajectoryRow>(&dir.join("trajectory.csv"))?;
     let mut time = Rising::new(false);
     let bounds = Bounds::of(&summary, map);
-    let trajectory = t.rows(|r| trajectory_row(r, map, (last, &bounds), &mut time))?;
+    let mut rows = 0.0;
+    let trajectory = t.rows(|r| {
+        rows += 1.0;
+        if rows > MAX_PERIODS + 1.0 {
+            return Err(Error::Line {
+                file: r.file().to_string(),
+                line: r.line(),
+                message: format!(
+                    "more than {} rows, expected at most one a control period of a run ({MAX_PERIODS} periods)",
+                    MAX_PERIODS + 1.0
+                ),
+            });
+        }
+        trajectory_row(r, map, (last, &bounds), &mut time)
+    })?;
     if trajectory.is_empty() {
         return Err(t.no_rows("a row per control period"));
     }
     let obstacles = match Table::open_optional::<ObstacleRow>(&dir.join("obstacles.csv"))? {
         Some(mut t) => {
             let mut time = Rising::new(false);
-            let mut at = (f64::NAN, None);
-            t.rows(|r| obstacle_row(r, map, (&bounds, &mut at), &mut time))?
+            let mut seen = Listed::default();
+            t.rows(|r| obstacle_row(r, map, (&bounds, &mut seen), &mut time))?
         }
         None => Vec::new(),
     };
@@ -214,15 +229,39 @@ fn trajectory_row(
     })
 }
 
-/// An `obstacles.csv` row; `at` is the time of the last row and the last
-/// obstacle listed at it: within one time each obstacle is listed once, in
-/// rising order (as gridnav replays them).
+/// The obstacles of `obstacles.csv` read so far.
+#[derive(Default)]
+struct Listed {
+    /// The time of the last row and the obstacle it lists.
+    last: Option<(f64, usize)>,
+    /// Every obstacle listed.
+    obstacles: HashSet<usize>,
+    /// Rows read.
+    rows: usize,
+}
+
+/// An `obstacles.csv` row: within one time each obstacle is listed once,
+/// in rising order (as gridnav replays them); at most [`MAX_EVENTS`]
+/// obstacles in all (only those events change are listed) and
+/// [`MAX_OBSTACLE_ROWS`] rows.
 fn obstacle_row(
     r: &Record<'_>,
     map: &Map,
-    (bounds, at): (&Bounds, &mut (f64, Option<usize>)),
+    (bounds, seen): (&Bounds, &mut Listed),
     time: &mut Rising<f64>,
 ) -> Result<ObstacleRow> {
+    seen.rows += 1;
+    #[expect(clippy::cast_precision_loss, reason = "a count of rows")]
+    if seen.rows as f64 > MAX_OBSTACLE_ROWS {
+        return Err(Error::Line {
+            file: r.file().to_string(),
+            line: r.line(),
+            message: format!(
+                "row {}, expected at most {MAX_OBSTACLE_ROWS} rows (what a run's changing obstacles may make)",
+                seen.rows
+            ),
+        });
+    }
     let (x_min, y_min) = map.near(r, "x_min", "y_min")?;
     let (x_max, y_max) = map.near(r, "x_max", "y_max")?;
     if x_max < x_min {
@@ -233,8 +272,8 @@ fn obstacle_row(
     }
     let t = time.next(r, "t", bounds.time(r, "t")?)?;
     let obstacle = r.whole("obstacle")?;
-    if t.to_bits() == at.0.to_bits()
-        && let Some(last) = at.1
+    if let Some((at, last)) = seen.last
+        && t.to_bits() == at.to_bits()
         && obstacle <= last
     {
         return Err(r.bad(
@@ -242,7 +281,15 @@ fn obstacle_row(
             format!("an obstacle above the one listed before at the same time ({last})"),
         ));
     }
-    *at = (t, Some(obstacle));
+    seen.last = Some((t, obstacle));
+    if seen.obstacles.insert(obstacle) && seen.obstacles.len() > MAX_EVENTS {
+        return Err(r.bad(
+            "obstacle",
+            format!(
+                "one of the obstacles listed before: at most {MAX_EVENTS} obstacles change (a world has at most {MAX_EVENTS} events)"
+            ),
+        ));
+    }
     Ok(ObstacleRow {
         t,
         obstacle,

@@ -835,15 +835,27 @@ fn flag_and_name_rows() -> Vec<Bad> {
     ]
 }
 
+/// An obstacles.csv listing 101 obstacles at time 0.
+fn many_obstacles() -> String {
+    let mut text = String::from("t,obstacle,x_min,y_min,x_max,y_max\n");
+    for k in 0..=100 {
+        let _ = writeln!(text, "0.0,{k},0.5,1.0,1.5,2.0");
+    }
+    text
+}
+
+/// An obstacles.csv of 200 001 rows, one obstacle every 10 us.
+fn many_obstacle_rows() -> String {
+    let mut text = String::from("t,obstacle,x_min,y_min,x_max,y_max\n");
+    for k in 0..=200_000 {
+        let _ = writeln!(text, "{},1,0.5,1.0,1.5,2.0", f64::from(k) * 1e-5);
+    }
+    text
+}
+
 /// Run rows with values no run makes, or that contradict the summary.
 fn impossible_run_rows() -> Vec<Bad> {
     let (trajectory, collisions) = ("r/trajectory.csv", "r/collisions.csv");
-    let obstacles = |what, text: &str, names| {
-        RUN.iter().fold(
-            Bad::new(what, &["plot", "r"], names).file("r/obstacles.csv", text),
-            |b, &(path, text)| b.file(path, text),
-        )
-    };
     vec![
         run(
             "a speed of 1e300 m/s",
@@ -905,6 +917,20 @@ fn impossible_run_rows() -> Vec<Bad> {
             "25.9,25.98,",
             &["r/collisions.csv:2", "`start`", "25.9", "duration, 16 s"],
         ),
+    ]
+}
+
+/// The run folder with an `obstacles.csv` of `text`.
+fn obstacles(what: &'static str, text: &str, names: &[&'static str]) -> Bad {
+    RUN.iter().fold(
+        Bad::new(what, &["plot", "r"], names).file("r/obstacles.csv", text),
+        |b, &(path, text)| b.file(path, text),
+    )
+}
+
+/// `obstacles.csv` files no run writes.
+fn obstacle_rows() -> Vec<Bad> {
+    vec![
         obstacles(
             "an obstacle listed twice at one time",
             "t,obstacle,x_min,y_min,x_max,y_max\n0.0,1,0.5,1.0,1.5,2.0\n0.0,1,0.5,1.0,1.5,2.0\n",
@@ -912,6 +938,25 @@ fn impossible_run_rows() -> Vec<Bad> {
                 "r/obstacles.csv:3",
                 "`obstacle`",
                 "above the one listed before",
+            ],
+        ),
+        obstacles(
+            "101 changing obstacles",
+            &many_obstacles(),
+            &[
+                "r/obstacles.csv:102",
+                "`obstacle`",
+                "100",
+                "at most 100 obstacles change",
+            ],
+        ),
+        obstacles(
+            "more obstacle rows than a run makes",
+            &many_obstacle_rows(),
+            &[
+                "r/obstacles.csv:200002",
+                "row 200001",
+                "at most 200000 rows",
             ],
         ),
         obstacles(
@@ -997,6 +1042,7 @@ pub fn rows() -> Vec<Bad> {
     rows.extend(contradiction_rows());
     rows.extend(flag_and_name_rows());
     rows.extend(impossible_run_rows());
+    rows.extend(obstacle_rows());
     rows
 }
 
