@@ -5,8 +5,8 @@
 //! θ' = θ + ω dt + εθ,
 //!
 //! with seeded Gaussian noise on the pose (once a control period, a random
-//! walk given per 0.1 s) and on the
-//! commands, and an optional finer integration step (the period split into
+//! walk given per 0.1 s) and on the commands (each draw held for 0.1 s),
+//! and an optional finer integration step (the period split into
 //! `substeps` equal steps of the same formula).
 
 use rand::SeedableRng;
@@ -25,6 +25,14 @@ pub struct Kinematic {
     noise: Noise,
     substeps: u32,
     rng: StdRng,
+    /// The command noise in force (v, ω), each draw held for
+    /// [`NOISE_PERIOD`] of the body's time.
+    held: (f64, f64),
+    /// Draws of the command noise made: the next is due at `draws *
+    /// NOISE_PERIOD` s.
+    draws: u64,
+    /// The body's clock, s.
+    t: f64,
 }
 
 impl Kinematic {
@@ -37,7 +45,39 @@ impl Kinematic {
             noise,
             substeps: substeps.max(1),
             rng: StdRng::seed_from_u64(seed),
+            held: (0.0, 0.0),
+            draws: 0,
+            t: 0.0,
         }
+    }
+
+    /// The command noise for a period of `dt` s starting now: a new draw
+    /// when the last has been held for [`NOISE_PERIOD`] (at periods
+    /// shorter than it, one every few periods), so that a short period
+    /// does not average the noise away; at longer periods one draw a
+    /// period, scaled by `√(NOISE_PERIOD / dt)` so that the distance it
+    /// moves the body spreads as with a draw every 0.1 s. At the 0.1 s
+    /// period: a draw each period, unscaled.
+    fn command_noise(&mut self, dt: f64) -> (f64, f64) {
+        #[expect(clippy::cast_precision_loss, reason = "draws stay below 2^52")]
+        let due = self.draws as f64 * NOISE_PERIOD;
+        // Half a period of slack: the clock sums periods in floating point.
+        if self.t + 0.5 * dt >= due {
+            let scale = (NOISE_PERIOD / dt).min(1.0).sqrt();
+            self.held = (
+                self.gauss(self.noise.v * scale),
+                self.gauss(self.noise.omega * scale),
+            );
+            #[expect(
+                clippy::cast_possible_truncation,
+                clippy::cast_sign_loss,
+                reason = "a time >= 0 over 0.1 s, below 2^52"
+            )]
+            let now = ((self.t + 0.5 * dt) / NOISE_PERIOD).floor() as u64;
+            self.draws = now + 1;
+        }
+        self.t += dt;
+        self.held
     }
 
     fn gauss(&mut self, sigma: f64) -> f64 {
@@ -60,8 +100,8 @@ impl Body for Kinematic {
     }
 
     fn step(&mut self, command: Twist, dt: f64, _scene: Option<&Scene>) {
-        let v = command.v + self.gauss(self.noise.v);
-        let omega = command.omega + self.gauss(self.noise.omega);
+        let (nv, nomega) = self.command_noise(dt);
+        let (v, omega) = (command.v + nv, command.omega + nomega);
         let h = dt / f64::from(self.substeps);
         let mut p = self.pose;
         for _ in 0..self.substeps {
@@ -108,6 +148,35 @@ mod tests {
             fine_err < 1e-4 && fine_err < coarse_err / 50.0,
             "{fine_err} vs {coarse_err}"
         );
+    }
+
+    #[test]
+    fn command_noise_spreads_a_drive_alike_at_every_period() {
+        // 10 s straight at 0.5 m/s under speed noise alone (0.1 m/s held
+        // for 0.1 s: 100 draws moving the body 0.01 m each, a spread of
+        // 0.1 m), over 400 seeds. Drawn once a period, 0.02 s gave 0.045 m.
+        let noise = Noise {
+            v: 0.1,
+            ..Noise::NONE
+        };
+        let spread = |period: f64| {
+            let n = (10.0 / period).round() as usize;
+            let ends: Vec<f64> = (0..400)
+                .map(|seed| {
+                    let mut k = Kinematic::new(Pose::new(0.0, 0.0, 0.0), noise, seed, 1);
+                    for _ in 0..n {
+                        k.step(Twist::new(0.5, 0.0), period, None);
+                    }
+                    k.pose().x - 5.0
+                })
+                .collect();
+            let mean = ends.iter().sum::<f64>() / 400.0;
+            (ends.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / 399.0).sqrt()
+        };
+        for period in [0.1, 0.02, 0.05, 0.3, 1.0] {
+            let s = spread(period);
+            assert!((0.085..0.115).contains(&s), "{period} s: {s} m");
+        }
     }
 
     #[test]

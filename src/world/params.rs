@@ -297,7 +297,10 @@ impl ControlParams {
 /// Noise standard deviations. Pose noise is added once per control period,
 /// its sigmas given per [`NOISE_PERIOD`] (0.1 s) and scaled by
 /// `√(period / 0.1 s)`, so a shorter period does not make it a larger
-/// random walk; command noise perturbs the speeds executed over a period.
+/// random walk; command noise perturbs the speeds executed, each draw held
+/// for 0.1 s (over several periods when they are shorter; one draw a
+/// period scaled by `√(0.1 s / period)` when they are longer), so that the
+/// spread it gives a drive does not depend on the period either.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Noise {
     /// Position noise per 0.1 s, m (on x and on y).
