@@ -196,6 +196,30 @@ fn path_ends(t: &Table, s: &SummaryRow, last: Option<((u32, u32), usize)>) -> Re
     }
 }
 
+/// The `optimal` column of `r`, which must say whether `cost` is
+/// `optimal_cost` (within 1e-9, as gridnav compares them); no path is
+/// cheaper than the optimal one.
+fn optimal(r: &Record<'_>, cost: Option<f64>, optimal_cost: Option<f64>) -> Result<bool> {
+    let flag = r.flag("optimal")?;
+    if let (Some(c), Some(o)) = (cost, optimal_cost)
+        && c < o - 1e-9 * o.max(1.0)
+    {
+        return Err(r.bad(
+            "cost",
+            format!("a cost of at least optimal_cost ({o}): no path is cheaper than the optimal"),
+        ));
+    }
+    let is = match (cost, optimal_cost) {
+        (Some(c), Some(o)) => (c - o).abs() <= 1e-9 * o.max(1.0),
+        (None, None) => true,
+        _ => false,
+    };
+    if flag != is {
+        return Err(r.bad("optimal", format!("{is}: cost and optimal_cost say so")));
+    }
+    Ok(flag)
+}
+
 /// The `admissible` column of `r`, which must be what the heuristic and
 /// cost model it names make it.
 fn admissible(r: &Record<'_>, heuristic: &str, model: &str) -> Result<bool> {
@@ -342,22 +366,31 @@ fn heuristic_row(r: &Record<'_>) -> Result<HeuristicRow> {
     }
     let cost_model = r.parsed("cost_model", str::parse::<CostModel>)?;
     let heuristic = r.parsed("heuristic", str::parse::<Heuristic>)?;
+    let outcome = r.one_of(
+        "outcome",
+        &[Outcome::Reached.as_str(), Outcome::NoPath.as_str()],
+    )?;
+    let cost = r.optional("cost", Record::non_negative)?;
+    if cost.is_some() != (outcome == Outcome::Reached.as_str()) {
+        return Err(r.bad(
+            "cost",
+            format!("a cost exactly when the outcome is reached (it is {outcome})"),
+        ));
+    }
+    let optimal_cost = r.optional("optimal_cost", Record::non_negative)?;
     Ok(HeuristicRow {
         world,
         case: name(r, "case")?,
         grid: name(r, "grid")?,
         admissible: admissible(r, &heuristic, &cost_model)?,
+        optimal: optimal(r, cost, optimal_cost)?,
         cost_model,
         heuristic,
-        outcome: r.one_of(
-            "outcome",
-            &[Outcome::Reached.as_str(), Outcome::NoPath.as_str()],
-        )?,
-        cost: r.optional("cost", Record::non_negative)?,
+        outcome,
+        cost,
+        optimal_cost,
         steps: r.optional("steps", Record::whole)?,
         expanded: r.whole("expanded")?,
-        optimal_cost: r.optional("optimal_cost", Record::non_negative)?,
-        optimal: r.flag("optimal")?,
         same_path_as_dijkstra: r.flag("same_path_as_dijkstra")?,
         plan_ms: r.optional("plan_ms", Record::non_negative)?,
     })

@@ -782,6 +782,39 @@ fn flag_and_name_rows() -> Vec<Bad> {
             ],
         ),
         heuristics(
+            "optimal false for the optimal cost",
+            "zero,true,reached,3.0,3,20,3.0,true,",
+            "zero,true,reached,3.0,3,20,3.0,false,",
+            &[
+                "h/heuristics.csv:2",
+                "`optimal`",
+                "false",
+                "true: cost and optimal_cost",
+            ],
+        ),
+        heuristics(
+            "a path cheaper than the optimal one",
+            "zero,true,reached,3.0,3,20,3.0,",
+            "zero,true,reached,2.0,3,20,3.0,",
+            &[
+                "h/heuristics.csv:2",
+                "`cost`",
+                "2.0",
+                "at least optimal_cost (3)",
+            ],
+        ),
+        heuristics(
+            "a reached row without a cost",
+            "zero,true,reached,3.0,3,",
+            "zero,true,reached,,3,",
+            &[
+                "h/heuristics.csv:2",
+                "`cost`",
+                "empty",
+                "exactly when the outcome is reached",
+            ],
+        ),
+        heuristics(
             "admissible true for a heuristic that over-estimates",
             "course,octile,false",
             "course,octile,true",
