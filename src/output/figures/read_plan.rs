@@ -131,7 +131,7 @@ pub fn read_plan(dir: &Path, map: &Map) -> Result<PlanFiles> {
             t: r.non_negative("t")?,
         })
     })?;
-    path_ends(&t, &summary, path.last().map(|p| ((p.ix, p.iy), last_line)))?;
+    path_ends(&t, &summary, path.last().map(|p| (p, last_line)))?;
     let mut order = Rising::new(true);
     let expanded = Table::open::<ExpandedRow>(&dir.join("expanded.csv"))?.rows(|r| {
         let ((ix, iy), (x, y)) = map.cell_centre(r, CELL)?;
@@ -176,23 +176,45 @@ fn read_replans(t: &mut Table, map: &Map) -> Result<Vec<ReplanRow>> {
     })
 }
 
-/// Refuses a path whose last cell (and its line) is not the summary's goal
-/// when the summary says `reached`, or a reached plan without a path.
-fn path_ends(t: &Table, s: &SummaryRow, last: Option<((u32, u32), usize)>) -> Result<()> {
-    if s.outcome != Outcome::Reached.as_str() {
+/// Refuses a path whose last row (on its line) is not where the summary
+/// says the path ends: its step the summary's `steps`, its cumulative cost
+/// the summary's `cost`, and its cell the goal's when the outcome is
+/// `reached`; or a reached plan without a path.
+fn path_ends(t: &Table, s: &SummaryRow, last: Option<(&PathRow, usize)>) -> Result<()> {
+    let reached = s.outcome == Outcome::Reached.as_str();
+    let Some((p, line)) = last else {
+        if reached {
+            return Err(t.no_rows("the path's cells, as summary.csv's outcome is reached"));
+        }
         return Ok(());
-    }
-    match last {
-        None => Err(t.no_rows("the path's cells, as summary.csv's outcome is reached")),
-        Some((cell, line)) if cell != (s.goal_ix, s.goal_iy) => Err(Error::Line {
+    };
+    let bad = |message: String| {
+        Err(Error::Line {
             file: t.file().to_string(),
             line,
-            message: format!(
-                "the last cell of the path is [{}, {}], expected the goal cell of summary.csv, [{}, {}], as its outcome is reached",
-                cell.0, cell.1, s.goal_ix, s.goal_iy
-            ),
-        }),
-        Some(_) => Ok(()),
+            message,
+        })
+    };
+    if reached && (p.ix, p.iy) != (s.goal_ix, s.goal_iy) {
+        return bad(format!(
+            "the last cell of the path is [{}, {}], expected the goal cell of summary.csv, [{}, {}], as its outcome is reached",
+            p.ix, p.iy, s.goal_ix, s.goal_iy
+        ));
+    }
+    if s.steps != Some(p.step) {
+        return bad(format!(
+            "the path's last step is {}, expected summary.csv's steps ({})",
+            p.step,
+            s.steps.map_or("empty".into(), |n| n.to_string())
+        ));
+    }
+    match s.cost {
+        Some(c) if (c - p.cost).abs() <= 1e-9 * c.max(1.0) => Ok(()),
+        c => bad(format!(
+            "the path's cost is {}, expected summary.csv's cost ({})",
+            p.cost,
+            c.map_or("empty".into(), |c| c.to_string())
+        )),
     }
 }
 

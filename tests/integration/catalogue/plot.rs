@@ -756,6 +756,20 @@ fn contradiction_rows() -> Vec<Bad> {
                 "[29, 44]",
             ],
         ),
+        plan(
+            "a summary whose steps are not the path's",
+            summary,
+            ",23.0,23,2.797056275,",
+            ",23.0,24,2.797056275,",
+            &["p/path.csv:5", "last step is 23", "steps (24)"],
+        ),
+        plan(
+            "a summary whose cost is not the path's",
+            summary,
+            ",23.0,23,2.797056275,",
+            ",22.0,23,2.797056275,",
+            &["p/path.csv:5", "cost is 23", "cost (22)"],
+        ),
         folder(
             &PLAN,
             "a reached plan without a path",
