@@ -131,7 +131,7 @@ pub fn read_plan(dir: &Path, map: &Map) -> Result<PlanFiles> {
             t: r.non_negative("t")?,
         })
     })?;
-    path_ends(&t, &summary, path.last().map(|p| ((p.ix, p.iy), last_line)))?;
+    path_ends(&t, &summary, path.last().map(|p| (p, last_line)))?;
     let mut order = Rising::new(true);
     let expanded = Table::open::<ExpandedRow>(&dir.join("expanded.csv"))?.rows(|r| {
         let ((ix, iy), (x, y)) = map.cell_centre(r, CELL)?;
@@ -176,24 +176,70 @@ fn read_replans(t: &mut Table, map: &Map) -> Result<Vec<ReplanRow>> {
     })
 }
 
-/// Refuses a path whose last cell (and its line) is not the summary's goal
-/// when the summary says `reached`, or a reached plan without a path.
-fn path_ends(t: &Table, s: &SummaryRow, last: Option<((u32, u32), usize)>) -> Result<()> {
-    if s.outcome != Outcome::Reached.as_str() {
+/// Refuses a path whose last row (on its line) is not where the summary
+/// says the path ends: its step the summary's `steps`, its cumulative cost
+/// the summary's `cost`, and its cell the goal's when the outcome is
+/// `reached`; or a reached plan without a path.
+fn path_ends(t: &Table, s: &SummaryRow, last: Option<(&PathRow, usize)>) -> Result<()> {
+    let reached = s.outcome == Outcome::Reached.as_str();
+    let Some((p, line)) = last else {
+        if reached {
+            return Err(t.no_rows("the path's cells, as summary.csv's outcome is reached"));
+        }
         return Ok(());
-    }
-    match last {
-        None => Err(t.no_rows("the path's cells, as summary.csv's outcome is reached")),
-        Some((cell, line)) if cell != (s.goal_ix, s.goal_iy) => Err(Error::Line {
+    };
+    let bad = |message: String| {
+        Err(Error::Line {
             file: t.file().to_string(),
             line,
-            message: format!(
-                "the last cell of the path is [{}, {}], expected the goal cell of summary.csv, [{}, {}], as its outcome is reached",
-                cell.0, cell.1, s.goal_ix, s.goal_iy
-            ),
-        }),
-        Some(_) => Ok(()),
+            message,
+        })
+    };
+    if reached && (p.ix, p.iy) != (s.goal_ix, s.goal_iy) {
+        return bad(format!(
+            "the last cell of the path is [{}, {}], expected the goal cell of summary.csv, [{}, {}], as its outcome is reached",
+            p.ix, p.iy, s.goal_ix, s.goal_iy
+        ));
     }
+    if s.steps != Some(p.step) {
+        return bad(format!(
+            "the path's last step is {}, expected summary.csv's steps ({})",
+            p.step,
+            s.steps.map_or("empty".into(), |n| n.to_string())
+        ));
+    }
+    match s.cost {
+        Some(c) if (c - p.cost).abs() <= 1e-9 * c.max(1.0) => Ok(()),
+        c => bad(format!(
+            "the path's cost is {}, expected summary.csv's cost ({})",
+            p.cost,
+            c.map_or("empty".into(), |c| c.to_string())
+        )),
+    }
+}
+
+/// The `optimal` column of `r`, which must say whether `cost` is
+/// `optimal_cost` (within 1e-9, as gridnav compares them); no path is
+/// cheaper than the optimal one.
+fn optimal(r: &Record<'_>, cost: Option<f64>, optimal_cost: Option<f64>) -> Result<bool> {
+    let flag = r.flag("optimal")?;
+    if let (Some(c), Some(o)) = (cost, optimal_cost)
+        && c < o - 1e-9 * o.max(1.0)
+    {
+        return Err(r.bad(
+            "cost",
+            format!("a cost of at least optimal_cost ({o}): no path is cheaper than the optimal"),
+        ));
+    }
+    let is = match (cost, optimal_cost) {
+        (Some(c), Some(o)) => (c - o).abs() <= 1e-9 * o.max(1.0),
+        (None, None) => true,
+        _ => false,
+    };
+    if flag != is {
+        return Err(r.bad("optimal", format!("{is}: cost and optimal_cost say so")));
+    }
+    Ok(flag)
 }
 
 /// The `admissible` column of `r`, which must be what the heuristic and
@@ -342,22 +388,31 @@ fn heuristic_row(r: &Record<'_>) -> Result<HeuristicRow> {
     }
     let cost_model = r.parsed("cost_model", str::parse::<CostModel>)?;
     let heuristic = r.parsed("heuristic", str::parse::<Heuristic>)?;
+    let outcome = r.one_of(
+        "outcome",
+        &[Outcome::Reached.as_str(), Outcome::NoPath.as_str()],
+    )?;
+    let cost = r.optional("cost", Record::non_negative)?;
+    if cost.is_some() != (outcome == Outcome::Reached.as_str()) {
+        return Err(r.bad(
+            "cost",
+            format!("a cost exactly when the outcome is reached (it is {outcome})"),
+        ));
+    }
+    let optimal_cost = r.optional("optimal_cost", Record::non_negative)?;
     Ok(HeuristicRow {
         world,
         case: name(r, "case")?,
         grid: name(r, "grid")?,
         admissible: admissible(r, &heuristic, &cost_model)?,
+        optimal: optimal(r, cost, optimal_cost)?,
         cost_model,
         heuristic,
-        outcome: r.one_of(
-            "outcome",
-            &[Outcome::Reached.as_str(), Outcome::NoPath.as_str()],
-        )?,
-        cost: r.optional("cost", Record::non_negative)?,
+        outcome,
+        cost,
+        optimal_cost,
         steps: r.optional("steps", Record::whole)?,
         expanded: r.whole("expanded")?,
-        optimal_cost: r.optional("optimal_cost", Record::non_negative)?,
-        optimal: r.flag("optimal")?,
         same_path_as_dijkstra: r.flag("same_path_as_dijkstra")?,
         plan_ms: r.optional("plan_ms", Record::non_negative)?,
     })

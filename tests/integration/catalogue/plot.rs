@@ -756,6 +756,20 @@ fn contradiction_rows() -> Vec<Bad> {
                 "[29, 44]",
             ],
         ),
+        plan(
+            "a summary whose steps are not the path's",
+            summary,
+            ",23.0,23,2.797056275,",
+            ",23.0,24,2.797056275,",
+            &["p/path.csv:5", "last step is 23", "steps (24)"],
+        ),
+        plan(
+            "a summary whose cost is not the path's",
+            summary,
+            ",23.0,23,2.797056275,",
+            ",22.0,23,2.797056275,",
+            &["p/path.csv:5", "cost is 23", "cost (22)"],
+        ),
         folder(
             &PLAN,
             "a reached plan without a path",
@@ -782,6 +796,39 @@ fn flag_and_name_rows() -> Vec<Bad> {
             ],
         ),
         heuristics(
+            "optimal false for the optimal cost",
+            "zero,true,reached,3.0,3,20,3.0,true,",
+            "zero,true,reached,3.0,3,20,3.0,false,",
+            &[
+                "h/heuristics.csv:2",
+                "`optimal`",
+                "false",
+                "true: cost and optimal_cost",
+            ],
+        ),
+        heuristics(
+            "a path cheaper than the optimal one",
+            "zero,true,reached,3.0,3,20,3.0,",
+            "zero,true,reached,2.0,3,20,3.0,",
+            &[
+                "h/heuristics.csv:2",
+                "`cost`",
+                "2.0",
+                "at least optimal_cost (3)",
+            ],
+        ),
+        heuristics(
+            "a reached row without a cost",
+            "zero,true,reached,3.0,3,",
+            "zero,true,reached,,3,",
+            &[
+                "h/heuristics.csv:2",
+                "`cost`",
+                "empty",
+                "exactly when the outcome is reached",
+            ],
+        ),
+        heuristics(
             "admissible true for a heuristic that over-estimates",
             "course,octile,false",
             "course,octile,true",
@@ -795,11 +842,13 @@ fn flag_and_name_rows() -> Vec<Bad> {
             "a case name that climbs out of the folder",
             summary,
             ",fine-A,fine,",
-            concat!(",..", "/", "..", "/etc,fine,"),
+            // Two folders up (spelled in parts: no tracked file holds the
+            // parent-folder prefix).
+            concat!(",..", "/..", "/etc,fine,"),
             &[
                 "p/summary.csv:2",
                 "`case`",
-                concat!("..", "/", "..", "/etc"),
+                concat!("..", "/..", "/etc"),
                 "starting with a letter or digit",
             ],
         ),
@@ -833,15 +882,27 @@ fn flag_and_name_rows() -> Vec<Bad> {
     ]
 }
 
+/// An obstacles.csv listing 101 obstacles at time 0.
+fn many_obstacles() -> String {
+    let mut text = String::from("t,obstacle,x_min,y_min,x_max,y_max\n");
+    for k in 0..=100 {
+        let _ = writeln!(text, "0.0,{k},0.5,1.0,1.5,2.0");
+    }
+    text
+}
+
+/// An obstacles.csv of 200 001 rows, one obstacle every 10 us.
+fn many_obstacle_rows() -> String {
+    let mut text = String::from("t,obstacle,x_min,y_min,x_max,y_max\n");
+    for k in 0..=200_000 {
+        let _ = writeln!(text, "{},1,0.5,1.0,1.5,2.0", f64::from(k) * 1e-5);
+    }
+    text
+}
+
 /// Run rows with values no run makes, or that contradict the summary.
 fn impossible_run_rows() -> Vec<Bad> {
     let (trajectory, collisions) = ("r/trajectory.csv", "r/collisions.csv");
-    let obstacles = |what, text: &str, names| {
-        RUN.iter().fold(
-            Bad::new(what, &["plot", "r"], names).file("r/obstacles.csv", text),
-            |b, &(path, text)| b.file(path, text),
-        )
-    };
     vec![
         run(
             "a speed of 1e300 m/s",
@@ -903,6 +964,20 @@ fn impossible_run_rows() -> Vec<Bad> {
             "25.9,25.98,",
             &["r/collisions.csv:2", "`start`", "25.9", "duration, 16 s"],
         ),
+    ]
+}
+
+/// The run folder with an `obstacles.csv` of `text`.
+fn obstacles(what: &'static str, text: &str, names: &[&'static str]) -> Bad {
+    RUN.iter().fold(
+        Bad::new(what, &["plot", "r"], names).file("r/obstacles.csv", text),
+        |b, &(path, text)| b.file(path, text),
+    )
+}
+
+/// `obstacles.csv` files no run writes.
+fn obstacle_rows() -> Vec<Bad> {
+    vec![
         obstacles(
             "an obstacle listed twice at one time",
             "t,obstacle,x_min,y_min,x_max,y_max\n0.0,1,0.5,1.0,1.5,2.0\n0.0,1,0.5,1.0,1.5,2.0\n",
@@ -910,6 +985,25 @@ fn impossible_run_rows() -> Vec<Bad> {
                 "r/obstacles.csv:3",
                 "`obstacle`",
                 "above the one listed before",
+            ],
+        ),
+        obstacles(
+            "101 changing obstacles",
+            &many_obstacles(),
+            &[
+                "r/obstacles.csv:102",
+                "`obstacle`",
+                "100",
+                "at most 100 obstacles change",
+            ],
+        ),
+        obstacles(
+            "more obstacle rows than a run makes",
+            &many_obstacle_rows(),
+            &[
+                "r/obstacles.csv:200002",
+                "row 200001",
+                "at most 200000 rows",
             ],
         ),
         obstacles(
@@ -995,6 +1089,7 @@ pub fn rows() -> Vec<Bad> {
     rows.extend(contradiction_rows());
     rows.extend(flag_and_name_rows());
     rows.extend(impossible_run_rows());
+    rows.extend(obstacle_rows());
     rows
 }
 
