@@ -16,11 +16,18 @@ use crate::grid::OccupancyGrid;
 use crate::study::RunReport;
 use crate::world::{Scene, Shape, World};
 
+mod heuristic_paths;
+mod read_heuristic_paths;
 mod read_map;
 mod read_plan;
 mod read_run;
 mod table;
 
+pub use self::heuristic_paths::{
+    HeuristicGrid, HeuristicPathFiles, HeuristicPathRow, HeuristicPathsFigure, MAX_PATH_PANELS,
+    PathCase, PathPanel, heuristic_path_files, heuristic_paths_figure,
+};
+pub use self::read_heuristic_paths::MAX_PATH_MAP_CELLS;
 pub use self::read_plan::MAX_HEURISTIC_BARS;
 
 /// `map.csv`: the map a figure is drawn on (one row).
@@ -46,6 +53,11 @@ pub struct MapRow {
     pub max_speed: f64,
     /// The robot's angular speed cap, rad/s.
     pub max_omega: f64,
+    /// The robot's linear acceleration limit, m/s² (drawn in
+    /// `run-series.svg`).
+    pub max_accel: f64,
+    /// The robot's angular acceleration limit, rad/s².
+    pub max_alpha: f64,
 }
 
 /// The map row of `grid` in `world`.
@@ -61,6 +73,8 @@ pub fn map_row(world: &World, grid: &OccupancyGrid) -> MapRow {
         height: grid.height(),
         max_speed: world.robot.limits.max_speed,
         max_omega: world.robot.limits.max_omega,
+        max_accel: world.robot.limits.max_accel,
+        max_alpha: world.robot.limits.max_alpha,
     }
 }
 
@@ -180,11 +194,60 @@ pub struct MapData {
     pub max_speed: f64,
     /// Angular speed cap, rad/s.
     pub max_omega: f64,
+    /// Linear acceleration limit, m/s².
+    pub max_accel: f64,
+    /// Angular acceleration limit, rad/s².
+    pub max_alpha: f64,
     /// Occupied cells.
     pub occupied: Vec<(u32, u32)>,
     /// Inflated cells.
     pub inflated: Vec<(u32, u32)>,
+    /// The part of the map the figure shows (the whole map unless cropped
+    /// to the route by [`MapData::route_view`]).
+    pub view: View,
 }
+
+/// The window of a map a figure shows, m: whole cells of the map's grid,
+/// within its bounds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct View {
+    /// West edge, m.
+    pub x_min: f64,
+    /// East edge, m.
+    pub x_max: f64,
+    /// South edge, m.
+    pub y_min: f64,
+    /// North edge, m.
+    pub y_max: f64,
+}
+
+impl View {
+    /// Whether `(x, y)` (m) lies in the window, edges included.
+    pub fn contains(&self, (x, y): (f64, f64)) -> bool {
+        let slack = 1e-9 * (self.x_max - self.x_min).max(self.y_max - self.y_min);
+        x >= self.x_min - slack
+            && x <= self.x_max + slack
+            && y >= self.y_min - slack
+            && y <= self.y_max + slack
+    }
+
+    /// The smallest window holding both.
+    #[must_use]
+    pub fn union(self, o: View) -> View {
+        View {
+            x_min: self.x_min.min(o.x_min),
+            x_max: self.x_max.max(o.x_max),
+            y_min: self.y_min.min(o.y_min),
+            y_max: self.y_max.max(o.y_max),
+        }
+    }
+}
+
+/// Cells of margin a cropped map keeps around the route on every side.
+pub const VIEW_MARGIN_CELLS: u32 = 5;
+
+/// The fewest cells a cropped map's side spans (as the map allows).
+pub const VIEW_MIN_CELLS: u32 = 12;
 
 impl MapData {
     fn new(m: &MapRow, cells: &[GridCellRow]) -> Self {
@@ -205,8 +268,75 @@ impl MapData {
             height: m.height,
             max_speed: m.max_speed,
             max_omega: m.max_omega,
+            max_accel: m.max_accel,
+            max_alpha: m.max_alpha,
             occupied: pick("occupied"),
             inflated: pick("inflated"),
+            view: View {
+                x_min: m.x_min,
+                x_max: m.x_max,
+                y_min: m.y_min,
+                y_max: m.y_max,
+            },
+        }
+    }
+
+    /// The centre of cell `(ix, iy)`, m.
+    pub fn center(&self, (ix, iy): (u32, u32)) -> (f64, f64) {
+        (
+            self.x_min + (f64::from(ix) + 0.5) * self.resolution,
+            self.y_min + (f64::from(iy) + 0.5) * self.resolution,
+        )
+    }
+
+    /// The map cropped to `points` (m: the start, the goal, the path, the
+    /// trajectories, the cells drawn): the cells they lie in,
+    /// [`VIEW_MARGIN_CELLS`] more on every side, each side at least
+    /// [`VIEW_MIN_CELLS`] cells and half the other side, all within the
+    /// map; the whole map without points. Every point inside the map stays
+    /// in view.
+    pub fn route_view(&self, points: impl IntoIterator<Item = (f64, f64)>) -> View {
+        let res = self.resolution;
+        let col = |x: f64| {
+            ((x - self.x_min) / res)
+                .floor()
+                .clamp(0.0, f64::from(self.width - 1))
+        };
+        let row = |y: f64| {
+            ((y - self.y_min) / res)
+                .floor()
+                .clamp(0.0, f64::from(self.height - 1))
+        };
+        let mut cells: Option<[f64; 4]> = None;
+        for (x, y) in points {
+            if !(x.is_finite() && y.is_finite()) {
+                continue;
+            }
+            let (c, r) = (col(x), row(y));
+            let e = cells.get_or_insert([c, c, r, r]);
+            *e = [e[0].min(c), e[1].max(c), e[2].min(r), e[3].max(r)];
+        }
+        let Some([c0, c1, r0, r1]) = cells else {
+            return self.view;
+        };
+        let m = f64::from(VIEW_MARGIN_CELLS);
+        let (w, h) = (c1 - c0 + 1.0 + 2.0 * m, r1 - r0 + 1.0 + 2.0 * m);
+        let min = f64::from(VIEW_MIN_CELLS);
+        let (w2, h2) = (w.max(min).max(h / 2.0), h.max(min).max(w / 2.0));
+        // Grown about the route's middle, then shifted inside the map.
+        let span = |lo: f64, hi: f64, want: f64, n: u32| {
+            let n = f64::from(n);
+            let want = want.min(n);
+            let start = ((lo + hi + 1.0 - want) / 2.0).floor().clamp(0.0, n - want);
+            (start, start + want)
+        };
+        let (a, b) = span(c0, c1, w2.ceil(), self.width);
+        let (c, d) = span(r0, r1, h2.ceil(), self.height);
+        View {
+            x_min: self.x_min + a * res,
+            x_max: (self.x_min + b * res).min(self.x_max),
+            y_min: self.y_min + c * res,
+            y_max: (self.y_min + d * res).min(self.y_max),
         }
     }
 }
@@ -218,8 +348,17 @@ pub struct PlanFigure {
     pub title: String,
     /// The map.
     pub map: MapData,
-    /// Expanded cells.
+    /// Expanded cells (none for the course's online A*, whose expanded
+    /// cells are the cells it visited).
     pub expanded: Vec<(u32, u32)>,
+    /// The cells the walk sensed and did not visit (online and
+    /// replanning planners): see [`sensed_cells`].
+    pub sensed: Vec<(u32, u32)>,
+    /// Their legend label.
+    pub sensed_label: String,
+    /// The cells an online or replanning planner's walk visited (none
+    /// offline).
+    pub visited: Vec<(u32, u32)>,
     /// The path through cell centres (the walk of an online planner), m.
     pub path: Vec<(f64, f64)>,
     /// Its legend label.
@@ -250,25 +389,79 @@ pub struct PlanFiles {
 }
 
 impl PlanFiles {
-    /// The figure's data.
+    /// The figure's data, the map cropped to the route (start, goal, path,
+    /// expanded and sensed cells, replans).
     pub fn figure(&self) -> PlanFigure {
         let s = &self.summary;
+        let mut map = MapData::new(&self.map, &self.cells);
+        let online = matches!(s.planner.as_str(), "online" | "online-revisit");
+        let walk: Vec<(u32, u32)> = self.path.iter().map(|p| (p.ix, p.iy)).collect();
+        let (sensed, sensed_label) = match s.sensor_range_m {
+            Some(range) if s.planner != "offline" => {
+                // Every cell of the walk senses, but the goal it ends on.
+                let from = if s.outcome == "reached" {
+                    &walk[..walk.len().saturating_sub(1)]
+                } else {
+                    &walk[..]
+                };
+                let cells = range / map.resolution;
+                let label = if online {
+                    "sensed (8 neighbours a step)".to_string()
+                } else {
+                    format!("sensed (in sight, {range} m)")
+                };
+                let mut sensed = sensed_cells(&map, from, cells);
+                // The goal the walk ends on is visited, not only sensed.
+                let visited: std::collections::HashSet<&(u32, u32)> = walk.iter().collect();
+                sensed.retain(|c| !visited.contains(c));
+                (sensed, label)
+            }
+            _ => (Vec::new(), String::new()),
+        };
+        // The online A*'s expanded cells are the cells it visited: the path.
+        let expanded: Vec<(u32, u32)> = if online {
+            Vec::new()
+        } else {
+            self.expanded.iter().map(|e| (e.ix, e.iy)).collect()
+        };
+        let path: Vec<(f64, f64)> = self.path.iter().map(|p| (p.x, p.y)).collect();
+        let replans: Vec<(f64, f64)> = self.replans.iter().map(|r| (r.x, r.y)).collect();
+        let (start, goal) = ((s.start_x, s.start_y), (s.goal_x, s.goal_y));
+        let cells: Vec<(f64, f64)> = expanded
+            .iter()
+            .chain(&sensed)
+            .map(|&c| map.center(c))
+            .collect();
+        map.view = map.route_view(
+            [start, goal]
+                .into_iter()
+                .chain(path.iter().copied())
+                .chain(replans.iter().copied())
+                .chain(cells),
+        );
         PlanFigure {
             title: format!(
                 "{} · {} on {} ({} m) · {} · {}, {}",
                 s.world, s.case, s.grid, s.resolution, s.planner, s.cost_model, s.heuristic
             ),
-            map: MapData::new(&self.map, &self.cells),
-            expanded: self.expanded.iter().map(|e| (e.ix, e.iy)).collect(),
-            path: self.path.iter().map(|p| (p.x, p.y)).collect(),
+            map,
+            expanded,
+            sensed,
+            sensed_label,
+            visited: if s.planner == "offline" {
+                Vec::new()
+            } else {
+                walk
+            },
+            path,
             path_label: if s.planner == "offline" {
                 "path".into()
             } else {
                 "visited".into()
             },
-            replans: self.replans.iter().map(|r| (r.x, r.y)).collect(),
-            start: (s.start_x, s.start_y),
-            goal: (s.goal_x, s.goal_y),
+            replans,
+            start,
+            goal,
         }
     }
 
@@ -279,6 +472,68 @@ impl PlanFiles {
     pub fn svgs(&self) -> Result<Vec<(&'static str, String)>> {
         Ok(vec![("plan.svg", plot::plan_svg(&self.figure())?)])
     }
+}
+
+/// The cells a robot sensed from each cell of `from` with a range of
+/// `range_cells` cell sides, as the planners sense them
+/// ([`crate::plan::visible_cells`]: in range and in sight past the
+/// occupied cells of the map), less the cells of `from`: each once, in
+/// row-major order. With a range of one cell, the 8 neighbours of each
+/// cell the course's online A* left. Empty when the map is too large to
+/// rebuild as a grid.
+pub fn sensed_cells(map: &MapData, from: &[(u32, u32)], range_cells: f64) -> Vec<(u32, u32)> {
+    use crate::grid::{Cell, CellState};
+    let origin = crate::geometry::Point2::new(map.x_min, map.y_min);
+    let cells = u64::from(map.width) * u64::from(map.height);
+    let Ok(mut grid) = OccupancyGrid::new(origin, map.resolution, map.width, map.height, cells)
+    else {
+        return Vec::new();
+    };
+    for &(ix, iy) in &map.occupied {
+        grid.set(Cell::new(ix, iy), CellState::Occupied);
+    }
+    let mut seen = std::collections::BTreeSet::new();
+    for &(ix, iy) in from {
+        let at = Cell::new(ix, iy);
+        if !grid.contains(at) {
+            continue;
+        }
+        for c in crate::plan::visible_cells(&grid, at, range_cells) {
+            seen.insert((c.iy, c.ix));
+        }
+    }
+    for &(ix, iy) in from {
+        seen.remove(&(iy, ix));
+    }
+    seen.into_iter().map(|(iy, ix)| (ix, iy)).collect()
+}
+
+/// Headings unwrapped (rad): each sample moved by whole turns to within
+/// π of the one before, so a heading that crosses ±π draws no jump.
+pub fn unwrap_angles(theta: &[f64]) -> Vec<f64> {
+    let tau = std::f64::consts::TAU;
+    let mut out: Vec<f64> = Vec::with_capacity(theta.len());
+    for &t in theta {
+        let v = match out.last() {
+            Some(&last) if t.is_finite() && last.is_finite() => {
+                last + (t - last + std::f64::consts::PI).rem_euclid(tau) - std::f64::consts::PI
+            }
+            _ => t,
+        };
+        out.push(v);
+    }
+    out
+}
+
+/// The rate of change of `(t, value)` samples: each value less the one
+/// before over the time between, at the later time (a sample with no time
+/// since the one before is skipped).
+pub fn rates(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    points
+        .windows(2)
+        .filter(|w| w[1].0 > w[0].0)
+        .map(|w| (w[1].0, (w[1].1 - w[0].1) / (w[1].0 - w[0].0)))
+        .collect()
 }
 
 /// One point of a run's time series.
@@ -294,7 +549,7 @@ pub struct SeriesPoint {
     pub v_cmd: f64,
     /// Commanded angular speed, rad/s.
     pub omega_cmd: f64,
-    /// Heading, rad.
+    /// Heading, rad, unwrapped ([`unwrap_angles`]).
     pub theta: f64,
     /// Distance to the target, m.
     pub distance: f64,
@@ -329,6 +584,26 @@ pub struct RunFigure {
     pub goal: (f64, f64),
     /// The truth's time series.
     pub series: Vec<SeriesPoint>,
+    /// The kinematic reference's heading, unwrapped (rad), against time
+    /// (s) (model `both`).
+    pub ref_theta: Vec<(f64, f64)>,
+    /// Accelerations as executed, from the trajectory's speeds
+    /// ([`rates`]): the truth's linear (m/s²) and angular (rad/s²), then
+    /// the reference's, against time (s).
+    pub accel: Accelerations,
+}
+
+/// A run's executed accelerations against time, `(t, value)`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Accelerations {
+    /// The truth's dv/dt, m/s².
+    pub linear: Vec<(f64, f64)>,
+    /// The truth's dω/dt, rad/s².
+    pub angular: Vec<(f64, f64)>,
+    /// The reference's dv/dt, m/s².
+    pub ref_linear: Vec<(f64, f64)>,
+    /// The reference's dω/dt, rad/s².
+    pub ref_angular: Vec<(f64, f64)>,
 }
 
 /// Everything a run's files hold.
@@ -364,25 +639,56 @@ impl RunFiles {
                 next += 1.0;
             }
         }
-        let collisions = self.collisions.iter().map(|c| (c.x, c.y)).collect();
+        let collisions: Vec<(f64, f64)> = self.collisions.iter().map(|c| (c.x, c.y)).collect();
         let wp: Vec<(f64, f64)> = self.waypoints.iter().map(|w| (w.x, w.y)).collect();
+        let body: Vec<(f64, f64)> = truth.iter().map(|r| (r.x, r.y)).collect();
+        let reference: Vec<(f64, f64)> = self
+            .trajectory
+            .iter()
+            .filter_map(|r| r.ref_x.zip(r.ref_y))
+            .collect();
+        let mut map = MapData::new(&self.map, &self.cells);
+        map.view = map.route_view(
+            wp.iter()
+                .chain(&body)
+                .chain(&reference)
+                .chain(&collisions)
+                .copied()
+                .chain(
+                    self.obstacles
+                        .iter()
+                        .flat_map(|o| [(o.x_min, o.y_min), (o.x_max, o.y_max)]),
+                ),
+        );
+        let theta = unwrap_angles(&truth.iter().map(|r| r.theta).collect::<Vec<_>>());
+        let refs: Vec<_> = self
+            .trajectory
+            .iter()
+            .filter_map(|r| Some((r.t, r.ref_theta?, r.ref_v?, r.ref_omega?)))
+            .collect();
+        let ref_theta = unwrap_angles(&refs.iter().map(|r| r.1).collect::<Vec<_>>());
+        let of = |f: fn(&TrajectoryRow) -> f64| -> Vec<(f64, f64)> {
+            truth.iter().map(|r| (r.t, f(r))).collect()
+        };
+        let accel = Accelerations {
+            linear: rates(&of(|r| r.v)),
+            angular: rates(&of(|r| r.omega)),
+            ref_linear: rates(&refs.iter().map(|r| (r.0, r.2)).collect::<Vec<_>>()),
+            ref_angular: rates(&refs.iter().map(|r| (r.0, r.3)).collect::<Vec<_>>()),
+        };
         RunFigure {
             title: format!(
                 "{} · {} on {} ({} m) · {}, {} · {} · seed {}",
                 s.world, s.case, s.grid, s.resolution, s.planner, s.mode, s.model, s.seed
             ),
-            map: MapData::new(&self.map, &self.cells),
-            body: truth.iter().map(|r| (r.x, r.y)).collect(),
+            map,
+            body,
             body_label: if s.model == "kinematic" {
                 "kinematic model".into()
             } else {
                 "physics body".into()
             },
-            reference: self
-                .trajectory
-                .iter()
-                .filter_map(|r| r.ref_x.zip(r.ref_y))
-                .collect(),
+            reference,
             arrows,
             collisions,
             obstacles: self.obstacles.clone(),
@@ -391,17 +697,20 @@ impl RunFiles {
             waypoints: wp,
             series: truth
                 .iter()
-                .map(|r| SeriesPoint {
+                .zip(theta)
+                .map(|(r, theta)| SeriesPoint {
                     t: r.t,
                     v: r.v,
                     omega: r.omega,
                     v_cmd: r.v_cmd,
                     omega_cmd: r.omega_cmd,
-                    theta: r.theta,
+                    theta,
                     distance: r.distance_error,
                     cross_track: r.cross_track,
                 })
                 .collect(),
+            ref_theta: refs.iter().map(|r| r.0).zip(ref_theta).collect(),
+            accel,
         }
     }
 
@@ -431,6 +740,12 @@ pub struct HeuristicsFigure {
     pub costs: Vec<Vec<Option<f64>>>,
     /// Expanded cells per case and heuristic.
     pub expanded: Vec<Vec<Option<f64>>>,
+    /// Whether each heuristic is admissible under the cost model.
+    pub admissible: Vec<bool>,
+    /// Each case's optimal cost (Dijkstra's; `None`: no path).
+    pub optimal: Vec<Option<f64>>,
+    /// The cost model's name.
+    pub cost_model: String,
 }
 
 /// The heuristic figure of `heuristics.csv`'s rows.
@@ -455,20 +770,27 @@ pub fn heuristics_figure(rows: &[HeuristicRow]) -> HeuristicsFigure {
     }
     let mut costs = vec![vec![None; heuristics.len()]; cases.len()];
     let mut expanded = vec![vec![None; heuristics.len()]; cases.len()];
+    let mut admissible = vec![true; heuristics.len()];
+    let mut optimal = vec![None; cases.len()];
     for (r, &(c, h)) in rows.iter().zip(&at) {
         costs[c][h] = r.cost;
         expanded[c][h] = Some(r.expanded as f64);
+        admissible[h] &= r.admissible;
+        optimal[c] = optimal[c].or(r.optimal_cost);
     }
     let world = rows.first().map_or("", |r| r.world.as_str());
     let model = rows.first().map_or("", |r| r.cost_model.as_str());
     HeuristicsFigure {
         title: format!(
-            "{world} · heuristics under the {model} cost model: cost and expanded cells"
+            "{world} · heuristics under the {model} cost model: cost against the optimum and cells expanded"
         ),
         cases,
         heuristics,
         costs,
         expanded,
+        admissible,
+        optimal,
+        cost_model: model.to_string(),
     }
 }
 
@@ -476,7 +798,9 @@ pub fn heuristics_figure(rows: &[HeuristicRow]) -> HeuristicsFigure {
 /// `heuristics --svg` or the main job, redrawn from its CSV files: the
 /// file names and SVG texts. A folder with `summary.csv` and `map.csv` is
 /// a run's when the summary has a `mode` column, else a plan's; a folder
-/// with `heuristics.csv` holds the heuristic comparison. Nothing read is
+/// with `heuristics.csv` holds the heuristic comparison (with
+/// `heuristic-paths.csv` and each grid's `heuristic-map-GRID.csv` and
+/// `heuristic-grid-GRID.csv`, also its paths figure). Nothing read is
 /// trusted: every row is checked (see the readers) before a figure is
 /// drawn, and the map's size against the grid's caps before any cell of
 /// it is allocated.
@@ -510,6 +834,12 @@ pub fn redraw_dir(dir: &Path) -> Result<Vec<(PathBuf, String)>> {
             dir.join("heuristics.svg"),
             plot::heuristics_svg(&heuristics_figure(&rows))?,
         ));
+        if let Some(files) = read_heuristic_paths::read_heuristic_paths(dir)? {
+            out.push((
+                dir.join("heuristic-paths.svg"),
+                plot::heuristic_paths_svg(&heuristic_paths_figure(&rows, &files))?,
+            ));
+        }
     }
     Ok(out)
 }

@@ -234,6 +234,7 @@ pub fn main_job_outputs(
         dir.join("heuristics.svg"),
         heuristics_svg.clone().into_bytes(),
     );
+    add_heuristic_paths(world, &job.heuristics, &hrows, dir, true, &mut out)?;
     let resolution = super::report::resolution_figures(&run_files)?;
     for (case, svg) in &resolution {
         out.add(
@@ -277,7 +278,65 @@ pub fn heuristics_outputs(
         out.add(dir.join("heuristics.svg"), svg.into_bytes());
     }
     out.add_csv(dir.join("heuristics.csv"), &csv)?;
+    add_heuristic_paths(world, rows, &csv, dir, svg, &mut out)?;
     Ok(out)
+}
+
+/// Adds the heuristic comparison's paths under `dir`:
+/// `heuristic-paths.csv`, each grid's `heuristic-map-GRID.csv` and
+/// `heuristic-grid-GRID.csv` and, with `svg`, `heuristic-paths.svg` (see
+/// [`heuristic_paths_svg_of`]).
+///
+/// # Errors
+/// As the rows' and figures' serialization.
+fn add_heuristic_paths(
+    world: &World,
+    rows: &[crate::study::HeuristicComparison],
+    csv: &[super::HeuristicRow],
+    dir: &Path,
+    svg: bool,
+    out: &mut Outputs,
+) -> Result<()> {
+    let files = figures::heuristic_path_files(world, rows);
+    if svg {
+        let figure = figures::heuristic_paths_figure(csv, &files);
+        out.add(
+            dir.join("heuristic-paths.svg"),
+            super::heuristic_paths_svg(&figure)?.into_bytes(),
+        );
+    }
+    out.add_csv(dir.join("heuristic-paths.csv"), &files.paths)?;
+    for g in &files.grids {
+        out.add_csv(
+            dir.join(figures::HeuristicGrid::map_file(&g.name)),
+            std::slice::from_ref(&g.map),
+        )?;
+        out.add_csv(
+            dir.join(figures::HeuristicGrid::cells_file(&g.name)),
+            &g.cells,
+        )?;
+    }
+    Ok(())
+}
+
+/// The paths figure of a heuristic comparison (`heuristic-paths.svg`, as
+/// the main job writes it beside `heuristics.svg`): a panel per case and
+/// heuristic, each case's panels cropped to its paths, inadmissible
+/// heuristics' panels outlined and their paths dashed, each panel's cost
+/// and its excess over the optimum in its caption.
+///
+/// # Errors
+/// Only if plotters fails to draw into a string.
+pub fn heuristic_paths_svg_of(
+    world: &World,
+    rows: &[crate::study::HeuristicComparison],
+) -> Result<String> {
+    let csv: Vec<_> = rows
+        .iter()
+        .map(|h| super::heuristic_row(world, h, false))
+        .collect();
+    let files = figures::heuristic_path_files(world, rows);
+    super::heuristic_paths_svg(&figures::heuristic_paths_figure(&csv, &files))
 }
 
 /// A scenario check's `scen.csv` under `dir`.

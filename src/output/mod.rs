@@ -33,7 +33,8 @@ use crate::error::{Error, Result};
 
 pub use self::ascii::ascii_map;
 pub use self::plot::{
-    band_svg, heuristics_svg, plan_svg, run_svg, scatter_svg, series_svg, side_by_side_svg,
+    band_svg, heuristic_paths_svg, heuristics_svg, plan_svg, run_svg, scatter_svg, series_svg,
+    side_by_side_svg,
 };
 pub use self::rows::{
     ExpandedRow, GridCellRow, HeuristicRow, PathRow, ReplanRow, ScenarioRow, SummaryRow,

@@ -11,7 +11,10 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figures::{HeuristicsFigure, MapData, PlanFigure, RunFigure};
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
+use plotters::coord::types::RangedCoordf64;
+
+use super::figures::{HeuristicsFigure, MapData, PlanFigure, RunFigure, View};
 use crate::error::{Error, Result};
 use crate::grid::{Cell, merged_runs};
 
@@ -27,6 +30,7 @@ const START: RGBColor = RGBColor(44, 160, 44);
 const GOAL: RGBColor = RGBColor(214, 39, 40);
 const REPLAN: RGBColor = RGBColor(255, 127, 14);
 const MOVER: RGBColor = RGBColor(148, 103, 189);
+const SENSED: RGBColor = RGBColor(120, 200, 215);
 const FONT: &str = "sans-serif";
 
 #[expect(
@@ -40,59 +44,276 @@ fn plot_error<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) ->
     }
 }
 
-/// The pixel size of a map figure: 800 px wide at most, equal aspect.
-fn map_size(map: &MapData) -> (u32, u32) {
-    let (w, h) = (map.x_max - map.x_min, map.y_max - map.y_min);
+/// A map's axis: linear in metres, with its ticks (labelled, on whole
+/// cells) and its cell lines chosen here rather than by plotters.
+#[derive(Clone)]
+struct CellAxis {
+    inner: RangedCoordf64,
+    ticks: Vec<f64>,
+    lines: Vec<f64>,
+}
+
+impl Ranged for CellAxis {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        self.inner.map(value, limit)
+    }
+
+    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        if hint.weight().allow_light_points() {
+            self.lines.clone()
+        } else {
+            self.ticks.clone()
+        }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.inner.range()
+    }
+}
+
+type MapChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<CellAxis, CellAxis>>;
+
+/// Ticks at least this many pixels apart, so their labels stay readable.
+const TICK_PX: f64 = 42.0;
+
+/// Cell lines are drawn when cells are at least this many pixels wide.
+const CELL_LINE_PX: f64 = 4.0;
+
+/// The axis from `lo` to `hi` (m) of a grid whose cells start at `origin`
+/// and are `res` wide, drawn `px` pixels long: ticks every 1, 2 or 5 times
+/// a power of ten cells (the fewest cells at least [`TICK_PX`] apart), a
+/// line at every cell boundary when cells are [`CELL_LINE_PX`] or wider;
+/// and the decimals its labels need.
+fn cell_axis(lo: f64, hi: f64, origin: f64, res: f64, px: f64) -> (CellAxis, usize) {
+    // The map's own range when plotters can draw it (the points on it
+    // then map into the plot), else one it can.
+    let (lo, hi) = if hi > lo && (hi - lo).is_finite() {
+        (lo, hi)
+    } else {
+        let r = axis(lo, hi);
+        (r.start, r.end)
+    };
+    let cell_px = px * res / (hi - lo);
+    let mut step = 1.0f64;
+    'pick: for decade in 0..16 {
+        for k in [1.0, 2.0, 5.0] {
+            step = k * 10f64.powi(decade);
+            if step * cell_px >= TICK_PX {
+                break 'pick;
+            }
+        }
+    }
+    let at = |every: f64| -> Vec<f64> {
+        let first = ((lo - origin) / (res * every) - 1e-9).ceil();
+        let last = ((hi - origin) / (res * every) + 1e-9).floor();
+        if !(first.is_finite() && last.is_finite()) || last - first > 2000.0 {
+            return Vec::new();
+        }
+        (first as i64..=last as i64)
+            .map(|n| origin + n as f64 * res * every)
+            .collect()
+    };
+    let ticks = at(step);
+    let lines = if cell_px >= CELL_LINE_PX {
+        at(1.0)
+    } else {
+        Vec::new()
+    };
+    let decimals = (0..7)
+        .find(|&d| {
+            let scale = 10f64.powi(d);
+            ticks
+                .iter()
+                .all(|v| (v * scale - (v * scale).round()).abs() < 1e-6 * scale.max(1.0))
+        })
+        .unwrap_or(6) as usize;
+    (
+        CellAxis {
+            inner: (lo..hi).into(),
+            ticks,
+            lines,
+        },
+        decimals,
+    )
+}
+
+/// The plot area of a map figure, px: 720 wide at most and 900 high,
+/// the view's aspect.
+fn map_plot_size(view: &View) -> (f64, f64) {
+    let (w, h) = (view.x_max - view.x_min, view.y_max - view.y_min);
     let (mut pw, mut ph) = (720.0, 720.0 * h / w);
+    if !(ph.is_finite() && ph > 0.0) {
+        ph = 720.0;
+    }
     if ph > 900.0 {
         ph = 900.0;
         pw = 900.0 * w / h;
     }
-    // Plot area plus label areas, caption and margins.
-    ((pw + 80.0).round() as u32, (ph + 100.0).round() as u32)
+    (pw.max(40.0), ph.max(40.0))
 }
 
-/// Draws the map (occupied and inflated cells, optionally the expanded
-/// cells) on `area`; returns the chart for the layers on top.
+/// The margins around a map's plot area, px: left (y labels), right,
+/// top (title), bottom (x labels); and the legend's width beside it.
+const MAP_LEFT: f64 = 58.0;
+const MAP_RIGHT: f64 = 12.0;
+const MAP_TOP: f64 = 36.0;
+const MAP_BOTTOM: f64 = 45.0;
+const KEY_WIDTH: f64 = 210.0;
+
+/// The pixel size of one map panel (without its legend).
+fn map_size(view: &View) -> (u32, u32) {
+    let (pw, ph) = map_plot_size(view);
+    (
+        (pw + MAP_LEFT + MAP_RIGHT).round() as u32,
+        (ph + MAP_TOP + MAP_BOTTOM).round() as u32,
+    )
+}
+
+/// What a legend entry shows beside its label.
+#[derive(Clone, Copy)]
+enum Swatch {
+    Fill(RGBAColor),
+    Outline(RGBColor),
+    Line(RGBColor, u32),
+    Dashed(RGBColor),
+    Dot(RGBColor),
+    Ring(RGBColor),
+    Cross(RGBColor),
+    Triangle(RGBColor),
+    Arrow,
+}
+
+/// A legend entry.
+struct Key {
+    label: String,
+    swatch: Swatch,
+}
+
+fn key(label: impl Into<String>, swatch: Swatch) -> Key {
+    Key {
+        label: label.into(),
+        swatch,
+    }
+}
+
+/// Draws `keys` down `area` from `top` px, a row each.
+fn draw_keys(area: &Area<'_>, keys: &[Key], top: i32) -> Result<()> {
+    let x = 10;
+    for (i, k) in keys.iter().enumerate() {
+        let y = top + 18 * i as i32;
+        let draw = |e: &dyn Fn(&Area<'_>) -> Result<()>| e(area);
+        match k.swatch {
+            Swatch::Fill(c) => draw(&|a| {
+                a.draw(&Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()))
+                    .map_err(plot_error)
+            })?,
+            Swatch::Outline(c) => draw(&|a| {
+                a.draw(&Rectangle::new(
+                    [(x, y - 5), (x + 14, y + 5)],
+                    c.mix(0.2).filled(),
+                ))
+                .map_err(plot_error)?;
+                a.draw(&Rectangle::new(
+                    [(x, y - 5), (x + 14, y + 5)],
+                    c.stroke_width(2),
+                ))
+                .map_err(plot_error)
+            })?,
+            Swatch::Line(c, w) => area
+                .draw(&PathElement::new(
+                    vec![(x, y), (x + 16, y)],
+                    c.stroke_width(w),
+                ))
+                .map_err(plot_error)?,
+            Swatch::Dashed(c) => {
+                for dx in [0, 6, 12] {
+                    area.draw(&PathElement::new(
+                        vec![(x + dx, y), (x + dx + 4, y)],
+                        c.stroke_width(1),
+                    ))
+                    .map_err(plot_error)?;
+                }
+            }
+            Swatch::Dot(c) => area
+                .draw(&Circle::new((x + 7, y), 5, c.filled()))
+                .map_err(plot_error)?,
+            Swatch::Ring(c) => area
+                .draw(&Circle::new((x + 7, y), 5, c.stroke_width(2)))
+                .map_err(plot_error)?,
+            Swatch::Cross(c) => area
+                .draw(&Cross::new((x + 7, y), 5, c.stroke_width(3)))
+                .map_err(plot_error)?,
+            Swatch::Triangle(c) => area
+                .draw(&TriangleMarker::new((x + 7, y), 5, c.filled()))
+                .map_err(plot_error)?,
+            Swatch::Arrow => area
+                .draw(&PathElement::new(
+                    vec![
+                        (x, y),
+                        (x + 14, y),
+                        (x + 9, y - 4),
+                        (x + 14, y),
+                        (x + 9, y + 4),
+                    ],
+                    BLACK.stroke_width(1),
+                ))
+                .map_err(plot_error)?,
+        }
+        area.draw(&Text::new(
+            k.label.clone(),
+            (x + 24, y - 7),
+            (FONT, 12).into_font(),
+        ))
+        .map_err(plot_error)?;
+    }
+    Ok(())
+}
+
+/// A layer of cells drawn on a map: the cells, their colour, their label.
+type Layer<'a> = (&'a [(u32, u32)], RGBAColor, &'a str);
+
+/// Draws the map's view (cell lines, ticks at whole cells, occupied and
+/// inflated cells, then `layers` of cells on top, each with its legend
+/// entry) on `area`; returns the chart for the layers on top.
 fn draw_map<'a, 'b>(
     area: &'a Area<'b>,
-    title: &str,
     map: &MapData,
-    expanded: &[(u32, u32)],
-) -> Result<
-    ChartContext<
-        'a,
-        SVGBackend<'b>,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
-> {
+    layers: &[Layer<'_>],
+    keys: &mut Vec<Key>,
+) -> Result<MapChart<'a, 'b>> {
+    let v = map.view;
+    let (pw, ph) = map_plot_size(&v);
+    let (xs, xd) = cell_axis(v.x_min, v.x_max, map.x_min, map.resolution, pw);
+    let (ys, yd) = cell_axis(v.y_min, v.y_max, map.y_min, map.resolution, ph);
     let mut chart = ChartBuilder::on(area)
-        .caption(title, (FONT, 16))
-        .margin(10)
-        .x_label_area_size(35)
-        .y_label_area_size(45)
-        .build_cartesian_2d(map.x_min..map.x_max, map.y_min..map.y_max)
+        .margin_top(MAP_TOP as u32)
+        .margin_right(MAP_RIGHT as u32)
+        .x_label_area_size(MAP_BOTTOM as u32)
+        .y_label_area_size(MAP_LEFT as u32)
+        .build_cartesian_2d(xs, ys)
         .map_err(plot_error)?;
     chart
         .configure_mesh()
-        .disable_mesh()
+        .bold_line_style(BLACK.mix(0.14))
+        .light_line_style(BLACK.mix(0.06))
+        .x_label_formatter(&|x| format!("{x:.xd$}"))
+        .y_label_formatter(&|y| format!("{y:.yd$}"))
         .x_desc("x (m)")
         .y_desc("y (m)")
         .label_style((FONT, 12))
         .draw()
         .map_err(plot_error)?;
     let res = map.resolution;
+    // A run of cells as a rectangle, clipped to the view (None: outside).
     let rect = |a: Cell, b: Cell| {
-        [
-            (
-                map.x_min + f64::from(a.ix) * res,
-                map.y_min + f64::from(a.iy) * res,
-            ),
-            (
-                (map.x_min + f64::from(b.ix + 1) * res).min(map.x_max),
-                (map.y_min + f64::from(b.iy + 1) * res).min(map.y_max),
-            ),
-        ]
+        let x0 = (map.x_min + f64::from(a.ix) * res).max(v.x_min);
+        let y0 = (map.y_min + f64::from(a.iy) * res).max(v.y_min);
+        let x1 = (map.x_min + f64::from(b.ix + 1) * res).min(v.x_max);
+        let y1 = (map.y_min + f64::from(b.iy + 1) * res).min(v.y_max);
+        (x1 > x0 && y1 > y0).then_some([(x0, y0), (x1, y1)])
     };
     let layer = |cells: &[(u32, u32)]| {
         let mut mask = vec![false; (map.width as usize) * (map.height as usize)];
@@ -109,72 +330,82 @@ fn draw_map<'a, 'b>(
         )
         .unwrap_or_default()
     };
-    for (cells, color, label) in [
-        (&map.inflated[..], INFLATED, "inflated"),
-        (&map.occupied[..], OCCUPIED, "occupied"),
-        (expanded, EXPANDED, "expanded"),
-    ] {
+    let base = [
+        (&map.inflated[..], INFLATED.to_rgba(), "inflated"),
+        (&map.occupied[..], OCCUPIED.to_rgba(), "occupied"),
+    ];
+    for &(cells, color, label) in base.iter().chain(layers) {
         if cells.is_empty() {
             continue;
         }
-        let alpha = if label == "expanded" { 0.6 } else { 1.0 };
         chart
             .draw_series(
                 layer(cells)
                     .into_iter()
-                    .map(|(a, b)| Rectangle::new(rect(a, b), color.mix(alpha).filled())),
+                    .filter_map(|(a, b)| rect(a, b))
+                    .map(|r| Rectangle::new(r, color.filled())),
             )
-            .map_err(plot_error)?
-            .label(label)
-            .legend(move |(x, y)| {
-                Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.mix(alpha).filled())
-            });
+            .map_err(plot_error)?;
+        keys.push(key(label, Swatch::Fill(color)));
     }
     Ok(chart)
 }
 
-fn legend<'a, 'b: 'a, CT: CoordTranslate>(
-    chart: &mut ChartContext<'a, SVGBackend<'b>, CT>,
-) -> Result<()> {
-    legend_at(chart, SeriesLabelPosition::UpperRight)
+/// A map figure: the title across the top, the map on the left, the
+/// legend beside it on the right (outside the map).
+fn map_figure(
+    title: &str,
+    map: &MapData,
+    draw: impl FnOnce(&Area<'_>, &mut Vec<Key>) -> Result<()>,
+) -> Result<String> {
+    let (w, h) = map_size(&map.view);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w + KEY_WIDTH as u32, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        root.draw(&Text::new(
+            title.to_string(),
+            (12, 8),
+            (FONT, 16).into_font(),
+        ))
+        .map_err(plot_error)?;
+        let (left, right) = root.split_horizontally(w);
+        let mut keys = Vec::new();
+        draw(&left, &mut keys)?;
+        draw_keys(&right, &keys, MAP_TOP as i32 + 8)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
 }
 
-fn legend_at<'a, 'b: 'a, CT: CoordTranslate>(
-    chart: &mut ChartContext<'a, SVGBackend<'b>, CT>,
-    at: SeriesLabelPosition,
-) -> Result<()> {
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((FONT, 12))
-        .position(at)
-        .draw()
-        .map_err(plot_error)
-}
-
-/// The plan figure: grid, expanded cells, path, start, goal and, for the
-/// replanning planners, where replans happened.
+/// The plan figure: grid (cell lines, ticks at whole cells) cropped to the
+/// route, expanded cells, the cells an online or replanning planner
+/// sensed, the path (or the visited cells), start, goal and, for the
+/// replanning planners, where replans happened; the legend beside it.
 ///
 /// # Errors
 /// Only if plotters fails to draw into a string, which it does not.
 pub fn plan_svg(f: &PlanFigure) -> Result<String> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, map_size(&f.map)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        let mut chart = draw_map(&root, &f.title, &f.map, &f.expanded)?;
+    map_figure(&f.title, &f.map, |area, keys| {
+        let layers = [
+            (&f.sensed[..], SENSED.mix(0.75), f.sensed_label.as_str()),
+            (&f.visited[..], PLANNED.mix(0.3), "visited cells"),
+            (&f.expanded[..], EXPANDED.mix(0.6), "expanded"),
+        ];
+        let mut chart = draw_map(area, &f.map, &layers, keys)?;
         if f.path.len() > 1 {
             chart
                 .draw_series(LineSeries::new(
                     f.path.iter().copied(),
                     PLANNED.stroke_width(2),
                 ))
-                .map_err(plot_error)?
-                .label(&f.path_label)
-                .legend(|(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 14, y)], PLANNED.stroke_width(2))
-                });
+                .map_err(plot_error)?;
+            keys.push(key(&f.path_label, Swatch::Line(PLANNED, 2)));
+            if f.path_label != "path" && f.path.len() <= 5000 {
+                chart
+                    .draw_series(f.path.iter().map(|&p| Circle::new(p, 2, PLANNED.filled())))
+                    .map_err(plot_error)?;
+            }
         }
         if !f.replans.is_empty() {
             chart
@@ -183,42 +414,34 @@ pub fn plan_svg(f: &PlanFigure) -> Result<String> {
                         .iter()
                         .map(|&p| TriangleMarker::new(p, 6, REPLAN.filled())),
                 )
-                .map_err(plot_error)?
-                .label("replan")
-                .legend(|(x, y)| TriangleMarker::new((x + 6, y), 5, REPLAN.filled()));
+                .map_err(plot_error)?;
+            keys.push(key("replan", Swatch::Triangle(REPLAN)));
         }
-        endpoints(&mut chart, f.start, f.goal)?;
-        legend(&mut chart)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(svg)
+        endpoints(&mut chart, f.start, f.goal, keys)
+    })
 }
 
 fn endpoints(
-    chart: &mut ChartContext<
-        '_,
-        SVGBackend<'_>,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+    chart: &mut MapChart<'_, '_>,
     start: (f64, f64),
     goal: (f64, f64),
+    keys: &mut Vec<Key>,
 ) -> Result<()> {
     chart
         .draw_series(std::iter::once(Circle::new(start, 6, START.filled())))
-        .map_err(plot_error)?
-        .label("start")
-        .legend(|(x, y)| Circle::new((x + 6, y), 5, START.filled()));
+        .map_err(plot_error)?;
     chart
         .draw_series(std::iter::once(Cross::new(goal, 7, GOAL.stroke_width(3))))
-        .map_err(plot_error)?
-        .label("goal")
-        .legend(|(x, y)| Cross::new((x + 6, y), 5, GOAL.stroke_width(3)));
+        .map_err(plot_error)?;
+    keys.push(key("start", Swatch::Dot(START)));
+    keys.push(key("goal", Swatch::Cross(GOAL)));
     Ok(())
 }
 
-/// Draws a run's map layers on `area`.
-fn draw_run(area: &Area<'_>, f: &RunFigure) -> Result<()> {
-    let mut chart = draw_map(area, &f.title, &f.map, &[])?;
+/// Draws a run's map layers on `area`, its legend entries into `keys`.
+fn draw_run(area: &Area<'_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
+    let mut chart = draw_map(area, &f.map, &[], keys)?;
+    let v = f.map.view;
     // Moving and changing obstacles over time, later ones darker.
     let t_end = f
         .obstacles
@@ -231,15 +454,18 @@ fn draw_run(area: &Area<'_>, f: &RunFigure) -> Result<()> {
             .draw_series(f.obstacles.iter().map(|o| {
                 let alpha = 0.15 + 0.6 * o.t / t_end;
                 Rectangle::new(
-                    [(o.x_min, o.y_min), (o.x_max, o.y_max)],
+                    [
+                        (o.x_min.max(v.x_min), o.y_min.max(v.y_min)),
+                        (o.x_max.min(v.x_max), o.y_max.min(v.y_max)),
+                    ],
                     MOVER.mix(alpha).filled(),
                 )
             }))
-            .map_err(plot_error)?
-            .label("changing obstacles (darker: later)")
-            .legend(|(x, y)| {
-                Rectangle::new([(x, y - 5), (x + 12, y + 5)], MOVER.mix(0.6).filled())
-            });
+            .map_err(plot_error)?;
+        keys.push(key(
+            "changing obstacles (later: darker)",
+            Swatch::Fill(MOVER.mix(0.6)),
+        ));
     }
     if f.waypoints.len() > 1 {
         chart
@@ -247,33 +473,28 @@ fn draw_run(area: &Area<'_>, f: &RunFigure) -> Result<()> {
                 f.waypoints.iter().copied(),
                 PLANNED.stroke_width(2),
             ))
-            .map_err(plot_error)?
-            .label("planned")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], PLANNED.stroke_width(2)));
+            .map_err(plot_error)?;
+        keys.push(key("planned", Swatch::Line(PLANNED, 2)));
     }
     if f.reference.len() > 1 {
         chart
             .draw_series(LineSeries::new(
-                f.reference.iter().map(|p| (p.0, p.1)),
+                f.reference.iter().copied(),
                 REFERENCE.stroke_width(1),
             ))
-            .map_err(plot_error)?
-            .label("kinematic reference")
-            .legend(|(x, y)| {
-                PathElement::new(vec![(x, y), (x + 14, y)], REFERENCE.stroke_width(1))
-            });
+            .map_err(plot_error)?;
+        keys.push(key("kinematic reference", Swatch::Line(REFERENCE, 1)));
     }
     if f.body.len() > 1 {
         chart
             .draw_series(LineSeries::new(
-                f.body.iter().map(|p| (p.0, p.1)),
+                f.body.iter().copied(),
                 PHYSICS.stroke_width(2),
             ))
-            .map_err(plot_error)?
-            .label(&f.body_label)
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], PHYSICS.stroke_width(2)));
+            .map_err(plot_error)?;
+        keys.push(key(&f.body_label, Swatch::Line(PHYSICS, 2)));
         // Heading arrows.
-        let len = 0.025 * (f.map.x_max - f.map.x_min).max(f.map.y_max - f.map.y_min);
+        let len = 0.03 * (v.x_max - v.x_min).max(v.y_max - v.y_min);
         chart
             .draw_series(f.arrows.iter().map(|&(x, y, th)| {
                 let tip = (x + len * th.cos(), y + len * th.sin());
@@ -282,20 +503,8 @@ fn draw_run(area: &Area<'_>, f: &RunFigure) -> Result<()> {
                 let r = (tip.0 - b * (th + 0.5).cos(), tip.1 - b * (th + 0.5).sin());
                 PathElement::new(vec![(x, y), tip, l, tip, r], BLACK.stroke_width(1))
             }))
-            .map_err(plot_error)?
-            .label("heading (every 1 s)")
-            .legend(|(x, y)| {
-                PathElement::new(
-                    vec![
-                        (x, y),
-                        (x + 14, y),
-                        (x + 9, y - 4),
-                        (x + 14, y),
-                        (x + 9, y + 4),
-                    ],
-                    BLACK.stroke_width(1),
-                )
-            });
+            .map_err(plot_error)?;
+        keys.push(key("heading (every 1 s)", Swatch::Arrow));
     }
     if !f.collisions.is_empty() {
         chart
@@ -304,33 +513,25 @@ fn draw_run(area: &Area<'_>, f: &RunFigure) -> Result<()> {
                     .iter()
                     .map(|&p| Circle::new(p, 7, PHYSICS.stroke_width(2))),
             )
-            .map_err(plot_error)?
-            .label("collision")
-            .legend(|(x, y)| Circle::new((x + 6, y), 5, PHYSICS.stroke_width(2)));
+            .map_err(plot_error)?;
+        keys.push(key("collision", Swatch::Ring(PHYSICS)));
     }
-    endpoints(&mut chart, f.start, f.goal)?;
-    legend(&mut chart)?;
-    Ok(())
+    endpoints(&mut chart, f.start, f.goal, keys)
 }
 
 /// The run figure: planned path, the body's trajectory, the kinematic
 /// reference, heading arrows every second, collision episodes, and the
-/// changing obstacles over time.
+/// changing obstacles over time, on the map cropped to the route; the
+/// legend beside it.
 ///
 /// # Errors
 /// Only if plotters fails to draw into a string.
 pub fn run_svg(f: &RunFigure) -> Result<String> {
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, map_size(&f.map)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_error)?;
-        draw_run(&root, f)?;
-        root.present().map_err(plot_error)?;
-    }
-    Ok(svg)
+    map_figure(&f.title, &f.map, |area, keys| draw_run(area, f, keys))
 }
 
-/// Runs side by side (the same case at two or more resolutions).
+/// Runs side by side (the same case at two or more resolutions), each on
+/// the same view (the union of their routes' views), one legend.
 ///
 /// # Errors
 /// Only if plotters fails to draw into a string.
@@ -339,15 +540,36 @@ pub fn side_by_side_svg(title: &str, figures: &[RunFigure]) -> Result<String> {
     let Some(first) = figures.first() else {
         return Ok(svg);
     };
-    let (w, h) = map_size(&first.map);
+    let view = figures
+        .iter()
+        .fold(first.map.view, |v, f| v.union(f.map.view));
+    let (w, h) = map_size(&view);
     let n = figures.len() as u32;
     {
-        let root = SVGBackend::with_string(&mut svg, (w * n, h + 30)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (w * n + KEY_WIDTH as u32, h + 30))
+            .into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root.titled(title, (FONT, 18)).map_err(plot_error)?;
-        for (area, f) in root.split_evenly((1, figures.len())).iter().zip(figures) {
-            draw_run(area, f)?;
+        let (maps, right) = root.split_horizontally(w * n);
+        let mut keys = Vec::new();
+        for (area, f) in maps.split_evenly((1, figures.len())).iter().zip(figures) {
+            let mut f = f.clone();
+            f.map.view = view;
+            area.draw(&Text::new(
+                format!("{} m cells", f.map.resolution),
+                (MAP_LEFT as i32, 2),
+                (FONT, 13).into_font(),
+            ))
+            .map_err(plot_error)?;
+            let mut these = Vec::new();
+            draw_run(area, &f, &mut these)?;
+            for k in these {
+                if !keys.iter().any(|o: &Key| o.label == k.label) {
+                    keys.push(k);
+                }
+            }
         }
+        draw_keys(&right, &keys, MAP_TOP as i32)?;
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
@@ -357,59 +579,93 @@ pub fn side_by_side_svg(title: &str, figures: &[RunFigure]) -> Result<String> {
 type Line<'a> = (&'a str, RGBColor, Vec<(f64, f64)>);
 
 /// One panel of the time series: a y label and range, lines, and a cap
-/// drawn at plus and minus its value.
+/// or limit drawn at plus and minus its value (dashed: a limit).
 struct Panel<'a> {
     label: &'a str,
     lo: f64,
     hi: f64,
     lines: Vec<Line<'a>>,
-    cap: Option<f64>,
+    cap: Option<(f64, &'a str, bool)>,
 }
 
+/// The width of a time-series panel's legend, px.
+const SERIES_KEY_WIDTH: u32 = 170;
+
 fn draw_panel(area: &Area<'_>, t_end: f64, p: Panel<'_>) -> Result<()> {
-    let mut chart = ChartBuilder::on(area)
+    let (plot, right) = area.split_horizontally(area.dim_in_pixel().0 - SERIES_KEY_WIDTH);
+    let mut keys = Vec::new();
+    let range = axis(p.lo, p.hi);
+    let (lo, hi) = (range.start, range.end);
+    let mut chart = ChartBuilder::on(&plot)
         .margin(8)
         .x_label_area_size(30)
-        .y_label_area_size(55)
-        .build_cartesian_2d(axis(0.0, t_end), axis(p.lo, p.hi))
+        .y_label_area_size(60)
+        .build_cartesian_2d(axis(0.0, t_end), range)
         .map_err(plot_error)?;
     chart
         .configure_mesh()
+        .light_line_style(TRANSPARENT)
+        .bold_line_style(BLACK.mix(0.12))
         .x_desc("t (s)")
         .y_desc(p.label)
         .label_style((FONT, 11))
         .draw()
         .map_err(plot_error)?;
-    if let Some(cap) = p.cap {
-        chart
-            .draw_series(LineSeries::new(
-                [(0.0, cap), (t_end, cap)],
-                BLACK.mix(0.5).stroke_width(1),
-            ))
-            .map_err(plot_error)?
-            .label("limit")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], BLACK.mix(0.5)));
-        if p.lo < 0.0 {
-            chart
-                .draw_series(LineSeries::new(
-                    [(0.0, -cap), (t_end, -cap)],
-                    BLACK.mix(0.5).stroke_width(1),
-                ))
-                .map_err(plot_error)?;
+    if let Some((cap, label, dashed)) = p.cap {
+        let style = BLACK.mix(0.5).stroke_width(1);
+        for c in [cap, -cap] {
+            if c < lo || c > hi {
+                continue;
+            }
+            let pts = [(0.0, c), (t_end, c)];
+            if dashed {
+                chart
+                    .draw_series(DashedLineSeries::new(pts, 6, 4, style))
+                    .map_err(plot_error)?;
+            } else {
+                chart
+                    .draw_series(LineSeries::new(pts, style))
+                    .map_err(plot_error)?;
+            }
         }
+        let grey = RGBColor(110, 110, 110);
+        let swatch = if dashed {
+            Swatch::Dashed(grey)
+        } else {
+            Swatch::Line(grey, 1)
+        };
+        keys.push(key(label, swatch));
     }
     for (name, color, points) in p.lines {
+        // Clamped to the panel: a spike past it runs along its edge.
         chart
-            .draw_series(LineSeries::new(points, color.stroke_width(1)))
-            .map_err(plot_error)?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 14, y)], color));
+            .draw_series(LineSeries::new(
+                points.into_iter().map(|(t, v)| (t, v.clamp(lo, hi))),
+                color.stroke_width(1),
+            ))
+            .map_err(plot_error)?;
+        keys.push(key(name, Swatch::Line(color, 1)));
     }
-    legend(&mut chart)
+    draw_keys(&right, &keys, 20)
+}
+
+/// The symmetric range of a panel of `values` with a limit: at least
+/// 1.25 times the limit, the values' reach if larger, at most 5 limits.
+fn limit_range(limit: f64, values: &[&[(f64, f64)]]) -> f64 {
+    let reach = values
+        .iter()
+        .flat_map(|v| v.iter())
+        .map(|p| p.1.abs())
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    (reach * 1.1).clamp(1.25 * limit, 5.0 * limit)
 }
 
 /// The run's time series: v and ω (commanded and executed, with the caps),
-/// heading, distance to the target and cross-track error, against time.
+/// heading (unwrapped, truth and reference), the executed linear and
+/// angular accelerations of the truth and the reference against the
+/// robot's limits (dashed), distance to the target and cross-track
+/// error, against time.
 ///
 /// # Errors
 /// Only if plotters fails to draw into a string.
@@ -422,6 +678,25 @@ pub fn series_svg(f: &RunFigure) -> Result<String> {
         s.iter().map(g).fold(0.0, f64::max).max(0.01) * 1.1
     };
     let (v_cap, w_cap) = (f.map.max_speed, f.map.max_omega);
+    let a = &f.accel;
+    let (a_lim, w_lim) = (f.map.max_accel, f.map.max_alpha);
+    let a_top = limit_range(a_lim, &[&a.linear, &a.ref_linear]);
+    let w_top = limit_range(w_lim, &[&a.angular, &a.ref_angular]);
+    let theta = line(|p| p.theta);
+    let [_, _, h0, h1] = extent(
+        theta.iter().chain(&f.ref_theta).copied(),
+        [0.0, 0.0, -3.3, 3.3],
+    );
+    let h_pad = ((h1 - h0) * 0.08).max(0.2);
+    let a_label = format!("limit ±{a_lim} m/s²");
+    let w_label = format!("limit ±{w_lim} rad/s²");
+    let with_ref = |name_ref: &'static str, truth: Vec<(f64, f64)>, reference: &[(f64, f64)]| {
+        let mut lines = vec![("truth", PHYSICS, truth)];
+        if !reference.is_empty() {
+            lines.push((name_ref, REFERENCE, reference.to_vec()));
+        }
+        lines
+    };
     let panels = [
         Panel {
             label: "v (m/s)",
@@ -431,7 +706,7 @@ pub fn series_svg(f: &RunFigure) -> Result<String> {
                 ("commanded", PLANNED, line(|p| p.v_cmd)),
                 ("executed", PHYSICS, line(|p| p.v)),
             ],
-            cap: Some(v_cap),
+            cap: Some((v_cap, "speed cap", false)),
         },
         Panel {
             label: "omega (rad/s)",
@@ -441,14 +716,28 @@ pub fn series_svg(f: &RunFigure) -> Result<String> {
                 ("commanded", PLANNED, line(|p| p.omega_cmd)),
                 ("executed", PHYSICS, line(|p| p.omega)),
             ],
-            cap: Some(w_cap),
+            cap: Some((w_cap, "speed cap", false)),
         },
         Panel {
-            label: "heading (rad)",
-            lo: -3.3,
-            hi: 3.3,
-            lines: vec![("theta", PHYSICS, line(|p| p.theta))],
+            label: "heading, unwrapped (rad)",
+            lo: h0 - h_pad,
+            hi: h1 + h_pad,
+            lines: with_ref("reference", theta, &f.ref_theta),
             cap: None,
+        },
+        Panel {
+            label: "dv/dt (m/s²)",
+            lo: -a_top,
+            hi: a_top,
+            lines: with_ref("reference", a.linear.clone(), &a.ref_linear),
+            cap: Some((a_lim, &a_label, true)),
+        },
+        Panel {
+            label: "dω/dt (rad/s²)",
+            lo: -w_top,
+            hi: w_top,
+            lines: with_ref("reference", a.angular.clone(), &a.ref_angular),
+            cap: Some((w_lim, &w_label, true)),
         },
         Panel {
             label: "distance to target (m)",
@@ -465,13 +754,15 @@ pub fn series_svg(f: &RunFigure) -> Result<String> {
             cap: None,
         },
     ];
+    let n = panels.len();
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (800, 1000)).into_drawing_area();
+        let root =
+            SVGBackend::with_string(&mut svg, (900, 40 + 170 * n as u32)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root.titled(&f.title, (FONT, 16)).map_err(plot_error)?;
         let t_end = s.last().map_or(1.0, |p| p.t).max(0.1);
-        for (area, panel) in root.split_evenly((5, 1)).iter().zip(panels) {
+        for (area, panel) in root.split_evenly((n, 1)).iter().zip(panels) {
             draw_panel(area, t_end, panel)?;
         }
         root.present().map_err(plot_error)?;
@@ -479,77 +770,447 @@ pub fn series_svg(f: &RunFigure) -> Result<String> {
     Ok(svg)
 }
 
-/// The heuristic comparison: cost and expanded cells per heuristic and case.
+fn legend_at<'a, 'b: 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, SVGBackend<'b>, CT>,
+    at: SeriesLabelPosition,
+) -> Result<()> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FONT, 12))
+        .position(at)
+        .draw()
+        .map_err(plot_error)
+}
+
+/// A bar of the heuristic figures: filled when the heuristic is
+/// admissible, outlined (a pale fill inside) when not.
+fn bar<C: Clone>(corners: [C; 2], color: RGBColor, admissible: bool) -> [Rectangle<C>; 2] {
+    let [a, b] = corners;
+    let (fill, width) = if admissible {
+        (color.filled(), 1)
+    } else {
+        (color.mix(0.18).filled(), 2)
+    };
+    [
+        Rectangle::new([a.clone(), b.clone()], fill),
+        Rectangle::new([a, b], color.stroke_width(width)),
+    ]
+}
+
+/// The x labels of the heuristic figure: the case under each group.
+fn case_label(cases: &[String], x: f64) -> String {
+    let i = x.round();
+    if (x - i).abs() < 1e-6 && i >= 0.0 {
+        cases.get(i as usize).cloned().unwrap_or_default()
+    } else {
+        String::new()
+    }
+}
+
+/// Each case's cost above its optimum per heuristic: (%, moves).
+fn excess_costs(f: &HeuristicsFigure) -> Vec<Vec<Option<(f64, f64)>>> {
+    f.costs
+        .iter()
+        .zip(&f.optimal)
+        .map(|(row, opt)| {
+            row.iter()
+                .map(|c| {
+                    let (c, o) = (c.as_ref()?, opt.as_ref()?);
+                    Some((100.0 * (c - o) / o.max(1e-9), c - o))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The heuristic legend: each heuristic, admissible or not under the
+/// cost model, and how the bars say it.
+fn heuristic_keys(f: &HeuristicsFigure) -> Vec<Key> {
+    let mut keys = vec![key(
+        format!("under {}:", f.cost_model),
+        Swatch::Fill(TRANSPARENT),
+    )];
+    for (k, (h, &adm)) in f.heuristics.iter().zip(&f.admissible).enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        keys.push(if adm {
+            key(format!("{h} (admissible)"), Swatch::Fill(color.to_rgba()))
+        } else {
+            key(format!("{h} (not admissible)"), Swatch::Outline(color))
+        });
+    }
+    keys.push(key("filled: admissible", Swatch::Fill(TRANSPARENT)));
+    keys.push(key("outlined: over-estimates", Swatch::Fill(TRANSPARENT)));
+    keys.push(key("+N: moves above optimum", Swatch::Fill(TRANSPARENT)));
+    keys
+}
+
+/// The heuristic figure's cost panel: cost above the optimum, %.
+fn draw_excess(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()> {
+    let nc = f.cases.len().max(1);
+    let excess = excess_costs(f);
+    let top = excess
+        .iter()
+        .flatten()
+        .flatten()
+        .map(|e| e.0)
+        .fold(0.0f64, f64::max)
+        .max(8.0)
+        * 1.2;
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(70)
+        .build_cartesian_2d(-0.5..(nc as f64 - 0.5), axis(0.0, top))
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .light_line_style(TRANSPARENT)
+        .x_labels(nc)
+        .x_label_formatter(&|x: &f64| case_label(&f.cases, *x))
+        .y_desc("cost above the optimum (%)")
+        .label_style((FONT, 11))
+        .draw()
+        .map_err(plot_error)?;
+    if excess.iter().flatten().flatten().all(|e| e.1 <= 1e-9) {
+        chart
+            .draw_series(std::iter::once(Text::new(
+                "every path found has the optimal cost (Dijkstra's)",
+                (-0.4, top * 0.6),
+                (FONT, 14).into_font(),
+            )))
+            .map_err(plot_error)?;
+    }
+    for (k, &admissible) in f.admissible.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        for (c, row) in excess.iter().enumerate() {
+            let Some((pct, moves)) = row.get(k).copied().flatten() else {
+                continue;
+            };
+            let x0 = c as f64 - 0.4 + k as f64 * width;
+            // An optimal path's bar is a sliver on the axis.
+            let h = pct.max(top * 0.006);
+            chart
+                .draw_series(bar([(x0, 0.0), (x0 + width * 0.9, h)], color, admissible))
+                .map_err(plot_error)?;
+            if moves > 1e-9 {
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        format!("+{moves}"),
+                        (x0, h + top * 0.06),
+                        (FONT, 10).into_font(),
+                    )))
+                    .map_err(plot_error)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The heuristic figure's effort panel: cells expanded, log axis.
+fn draw_expanded(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()> {
+    let nc = f.cases.len().max(1);
+    let most = f
+        .expanded
+        .iter()
+        .flatten()
+        .flatten()
+        .fold(1.0f64, |a, &b| a.max(b));
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(70)
+        .build_cartesian_2d(
+            -0.5..(nc as f64 - 0.5),
+            axis(1.0, most.min(AXIS_LIMIT) * 2.0).log_scale(),
+        )
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .light_line_style(TRANSPARENT)
+        .x_labels(nc)
+        .x_label_formatter(&|x: &f64| case_label(&f.cases, *x))
+        .y_label_formatter(&|y: &f64| format!("{y}"))
+        .y_desc("cells expanded (log)")
+        .label_style((FONT, 11))
+        .draw()
+        .map_err(plot_error)?;
+    for (k, &admissible) in f.admissible.iter().enumerate() {
+        let color = PALETTE[k % PALETTE.len()];
+        for (c, row) in f.expanded.iter().enumerate() {
+            let Some(v) = row.get(k).copied().flatten() else {
+                continue;
+            };
+            let x0 = c as f64 - 0.4 + k as f64 * width;
+            let corners = [(x0, 1.0), (x0 + width * 0.9, v.max(1.05))];
+            chart
+                .draw_series(bar(corners, color, admissible))
+                .map_err(plot_error)?;
+        }
+    }
+    Ok(())
+}
+
+/// The heuristic comparison, per case and heuristic: the path's cost
+/// above the optimum (%, the extra moves written over the bar) and the
+/// cells expanded (log axis); bars of admissible heuristics filled, of
+/// inadmissible ones outlined; the legend beside them says which is which.
 ///
 /// # Errors
 /// Only if plotters fails to draw into a string.
 pub fn heuristics_svg(f: &HeuristicsFigure) -> Result<String> {
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (900, 700)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1100, 760)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
         let root = root.titled(&f.title, (FONT, 16)).map_err(plot_error)?;
-        let nh = f.heuristics.len().max(1);
-        let nc = f.cases.len().max(1);
-        let width = 0.8 / nh as f64;
-        for (area, (label, values)) in root
-            .split_evenly((2, 1))
-            .iter()
-            .zip([("cost", &f.costs), ("expanded cells", &f.expanded)])
-        {
-            let top = values
-                .iter()
-                .flatten()
-                .flatten()
-                .fold(0.0f64, |a, &b| a.max(b))
-                .max(1.0)
-                * 1.1;
-            let cases = f.cases.clone();
-            let mut chart = ChartBuilder::on(area)
-                .margin(10)
-                .x_label_area_size(30)
-                .y_label_area_size(60)
-                .build_cartesian_2d(-0.5..(nc as f64 - 0.5), axis(0.0, top))
-                .map_err(plot_error)?;
-            chart
-                .configure_mesh()
-                .disable_x_mesh()
-                .x_labels(nc)
-                .x_label_formatter(&|x: &f64| {
-                    let i = x.round();
-                    if (x - i).abs() < 1e-6 && i >= 0.0 {
-                        cases.get(i as usize).cloned().unwrap_or_default()
-                    } else {
-                        String::new()
-                    }
-                })
-                .y_desc(label)
-                .label_style((FONT, 11))
-                .draw()
-                .map_err(plot_error)?;
-            for (k, h) in f.heuristics.iter().enumerate() {
-                let color = PALETTE[k % PALETTE.len()];
-                let bars = (0..f.cases.len()).filter_map(|c| {
-                    let v = values
-                        .get(c)
-                        .and_then(|row| row.get(k))
-                        .copied()
-                        .flatten()?;
-                    let x0 = c as f64 - 0.4 + k as f64 * width;
-                    Some(Rectangle::new(
-                        [(x0, 0.0), (x0 + width * 0.9, v)],
-                        color.filled(),
-                    ))
-                });
-                chart
-                    .draw_series(bars)
-                    .map_err(plot_error)?
-                    .label(h.as_str())
-                    .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 5), (x + 12, y + 5)], color.filled())
-                    });
+        let (plots, right) = root.split_horizontally(860);
+        let width = 0.8 / f.heuristics.len().max(1) as f64;
+        let panels = plots.split_evenly((2, 1));
+        draw_excess(&panels[0], f, width)?;
+        draw_expanded(&panels[1], f, width)?;
+        draw_keys(&right, &heuristic_keys(f), 30)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}
+
+/// The plot width of a panel of the paths figure, px.
+const PANEL_W: f64 = 118.0;
+
+/// The panels' layout, px: the case labels' column, the gap between
+/// panels, a caption's height, the x labels' height.
+const PANEL_LEFT: i32 = 150;
+const PANEL_GAP: i32 = 16;
+const PANEL_CAPTION: i32 = 30;
+const PANEL_BOTTOM: i32 = 22;
+
+/// A panel's plot height: the case's view at [`PANEL_W`] wide, equal
+/// aspect.
+fn panel_height(view: &View) -> i32 {
+    let (w, h) = (view.x_max - view.x_min, view.y_max - view.y_min);
+    let ph = PANEL_W * h / w;
+    if ph.is_finite() {
+        ph.clamp(30.0, 4.0 * PANEL_W).round() as i32
+    } else {
+        PANEL_W as i32
+    }
+}
+
+/// The occupied and inflated cells of `map` in its view, as clipped
+/// rectangles (m), each with its colour.
+fn view_cells(map: &MapData) -> Vec<([(f64, f64); 2], RGBColor)> {
+    let v = map.view;
+    let res = map.resolution;
+    let mut out = Vec::new();
+    for (cells, color) in [(&map.inflated, INFLATED), (&map.occupied, OCCUPIED)] {
+        let mask: std::collections::HashSet<(u32, u32)> = cells.iter().copied().collect();
+        let runs = merged_runs(
+            map.width,
+            map.height,
+            |ix, iy| mask.contains(&(ix, iy)),
+            usize::MAX,
+        )
+        .unwrap_or_default();
+        for (a, b) in runs {
+            let x0 = (map.x_min + f64::from(a.ix) * res).max(v.x_min);
+            let y0 = (map.y_min + f64::from(a.iy) * res).max(v.y_min);
+            let x1 = (map.x_min + f64::from(b.ix + 1) * res).min(v.x_max);
+            let y1 = (map.y_min + f64::from(b.iy + 1) * res).min(v.y_max);
+            if x1 > x0 && y1 > y0 {
+                out.push(([(x0, y0), (x1, y1)], color));
             }
-            legend_at(&mut chart, SeriesLabelPosition::UpperLeft)?;
+        }
+    }
+    out
+}
+
+/// One panel of the paths figure: the case's cells, the heuristic's path
+/// (dashed when it is not admissible), start and goal.
+fn draw_path_panel(
+    area: &Area<'_>,
+    case: &super::figures::PathCase,
+    cells: &[([(f64, f64); 2], RGBColor)],
+    panel: &super::figures::PathPanel,
+    (color, admissible, first): (RGBColor, bool, bool),
+) -> Result<()> {
+    let v = case.map.view;
+    let ph = f64::from(panel_height(&v));
+    let res = case.map.resolution;
+    let (xs, xd) = cell_axis(v.x_min, v.x_max, case.map.x_min, res, PANEL_W);
+    let (ys, yd) = cell_axis(v.y_min, v.y_max, case.map.y_min, res, ph);
+    let mut chart = ChartBuilder::on(area)
+        .x_label_area_size(PANEL_BOTTOM as u32)
+        .y_label_area_size(if first { 44 } else { 0 })
+        .build_cartesian_2d(xs, ys)
+        .map_err(plot_error)?;
+    let x_fmt = |x: &f64| format!("{x:.xd$}");
+    let y_fmt = |y: &f64| format!("{y:.yd$}");
+    let mut mesh = chart.configure_mesh();
+    mesh.bold_line_style(BLACK.mix(0.1))
+        .light_line_style(TRANSPARENT)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .label_style((FONT, 9));
+    if first {
+        mesh.y_desc("y (m)");
+    }
+    mesh.draw().map_err(plot_error)?;
+    chart
+        .draw_series(cells.iter().map(|&(r, c)| Rectangle::new(r, c.filled())))
+        .map_err(plot_error)?;
+    let outline = if admissible {
+        BLACK.mix(0.4).stroke_width(1)
+    } else {
+        color.stroke_width(3)
+    };
+    chart
+        .draw_series(std::iter::once(Rectangle::new(
+            [(v.x_min, v.y_min), (v.x_max, v.y_max)],
+            outline,
+        )))
+        .map_err(plot_error)?;
+    let pts = &panel.points;
+    if pts.len() > 1 {
+        let style = color.stroke_width(2);
+        if admissible {
+            chart
+                .draw_series(LineSeries::new(pts.iter().copied(), style))
+                .map_err(plot_error)?;
+        } else {
+            chart
+                .draw_series(DashedLineSeries::new(pts.iter().copied(), 5, 3, style))
+                .map_err(plot_error)?;
+        }
+    }
+    if let (Some(&s), Some(&g)) = (pts.first(), pts.last()) {
+        chart
+            .draw_series(std::iter::once(Circle::new(s, 3, START.filled())))
+            .map_err(plot_error)?;
+        chart
+            .draw_series(std::iter::once(Cross::new(g, 4, GOAL.stroke_width(2))))
+            .map_err(plot_error)?;
+    }
+    Ok(())
+}
+
+/// The caption of a panel: the heuristic, its cost and the cost above the
+/// optimum.
+fn panel_caption(
+    h: &str,
+    admissible: bool,
+    cost: Option<f64>,
+    optimal: Option<f64>,
+) -> [String; 2] {
+    let mark = if admissible {
+        "admissible"
+    } else {
+        "NOT admissible"
+    };
+    let cost = match (cost, optimal) {
+        (Some(c), Some(o)) if c > o + 1e-9 => format!("cost {c} (+{} over optimum)", c - o),
+        (Some(c), _) => format!("cost {c} (optimal)"),
+        (None, _) => "no path".to_string(),
+    };
+    [format!("{h} · {mark}"), cost]
+}
+
+/// Each heuristic's path per case, as small multiples: a row per case
+/// (its panels cropped to all its heuristics' paths, axes in metres), a
+/// column per heuristic; an inadmissible heuristic's panel is outlined in
+/// its colour and its path dashed; each caption gives the cost and what it
+/// is above the optimum.
+///
+/// # Errors
+/// Only if plotters fails to draw into a string.
+pub fn heuristic_paths_svg(f: &super::figures::HeuristicPathsFigure) -> Result<String> {
+    let nh = f.heuristics.len().max(1) as i32;
+    let col = PANEL_W as i32 + PANEL_GAP;
+    let width = (PANEL_LEFT + nh * col + 10).max(600);
+    let rows: Vec<i32> = f
+        .cases
+        .iter()
+        .map(|c| PANEL_CAPTION + panel_height(&c.map.view) + PANEL_BOTTOM + 14)
+        .collect();
+    let height = 70 + rows.iter().sum::<i32>() + 40;
+    let mut svg = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut svg, (width as u32, height as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        root.draw(&Text::new(
+            f.title.clone(),
+            (12, 10),
+            (FONT, 15).into_font(),
+        ))
+        .map_err(plot_error)?;
+        root.draw(&Text::new(
+            format!(
+                "rows: cases (label: case@grid, optimal cost); columns: heuristics; x (m) under each panel; under {} cost",
+                f.cost_model
+            ),
+            (12, 32),
+            (FONT, 12).into_font(),
+        ))
+        .map_err(plot_error)?;
+        let mut y = 70;
+        for (case, &row_h) in f.cases.iter().zip(&rows) {
+            let ph = panel_height(&case.map.view);
+            let optimal = case
+                .optimal
+                .map_or_else(|| "no path".to_string(), |o| format!("optimum {o}"));
+            for (i, line) in [case.label.clone(), optimal].into_iter().enumerate() {
+                root.draw(&Text::new(
+                    line,
+                    (10, y + PANEL_CAPTION + 10 + 16 * i as i32),
+                    (FONT, 12).into_font(),
+                ))
+                .map_err(plot_error)?;
+            }
+            let cells = view_cells(&case.map);
+            for (k, panel) in case.panels.iter().enumerate() {
+                let admissible = f.admissible.get(k).copied().unwrap_or(true);
+                let color = PALETTE[k % PALETTE.len()];
+                let x = PANEL_LEFT + k as i32 * col;
+                let caption = panel_caption(&f.heuristics[k], admissible, panel.cost, case.optimal);
+                for (i, line) in caption.into_iter().enumerate() {
+                    root.draw(&Text::new(
+                        line,
+                        (x - 44 * i32::from(k == 0), y + 12 * i as i32),
+                        (FONT, 10).into_font(),
+                    ))
+                    .map_err(plot_error)?;
+                }
+                let (left, w) = if k == 0 {
+                    (x - 44, PANEL_W as i32 + 44)
+                } else {
+                    (x, PANEL_W as i32)
+                };
+                let area = root
+                    .clone()
+                    .shrink((left, y + PANEL_CAPTION), (w, ph + PANEL_BOTTOM));
+                draw_path_panel(&area, case, &cells, panel, (color, admissible, k == 0))?;
+            }
+            y += row_h;
+        }
+        let keys = [
+            key("inflated", Swatch::Fill(INFLATED.to_rgba())),
+            key("occupied", Swatch::Fill(OCCUPIED.to_rgba())),
+            key("start", Swatch::Dot(START)),
+            key("goal", Swatch::Cross(GOAL)),
+            key(
+                "path: solid admissible, dashed not",
+                Swatch::Line(PLANNED, 2),
+            ),
+        ];
+        for (i, k) in keys.iter().enumerate() {
+            let area = root
+                .clone()
+                .shrink((10 + 200 * i as i32, height - 30), (200, 30));
+            draw_keys(&area, std::slice::from_ref(k), 12)?;
         }
         root.present().map_err(plot_error)?;
     }

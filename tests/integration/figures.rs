@@ -11,7 +11,8 @@ use std::process::Command;
 
 use crate::support::scratch;
 
-fn gridnav(args: &[&str], dir: &Path) {
+/// Runs `gridnav args` in `dir`, which must succeed.
+pub fn gridnav(args: &[&str], dir: &Path) {
     let o = Command::new(env!("CARGO_BIN_EXE_gridnav"))
         .args(args)
         .current_dir(dir)
@@ -24,7 +25,8 @@ fn gridnav(args: &[&str], dir: &Path) {
     );
 }
 
-fn read(path: &Path) -> String {
+/// The text of `path`.
+pub fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
@@ -127,13 +129,18 @@ fn run_figures_draw_the_paths_and_markers_of_the_run_and_plot_redraws_them() {
     assert_eq!(marks, collisions + 1);
     // Start marker and goal cross.
     assert_eq!(count(&els, "circle", &[("fill", "#2CA02C")]), 2);
-    // The time series: five panels with their axes, v and omega with caps.
+    // The time series: seven panels with their axes, v and omega with
+    // caps, the accelerations with the limits.
     let series = read(&r.join("run-series.svg"));
     let sels = elements(&series);
     for label in [
         "v (m/s)",
         "omega (rad/s)",
-        "heading (rad)",
+        "heading, unwrapped (rad)",
+        "dv/dt (m/s²)",
+        "dω/dt (rad/s²)",
+        "limit ±0.288 m/s²",
+        "limit ±5.579 rad/s²",
         "cross-track (m)",
         "t (s)",
     ] {
@@ -183,11 +190,24 @@ fn plan_and_heuristic_figures_parse_and_redraw_identically() {
     gridnav(&["heuristics", "--out", "h", "--svg", "--no-timing"], &dir);
     let plan = read(&dir.join("p/plan.svg"));
     let els = elements(&plan);
-    // The 15 landmarks: one occupied rectangle each, and each 7 x 7
-    // inflated ring as 4 merged rectangles (the rows below, the row's left
-    // and right of the landmark, the rows above), plus a legend swatch each.
-    assert_eq!(count(&els, "rect", &[("fill", "#282828")]), 15 + 1);
-    assert_eq!(count(&els, "rect", &[("fill", "#B0BED6")]), 15 * 4 + 1);
+    // The landmarks in the view cropped to the route: one occupied
+    // rectangle each, plus a legend swatch.
+    let view = fine_a_dstar_view();
+    let grid = rows(&dir.join("p/grid.csv"));
+    let landmarks = grid
+        .iter()
+        .filter(|c| c["state"] == "occupied")
+        .filter(|c| {
+            let (x, y): (f64, f64) = (c["x"].parse().unwrap(), c["y"].parse().unwrap());
+            view.contains((x, y))
+        })
+        .count();
+    assert!(landmarks >= 1, "fine-A passes landmark 7");
+    assert_eq!(count(&els, "rect", &[("fill", "#282828")]), landmarks + 1);
+    assert!(
+        plan.contains("sensed (in sight, 1 m)"),
+        "the sensed cells' legend"
+    );
     let replans = rows(&dir.join("p/replans.csv")).len();
     assert!(replans > 1);
     assert_eq!(
@@ -205,6 +225,22 @@ fn plan_and_heuristic_figures_parse_and_redraw_identically() {
     gridnav(&["plot", "."], &dir);
     assert_eq!(read(&dir.join("p/plan.svg")), plan);
     assert_eq!(read(&dir.join("h/heuristics.svg")), heur);
+}
+
+/// The view of fine-A's D* Lite plan figure (1 m sensor).
+fn fine_a_dstar_view() -> gridnav::output::figures::View {
+    let w = gridnav::World::ds1();
+    let mut q =
+        gridnav::study::PlanQuery::for_case(&w, "fine-A", None, gridnav::plan::CostModel::Course)
+            .unwrap();
+    q.planner = gridnav::plan::PlannerKind::DStarLite;
+    q.sensor_range = Some(1.0);
+    q.record_expanded = true;
+    let r = gridnav::study::plan_query(&w, &q).unwrap();
+    gridnav::output::figures::plan_files(&w, &r, false)
+        .figure()
+        .map
+        .view
 }
 
 #[test]
@@ -320,8 +356,14 @@ fn redrawn_figures(dir: &Path) -> Vec<(std::path::PathBuf, String)> {
             let name = e.file_name().to_string_lossy().to_string();
             if e.file_type().unwrap().is_dir() {
                 stack.push(p);
-            } else if ["plan.svg", "run.svg", "run-series.svg", "heuristics.svg"]
-                .contains(&name.as_str())
+            } else if [
+                "plan.svg",
+                "run.svg",
+                "run-series.svg",
+                "heuristics.svg",
+                "heuristic-paths.svg",
+            ]
+            .contains(&name.as_str())
             {
                 out.push((p.clone(), read(&p)));
             }
@@ -407,8 +449,8 @@ fn plot_draws_extreme_numbers_in_range_without_panicking() {
     let files = [
         (
             "map.csv",
-            "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega\n\
-             huge,0,0,1e300,1e300,1e299,10,10,20,100\n",
+            "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha\n\
+             huge,0,0,1e300,1e300,1e299,10,10,20,100,100,1000\n",
         ),
         (
             "summary.csv",

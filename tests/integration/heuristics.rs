@@ -1,4 +1,5 @@
-//! Admissibility claims against true costs on random cell pairs.
+//! Admissibility claims against true costs on random cell pairs, and the
+//! ds1 cases where the inadmissible heuristics return dearer paths.
 
 use gridnav::plan::{AStar, CostModel, Heuristic, HeuristicKind};
 use gridnav::study::{self, PlanQuery};
@@ -90,6 +91,47 @@ fn course_model_admissibility_matches_the_assignment() {
     assert!(!h("octile").is_admissible(course));
 }
 
+/// Every admissible heuristic's path has the optimal cost.
+fn assert_admissible_optimal(rows: &[study::HeuristicComparison]) {
+    for r in rows.iter().filter(|r| r.admissible) {
+        assert!(
+            r.optimal,
+            "{} {}",
+            r.report.query.case, r.report.query.heuristic
+        );
+    }
+}
+
+/// The default heuristics compared on every case of `w` under `course`.
+fn compare_every_case(w: &World) -> Vec<study::HeuristicComparison> {
+    let queries: Vec<_> = w
+        .cases
+        .iter()
+        .map(|c| PlanQuery::for_case(w, &c.name, None, CostModel::Course).unwrap())
+        .collect();
+    study::compare_heuristics(w, &queries, &study::default_heuristics()).unwrap()
+}
+
+#[test]
+fn manhattan_and_euclidean_cost_more_than_the_optimum_on_ds1_heuristics() {
+    let w = World::load(&crate::support::root().join("worlds/ds1-heuristics.toml")).unwrap();
+    let rows = compare_every_case(&w);
+    let cost = |case: &str, h: &str| {
+        let r = rows
+            .iter()
+            .find(|r| r.report.query.case == case && r.report.query.heuristic.to_string() == h)
+            .unwrap();
+        (
+            r.report.path.as_ref().unwrap().cost,
+            r.optimal_cost.unwrap(),
+        )
+    };
+    assert_eq!(cost("heuristic-D", "euclidean"), (63.0, 53.0));
+    assert_eq!(cost("heuristic-D", "manhattan"), (63.0, 53.0));
+    assert_eq!(cost("heuristic-E", "manhattan"), (22.0, 16.0));
+    assert_admissible_optimal(&rows);
+}
+
 #[test]
 fn heuristic_comparison_on_ds1_finds_every_admissible_path_optimal() {
     let w = World::ds1();
@@ -98,16 +140,10 @@ fn heuristic_comparison_on_ds1_finds_every_admissible_path_optimal() {
         .iter()
         .map(|c| PlanQuery::for_case(&w, &c.name, None, CostModel::Course).unwrap())
         .collect();
-    let rows = study::compare_heuristics(&w, &queries, &study::default_heuristics()).unwrap();
+    let rows = compare_every_case(&w);
     assert_eq!(rows.len(), 6 * study::default_heuristics().len());
+    assert_admissible_optimal(&rows);
     for r in &rows {
-        if r.admissible {
-            assert!(
-                r.optimal,
-                "{} {}",
-                r.report.query.case, r.report.query.heuristic
-            );
-        }
         assert!(r.report.path.is_some());
     }
     // Chebyshev expands fewer cells than Dijkstra on every case.

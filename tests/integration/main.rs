@@ -7,6 +7,7 @@ mod cli;
 mod digest;
 mod driving;
 mod events;
+mod figure_views;
 mod figures;
 mod fuzz;
 mod grids;

@@ -214,6 +214,8 @@ fn map(r: &Record<'_>) -> Result<Map> {
         height: height as u32,
         max_speed: cap("max_speed", LIMIT_CAPS.max_speed, "m/s")?,
         max_omega: cap("max_omega", LIMIT_CAPS.max_omega, "rad/s")?,
+        max_accel: cap("max_accel", LIMIT_CAPS.max_accel, "m/s^2")?,
+        max_alpha: cap("max_alpha", LIMIT_CAPS.max_alpha, "rad/s^2")?,
     };
     let (w, h) = (x_max - x_min, y_max - y_min);
     Ok(Map {

@@ -14,8 +14,8 @@ use super::Bad;
 const PLAN: [(&str, &str); 5] = [
     (
         "p/map.csv",
-        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega\n\
-         ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0\n",
+        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha\n\
+         ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0,0.288,5.579\n",
     ),
     (
         "p/summary.csv",
@@ -50,8 +50,8 @@ const PLAN: [(&str, &str); 5] = [
 const RUN: [(&str, &str); 6] = [
     (
         "r/map.csv",
-        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega\n\
-         ds1,-2.0,-6.0,5.0,6.0,1.0,7,12,0.5,2.0\n",
+        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha\n\
+         ds1,-2.0,-6.0,5.0,6.0,1.0,7,12,0.5,2.0,0.288,5.579\n",
     ),
     (
         "r/summary.csv",
@@ -92,6 +92,108 @@ const HEURISTICS: [(&str, &str); 1] = [(
      ds1,coarse-A,coarse,course,chebyshev,true,reached,3.0,3,4,3.0,true,true,\n\
      ds1,coarse-A,coarse,course,octile,false,reached,3.0,3,4,3.0,true,true,\n",
 )];
+
+/// The heuristics folder with its paths: `heuristics.csv`, coarse-A's
+/// Dijkstra path, the coarse grid's map and two of its cells.
+const HEURISTIC_PATHS: [(&str, &str); 4] = [
+    ("hp/heuristics.csv", HEURISTICS[0].1),
+    (
+        "hp/heuristic-paths.csv",
+        "case,grid,heuristic,step,ix,iy,x,y\n\
+         coarse-A,coarse,zero,0,2,4,0.5,-1.5\n\
+         coarse-A,coarse,zero,1,2,5,0.5,-0.5\n\
+         coarse-A,coarse,zero,2,1,6,-0.5,0.5\n\
+         coarse-A,coarse,zero,3,2,7,0.5,1.5\n",
+    ),
+    (
+        "hp/heuristic-map-coarse.csv",
+        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha\n\
+         ds1,-2.0,-6.0,5.0,6.0,1.0,7,12,0.5,2.0,0.288,5.579\n",
+    ),
+    (
+        "hp/heuristic-grid-coarse.csv",
+        "ix,iy,x,y,state\n1,0,-0.5,-5.5,occupied\n3,0,1.5,-5.5,occupied\n",
+    ),
+];
+
+/// A row on the heuristic paths folder: `file` with `from` replaced by
+/// `to`.
+fn paths(
+    what: &'static str,
+    file: &'static str,
+    from: &str,
+    to: &str,
+    names: &[&'static str],
+) -> Bad {
+    let text = edited(&HEURISTIC_PATHS, file, &[(from, to)]);
+    folder(&HEURISTIC_PATHS, what, file, &text, names)
+}
+
+fn no_heuristic_map(dir: &Path) {
+    std::fs::remove_file(dir.join("hp/heuristic-map-coarse.csv")).unwrap();
+}
+
+fn heuristic_path_rows() -> Vec<Bad> {
+    let accel = plan(
+        "an acceleration limit of zero",
+        "p/map.csv",
+        ",0.288,5.579",
+        ",0,5.579",
+        &["p/map.csv:2", "`max_accel`", "is 0,", "<= 100 m/s^2"],
+    );
+    let mut missing = Bad::new(
+        "heuristic-paths.csv without its grid's map",
+        &["plot", "hp"],
+        &["hp/heuristic-map-coarse.csv"],
+    )
+    .prepare(no_heuristic_map);
+    for (path, text) in HEURISTIC_PATHS {
+        missing = missing.file(path, text);
+    }
+    vec![
+        paths(
+            "a path's steps out of order",
+            "hp/heuristic-paths.csv",
+            "zero,2,1,6",
+            "zero,5,1,6",
+            &["hp/heuristic-paths.csv:4", "`step`", "5", "in order from 0"],
+        ),
+        paths(
+            "a grid name with a slash (it names files)",
+            "hp/heuristic-paths.csv",
+            "coarse-A,coarse,zero,0",
+            "coarse-A,p/coarse,zero,0",
+            &["hp/heuristic-paths.csv:2", "`grid`", "a grid preset's name"],
+        ),
+        paths(
+            "a path cell off its grid's map",
+            "hp/heuristic-paths.csv",
+            "zero,3,2,7",
+            "zero,3,2,12",
+            &["hp/heuristic-paths.csv:5", "`iy`", "0 to 11"],
+        ),
+        paths(
+            "a grid's cell listed twice",
+            "hp/heuristic-grid-coarse.csv",
+            "3,0,1.5",
+            "1,0,-0.5",
+            &[
+                "hp/heuristic-grid-coarse.csv:3",
+                "`iy`",
+                "not listed before",
+            ],
+        ),
+        paths(
+            "a grid's map with a NaN resolution",
+            "hp/heuristic-map-coarse.csv",
+            ",1.0,7,",
+            ",NaN,7,",
+            &["hp/heuristic-map-coarse.csv:2", "`resolution`", "NaN"],
+        ),
+        missing,
+        accel,
+    ]
+}
 
 /// The folder of `base` (its first path's folder, the command's argument)
 /// with `file` holding `text`.
@@ -276,7 +378,10 @@ fn map_rows() -> Vec<Bad> {
             &PLAN,
             "two map rows",
             map,
-            &format!("{}ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0\n", PLAN[0].1),
+            &format!(
+                "{}ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0,0.288,5.579\n",
+                PLAN[0].1
+            ),
             &["p/map.csv:3", "a second row"],
         ),
         folder(
@@ -286,7 +391,7 @@ fn map_rows() -> Vec<Bad> {
             &edited(
                 &PLAN,
                 map,
-                &[("ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0\n", "")],
+                &[("ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0,0.288,5.579\n", "")],
             ),
             &["p/map.csv:2", "no row under the header"],
         ),
@@ -764,6 +869,7 @@ pub fn rows() -> Vec<Bad> {
     rows.extend(trajectory_rows());
     rows.extend(run_summary_rows());
     rows.extend(heuristic_rows());
+    rows.extend(heuristic_path_rows());
     rows.extend(file_rows());
     rows
 }
