@@ -161,7 +161,7 @@ const MAP_LEFT: f64 = 58.0;
 const MAP_RIGHT: f64 = 12.0;
 const MAP_TOP: f64 = 36.0;
 const MAP_BOTTOM: f64 = 45.0;
-const KEY_WIDTH: f64 = 210.0;
+const KEY_WIDTH: f64 = 240.0;
 
 /// The pixel size of one map panel (without its legend).
 fn map_size(view: &View) -> (u32, u32) {
@@ -203,7 +203,7 @@ fn key(label: impl Into<String>, swatch: Swatch) -> Key {
 fn draw_keys(area: &Area<'_>, keys: &[Key], top: i32) -> Result<()> {
     let x = 10;
     for (i, k) in keys.iter().enumerate() {
-        let y = top + 18 * i as i32;
+        let y = top + 20 * i as i32;
         let draw = |e: &dyn Fn(&Area<'_>) -> Result<()>| e(area);
         match k.swatch {
             Swatch::Fill(c) => draw(&|a| {
@@ -264,8 +264,8 @@ fn draw_keys(area: &Area<'_>, keys: &[Key], top: i32) -> Result<()> {
         }
         area.draw(&Text::new(
             k.label.clone(),
-            (x + 24, y - 7),
-            (FONT, 12).into_font(),
+            (x + 24, y - 8),
+            (FONT, 14).into_font(),
         ))
         .map_err(plot_error)?;
     }
@@ -899,8 +899,8 @@ fn draw_excess(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()> 
                 chart
                     .draw_series(std::iter::once(Text::new(
                         format!("+{moves}"),
-                        (x0, h + top * 0.06),
-                        (FONT, 10).into_font(),
+                        (x0, h + top * 0.07),
+                        (FONT, 13).into_font(),
                     )))
                     .map_err(plot_error)?;
             }

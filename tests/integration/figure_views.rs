@@ -103,7 +103,7 @@ fn run_views_keep_the_trajectories_and_the_legend_is_beside_the_map() {
         .next()
         .expect("a legend entry for the body");
     assert!(
-        legend_x > width - 220.0,
+        legend_x > width - 250.0,
         "legend at x {legend_x} of {width}"
     );
     // Every body and reference position is inside the cropped view.
