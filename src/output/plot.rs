@@ -860,7 +860,7 @@ fn draw_excess(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()> 
         * 1.2;
     let mut chart = ChartBuilder::on(area)
         .margin(10)
-        .x_label_area_size(30)
+        .x_label_area_size(42)
         .y_label_area_size(70)
         .build_cartesian_2d(-0.5..(nc as f64 - 0.5), axis(0.0, top))
         .map_err(plot_error)?;
@@ -870,6 +870,7 @@ fn draw_excess(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()> 
         .light_line_style(TRANSPARENT)
         .x_labels(nc)
         .x_label_formatter(&|x: &f64| case_label(&f.cases, *x))
+        .x_desc("case@grid")
         .y_desc("cost above the optimum (%)")
         .label_style((FONT, 11))
         .draw()
@@ -898,7 +899,7 @@ fn draw_excess(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()> 
             if moves > 1e-9 {
                 chart
                     .draw_series(std::iter::once(Text::new(
-                        format!("+{moves}"),
+                        format!("+{}", short(moves)),
                         (x0, h + top * 0.07),
                         (FONT, 13).into_font(),
                     )))
@@ -920,7 +921,7 @@ fn draw_expanded(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()
         .fold(1.0f64, |a, &b| a.max(b));
     let mut chart = ChartBuilder::on(area)
         .margin(10)
-        .x_label_area_size(30)
+        .x_label_area_size(42)
         .y_label_area_size(70)
         .build_cartesian_2d(
             -0.5..(nc as f64 - 0.5),
@@ -933,6 +934,7 @@ fn draw_expanded(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()
         .light_line_style(TRANSPARENT)
         .x_labels(nc)
         .x_label_formatter(&|x: &f64| case_label(&f.cases, *x))
+        .x_desc("case@grid")
         .y_label_formatter(&|y: &f64| format!("{y}"))
         .y_desc("cells expanded (log)")
         .label_style((FONT, 11))
@@ -1097,6 +1099,15 @@ fn draw_path_panel(
     Ok(())
 }
 
+/// A cost as a caption shows it: whole when it is, else to 2 decimals.
+fn short(v: f64) -> String {
+    if (v - v.round()).abs() < 1e-9 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.2}")
+    }
+}
+
 /// The caption of a panel: the heuristic, its cost and the cost above the
 /// optimum.
 fn panel_caption(
@@ -1111,8 +1122,10 @@ fn panel_caption(
         "NOT admissible"
     };
     let cost = match (cost, optimal) {
-        (Some(c), Some(o)) if c > o + 1e-9 => format!("cost {c} (+{} over optimum)", c - o),
-        (Some(c), _) => format!("cost {c} (optimal)"),
+        (Some(c), Some(o)) if c > o + 1e-9 => {
+            format!("cost {} (+{} over optimum)", short(c), short(c - o))
+        }
+        (Some(c), _) => format!("cost {} (optimal)", short(c)),
         (None, _) => "no path".to_string(),
     };
     [format!("{h} · {mark}"), cost]
@@ -1159,9 +1172,10 @@ pub fn heuristic_paths_svg(f: &super::figures::HeuristicPathsFigure) -> Result<S
         let mut y = 70;
         for (case, &row_h) in f.cases.iter().zip(&rows) {
             let ph = panel_height(&case.map.view);
-            let optimal = case
-                .optimal
-                .map_or_else(|| "no path".to_string(), |o| format!("optimum {o}"));
+            let optimal = case.optimal.map_or_else(
+                || "no path".to_string(),
+                |o| format!("optimum {}", short(o)),
+            );
             for (i, line) in [case.label.clone(), optimal].into_iter().enumerate() {
                 root.draw(&Text::new(
                     line,
