@@ -404,7 +404,8 @@ impl PlanFiles {
                 } else {
                     &walk[..]
                 };
-                let cells = range / map.resolution;
+                // The planners' bound on the range (64 cells).
+                let cells = (range / map.resolution).min(64.0);
                 let label = if online {
                     "sensed (8 neighbours a step)".to_string()
                 } else {
@@ -480,9 +481,14 @@ impl PlanFiles {
 /// occupied cells of the map), less the cells of `from`: each once, in
 /// row-major order. With a range of one cell, the 8 neighbours of each
 /// cell the course's online A* left. Empty when the map is too large to
-/// rebuild as a grid.
+/// rebuild as a grid, or the walk and range would test more than
+/// [`MAX_SENSED_TESTS`] cells.
 pub fn sensed_cells(map: &MapData, from: &[(u32, u32)], range_cells: f64) -> Vec<(u32, u32)> {
     use crate::grid::{Cell, CellState};
+    let side = 2.0 * range_cells.max(0.0).ceil() + 1.0;
+    if from.len() as f64 * side * side > MAX_SENSED_TESTS as f64 {
+        return Vec::new();
+    }
     let origin = crate::geometry::Point2::new(map.x_min, map.y_min);
     let cells = u64::from(map.width) * u64::from(map.height);
     let Ok(mut grid) = OccupancyGrid::new(origin, map.resolution, map.width, map.height, cells)
@@ -507,6 +513,10 @@ pub fn sensed_cells(map: &MapData, from: &[(u32, u32)], range_cells: f64) -> Vec
     }
     seen.into_iter().map(|(iy, ix)| (ix, iy)).collect()
 }
+
+/// The most cells [`sensed_cells`] tests (walk cells times the sensor's
+/// window): past it a figure draws no sensed cells rather than take long.
+pub const MAX_SENSED_TESTS: u64 = 20_000_000;
 
 /// Headings unwrapped (rad): each sample moved by whole turns to within
 /// π of the one before, so a heading that crosses ±π draws no jump.
