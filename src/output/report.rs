@@ -464,7 +464,7 @@ fn heuristics_section(page: &MainPage) -> (Section, Answer) {
             "A heuristic is admissible when it never over-estimates the cost to go. Under the {model} cost model a diagonal move costs what a straight one does, so the Chebyshev distance is the tight admissible heuristic; {} over-estimate on diagonals and may cost optimality. Cells expanded over every case: {totals}. {}",
             list(false),
             if worse.is_empty() {
-                "On these cases every heuristic still found an optimal path.".to_string()
+                "On these cases every heuristic still found an optimal path; an over-estimate can cost optimality elsewhere (worlds/ds1-heuristics.toml: `gridnav --world worlds/ds1-heuristics.toml heuristics` shows Euclidean and Manhattan taking 63 moves where 53 suffice).".to_string()
             } else {
                 format!("Paths that are not optimal: {}.", worse.join("; "))
             }
