@@ -1278,6 +1278,24 @@ fn extent(points: impl Iterator<Item = (f64, f64)>, empty: [f64; 4]) -> [f64; 4]
     if e[0].is_finite() { e } else { empty }
 }
 
+/// `v` with at most 3 significant digits and no trailing zeros: a log
+/// axis's 0.30000000000000004 prints 0.3.
+fn short_number(v: f64) -> String {
+    if !v.is_normal() {
+        return format!("{v}");
+    }
+    let t = format!(
+        "{:.*}",
+        (2 - v.abs().log10().floor() as i32).clamp(0, 9) as usize,
+        v
+    );
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        t
+    }
+}
+
 /// Values against the planning resolution (log axis, coarse on the right):
 /// a line a series with its band shaded.
 ///
@@ -1308,6 +1326,8 @@ pub fn band_svg(f: &super::figures::BandFigure) -> Result<String> {
             .configure_mesh()
             .x_desc("planning resolution, m (log)")
             .y_desc(&f.y_label)
+            .x_label_formatter(&|v| short_number(*v))
+            .max_light_lines(1)
             .label_style((FONT, 11))
             .draw()
             .map_err(plot_error)?;

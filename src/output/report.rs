@@ -374,30 +374,45 @@ fn files<'a>(ds: &[Drive<'a>]) -> Vec<&'a RunFiles> {
 
 /// Question 2's table: each heuristic on each case.
 fn heuristics_table(rows: &[HeuristicRow]) -> Table {
-    let head = [
-        "case",
-        "heuristic",
-        "admissible",
-        "cost",
-        "optimal",
-        "expanded",
-        "optimal?",
-    ];
+    let mut cases: Vec<String> = Vec::new();
+    let mut heuristics: Vec<(&str, bool)> = Vec::new();
+    for r in rows {
+        let case = format!("{}@{}", r.case, r.grid);
+        if !cases.contains(&case) {
+            cases.push(case);
+        }
+        if !heuristics.iter().any(|(h, _)| *h == r.heuristic) {
+            heuristics.push((&r.heuristic, r.admissible));
+        }
+    }
+    let cell = |h: &str, case: &str| {
+        rows.iter()
+            .find(|r| r.heuristic == h && format!("{}@{}", r.case, r.grid) == case)
+            .map_or_else(
+                || "-".to_string(),
+                |r| {
+                    format!(
+                        "{}{} / {}",
+                        cost(r.cost),
+                        if r.optimal { "" } else { " (not optimal)" },
+                        r.expanded
+                    )
+                },
+            )
+    };
     Table {
-        caption: "Each heuristic on each case (heuristics.csv).".into(),
-        head: head.iter().map(ToString::to_string).collect(),
-        rows: rows
+        caption: "Each heuristic on each case: cost / cells expanded (heuristics.csv has the optimal costs and the paths).".into(),
+        head: ["heuristic".to_string(), "admissible".to_string()]
+            .into_iter()
+            .chain(cases.iter().cloned())
+            .collect(),
+        rows: heuristics
             .iter()
-            .map(|r| {
-                vec![
-                    format!("{}@{}", r.case, r.grid),
-                    r.heuristic.clone(),
-                    super::text::yes_no(Some(r.admissible)).into(),
-                    cost(r.cost),
-                    cost(r.optimal_cost),
-                    r.expanded.to_string(),
-                    super::text::yes_no(Some(r.optimal)).into(),
-                ]
+            .map(|(h, adm)| {
+                [h.to_string(), super::text::yes_no(Some(*adm)).to_string()]
+                    .into_iter()
+                    .chain(cases.iter().map(|c| cell(h, c)))
+                    .collect()
             })
             .collect(),
     }

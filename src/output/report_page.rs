@@ -85,7 +85,7 @@ section{scroll-margin-top:2.6em;margin-bottom:2em}\
 figure{margin:0;border:1px solid #e0e0e0;padding:.4em;background:#fff}\
 figure svg{width:100%;height:auto;display:block}\
 figcaption{font-size:.85em;color:#444;margin-top:.3em}\
-figure.player{margin:1em 0;max-width:920px}\
+figure.player{margin:1em 0;max-width:920px}figure.wide{grid-column:1/-1}\
 .bar{display:flex;gap:.6em;align-items:center;flex-wrap:wrap;margin-bottom:.3em;font-size:.9em}\
 .bar input{flex:1;min-width:120px}\
 .wide{overflow-x:auto}\
@@ -93,6 +93,17 @@ table{border-collapse:collapse;margin:.6em 0;font-size:.82em;background:#fff}\
 caption{text-align:left;font-size:.95em;padding:.2em 0;color:#444}\
 td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}\
 th{background:#eee}td.l,th.l{text-align:left}";
+
+/// Figures wider than this (px) span the whole row of the grid.
+const WIDE: u32 = 900;
+
+/// The `width` of an SVG's root element, px (0 when absent).
+fn svg_width(svg: &str) -> u32 {
+    svg.split_once("width=\"")
+        .and_then(|(_, rest)| rest.split('"').next())
+        .and_then(|w| w.parse::<f64>().ok())
+        .map_or(0, |w| w as u32)
+}
 
 fn table_html(s: &mut String, t: &Table) {
     let _ = write!(s, "<div class=\"wide\"><table>");
@@ -187,7 +198,12 @@ pub fn html(title: &str, intro: &str, summary: &[Answer], sections: &[Section]) 
             for f in &sec.figures {
                 let _ = writeln!(
                     s,
-                    "<figure>{}<figcaption>{}</figcaption></figure>",
+                    "<figure{}>{}<figcaption>{}</figcaption></figure>",
+                    if svg_width(&f.svg) >= WIDE {
+                        " class=\"wide\""
+                    } else {
+                        ""
+                    },
                     f.svg.trim(),
                     escape(&f.caption)
                 );

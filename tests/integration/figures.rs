@@ -298,7 +298,7 @@ fn the_report_page_is_well_formed_and_inlines_every_figure_it_names() {
     }
     let figures: Vec<_> = doc
         .descendants()
-        .filter(|n| n.has_tag_name("figure") && n.attribute("class").is_none())
+        .filter(|n| n.has_tag_name("figure") && n.attribute("class") != Some("player"))
         .collect();
     assert!(figures.len() >= 20, "{} figures", figures.len());
     for f in &figures {

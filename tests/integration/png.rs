@@ -200,7 +200,7 @@ fn png_beside_every_svg_of_plan_run_and_heuristics_drawn_in_its_colours() {
         .iter()
         .filter(|p| p.extension().unwrap() == "svg")
         .collect();
-    assert_eq!(svgs.len(), 4, "{files:?}");
+    assert_eq!(svgs.len(), 5, "{files:?}");
     for s in &svgs {
         assert!(s.with_extension("png").is_file(), "{}", s.display());
     }
