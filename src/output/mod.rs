@@ -13,7 +13,7 @@ macro_rules! say {
     }};
 }
 
-mod anim;
+pub mod anim;
 mod ascii;
 pub mod columns;
 pub mod figures;
