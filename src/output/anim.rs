@@ -20,6 +20,11 @@ pub struct Drive<'a> {
     /// Half-width of the square the planner sensed around the robot's cell
     /// at each decision, in cells (0: nothing drawn; 1: the 8 neighbours).
     pub sensed: u32,
+    /// The cells to draw as the map when they are not `files.cells` (the
+    /// grid at the start): in a world whose obstacles change, the cells of
+    /// the obstacles that never do, the others drawn where they are at each
+    /// time from `files.obstacles`.
+    pub cells: Option<&'a [super::GridCellRow]>,
 }
 
 /// The cell of `(x, y)` on `files`' map, if inside.
@@ -154,7 +159,8 @@ fn drive_json(d: &Drive) -> String {
         array(
             &mut s,
             key,
-            f.cells
+            d.cells
+                .unwrap_or(&f.cells)
                 .iter()
                 .filter(|c| c.state == state)
                 .flat_map(|c| [f64::from(c.ix), f64::from(c.iy)]),

@@ -676,7 +676,26 @@ impl RunFiles {
             .iter()
             .filter_map(|r| Some((r.t, r.ref_theta?, r.ref_v?, r.ref_omega?)))
             .collect();
-        let ref_theta = unwrap_angles(&refs.iter().map(|r| r.1).collect::<Vec<_>>());
+        let mut ref_theta = unwrap_angles(&refs.iter().map(|r| r.1).collect::<Vec<_>>());
+        // On the truth's branch: the two loops may turn opposite ways from a
+        // start heading pi from the target; whole turns apart they would
+        // read as a bug. The whole curve moves by the whole turns that bring
+        // it closest to the truth's on average.
+        let common = theta.len().min(ref_theta.len());
+        if common > 0 {
+            let gap = theta[..common]
+                .iter()
+                .zip(&ref_theta[..common])
+                .map(|(a, b)| a - b)
+                .sum::<f64>()
+                / common as f64;
+            let turns = (gap / std::f64::consts::TAU).round() * std::f64::consts::TAU;
+            if turns.is_finite() {
+                for v in &mut ref_theta {
+                    *v += turns;
+                }
+            }
+        }
         let of = |f: fn(&TrajectoryRow) -> f64| -> Vec<(f64, f64)> {
             truth.iter().map(|r| (r.t, f(r))).collect()
         };

@@ -333,7 +333,11 @@ fn drives<'a>(
         (Some(d), Some(fs)) => fs
             .iter()
             .zip(&d.runs)
-            .map(|(f, r)| drive_of(&d.world, f, r))
+            .zip(&q.static_cells)
+            .map(|((f, r), cells)| Drive {
+                cells: cells.as_deref(),
+                ..drive_of(&d.world, f, r)
+            })
             .collect(),
         _ => Vec::new(),
     };
@@ -361,7 +365,32 @@ fn drive_of<'a>(world: &World, files: &'a figures::RunFiles, r: &RunReport) -> D
         files,
         radius: world.robot.radius,
         sensed,
+        cells: None,
     }
+}
+
+/// The cells of `world`'s obstacles that no event changes, on `r`'s
+/// planning grid (`None` in a static world): the map a player draws under
+/// the changing obstacles.
+///
+/// # Errors
+/// As [`OccupancyGrid::from_world`].
+fn static_cells(world: &World, r: &RunReport) -> Result<Option<Vec<super::GridCellRow>>> {
+    if world.events.is_empty() {
+        return Ok(None);
+    }
+    let mut fixed = world.clone();
+    let changing: Vec<usize> = world.events.iter().map(|e| e.obstacle).collect();
+    fixed.obstacles = world
+        .obstacles
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| !changing.contains(i))
+        .map(|(_, o)| o.clone())
+        .collect();
+    fixed.events.clear();
+    let g = OccupancyGrid::from_world(&fixed, &r.query.plan.params)?;
+    Ok(Some(super::grid_rows(&g)))
 }
 
 /// Each run's files (CSVs and figures) under `dir`, a folder per run.
@@ -415,6 +444,8 @@ struct Questions {
     off_cell: Option<figures::RunFiles>,
     /// The dynamic world's runs' files.
     dynamic: Option<Vec<figures::RunFiles>>,
+    /// The dynamic world's runs' unchanging cells (see [`static_cells`]).
+    static_cells: Vec<Option<Vec<super::GridCellRow>>>,
 }
 
 /// Question 9's `controllers.csv` and `controllers.svg`, question 10's
@@ -504,11 +535,20 @@ fn add_questions(
         }
         None => None,
     };
+    let static_cells = match &job.dynamic {
+        Some(d) => d
+            .runs
+            .iter()
+            .map(|r| static_cells(&d.world, r))
+            .collect::<Result<Vec<_>>>()?,
+        None => Vec::new(),
+    };
     Ok(Questions {
         controllers,
         controllers_figure,
         off_cell,
         dynamic,
+        static_cells,
     })
 }
 
@@ -654,5 +694,38 @@ fn add_resolution_sweep(
         })
         .collect::<Vec<_>>()
         .join("; ");
-    Ok((sweep_figures, answer))
+    // Where the failures are, case by case: a rate alone hides which case
+    // fails where.
+    let mut failed: Vec<(String, Vec<String>)> = Vec::new();
+    for a in agg.iter().filter(|a| a.successes < a.runs) {
+        let at = format!(
+            "{} m ({} of {})",
+            a.resolution,
+            a.runs - a.successes,
+            a.runs
+        );
+        match failed.iter_mut().find(|(c, _)| *c == a.case) {
+            Some((_, v)) => v.push(at),
+            None => failed.push((a.case.clone(), vec![at])),
+        }
+    }
+    let failures = if failed.is_empty() {
+        "no run failed".to_string()
+    } else {
+        format!(
+            "runs that failed (see sweep/runs.csv for each outcome): {}",
+            failed
+                .iter()
+                .map(|(c, v)| format!("{c} at {}", v.join(", ")))
+                .collect::<Vec<_>>()
+                .join("; ")
+        )
+    };
+    for (i, f) in sweep_figures.iter().enumerate() {
+        out.add(
+            dir.join("sweep").join(format!("figure-{}.svg", i + 1)),
+            f.svg.clone().into_bytes(),
+        );
+    }
+    Ok((sweep_figures, format!("{answer}; {failures}")))
 }

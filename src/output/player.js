@@ -47,10 +47,13 @@
       cells(d.occ, "#47566e");
       if (640 * res / w >= 6) {
         var g = el(svg, "g", {stroke: "#e4e4e4", "stroke-width": stroke / 2});
-        for (var gx = x0 + Math.ceil((lo[0] - x0) / res) * res; gx <= hi[0]; gx += res) {
+        // Whole cells counted, not a sum of steps that drifts short.
+        for (var cx = Math.floor((lo[0] - x0) / res); x0 + cx * res <= hi[0] + res / 2; cx++) {
+          var gx = x0 + cx * res;
           el(g, "line", {x1: gx, x2: gx, y1: -lo[1], y2: -hi[1]});
         }
-        for (var gy = y0 + Math.ceil((lo[1] - y0) / res) * res; gy <= hi[1]; gy += res) {
+        for (var cy = Math.floor((lo[1] - y0) / res); y0 + cy * res <= hi[1] + res / 2; cy++) {
+          var gy = y0 + cy * res;
           el(g, "line", {x1: lo[0], x2: hi[0], y1: -gy, y2: -gy});
         }
       }
@@ -65,13 +68,17 @@
       parts.cols = el(svg, "g", {fill: "#d62728"});
       var r = Math.max(d.radius, 5 * stroke);
       parts.ghost = el(svg, "circle", {r: r, fill: "#2ca02c", "fill-opacity": 0.35, stroke: "#2ca02c", "stroke-width": stroke});
+      parts.ghostHeading = el(svg, "line", {stroke: "#2ca02c", "stroke-width": 1.5 * stroke});
       parts.body = el(svg, "circle", {r: r, fill: "#ff7f0e", stroke: "#222", "stroke-width": stroke});
       parts.heading = el(svg, "line", {stroke: "#222", "stroke-width": 1.5 * stroke});
       parts.r = r;
       parts.res = res;
       el(svg, "circle", {cx: d.wp[0], cy: -d.wp[1], r: 2.5 * stroke, fill: "#222"});
       var gl = d.wp.length;
-      el(svg, "rect", {x: d.wp[gl - 2] - 3 * stroke, y: -d.wp[gl - 1] - 3 * stroke, width: 6 * stroke, height: 6 * stroke, fill: "#d62728"});
+      var gx0 = d.wp[gl - 2], gy0 = -d.wp[gl - 1], arm = 4 * stroke;
+      var goal = el(svg, "g", {stroke: "#d62728", "stroke-width": 2 * stroke});
+      el(goal, "line", {x1: gx0 - arm, y1: gy0 - arm, x2: gx0 + arm, y2: gy0 + arm});
+      el(goal, "line", {x1: gx0 - arm, y1: gy0 + arm, x2: gx0 + arm, y2: gy0 - arm});
       scrub.max = Math.max(0, n - 1);
       show(0);
     }
@@ -82,7 +89,7 @@
       fig.setAttribute("data-frame", i);
       scrub.value = i;
       t = d.t[i];
-      clock.textContent = "t = " + t.toFixed(1) + " s, " + d.outcome;
+      clock.textContent = "t = " + t.toFixed(1) + " s" + (i + 1 === n ? ", " + d.outcome : "");
       var x = d.x[i], y = d.y[i], th = d.th[i], r = parts.r, res = parts.res;
       parts.body.setAttribute("cx", x);
       parts.body.setAttribute("cy", -y);
@@ -96,6 +103,10 @@
       if (k >= 0) {
         parts.ghost.setAttribute("cx", d.rx[k]);
         parts.ghost.setAttribute("cy", -d.ry[k]);
+        parts.ghostHeading.setAttribute("x1", d.rx[k]);
+        parts.ghostHeading.setAttribute("y1", -d.ry[k]);
+        parts.ghostHeading.setAttribute("x2", d.rx[k] + 2.5 * r * Math.cos(d.rth[k]));
+        parts.ghostHeading.setAttribute("y2", -(d.ry[k] + 2.5 * r * Math.sin(d.rth[k])));
         parts.ghostTrail.setAttribute("points", pts(d.rx, d.ry, k + 1));
       } else {
         parts.ghost.setAttribute("visibility", "hidden");

@@ -112,7 +112,11 @@ fn mean_of(v: impl Iterator<Item = f64>) -> Option<f64> {
 }
 
 fn metres(v: Option<f64>) -> String {
-    v.map_or_else(|| "-".to_string(), |x| format!("{x:.3} m"))
+    // A penetration of 1e-5 m rounds to 0.000, not -0.000.
+    v.map_or_else(
+        || "-".to_string(),
+        |x| format!("{:.3} m", x + 0.0).replace("-0.000", "0.000"),
+    )
 }
 
 fn seconds(v: Option<f64>) -> String {
@@ -276,7 +280,7 @@ fn run_caption(r: &RunFiles, name: &str) -> String {
     let head = format!("{} on {} ({}, {})", s.case, s.grid, s.planner, s.mode);
     if name == "run.svg" {
         format!(
-            "{head}: {}, time to goal {}, cross-track RMS {:.3} m, {} collisions, smallest clearance {}; the body's path (black) against the plan, the reference's (green), heading arrows every second.",
+            "{head}: {}, time to goal {}, cross-track RMS {:.3} m, {} collisions, smallest clearance {}; the body's path (red) against the plan, the reference's (green), heading arrows (black) every second.",
             s.outcome,
             seconds(s.time_to_goal),
             s.cross_track_rms,
@@ -479,7 +483,7 @@ fn heuristics_section(page: &MainPage) -> (Section, Answer) {
             "A heuristic is admissible when it never over-estimates the cost to go. Under the {model} cost model a diagonal move costs what a straight one does, so the Chebyshev distance is the tight admissible heuristic; {} over-estimate on diagonals and may cost optimality. Cells expanded over every case: {totals}. {}",
             list(false),
             if worse.is_empty() {
-                "On these cases every heuristic still found an optimal path; an over-estimate can cost optimality elsewhere (worlds/ds1-heuristics.toml: `gridnav --world worlds/ds1-heuristics.toml heuristics` shows Euclidean and Manhattan taking 63 moves where 53 suffice).".to_string()
+                "On these cases every heuristic still found an optimal path.".to_string()
             } else {
                 format!("Paths that are not optimal: {}.", worse.join("; "))
             }
@@ -515,7 +519,7 @@ fn controllers_table(rows: &[RunSummaryRow]) -> Table {
     ];
     let f = |v: f64, d: usize| format!("{v:.d$}");
     Table {
-        caption: "Table 1: each case driven plan then drive by the P and the PI controller, with the noise (the reference's and the truth's) on and off (controllers.csv).".into(),
+        caption: "Table 1: each case on the finest grid driven plan then drive by the P and the PI controller, with the noise (the reference's and the truth's) on and off (controllers.csv).".into(),
         head: head.iter().map(ToString::to_string).collect(),
         rows: rows
             .iter()
@@ -599,10 +603,17 @@ fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Answer; 2])>
         lim.max_speed,
         lim.max_omega
     );
+    let quiet: Vec<&RunSummaryRow> = page
+        .controllers
+        .iter()
+        .filter(|s| noise_label(s) == "off")
+        .collect();
     let executed = format!(
-        "the body's executed |dv/dt| peaked at {:.3} m/s^2 and |domega/dt| at {:.3} rad/s^2 over these drives (the motors and traction, not the command, set the last few per cent)",
+        "the body's executed |dv/dt| peaked at {:.3} m/s^2 and |domega/dt| at {:.3} rad/s^2 over these drives with the noise on; with it off (Table 1) the peaks are {:.3} and {:.3}: the controller keeps to the limits, and the truth's wheel-speed noise on top of the command adds the rest",
         peak(|s| s.max_dv_dt).unwrap_or(0.0),
-        peak(|s| s.max_domega_dt).unwrap_or(0.0)
+        peak(|s| s.max_domega_dt).unwrap_or(0.0),
+        max_of(quiet.iter().map(|s| s.max_dv_dt)).unwrap_or(0.0),
+        max_of(quiet.iter().map(|s| s.max_domega_dt)).unwrap_or(0.0),
     );
     let q9 = format!(
         "Every case's offline plan and its online A* path (question 7's) driven plan then drive on the rapier2d body with its noise, the noisy kinematic reference beside it: {}; time to goal {} to {}.",
@@ -624,7 +635,7 @@ fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Answer; 2])>
         ],
         players: players(
             "play-q9",
-            "Play a drive: the body (orange disk, red in contact) with its heading and trail, the plan (dashed blue), the kinematic reference's ghost (green). Choose the drive above.",
+            "Play a drive: the body (orange disk, red in contact; collisions marked red as they happen) with its heading and trail, the plan (dashed blue) and the waypoint it drives to (blue ring), the kinematic reference's ghost with its heading (green). Choose the drive above.",
             &all,
         ),
         figures,
@@ -686,24 +697,43 @@ fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Answer)> {
         || format!("None of the {tried} runs of the search (the online A* planning while driving on the finest grid's cases, seeds {}..={}, the truth's wheel-speed noise {wind} m/s and slip {slip} a period) landed in another cell.", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end()),
         |d| format!("To show that branch, the main job searched (the cases on the finest grid, seeds {}..={}, the truth's wheel-speed noise raised to {wind} m/s and its slip to {slip} a period) and took the first of its {tried} runs whose robot landed elsewhere: {}", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end(), off_cell_text(d)),
     );
+    let replanning = pick.drives("offline", "plan-while-drive", true);
+    let replanned = files(&replanning);
     let main = format!(
-        "The online A* decides one cell at a time; the robot drives to it and the planner decides again from the cell the robot ended in. With the default noise: {}, {} decisions in all, and {off} landings in a cell other than the one decided.",
+        "The online A* decides one cell at a time; the robot drives to it and the planner decides again from the cell the robot ended in. With the default noise: {}, {} decisions in all, and {off} landings in a cell other than the one decided. Offline A* planning while driving (a plan with full knowledge, followed leg by leg, planned again from wherever a leg ends elsewhere): {}, {} plans in all, {} landings elsewhere; each leg runs to the plan's next corner, so a leg that ends short of its cell is common.",
         outcomes(&rs),
-        rs.iter().map(|r| r.summary.plans).sum::<usize>()
+        rs.iter().map(|r| r.summary.plans).sum::<usize>(),
+        outcomes(&replanned),
+        replanned.iter().map(|r| r.summary.plans).sum::<usize>(),
+        replanned.iter().map(|r| r.summary.off_cell).sum::<usize>(),
     );
-    let mut figures = run_figures(&rs, false)?;
-    let mut all = ds.clone();
+    let mut figures = Vec::new();
+    let mut all = Vec::new();
     if let Some(d) = example {
-        figures.extend(run_figures(&[d.files], false)?);
-        all.insert(0, *d);
+        let s = &d.files.summary;
+        for f in run_figures(&[d.files], false)? {
+            figures.push(Figure::new(
+                format!(
+                    "The off-cell example, seed {}, truth noise {}: {}",
+                    s.seed,
+                    s.physics_noise.as_deref().unwrap_or("-"),
+                    f.caption
+                ),
+                f.svg,
+            ));
+        }
+        all.push(*d);
     }
+    figures.extend(run_figures(&rs, false)?);
+    all.extend(ds.iter().copied());
+    all.extend(replanning.iter().copied());
     let section = Section {
         id: "q10".into(),
         title: "10. Planning while driving".into(),
         text: vec![main.clone(), example_text.clone()],
         players: players(
             "play-q10",
-            "Play a drive planned while driving: the cells decided so far (dashed blue) and the target (blue ring), the 8 cells sensed at each decision (yellow), and a landing in another cell (red: the cell it was sent to, dashed: where it landed). The first drive is the off-cell example.",
+            "Play a drive planned while driving: the cells decided so far (dashed blue) and the target (blue ring), the 8 cells sensed at each decision (yellow), and a landing in another cell (red: the cell it was sent to, dashed: where it landed). The first drive is the off-cell example, then the online A*'s, then offline A*'s planning while driving.",
             &all,
         ),
         figures,
@@ -810,7 +840,7 @@ fn across_grids_text(runs: &[&RunFiles]) -> String {
 fn divergence_text(runs: &[&RunFiles]) -> String {
     let s: Vec<&RunSummaryRow> = runs.iter().map(|r| &r.summary).collect();
     format!(
-        "Every drive of the sections above: {}. The kinematic reference, running its own closed loop, stays on average {} from the body's path (largest {}), and the body lags it along the path by {} on average; the body's own commands replayed on the noise-free unicycle end on average {} from the body (largest {}): that gap is the model mismatch alone.",
+        "Every drive of the sections above: {}. The kinematic reference, running its own closed loop, stays on average {} from the body's path (largest {}), and the body lags it along the path by {} on average; the body's own commands replayed on the noise-free unicycle end on average {} from the body (largest {}): that gap is what the unicycle model misses of the body, its noise and its dynamics together (and any contact that held the body while the replay drove on); the next section separates the noise from the dynamics.",
         outcomes(runs),
         metres(mean_of(s.iter().filter_map(|r| r.divergence_spatial_mean))),
         metres(max_of(s.iter().filter_map(|r| r.divergence_spatial_max))),
@@ -837,7 +867,7 @@ fn mismatch_text(rows: &[RunSummaryRow]) -> String {
         )
     };
     format!(
-        "Each case's offline plan driven on the dynamic body with its own noise (wheel speed, slip, wheel radius, track width and mass errors drawn from the seed) and without. With the noise, {}; without it, {}. Without noise what is left is the dynamics: the body's inertia, its speed loop's lag and its motor limits against the unicycle that does at once what it is told (mismatch.csv has every number).",
+        "Each case's offline plan driven on the dynamic body with its own noise (wheel speed, slip, wheel radius, track width and mass errors drawn from the seed) and without. With the noise, {}; without it, {}. Without noise what is left is the dynamics (the body's inertia, its speed loop's lag and its motor limits against the unicycle that does at once what it is told) and, in a drive that touched an obstacle, the contact that held the body while the replay drove on (mismatch.csv has every number, its collisions column among them).",
         part(&by(false)),
         part(&by(true))
     )
@@ -948,7 +978,7 @@ fn dynamic_section(page: &MainPage) -> Result<Option<(Section, Answer)>> {
         )],
         players: players(
             "play-q12",
-            "Play a drive among changing obstacles (brown: where they are at that time).",
+            "Play a drive among changing obstacles: the obstacles that change (brown) where they are at that time, every second, over the cells of those that never do; the body (orange, red in contact), its waypoint (blue ring), the cells decided so far (dashed blue) and sensed (yellow), the reference's ghost (green).",
             ds,
         ),
         figures,
@@ -1085,7 +1115,7 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
         title: "What resolution buys".into(),
         nav: "resolution".into(),
         text: vec![format!(
-            "Every case planned at {} m (each with its grid's inflation) and driven plan then drive, seeds 1 to 3, in the one physical world: the success rate with its 95 % interval and each metric's median with its p10-p90 band against the planning resolution (sweep/ has every run and the aggregate). {}",
+            "Every case planned at {} m (each case with its own grid preset's inflation, whatever the resolution) and driven plan then drive, seeds 1 to 3, in the one physical world: the success rate with its 95 % interval and each metric's median with its p10-p90 band against the planning resolution (sweep/ has every run and the aggregate). {}",
             crate::study::SWEEP_RESOLUTIONS.map(|r| r.to_string()).join(", "),
             page.sweep_answer
         )],

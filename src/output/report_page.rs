@@ -95,7 +95,7 @@ td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}\
 th{background:#eee}td.l,th.l{text-align:left}";
 
 /// Figures wider than this (px) span the whole row of the grid.
-const WIDE: u32 = 900;
+const WIDE: u32 = 1100;
 
 /// The `width` of an SVG's root element, px (0 when absent).
 fn svg_width(svg: &str) -> u32 {
