@@ -216,11 +216,11 @@ pub fn main_job_outputs(
         add_resolution_sweep(world, job, dir, timing, &mut out, text)?;
     let q = add_questions(world, job, dir, timing, &mut out, text)?;
     let mismatch_figure = mismatch_figure(&mismatch_rows, dir, &mut out)?;
-    let (drives, dynamic_drives, off_cell) = drives(world, job, &run_files, &q);
+    let d = drives(world, job, &run_files, &q);
     let page = super::report::main_job_page(&super::report::MainPage {
         world,
         plans: &plan_files,
-        runs: &drives,
+        runs: &d.runs,
         heuristics: &hrows,
         heuristic_figures: std::iter::once(super::report::Figure::new(
             "Per case and heuristic: the cost above the optimum (top) and the cells expanded on a log axis (bottom); inadmissible heuristics' bars outlined.",
@@ -238,11 +238,13 @@ pub fn main_job_outputs(
         mismatch_figure,
         controllers: &q.controllers,
         controllers_figure: q.controllers_figure.clone(),
-        off_cell: (off_cell, job.off_cell.tried),
+        off_cell: (d.off_cell, job.off_cell.tried),
+        controller_drives: &d.controllers,
+        noise_off_drives: &d.noise_off,
         dynamic: job
             .dynamic
             .as_ref()
-            .map(|d| (&d.world, dynamic_drives.as_slice())),
+            .map(|w| (&w.world, d.dynamic.as_slice())),
         sweep: &sweep_figures,
         sweep_answer,
     })?;
@@ -323,7 +325,13 @@ fn drives<'a>(
     job: &MainJob,
     run_files: &'a [figures::RunFiles],
     q: &'a Questions,
-) -> (Vec<Drive<'a>>, Vec<Drive<'a>>, Option<Drive<'a>>) {
+) -> PageDrives<'a> {
+    let of = |fs: &'a [figures::RunFiles], rs: &[RunReport]| -> Vec<Drive<'a>> {
+        fs.iter()
+            .zip(rs)
+            .map(|(f, r)| drive_of(world, f, r))
+            .collect()
+    };
     let drives: Vec<Drive> = run_files
         .iter()
         .zip(&job.runs)
@@ -345,7 +353,27 @@ fn drives<'a>(
         (Some(r), Some(f)) => Some(drive_of(world, f, r)),
         _ => None,
     };
-    (drives, dynamic_drives, off_cell)
+    PageDrives {
+        runs: drives,
+        dynamic: dynamic_drives,
+        off_cell,
+        controllers: of(&q.controller_files, &job.controllers),
+        noise_off: of(&q.noise_off_files, &job.noise_off),
+    }
+}
+
+/// The page's drives, by what they answer.
+struct PageDrives<'a> {
+    /// The main runs'.
+    runs: Vec<Drive<'a>>,
+    /// The dynamic world's.
+    dynamic: Vec<Drive<'a>>,
+    /// Question 10's example.
+    off_cell: Option<Drive<'a>>,
+    /// Question 9's table's.
+    controllers: Vec<Drive<'a>>,
+    /// The offline drives with the truth's noise off.
+    noise_off: Vec<Drive<'a>>,
 }
 
 /// A run's drive for the page's players: its robot's radius, and the
@@ -446,6 +474,17 @@ struct Questions {
     dynamic: Option<Vec<figures::RunFiles>>,
     /// The dynamic world's runs' unchanging cells (see [`static_cells`]).
     static_cells: Vec<Option<Vec<super::GridCellRow>>>,
+    /// Question 9's table's runs' files, for the page's players only.
+    controller_files: Vec<figures::RunFiles>,
+    /// The drives with the truth's noise off, likewise.
+    noise_off_files: Vec<figures::RunFiles>,
+}
+
+/// The files of `runs`, kept in memory.
+fn files_of(world: &World, runs: &[RunReport], timing: bool) -> Vec<figures::RunFiles> {
+    runs.iter()
+        .map(|r| figures::run_files(world, r, timing))
+        .collect()
 }
 
 /// Question 9's `controllers.csv` and `controllers.svg`, question 10's
@@ -549,6 +588,8 @@ fn add_questions(
         off_cell,
         dynamic,
         static_cells,
+        controller_files: files_of(world, &job.controllers, timing),
+        noise_off_files: files_of(world, &job.noise_off, timing),
     })
 }
 

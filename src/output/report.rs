@@ -85,6 +85,11 @@ pub struct MainPage<'a> {
     pub controllers: &'a [RunSummaryRow],
     /// Its figure.
     pub controllers_figure: Figure,
+    /// Its drives, for a player.
+    pub controller_drives: &'a [Drive<'a>],
+    /// The offline drives with the truth's noise off (question 12's
+    /// mismatch), for a player.
+    pub noise_off_drives: &'a [Drive<'a>],
     /// Question 10's off-cell example, and how many runs its search drove.
     pub off_cell: (Option<Drive<'a>>, usize),
     /// Question 12's world with changing obstacles and its drives.
@@ -633,11 +638,19 @@ fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Answer; 2])>
             q9.clone(),
             format!("Table 1 (below): {table1}."),
         ],
-        players: players(
+        players: [
+            players(
             "play-q9",
             "Play a drive: the body (orange disk, red in contact; collisions marked red as they happen) with its heading and trail, the plan (dashed blue) and the waypoint it drives to (blue ring), the kinematic reference's ghost with its heading (green). Choose the drive above.",
             &all,
         ),
+            players(
+                "play-q9t",
+                "Play Table 1's drives: each case by the P and the PI controller, the noise off and on, in the table's order.",
+                page.controller_drives,
+            ),
+        ]
+        .concat(),
         figures,
         tables: vec![run_table(&rs), controllers_table(page.controllers)],
         ..Section::default()
@@ -1045,10 +1058,25 @@ fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Answ
             &fine_on,
         )?,
     ];
+    // A world without a coarse grid has no coarse section: its summary
+    // rows say so and link to the page's top.
+    let shown: Vec<String> = sections
+        .iter()
+        .filter(|sec| !sec.figures.is_empty())
+        .map(|sec| sec.id.clone())
+        .collect();
+    let sections: Vec<Section> = sections
+        .into_iter()
+        .filter(|sec| shown.contains(&sec.id))
+        .collect();
     let answer = |q: &str, a: String, id: &str| Answer {
         question: q.into(),
         answer: a,
-        id: id.into(),
+        id: if shown.iter().any(|s| s == id) {
+            id.into()
+        } else {
+            "summary".into()
+        },
     };
     let answers = vec![
         answer("1. The coarse grid, obstacle cells marked", q1, "q1"),
@@ -1098,8 +1126,12 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
         nav: "12 mismatch".into(),
         text: vec![mismatch],
         figures: vec![page.mismatch_figure.clone()],
+        players: players(
+            "play-q12m",
+            "Play the offline drives with the truth's noise off: the ghost (green) is the kinematic reference with its own noise.",
+            page.noise_off_drives,
+        ),
         tables: vec![mismatch_table(page.mismatch)],
-        ..Section::default()
     });
     answers.push(Answer {
         question: "12. Collisions, noise and model mismatch".into(),
