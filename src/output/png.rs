@@ -99,12 +99,18 @@ impl Outputs {
     /// As [`svg_to_png`].
     pub fn add_pngs(&mut self) -> Result<usize> {
         let options = options();
-        let mut pngs = Vec::new();
-        for (path, bytes) in &self.files {
-            if path.extension().is_some_and(|e| e == "svg") {
-                pngs.push((png_path(path), render(bytes, path, &options)?));
-            }
-        }
+        let svgs: Vec<&(PathBuf, Vec<u8>)> = self
+            .files
+            .iter()
+            .filter(|(path, _)| path.extension().is_some_and(|e| e == "svg"))
+            .collect();
+        // On every core; the PNGs come back in the SVGs' order, so the set
+        // is the same whatever the number of threads.
+        let pngs = crate::study::sweep::par_map(&svgs, |(path, bytes)| {
+            render(bytes, path, &options).map(|png| (png_path(path), png))
+        })
+        .into_iter()
+        .collect::<Result<Vec<_>>>()?;
         let n = pngs.len();
         self.files.extend(pngs);
         Ok(n)

@@ -393,6 +393,13 @@ pub struct SweepRun {
     pub report: RunReport,
 }
 
+/// `f` of each of `items` on every core, in `items`' order (rayon's one
+/// door: the output layer renders its PNG figures with it).
+pub fn par_map<T: Sync, U: Send>(items: &[T], f: impl Fn(&T) -> U + Sync + Send) -> Vec<U> {
+    use rayon::prelude::*;
+    items.par_iter().map(f).collect()
+}
+
 /// Runs `queries` in `world` on `jobs` threads: the reports in the
 /// queries' order, whatever the number of threads (each run depends on its
 /// query and its seed only).
