@@ -335,7 +335,11 @@ fn drives<'a>(
     let drives: Vec<Drive> = run_files
         .iter()
         .zip(&job.runs)
-        .map(|(f, r)| drive_of(world, f, r))
+        .zip(&q.main_static_cells)
+        .map(|((f, r), cells)| Drive {
+            cells: cells.as_deref(),
+            ..drive_of(world, f, r)
+        })
         .collect();
     let dynamic_drives: Vec<Drive> = match (&job.dynamic, &q.dynamic) {
         (Some(d), Some(fs)) => fs
@@ -474,6 +478,8 @@ struct Questions {
     dynamic: Option<Vec<figures::RunFiles>>,
     /// The dynamic world's runs' unchanging cells (see [`static_cells`]).
     static_cells: Vec<Option<Vec<super::GridCellRow>>>,
+    /// The main runs' unchanging cells, when the world's obstacles change.
+    main_static_cells: Vec<Option<Vec<super::GridCellRow>>>,
     /// Question 9's table's runs' files, for the page's players only.
     controller_files: Vec<figures::RunFiles>,
     /// The drives with the truth's noise off, likewise.
@@ -588,6 +594,11 @@ fn add_questions(
         off_cell,
         dynamic,
         static_cells,
+        main_static_cells: job
+            .runs
+            .iter()
+            .map(|r| self::static_cells(world, r))
+            .collect::<Result<Vec<_>>>()?,
         controller_files: files_of(world, &job.controllers, timing),
         noise_off_files: files_of(world, &job.noise_off, timing),
     })

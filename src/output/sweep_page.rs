@@ -118,7 +118,7 @@ pub fn sweep_figures(agg: &[AggregateRow]) -> Result<Vec<Figure>> {
     for (metric, label) in [
         ("time_to_goal", "time to goal, s"),
         ("expanded", "planning effort, cells expanded"),
-        ("path_cost", "path cost"),
+        ("planned_length", "planned path length, m"),
         ("path_length", "length driven, m"),
         ("min_clearance", "smallest clearance, m"),
         ("collisions", "collision episodes"),
