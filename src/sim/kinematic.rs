@@ -13,7 +13,7 @@ use rand::SeedableRng;
 use rand::rngs::StdRng;
 use rand_distr::{Distribution, Normal};
 
-use super::Body;
+use super::{Body, NoiseClock};
 use crate::geometry::{Pose, Twist};
 use crate::world::{NOISE_PERIOD, Noise, Scene};
 
@@ -28,9 +28,8 @@ pub struct Kinematic {
     /// The command noise in force (v, ω), each draw held for
     /// [`NOISE_PERIOD`] of the body's time.
     held: (f64, f64),
-    /// Draws of the command noise made: the next is due at `draws *
-    /// NOISE_PERIOD` s.
-    draws: u64,
+    /// When the command noise is drawn again.
+    clock: NoiseClock,
     /// The body's clock, s.
     t: f64,
 }
@@ -46,7 +45,7 @@ impl Kinematic {
             substeps: substeps.max(1),
             rng: StdRng::seed_from_u64(seed),
             held: (0.0, 0.0),
-            draws: 0,
+            clock: NoiseClock::default(),
             t: 0.0,
         }
     }
@@ -59,22 +58,13 @@ impl Kinematic {
     /// moves the body spreads as with a draw every 0.1 s. At the 0.1 s
     /// period: a draw each period, unscaled.
     fn command_noise(&mut self, dt: f64) -> (f64, f64) {
-        #[expect(clippy::cast_precision_loss, reason = "draws stay below 2^52")]
-        let due = self.draws as f64 * NOISE_PERIOD;
         // Half a period of slack: the clock sums periods in floating point.
-        if self.t + 0.5 * dt >= due {
+        if self.clock.due(self.t, 0.5 * dt) {
             let scale = (NOISE_PERIOD / dt).min(1.0).sqrt();
             self.held = (
                 self.gauss(self.noise.v * scale),
                 self.gauss(self.noise.omega * scale),
             );
-            #[expect(
-                clippy::cast_possible_truncation,
-                clippy::cast_sign_loss,
-                reason = "a time >= 0 over 0.1 s, below 2^52"
-            )]
-            let now = ((self.t + 0.5 * dt) / NOISE_PERIOD).floor() as u64;
-            self.draws = now + 1;
         }
         self.t += dt;
         self.held

@@ -69,6 +69,39 @@ pub trait Body {
     }
 }
 
+/// When noise held for [`crate::world::NOISE_PERIOD`] of a body's
+/// simulated time is drawn again: the kinematic reference's command noise
+/// and the physics body's wheel noise share it, so that the noise a drive
+/// feels does not depend on its control period.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct NoiseClock {
+    /// Draws made: the next is due at `draws * NOISE_PERIOD` s.
+    draws: u64,
+}
+
+impl NoiseClock {
+    /// Whether a draw is due at time `t`, s, with `slack` s for a clock that
+    /// sums its steps in floating point; if so, the next is scheduled at the
+    /// next multiple of `NOISE_PERIOD` after `t` (a step longer than it
+    /// draws once a step).
+    pub(crate) fn due(&mut self, t: f64, slack: f64) -> bool {
+        use crate::world::NOISE_PERIOD;
+        #[expect(clippy::cast_precision_loss, reason = "draws stay below 2^52")]
+        let next = self.draws as f64 * NOISE_PERIOD;
+        if t + slack < next {
+            return false;
+        }
+        #[expect(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            reason = "a time >= 0 over 0.1 s, below 2^52"
+        )]
+        let now = ((t + slack) / NOISE_PERIOD).floor() as u64;
+        self.draws = now + 1;
+        true
+    }
+}
+
 named_enum! {
     /// How a planner that senses learns the obstacles around the robot.
     pub enum Sensing ("sensing") {

@@ -61,8 +61,8 @@ use crate::error::{Error, Result};
 use crate::geometry::{Pose, Twist};
 use crate::grid::{Cell, GridParams, OccupancyGrid};
 use crate::world::{
-    DriveTrain, GRAVITY, NOISE_PERIOD, PhysicsNoise, PhysicsParams, Point2, RobotLimits, Scene,
-    Shape, TruthGeometry, World,
+    DriveTrain, GRAVITY, PhysicsNoise, PhysicsParams, Point2, RobotLimits, Scene, Shape,
+    TruthGeometry, World,
 };
 
 /// Above this many merged rectangles, a static world uses a voxels collider.
@@ -169,12 +169,11 @@ pub struct Physics {
     noise: PhysicsNoise,
     rng: StdRng,
     /// The wheel-speed offsets and slips (left, right) in force: each
-    /// draw held for [`NOISE_PERIOD`] of simulated time.
+    /// draw held for [`crate::world::NOISE_PERIOD`] of simulated time.
     wheel_noise: [f64; 2],
     slip: [f64; 2],
-    /// Draws of the wheel noise made: the next is due at
-    /// `draws * NOISE_PERIOD` s.
-    draws: u64,
+    /// When the wheel noise is drawn again.
+    clock: super::NoiseClock,
     last_command: Twist,
     /// The velocity change contacts gave the body in the last step, m/s
     /// (world frame): traction holds against it in the next step.
@@ -328,7 +327,7 @@ impl Physics {
             rng,
             wheel_noise: [0.0; 2],
             slip: [0.0; 2],
-            draws: 0,
+            clock: super::NoiseClock::default(),
             last_command: Twist::default(),
             contact_dv: [0.0; 2],
             h: dt,
@@ -666,26 +665,15 @@ impl Physics {
     }
 
     /// Draws the wheel-speed noise and slip when the last draw has been
-    /// held for [`NOISE_PERIOD`] (checked before each physics step, so
+    /// held for [`crate::world::NOISE_PERIOD`] (checked before each physics step, so
     /// that the noise a drive feels does not depend on its control period:
     /// at a 0.1 s period this is one draw at the start of each period, at
     /// 0.01 s one every ten periods, at 0.3 s three a period).
     fn draw_due_noise(&mut self) {
-        #[expect(clippy::cast_precision_loss, reason = "draws stay below 2^52")]
-        let due = self.draws as f64 * NOISE_PERIOD;
         // Half a step of slack: the clock sums steps in floating point.
-        if self.t + 0.5 * self.h < due {
+        if !self.clock.due(self.t, 0.5 * self.h) {
             return;
         }
-        // The next is due at the next multiple of NOISE_PERIOD after now
-        // (a step longer than it draws once a step).
-        #[expect(
-            clippy::cast_possible_truncation,
-            clippy::cast_sign_loss,
-            reason = "a time >= 0 over 0.1 s, below 2^52"
-        )]
-        let now = ((self.t + 0.5 * self.h) / NOISE_PERIOD).floor() as u64;
-        self.draws = now + 1;
         let n = self.noise;
         for k in 0..2 {
             self.wheel_noise[k] = n.wheel_speed * clipped_normal(&mut self.rng);
