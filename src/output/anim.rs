@@ -108,13 +108,7 @@ fn json_str(v: &str) -> String {
 
 /// Appends `v` rounded to `decimals`, without trailing zeros.
 fn num(s: &mut String, v: f64, decimals: usize) {
-    let t = format!("{v:.decimals$}");
-    let t = if t.contains('.') {
-        t.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        &t
-    };
-    s.push_str(if t == "-0" { "0" } else { t });
+    s.push_str(super::trim_zeros(&super::decimals(v, decimals)));
 }
 
 /// Appends `"key":[v,v,...]`.

@@ -20,16 +20,9 @@ fn dash(v: Option<String>) -> String {
     v.unwrap_or_else(|| "-".into())
 }
 
-/// `v` with `d` decimals; a value that rounds to zero prints without a
-/// sign (a penetration of 1e-6 m is not "-0.0000").
+/// `v` with `d` decimals ([`super::decimals`]), or a dash.
 fn fixed(v: Option<f64>, d: usize) -> String {
-    dash(v.map(|x| {
-        let t = format!("{x:.d$}");
-        match t.strip_prefix('-') {
-            Some(u) if u.bytes().all(|b| b == b'0' || b == b'.') => u.to_string(),
-            _ => t,
-        }
-    }))
+    dash(v.map(|x| super::decimals(x, d)))
 }
 
 /// The plan table: one row per plan.

@@ -300,14 +300,7 @@ fn mismatch_figure(
             Some((
                 r.divergence_spatial_mean?,
                 r.mismatch_final?,
-                format!(
-                    "truth noise {}",
-                    if r.physics_noise.as_deref() == Some("0,0,0,0,0") {
-                        "off"
-                    } else {
-                        "on"
-                    }
-                ),
+                format!("truth noise {}", if r.truth_quiet() { "off" } else { "on" }),
             ))
         },
     )?;
@@ -515,17 +508,13 @@ fn add_questions(
         "time to goal (s)",
         "cross-track RMS (m)",
         |r| {
-            let quiet = r
-                .noise
-                .split(',')
-                .all(|v| v.parse::<f64>().is_ok_and(|v| v == 0.0));
             Some((
                 r.time_to_goal?,
                 r.cross_track_rms,
                 format!(
                     "{}, noise {}",
                     r.controller.to_uppercase(),
-                    if quiet { "off" } else { "on" }
+                    if r.quiet() { "off" } else { "on" }
                 ),
             ))
         },

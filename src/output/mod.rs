@@ -53,6 +53,26 @@ pub fn round_m(v: f64) -> f64 {
     if r == 0.0 { 0.0 } else { r }
 }
 
+/// `x` with `d` decimals; a value that rounds to zero prints without a
+/// sign (a penetration of 1e-6 m is not "-0.0000").
+pub(crate) fn decimals(x: f64, d: usize) -> String {
+    let t = format!("{x:.d$}");
+    match t.strip_prefix('-') {
+        Some(u) if u.bytes().all(|b| b == b'0' || b == b'.') => u.to_string(),
+        _ => t,
+    }
+}
+
+/// A number's text without the trailing zeros of its fraction (nor a bare
+/// point): `0.300` is `0.3`, `2.000` is `2`.
+pub(crate) fn trim_zeros(t: &str) -> &str {
+    if t.contains('.') {
+        t.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        t
+    }
+}
+
 /// A duration in milliseconds, rounded to the nanosecond.
 pub fn millis(d: std::time::Duration) -> f64 {
     d.as_nanos() as f64 / 1e6

@@ -1289,11 +1289,7 @@ fn short_number(v: f64) -> String {
         (2 - v.abs().log10().floor() as i32).clamp(0, 9) as usize,
         v
     );
-    if t.contains('.') {
-        t.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        t
-    }
+    super::trim_zeros(&t).to_string()
 }
 
 /// Values against the planning resolution (log axis, coarse on the right):

@@ -117,10 +117,9 @@ fn mean_of(v: impl Iterator<Item = f64>) -> Option<f64> {
 }
 
 fn metres(v: Option<f64>) -> String {
-    // A penetration of 1e-5 m rounds to 0.000, not -0.000.
     v.map_or_else(
         || "-".to_string(),
-        |x| format!("{:.3} m", x + 0.0).replace("-0.000", "0.000"),
+        |x| format!("{} m", super::decimals(x, 3)),
     )
 }
 
@@ -549,15 +548,7 @@ fn controllers_table(rows: &[RunSummaryRow]) -> Table {
 
 /// "on" or "off": whether a run had noise (on the reference or the truth).
 fn noise_label(s: &RunSummaryRow) -> &'static str {
-    let quiet = |v: &str| {
-        v.split(',')
-            .all(|x| x.parse::<f64>().is_ok_and(|x| x == 0.0))
-    };
-    if quiet(&s.noise) && s.physics_noise.as_deref().is_none_or(quiet) {
-        "off"
-    } else {
-        "on"
-    }
+    if s.quiet() { "off" } else { "on" }
 }
 
 /// Question 9's table in words: each variant's means over the cases.
@@ -868,9 +859,7 @@ fn divergence_text(runs: &[&RunFiles]) -> String {
 /// off.
 fn mismatch_text(rows: &[RunSummaryRow]) -> String {
     let by = |none: bool| -> Vec<&RunSummaryRow> {
-        rows.iter()
-            .filter(|r| (r.physics_noise.as_deref() == Some("0,0,0,0,0")) == none)
-            .collect()
+        rows.iter().filter(|r| r.truth_quiet() == none).collect()
     };
     let part = |rs: &[&RunSummaryRow]| {
         format!(

@@ -232,6 +232,27 @@ pub struct RunSummaryRow {
     pub run_ms: Option<f64>,
 }
 
+/// Whether a list of sigmas (`noise`, `physics_noise`) is all zeros.
+fn all_zero(sigmas: &str) -> bool {
+    sigmas
+        .split(',')
+        .all(|x| x.parse::<f64>().is_ok_and(|x| x == 0.0))
+}
+
+impl RunSummaryRow {
+    /// Whether the truth (the physics body) ran without noise: its
+    /// `physics_noise` all zeros (`false` without physics).
+    pub fn truth_quiet(&self) -> bool {
+        self.physics_noise.as_deref().is_some_and(all_zero)
+    }
+
+    /// Whether the run had no noise at all: neither the reference's nor,
+    /// with physics, the truth's.
+    pub fn quiet(&self) -> bool {
+        all_zero(&self.noise) && self.physics_noise.as_deref().is_none_or(all_zero)
+    }
+}
+
 /// The summary row of a run; `timing` false leaves `run_ms` empty.
 pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummaryRow {
     let q = &r.query;

@@ -235,7 +235,7 @@ pub fn main_job(world: &World, dynamic: Option<&World>) -> Result<MainJob> {
     }
     let n_noise_off = world.cases.len();
     drives.extend(controller_queries(world)?);
-    let mut reports = super::sweep::run_all(world, &drives, jobs())?;
+    let mut reports = super::sweep::run_all(world, &drives)?;
     let controllers = reports.split_off(n_runs + n_noise_off);
     let noise_off = reports.split_off(n_runs);
     let runs = reports;
@@ -311,7 +311,7 @@ fn off_cell_example(world: &World) -> Result<OffCellExample> {
     // the same whatever the number of threads.
     let mut tried = 0;
     for batch in queries.chunks(jobs()) {
-        for r in super::sweep::run_all(world, batch, jobs())? {
+        for r in super::sweep::run_all(world, batch)? {
             tried += 1;
             if r.drive.off_cell > 0 {
                 return Ok(OffCellExample {
@@ -342,6 +342,6 @@ fn dynamic_study(world: &World, dynamic: Option<&World>) -> Result<Option<Dynami
     }
     Ok(Some(DynamicStudy {
         world: dynamic.clone(),
-        runs: super::sweep::run_all(dynamic, &queries, jobs())?,
+        runs: super::sweep::run_all(dynamic, &queries)?,
     }))
 }

@@ -400,22 +400,16 @@ pub fn par_map<T: Sync, U: Send>(items: &[T], f: impl Fn(&T) -> U + Sync + Send)
     items.par_iter().map(f).collect()
 }
 
-/// Runs `queries` in `world` on `jobs` threads: the reports in the
-/// queries' order, whatever the number of threads (each run depends on its
-/// query and its seed only).
+/// Runs `queries` in `world` on every core ([`par_map`]): the reports in
+/// the queries' order, whatever the number of threads (each run depends on
+/// its query and its seed only).
 ///
 /// # Errors
 /// The first query's error, in the queries' order.
-pub fn run_all(world: &World, queries: &[RunQuery], jobs: usize) -> Result<Vec<RunReport>> {
-    use rayon::prelude::*;
-    let jobs = jobs.max(1);
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs)
-        .build()
-        .map_err(|e| Error::argument("jobs", jobs, format!("a thread count ({e})")))?;
-    let reports: Vec<Result<RunReport>> =
-        pool.install(|| queries.par_iter().map(|q| run_query(world, q)).collect());
-    reports.into_iter().collect()
+pub fn run_all(world: &World, queries: &[RunQuery]) -> Result<Vec<RunReport>> {
+    par_map(queries, |q| run_query(world, q))
+        .into_iter()
+        .collect()
 }
 
 /// Runs the sweep's runs at `indices` (ascending) on `jobs` threads, turns
