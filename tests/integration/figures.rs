@@ -550,3 +550,54 @@ fn plot_skips_a_byte_order_mark_and_blank_lines_in_every_file() {
     gridnav(&["plot", "r"], &dir);
     assert_eq!(read(&dir.join("r/run.svg")), figure);
 }
+
+/// The main job's answers beyond the plans and drives: question 9's table
+/// (every fine case by P and PI, noise off and on; with the noise off the
+/// executed accelerations keep to the limits), question 10's off-cell example
+/// (a run that landed elsewhere, with the raised truth noise) and question
+/// 12's changing obstacles (offline A* stuck on fine-A's dropped obstacle,
+/// D* Lite reaching).
+#[test]
+fn the_main_job_answers_questions_9_10_and_12_in_its_files() {
+    let dir = scratch("fig-answers");
+    gridnav(&["--out", "o", "--no-timing"], &dir);
+    let controllers = rows(&dir.join("o/controllers.csv"));
+    assert_eq!(controllers.len(), 12, "3 fine cases x 4 variants");
+    for case in ["fine-A", "fine-B", "fine-C"] {
+        let of: Vec<_> = controllers.iter().filter(|r| r["case"] == case).collect();
+        let kinds: Vec<&str> = of.iter().map(|r| r["controller"].as_str()).collect();
+        assert_eq!(kinds, ["p", "p", "pi", "pi"], "{case}");
+        for r in &of {
+            assert_eq!(r["outcome"], "reached", "{case}");
+            if r["noise"].split(',').all(|x| x.parse::<f64>() == Ok(0.0)) {
+                let dv: f64 = r["max_dv_dt"].parse().unwrap();
+                // Within 0.1 % of the limit (the physics step's rounding).
+                assert!(dv <= 0.288 * 1.001, "{case}: {dv} m/s^2 with the noise off");
+            }
+        }
+    }
+    let off: Vec<_> = std::fs::read_dir(dir.join("o/off-cell"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(off.len(), 1, "{off:?}");
+    let example = &rows(&off[0].join("summary.csv"))[0];
+    assert_eq!(
+        (example["planner"].as_str(), example["mode"].as_str()),
+        ("online", "plan-while-drive")
+    );
+    assert!(example["off_cell"].parse::<usize>().unwrap() > 0);
+    assert!(example["physics_noise"].as_str().starts_with("0.05,0.05,"));
+    let dynamic = rows(&dir.join("o/dynamic.csv"));
+    assert_eq!(dynamic.len(), 18, "6 cases x 3 planners");
+    let outcome = |case: &str, planner: &str| {
+        dynamic
+            .iter()
+            .find(|r| r["case"] == case && r["planner"] == planner)
+            .map(|r| r["outcome"].clone())
+            .unwrap()
+    };
+    assert_eq!(outcome("fine-A", "offline"), "stuck");
+    assert_eq!(outcome("fine-A", "dstar-lite"), "reached");
+    assert_eq!(outcome("fine-A", "online"), "reached");
+}
