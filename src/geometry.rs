@@ -112,9 +112,87 @@ pub fn segment_distance(p: Point2, a: Point2, b: Point2) -> f64 {
     p.distance(Point2::new(a.x + t * dx, a.y + t * dy))
 }
 
+/// Distance from the segment `a`-`b` to the axis-aligned rectangle
+/// `[min, max]` (0 when they meet), m: exact, as the nearer of each
+/// segment end to the rectangle and each rectangle corner to the segment
+/// when they do not meet (two disjoint convex sets are nearest at a vertex
+/// of one of them).
+pub fn segment_rect_distance(a: Point2, b: Point2, min: Point2, max: Point2) -> f64 {
+    if segment_meets_rect(a, b, min, max) {
+        return 0.0;
+    }
+    let to_rect = |p: Point2| {
+        let dx = (min.x - p.x).max(0.0).max(p.x - max.x);
+        let dy = (min.y - p.y).max(0.0).max(p.y - max.y);
+        dx.hypot(dy)
+    };
+    let corners = [
+        min,
+        Point2::new(max.x, min.y),
+        max,
+        Point2::new(min.x, max.y),
+    ];
+    corners
+        .into_iter()
+        .map(|c| segment_distance(c, a, b))
+        .fold(to_rect(a).min(to_rect(b)), f64::min)
+}
+
+/// Whether the segment `a`-`b` meets the closed rectangle `[min, max]`
+/// (Liang-Barsky clipping).
+fn segment_meets_rect(a: Point2, b: Point2, min: Point2, max: Point2) -> bool {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.x - min.x),
+        (dx, max.x - a.x),
+        (-dy, a.y - min.y),
+        (dy, max.y - a.y),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn segment_rect_distance_is_exact() {
+        let (min, max) = (Point2::new(0.0, 0.0), Point2::new(1.0, 1.0));
+        let d = |a: (f64, f64), b: (f64, f64)| {
+            segment_rect_distance(Point2::new(a.0, a.1), Point2::new(b.0, b.1), min, max)
+        };
+        // Crossing, touching and inside: 0.
+        for (a, b) in [
+            ((-1.0, 0.5), (2.0, 0.5)),
+            ((1.0, -1.0), (1.0, 2.0)),
+            ((0.2, 0.2), (0.3, 0.3)),
+        ] {
+            assert!(d(a, b) <= 0.0, "{a:?} {b:?}");
+        }
+        // Beside an edge, past a corner, an end facing an edge.
+        assert!((d((-1.0, 1.5), (2.0, 1.5)) - 0.5).abs() < 1e-12);
+        assert!((d((2.5, 0.0), (0.0, 2.5)) - 0.125f64.sqrt()).abs() < 1e-12);
+        assert!((d((1.25, 0.5), (3.0, 0.5)) - 0.25).abs() < 1e-12);
+        // A degenerate segment is a point.
+        assert!((d((2.0, 2.0), (2.0, 2.0)) - 2f64.sqrt()).abs() < 1e-12);
+    }
 
     #[test]
     fn wrap_angle_is_in_half_open_interval() {

@@ -30,7 +30,7 @@ pub mod route;
 
 use crate::world::RobotLimits;
 
-pub use self::route::{Follower, Route, Target};
+pub use self::route::{Follower, Route, Target, route_points};
 pub use crate::geometry::{Pose, Twist, wrap_angle};
 pub use crate::world::{ControlParams, ControllerKind};
 

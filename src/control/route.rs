@@ -10,7 +10,7 @@
 
 use super::ControlParams;
 pub use crate::geometry::{segment_distance, turn_angle};
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::world::{Point2, RobotLimits};
 
 /// Where the controller steers, with what the braking profiles need.
@@ -48,35 +48,22 @@ pub struct Route {
 
 impl Route {
     /// The route through `cells` (a path of 8-adjacent cells of `grid`)
-    /// from `start` to `goal`: the start point, the centres of the cells
-    /// where the path turns, and the goal point.
+    /// from `start` to `goal` for a robot of `radius` m: the waypoints of
+    /// [`route_points`].
     pub fn from_cells(
         grid: &OccupancyGrid,
         cells: &[Cell],
         start: Point2,
         goal: Point2,
+        radius: f64,
         params: &ControlParams,
         limits: &RobotLimits,
     ) -> Route {
-        let mut points = vec![start];
-        for w in cells.windows(3) {
-            let d1 = (
-                i64::from(w[1].ix) - i64::from(w[0].ix),
-                i64::from(w[1].iy) - i64::from(w[0].iy),
-            );
-            let d2 = (
-                i64::from(w[2].ix) - i64::from(w[1].ix),
-                i64::from(w[2].iy) - i64::from(w[1].iy),
-            );
-            if d1 != d2 {
-                push_distinct(&mut points, grid.center_of(w[1]));
-            }
-        }
-        push_distinct(&mut points, goal);
-        if points.len() == 1 {
-            points.push(goal);
-        }
-        Route::through(points, params, limits)
+        Route::through(
+            route_points(grid, cells, start, goal, radius),
+            params,
+            limits,
+        )
     }
 
     /// The route through `points`, start first: at least two points (the
@@ -198,6 +185,105 @@ pub fn leg_done(from: Point2, to: Point2, p: Point2, tolerance: f64) -> bool {
     p.distance(to) <= tolerance || passed
 }
 
+/// The waypoints a disk of `radius` m can follow through `cells` (a path
+/// of 8-adjacent cells of `grid`) from `start` to `goal`, at least two:
+///
+/// - the centres of the cells where the path turns: a straight run lies on
+///   the segment between its end cells' centres, inside its cells;
+/// - a diagonal move past the corner of an occupied cell bends through the
+///   centre of the free side cell ([`bend`]), so no segment passes through
+///   an occupied corner; between two occupied side cells (a squeeze the
+///   plan chose) it stays diagonal;
+/// - the exact start joins the second waypoint directly only where that
+///   leg is as clear as the way through the first cell's centre (or keeps
+///   `radius` from every occupied cell), else through that centre; the
+///   exact goal likewise with the last cell's centre.
+///
+/// So every segment keeps `radius` from every occupied cell's square
+/// unless the plan leaves no room: the start or goal is closer itself, the
+/// plan squeezes between diagonally touching occupied cells, or it runs
+/// through or beside occupied cells closer than `radius` (cells narrower
+/// than the robot, or the `course` model's occupied cells entered).
+/// Inflated cells are free space here: the inflation is the planner's
+/// margin, this the geometry's.
+pub fn route_points(
+    grid: &OccupancyGrid,
+    cells: &[Cell],
+    start: Point2,
+    goal: Point2,
+    radius: f64,
+) -> Vec<Point2> {
+    let mut dense: Vec<Cell> = cells.first().copied().into_iter().collect();
+    for w in cells.windows(2) {
+        if let Some(side) = bend(grid, w[0], w[1]) {
+            dense.push(side);
+        }
+        dense.push(w[1]);
+    }
+    let step = |a: Cell, b: Cell| {
+        (
+            i64::from(b.ix) - i64::from(a.ix),
+            i64::from(b.iy) - i64::from(a.iy),
+        )
+    };
+    // The centres of the first and last cells and of every cell where the
+    // path turns.
+    let mut mid: Vec<Point2> = Vec::new();
+    for (i, &c) in dense.iter().enumerate() {
+        let turns =
+            i == 0 || i + 1 == dense.len() || step(dense[i - 1], c) != step(c, dense[i + 1]);
+        if turns {
+            push_distinct(&mut mid, grid.center_of(c));
+        }
+    }
+    // The joins: the first cell's centre goes where the leg from the start
+    // past it is as clear, then the last cell's where the leg into the goal
+    // is.
+    let clear = |a: Point2, b: Point2| {
+        grid.segment_clearance(a, b, radius)
+            .map_or(radius, |d| d.min(radius))
+    };
+    let skippable =
+        |a: Point2, b: Point2, c: Point2| clear(a, c) >= clear(a, b).min(clear(b, c)) - 1e-12;
+    if let Some(&first) = mid.first() {
+        let next = mid.get(1).copied().unwrap_or(goal);
+        if first.distance(start) > 1e-9 && skippable(start, first, next) {
+            mid.remove(0);
+        }
+    }
+    if let Some(&last) = mid.last() {
+        let before = mid.len().checked_sub(2).map_or(start, |i| mid[i]);
+        if last.distance(goal) > 1e-9 && skippable(before, last, goal) {
+            mid.pop();
+        }
+    }
+    let mut points = vec![start];
+    for p in mid {
+        push_distinct(&mut points, p);
+    }
+    push_distinct(&mut points, goal);
+    if points.len() == 1 {
+        points.push(goal);
+    }
+    points
+}
+
+/// The side cell a diagonal move `a -> b` bends through: the free one of
+/// the two cells beside the corner it passes, when the other is occupied;
+/// `None` for a straight move, two free side cells, or two occupied ones.
+pub fn bend(grid: &OccupancyGrid, a: Cell, b: Cell) -> Option<Cell> {
+    if a.ix == b.ix || a.iy == b.iy {
+        return None;
+    }
+    let (s1, s2) = (Cell::new(b.ix, a.iy), Cell::new(a.ix, b.iy));
+    let occupied = |c: Cell| grid.get(c) == Some(CellState::Occupied);
+    match (occupied(s1), occupied(s2)) {
+        (true, false) => Some(s2),
+        (false, true) => Some(s1),
+        _ => None,
+    }
+}
+
 fn push_distinct(points: &mut Vec<Point2>, p: Point2) {
     if points.last().is_none_or(|q| q.distance(p) > 1e-9) {
         points.push(p);
@@ -223,6 +309,7 @@ mod tests {
             &cells,
             Point2::new(0.5, 0.5),
             Point2::new(3.2, 2.9),
+            0.04,
             &ControlParams::default(),
             &RobotLimits::default(),
         );

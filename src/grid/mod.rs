@@ -12,6 +12,7 @@
 //! overlaps it) or [`CellState::Inflated`] (free, but within the inflation
 //! radius of an occupied cell: the planning margin for the robot's size).
 
+mod clearance;
 mod movingai;
 mod raster;
 mod truth;
@@ -248,11 +249,12 @@ impl OccupancyGrid {
         }
     }
 
-    /// How many cells in from the bounds `params`' inflation reaches: a
-    /// wall cell just outside is (k + 1) cells from the centre of the k-th
-    /// cell in, so both shapes inflate the same bands.
+    /// How many cells in from the bounds `params`' inflation reaches: the
+    /// centre of the k-th cell in (from 0) is k + 1/2 cell sides from the
+    /// wall, so the band is the cells whose centre is closer than the
+    /// radius, the same for both shapes.
     fn bounds_band(&self, params: &GridParams) -> u32 {
-        snap(self.radius_cells(params)).floor() as u32
+        (snap(self.radius_cells(params) - 0.5).ceil()).max(0.0) as u32
     }
 
     /// `params`' inflation radius in cell sides, clamped to the grid's

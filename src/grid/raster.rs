@@ -2,10 +2,11 @@
 //!
 //! A point occupies the cell containing it; a circle or rectangle occupies
 //! every cell whose interior it overlaps (touching a cell's edge is not
-//! overlapping it). Inflation marks free cells whose centre lies within the
-//! radius of an occupied cell's centre, by Chebyshev (square) or Euclidean
-//! (disk) distance, as costmaps do; it runs row by row in O(cells · rows of
-//! the kernel), not O(occupied · kernel area).
+//! overlapping it). Inflation marks free cells whose centre lies closer
+//! than the radius to an occupied cell's square, by Chebyshev (square) or
+//! Euclidean (disk) distance (see [`kernel`]): the margin is held in
+//! metres at any resolution. It runs row by row in O(cells · rows of the
+//! kernel), not O(occupied · kernel area).
 
 use super::{Cell, CellState, InflationShape, OccupancyGrid, snap};
 use crate::world::Shape;
@@ -100,20 +101,36 @@ fn span(grid: &OccupancyGrid, lo: f64, hi: f64, n: u32) -> Option<(u32, u32)> {
 }
 
 /// The inflation kernel of `radius_cells` (the radius in cell sides): its
-/// half-width in each row offset `dy = 0..=k`; empty when the radius is
-/// under one cell (nothing is inflated).
+/// half-width in each row offset `dy = 0..=k`; empty when it marks nothing.
+///
+/// The rule holds the radius in metres at any resolution: a cell is
+/// inflated when its centre is closer than the radius to an occupied
+/// cell's square, by Chebyshev (square) or Euclidean (disk) distance. The
+/// centre of a cell `d` cells away (Chebyshev) is `d - 1/2` cell sides from
+/// that square, so the square kernel reaches the `d` with `d - 1/2 <
+/// radius / side`: 0.3 m is +-3 cells at 0.1 m and +-6 at 0.05 m, +-1 at
+/// 0.25 m and 0.5 m, and none at 1 m (a neighbour's centre is 0.5 m from
+/// the obstacle's cell). So every cell centre a plan goes through outside
+/// the margin, and the route between them ([`crate::control::route_points`]),
+/// keeps the radius from every occupied cell.
 pub(super) fn kernel(radius_cells: f64, shape: InflationShape) -> Vec<usize> {
     let r = snap(radius_cells);
-    let k = r.floor() as i64;
-    if k < 1 {
+    // The largest whole d with d - 1/2 < x (x > 0), else 0.
+    let reach = |x: f64| (snap(x + 0.5).ceil() - 1.0).max(0.0) as usize;
+    let k = reach(r);
+    if k == 0 {
         return Vec::new();
     }
     (0..=k)
         .map(|dy| match shape {
-            InflationShape::Square => k as usize,
+            InflationShape::Square => k,
             InflationShape::Disk => {
-                let d2 = snap(r * r - (dy * dy) as f64);
-                snap(d2.max(0.0).sqrt()).floor() as usize
+                // The centre is (dx - 1/2, dy - 1/2) cell sides from the
+                // square (0 where the offset is 0): within the radius while
+                // (dx - 1/2)^2 < r^2 - (dy - 1/2)^2.
+                let a = if dy == 0 { 0.0 } else { dy as f64 - 0.5 };
+                let room = r * r - a * a;
+                if room > 0.0 { reach(room.sqrt()) } else { 0 }
             }
         })
         .collect()
@@ -204,10 +221,31 @@ mod tests {
     }
 
     #[test]
-    fn inflate_disk_radius_three_marks_cells_within_three_centres() {
-        // Offsets with dx² + dy² <= 9: 29 cells, one of them the obstacle.
-        assert_eq!(inflated_count(InflationShape::Disk, 3.0), 28);
-        assert_eq!(inflated_count(InflationShape::Disk, 1.0), 4);
+    fn inflate_disk_marks_cells_whose_centres_come_within_the_radius() {
+        // Offsets with (|dx|-1/2)^2 + (|dy|-1/2)^2 < 9 (an offset of 0
+        // counting 0), the obstacle excluded: the 7 x 7 square less its 4
+        // corners, whose centres are 3.54 cells away.
+        assert_eq!(inflated_count(InflationShape::Disk, 3.0), 44);
+        // One cell: the 4 side neighbours (a diagonal one's centre is
+        // 0.71 cells away), and nothing under half a cell.
+        assert_eq!(inflated_count(InflationShape::Disk, 1.0), 8);
+        assert_eq!(inflated_count(InflationShape::Disk, 0.7), 4);
+        assert_eq!(inflated_count(InflationShape::Disk, 0.5), 0);
+    }
+
+    #[test]
+    fn inflation_holds_its_radius_in_metres_at_any_resolution() {
+        // 0.3 m: +-6 cells at 0.05 m, +-3 at 0.1 m, +-1 at 0.25 m and
+        // 0.5 m, none at 1 m.
+        for (res, k) in [(1.0, 0), (0.5, 1), (0.25, 1), (0.1, 3), (0.05, 6)] {
+            let side = 2 * k + 1;
+            assert_eq!(
+                inflated_count(InflationShape::Square, 0.3 / res),
+                side * side - 1,
+                "{res} m"
+            );
+        }
+        assert_eq!(inflated_count(InflationShape::Square, 0.0), 0);
     }
 
     #[test]
@@ -220,13 +258,17 @@ mod tests {
                 g.set(Cell::new(x as u32, y as u32), CellState::Occupied);
             }
             inflate(&mut g, 2.5, shape);
+            // The gap from each centre to the obstacle's square, in cell
+            // sides, below 2.5.
             for iy in 0..30i64 {
                 for ix in 0..30i64 {
                     let near = occupied.iter().any(|&(x, y)| {
                         let (dx, dy) = ((ix - x).abs(), (iy - y).abs());
+                        let gap = |d: i64| if d == 0 { 0.0 } else { d as f64 - 0.5 };
+                        let (gx, gy) = (gap(dx), gap(dy));
                         match shape {
-                            InflationShape::Square => dx.max(dy) <= 2,
-                            InflationShape::Disk => (dx * dx + dy * dy) as f64 <= 6.25,
+                            InflationShape::Square => gx.max(gy) < 2.5,
+                            InflationShape::Disk => gx * gx + gy * gy < 6.25,
                         }
                     });
                     let s = g.state(Cell::new(ix as u32, iy as u32));

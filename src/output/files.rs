@@ -708,6 +708,7 @@ fn add_resolution_sweep(
         .map(|r| super::sweep::sweep_row(world, &sweep.spec, None, r, timing))
         .collect();
     out.add_csv(dir.join("sweep").join("runs.csv"), &sweep_rows)?;
+    let answer = resolution_findings(&sweep.spec, &sweep_rows);
     let agg = super::sweep::aggregate(sweep_rows.into_iter().map(Ok), &sweep.spec)?;
     out.add(
         dir.join("sweep").join("aggregate.csv"),
@@ -717,56 +718,173 @@ fn add_resolution_sweep(
     text.push('\n');
     say!(
         text,
-        "What resolution buys: every case at {} m, seeds 1 to 3 (see sweep/aggregate.csv):",
-        crate::study::SWEEP_RESOLUTIONS
-            .map(|r| r.to_string())
-            .join(", ")
+        "What resolution buys: {answer} (see sweep/aggregate.csv):"
     );
     text.push_str(&super::sweep::aggregate_table(&agg));
-    let mut resolutions: Vec<f64> = agg.iter().map(|a| a.resolution).collect();
-    resolutions.sort_by(|a, b| b.total_cmp(a));
-    resolutions.dedup();
-    let answer = resolutions
-        .iter()
-        .map(|&res| {
-            let at = agg.iter().filter(|a| a.resolution.total_cmp(&res).is_eq());
-            let (ok, n) = at.fold((0, 0), |(ok, n), a| (ok + a.successes, n + a.runs));
-            format!("{res} m: {ok} of {n} runs succeeded")
-        })
-        .collect::<Vec<_>>()
-        .join("; ");
-    // Where the failures are, case by case: a rate alone hides which case
-    // fails where.
-    let mut failed: Vec<(String, Vec<String>)> = Vec::new();
-    for a in agg.iter().filter(|a| a.successes < a.runs) {
-        let at = format!(
-            "{} m ({} of {})",
-            a.resolution,
-            a.runs - a.successes,
-            a.runs
-        );
-        match failed.iter_mut().find(|(c, _)| *c == a.case) {
-            Some((_, v)) => v.push(at),
-            None => failed.push((a.case.clone(), vec![at])),
-        }
-    }
-    let failures = if failed.is_empty() {
-        "no run failed".to_string()
-    } else {
-        format!(
-            "runs that failed (see sweep/runs.csv for each outcome): {}",
-            failed
-                .iter()
-                .map(|(c, v)| format!("{c} at {}", v.join(", ")))
-                .collect::<Vec<_>>()
-                .join("; ")
-        )
-    };
     for (i, f) in sweep_figures.iter().enumerate() {
         out.add(
             dir.join("sweep").join(format!("figure-{}.svg", i + 1)),
             f.svg.clone().into_bytes(),
         );
     }
-    Ok((sweep_figures, format!("{answer}; {failures}")))
+    Ok((sweep_figures, answer))
+}
+
+/// The resolution study's finding, from its rows: for each planner and
+/// mode over all cases, the success at each resolution and where it stops
+/// rising, what each halving of the cell side costs in planning (the
+/// median factor on cells expanded and on search memory) and what it buys
+/// in time to goal and clearance (medians at the coarsest and finest
+/// resolutions), and the failures by cause.
+fn resolution_findings(
+    spec: &crate::study::sweep::SweepSpec,
+    rows: &[super::sweep::SweepRow],
+) -> String {
+    let median = |mut v: Vec<f64>| -> Option<f64> {
+        v.retain(|x| x.is_finite());
+        v.sort_by(f64::total_cmp);
+        (!v.is_empty()).then(|| {
+            let m = v.len() / 2;
+            if v.len() % 2 == 1 {
+                v[m]
+            } else {
+                f64::midpoint(v[m - 1], v[m])
+            }
+        })
+    };
+    let mut resolutions: Vec<f64> = rows.iter().map(|r| r.resolution).collect();
+    resolutions.sort_by(|a, b| b.total_cmp(a));
+    resolutions.dedup();
+    let inflation = spec
+        .inflations
+        .iter()
+        .flatten()
+        .map(|&i| crate::error::shown(i))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let mut parts = vec![format!(
+        "every case at {} m with the inflation held at {inflation} m ({}), seeds {} to {} ({} runs)",
+        resolutions
+            .iter()
+            .map(|&r| crate::error::shown(r))
+            .collect::<Vec<_>>()
+            .join(", "),
+        spec.inflation_shape,
+        crate::study::SWEEP_SEEDS.start(),
+        crate::study::SWEEP_SEEDS.end(),
+        rows.len()
+    )];
+    for (planner, mode) in crate::study::SWEEP_DRIVES {
+        let of = |res: f64| {
+            rows.iter().filter(move |r| {
+                r.planner == planner.as_str()
+                    && r.mode == mode.as_str()
+                    && r.resolution.total_cmp(&res).is_eq()
+            })
+        };
+        let rate = |res: f64| {
+            let (ok, n) = of(res).fold((0, 0), |(ok, n), r| {
+                (ok + usize::from(r.success == Some(true)), n + 1)
+            });
+            (ok, n)
+        };
+        let rates: Vec<String> = resolutions
+            .iter()
+            .map(|&res| {
+                let (ok, n) = rate(res);
+                format!("{ok}/{n} at {} m", crate::error::shown(res))
+            })
+            .collect();
+        // Where success stops rising: the coarsest resolution from which no
+        // finer one succeeds more often.
+        let share = |res: f64| {
+            let (ok, n) = rate(res);
+            if n == 0 { 0.0 } else { ok as f64 / n as f64 }
+        };
+        let plateau = resolutions
+            .iter()
+            .enumerate()
+            .find(|(i, res)| {
+                resolutions[i + 1..]
+                    .iter()
+                    .all(|&f| share(f) <= share(**res) + 1e-12)
+            })
+            .map(|(_, &r)| r);
+        // Each halving: the median ratio of the medians of neighbouring
+        // resolutions.
+        let factor = |get: &dyn Fn(&super::sweep::SweepRow) -> Option<f64>| {
+            let meds: Vec<Option<f64>> = resolutions
+                .iter()
+                .map(|&res| median(of(res).filter_map(get).collect()))
+                .collect();
+            let ratios: Vec<f64> = meds
+                .windows(2)
+                .zip(resolutions.windows(2))
+                .filter_map(|(m, r)| Some((m[1]? / m[0]?).powf(1.0 / (r[0] / r[1]).log2())))
+                .filter(|x| x.is_finite())
+                .collect();
+            median(ratios)
+        };
+        let expanded = factor(&|r| Some(r.expanded as f64).filter(|&e| e > 0.0));
+        let memory = factor(&|r| r.search_bytes.map(|b| b as f64));
+        let ends = |get: &dyn Fn(&super::sweep::SweepRow) -> Option<f64>| {
+            let coarse = resolutions
+                .first()
+                .and_then(|&r| median(of(r).filter_map(get).collect()));
+            let fine = resolutions
+                .last()
+                .and_then(|&r| median(of(r).filter_map(get).collect()));
+            match (coarse, fine) {
+                (Some(c), Some(f)) => {
+                    format!("{} -> {}", super::decimals(c, 1), super::decimals(f, 1))
+                }
+                _ => "-".into(),
+            }
+        };
+        let ends3 = |get: &dyn Fn(&super::sweep::SweepRow) -> Option<f64>| {
+            let coarse = resolutions
+                .first()
+                .and_then(|&r| median(of(r).filter_map(get).collect()));
+            let fine = resolutions
+                .last()
+                .and_then(|&r| median(of(r).filter_map(get).collect()));
+            match (coarse, fine) {
+                (Some(c), Some(f)) => {
+                    format!("{} -> {}", super::decimals(c, 3), super::decimals(f, 3))
+                }
+                _ => "-".into(),
+            }
+        };
+        let mut causes: Vec<(String, usize)> = Vec::new();
+        for r in rows.iter().filter(|r| {
+            r.planner == planner.as_str() && r.mode == mode.as_str() && r.success != Some(true)
+        }) {
+            let cause = match (&r.outcome[..], &r.stuck_cause) {
+                ("stuck", Some(c)) => format!("stuck ({c})"),
+                ("reached", _) => "reached with a collision".into(),
+                (o, _) => o.to_string(),
+            };
+            match causes.iter_mut().find(|(c, _)| *c == cause) {
+                Some((_, n)) => *n += 1,
+                None => causes.push((cause, 1)),
+            }
+        }
+        let times =
+            |x: Option<f64>| x.map_or("-".into(), |x| format!("x{}", super::decimals(x, 2)));
+        parts.push(format!(
+            "{planner} {mode}: success {}; it stops rising at {}; each halving of the cell side multiplies the cells expanded by {} and the search memory by {}, and takes the median time to goal from {} s and the body's median clearance from {} m (coarsest -> finest); failures: {}",
+            rates.join(", "),
+            plateau.map_or("-".into(), |r| format!("{} m", crate::error::shown(r))),
+            times(expanded),
+            times(memory),
+            ends(&|r| r.time_to_goal),
+            ends3(&|r| r.min_clearance),
+            if causes.is_empty() {
+                "none".to_string()
+            } else {
+                causes.iter().map(|(c, n)| format!("{n} {c}")).collect::<Vec<_>>().join(", ")
+            }
+        ));
+    }
+    parts.join(". ")
 }

@@ -140,6 +140,9 @@ pub struct RunSummaryRow {
     pub seed: u64,
     /// `reached`, `timeout`, `stuck` or `no-path`.
     pub outcome: String,
+    /// Why a `stuck` drive stopped: `contact` (pinned), `free` (stalled in
+    /// free space) or `planner` (trapped or blocked); empty otherwise.
+    pub stuck_cause: Option<String>,
     /// Reached and without a collision of the physics body (empty without
     /// physics: the kinematic model cannot tell a collision).
     pub success: Option<bool>,
@@ -153,6 +156,9 @@ pub struct RunSummaryRow {
     pub planned_length: f64,
     /// Cost of the planned (or decided) cells under the cost model.
     pub planned_cost: f64,
+    /// Smallest distance from the planned waypoints' polyline to an
+    /// occupied cell of the planning grid, m (empty: no occupied cell).
+    pub route_clearance: Option<f64>,
     /// Distance from the last pose to the goal point, m.
     pub final_distance: f64,
     /// RMS distance to the planned path, m.
@@ -269,12 +275,14 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
         noise: q.noise.to_string(),
         seed: q.seed,
         outcome: r.drive.outcome.as_str().into(),
+        stuck_cause: r.drive.stuck_cause.map(|c| c.as_str().into()),
         success: r.success(),
         time_to_goal: m.time_to_goal.map(round_m),
         duration: round_m(m.duration),
         path_length: round_m(m.path_length),
         planned_length: round_m(planned_length),
         planned_cost: r.drive.planned_cost,
+        route_clearance: r.drive.route_clearance.map(round_m),
         final_distance: round_m(m.final_distance),
         cross_track_rms: round_m(m.cross_track_rms),
         cross_track_max: round_m(m.cross_track_max),

@@ -60,16 +60,25 @@ pub struct SweepRow {
     pub model: String,
     /// How the truth's drive ended.
     pub outcome: String,
+    /// Why a `stuck` drive stopped: `contact`, `free` or `planner`.
+    pub stuck_cause: Option<String>,
     /// Reached without a collision (empty without physics).
     pub success: Option<bool>,
     /// Planning time, ms (plan-then-drive; empty with `--no-timing`).
     pub plan_ms: Option<f64>,
     /// Planning effort: cells expanded (or neighbours evaluated).
     pub expanded: u64,
+    /// Cells of the planning grid.
+    pub cells: u64,
+    /// Bytes of the planner's search buffers, from their sizes (empty for
+    /// the online and replanning planners' walks planned then driven).
+    pub search_bytes: Option<u64>,
     /// Cost of the planned (or decided) cells.
     pub path_cost: f64,
     /// Length of the planned waypoints, m.
     pub planned_length: f64,
+    /// Smallest distance from the waypoints to an occupied planning cell, m.
+    pub route_clearance: Option<f64>,
     /// Time to goal, s.
     pub time_to_goal: Option<f64>,
     /// Length driven, m.
@@ -130,6 +139,7 @@ pub fn sweep_row(
         seed: q.seed,
         model: s.model,
         outcome: s.outcome,
+        stuck_cause: s.stuck_cause,
         success: s.success,
         plan_ms: r
             .plan
@@ -137,8 +147,11 @@ pub fn sweep_row(
             .filter(|_| timing)
             .map(|p| super::millis(p.stats.elapsed)),
         expanded: r.effort,
+        cells: r.grid.len() as u64,
+        search_bytes: r.search_bytes,
         path_cost: s.planned_cost,
         planned_length: s.planned_length,
+        route_clearance: s.route_clearance,
         time_to_goal: s.time_to_goal,
         path_length: s.path_length,
         collisions: s.collisions,
@@ -619,15 +632,19 @@ impl AggregateRow {
 type Metric = fn(&SweepRow) -> Option<f64>;
 
 /// The metrics `aggregate.csv` summarizes.
-const METRICS: [(&str, Metric); 12] = [
+const METRICS: [(&str, Metric); 16] = [
     ("time_to_goal", |r| r.time_to_goal),
     ("path_length", |r| Some(r.path_length)),
     ("planned_length", |r| Some(r.planned_length)),
     ("path_cost", |r| Some(r.path_cost)),
     ("expanded", |r| Some(r.expanded as f64)),
+    ("cells", |r| Some(r.cells as f64)),
+    ("search_bytes", |r| r.search_bytes.map(|b| b as f64)),
+    ("plan_ms", |r| r.plan_ms),
     ("collisions", |r| r.collisions.map(|c| c as f64)),
     ("contact_time", |r| r.contact_time),
     ("min_clearance", |r| r.min_clearance),
+    ("route_clearance", |r| r.route_clearance),
     ("cross_track_rms", |r| Some(r.cross_track_rms)),
     ("cross_track_max", |r| Some(r.cross_track_max)),
     ("divergence_spatial_mean", |r| r.divergence_spatial_mean),

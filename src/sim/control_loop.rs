@@ -2,7 +2,7 @@
 //! (sense the clock's events, command, record, step the body), with the
 //! outcomes that end a drive (reached, timeout, collided, stuck).
 
-use super::{Body, DriveConfig, DriveOutcome, STUCK_DISTANCE, STUCK_TIME, Sample};
+use super::{Body, DriveConfig, DriveOutcome, STUCK_DISTANCE, STUCK_TIME, Sample, StuckCause};
 use crate::control::{Controller, Target};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::plan::Truth;
@@ -19,6 +19,10 @@ pub(super) struct ControlLoop<'a, B: Body + ?Sized> {
     pub(super) steps: u64,
     /// Where and when the robot last moved [`STUCK_DISTANCE`].
     pub(super) moved: (Point2, f64),
+    /// When the body last touched an obstacle, s.
+    last_contact: Option<f64>,
+    /// Why the loop ended the drive `stuck`, when it did.
+    pub(super) stalled: Option<StuckCause>,
 }
 
 /// What one control period ended in.
@@ -40,6 +44,8 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
             t: 0.0,
             steps: 0,
             moved: (at, 0.0),
+            last_contact: None,
+            stalled: None,
         }
     }
 
@@ -55,12 +61,17 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
     pub(super) fn tick(&mut self, target: &Target, waypoint: usize, cross_track: f64) -> Tick {
         let pose = self.body.pose();
         if !pose.is_finite() {
+            self.stalled = Some(StuckCause::Free);
             return Tick::Ended(DriveOutcome::Stuck);
         }
         if let Some(c) = self.cell() {
             self.truth.advance(self.t, c);
         }
         let step = self.controller.command(pose, target);
+        let contact = self.body.in_contact();
+        if contact {
+            self.last_contact = Some(self.t);
+        }
         self.samples.push(Sample {
             t: self.t,
             pose,
@@ -72,7 +83,7 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
             distance: step.distance,
             heading_error: step.heading_error,
             cross_track,
-            contact: self.body.in_contact(),
+            contact,
             clearance: self.body.clearance(),
         });
         if target.is_final && step.distance <= self.config.control.goal_tolerance {
@@ -90,6 +101,13 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
         if pose.point().distance(self.moved.0) >= STUCK_DISTANCE {
             self.moved = (pose.point(), self.t);
         } else if self.t - self.moved.1 > STUCK_TIME {
+            // Pinned when the body touched something while it stood.
+            let pinned = self.last_contact.is_some_and(|t| t >= self.moved.1);
+            self.stalled = Some(if pinned {
+                StuckCause::Contact
+            } else {
+                StuckCause::Free
+            });
             return Tick::Ended(DriveOutcome::Stuck);
         }
         self.body.step(step.command, dt, self.truth.scene());

@@ -147,6 +147,21 @@ named_enum! {
     }
 }
 
+named_enum! {
+    /// Why a drive ended `stuck`.
+    pub enum StuckCause ("stuck cause") {
+        /// The body did not move for [`STUCK_TIME`] while touching an
+        /// obstacle: pinned.
+        Contact = "contact",
+        /// The body did not move for [`STUCK_TIME`] touching nothing:
+        /// stalled in free space.
+        Free = "free",
+        /// The planner was trapped (or blocked by the world's events), or
+        /// the loop guard fired.
+        Planner = "planner",
+    }
+}
+
 impl From<Outcome> for DriveOutcome {
     fn from(o: Outcome) -> Self {
         match o {
@@ -176,6 +191,9 @@ pub struct DriveConfig {
     pub sensing: Sensing,
     /// The planning grid's inflation, for obstacles sensed by ray casts.
     pub grid: GridParams,
+    /// The robot's radius, m: the clearance its route keeps from the
+    /// planning grid's occupied cells where the plan leaves room.
+    pub radius: f64,
 }
 
 /// What a drive is asked to do: from `start` to `goal`, its cells priced by
@@ -242,6 +260,12 @@ pub struct Drive {
     pub planned_cost: f64,
     /// Legs that ended in another cell than the one decided.
     pub off_cell: usize,
+    /// The smallest distance from the waypoints' polyline to an occupied
+    /// cell of the planning grid as the drive began, m (`None`: no
+    /// occupied cell).
+    pub route_clearance: Option<f64>,
+    /// Why the drive ended `stuck` (`None` for any other outcome).
+    pub stuck_cause: Option<StuckCause>,
 }
 
 impl Drive {
@@ -263,6 +287,16 @@ impl Drive {
             cells: Vec::new(),
             planned_cost: 0.0,
             off_cell: 0,
+            route_clearance: None,
+            stuck_cause: None,
         }
+    }
+
+    /// Sets `outcome`, and the cause of a `stuck` one: `stalled` (the
+    /// control loop's, when it saw the body stop) or the planner's.
+    pub(crate) fn end(&mut self, outcome: DriveOutcome, stalled: Option<StuckCause>) {
+        self.outcome = outcome;
+        self.stuck_cause =
+            (outcome == DriveOutcome::Stuck).then(|| stalled.unwrap_or(StuckCause::Planner));
     }
 }

@@ -34,6 +34,8 @@ pub fn plan_then_drive<B: Body + ?Sized>(
         cells: cells.to_vec(),
         planned_cost,
         off_cell: 0,
+        route_clearance: None,
+        stuck_cause: None,
     };
     if cells.is_empty() || end == Outcome::NoPath {
         drive.outcome = DriveOutcome::NoPath;
@@ -44,8 +46,17 @@ pub fn plan_then_drive<B: Body + ?Sized>(
     } else {
         grid.center_of(cells[cells.len() - 1])
     };
-    let route = Route::from_cells(&grid, cells, start, stop, &config.control, &config.limits);
+    let route = Route::from_cells(
+        &grid,
+        cells,
+        start,
+        stop,
+        config.radius,
+        &config.control,
+        &config.limits,
+    );
     drive.waypoints = route.points().to_vec();
+    drive.route_clearance = grid.route_clearance(&drive.waypoints);
     let mut follower = Follower::new(route);
     let mut lp = ControlLoop::new(body, truth, config);
     let tolerance = config.control.waypoint_tolerance;
@@ -64,7 +75,8 @@ pub fn plan_then_drive<B: Body + ?Sized>(
             Tick::Ended(o) => break o,
         }
     };
+    let stalled = lp.stalled;
     drive.samples = lp.samples;
-    drive.outcome = outcome;
+    drive.end(outcome, stalled);
     drive
 }

@@ -7,7 +7,8 @@ use super::control_loop::{ControlLoop, Tick};
 use super::sensing::sense_by_rays;
 use super::{Body, Drive, DriveConfig, DriveOutcome, Sensing, Trip};
 use crate::control::{
-    Target, braking_speed, route::leg_done, route::segment_distance, route::turn_angle,
+    Target, braking_speed,
+    route::{bend, leg_done, segment_distance, turn_angle},
 };
 use crate::grid::{Cell, GridParams, OccupancyGrid};
 use crate::plan::{Decision, Pilot, Truth};
@@ -16,9 +17,11 @@ use crate::world::Point2;
 /// Drives `pilot`'s decisions from `start` to `goal` on `body`: after each
 /// decision the robot drives to the chosen cell's centre (the goal point
 /// for the goal cell), then the pilot decides from the cell the robot is in.
-/// A leg ends when the robot is within the waypoint tolerance of its target
-/// or has passed it, or after a leg time budget (10 s plus four times the
-/// leg at top speed).
+/// A leg ends as [`drive_leg`] says. Where the plan leaves room the route
+/// keeps the robot's radius from the occupied cells as
+/// [`crate::control::route_points`] does: through the free side cell of a
+/// diagonal move past an occupied corner, and through the start's or the
+/// goal's cell centre where the direct leg is less clear.
 pub fn plan_while_drive<B: Body + ?Sized>(
     body: &mut B,
     truth: &mut Truth,
@@ -33,6 +36,9 @@ pub fn plan_while_drive<B: Body + ?Sized>(
         return drive;
     };
     drive.cells.push(here);
+    // The route's clearance is measured on the planning grid as the drive
+    // began (a world's events change it later).
+    let planning = truth.grid().clone();
     let mut lp = ControlLoop::new(body, truth, config);
     let p = config.control;
     let goal_cell = pilot.goal();
@@ -60,6 +66,13 @@ pub fn plan_while_drive<B: Body + ?Sized>(
             }
             _ => pilot.decide(lp.grid(), here),
         };
+        // Cells of the plan the robot went through past the one it was
+        // sent to (the offline pilot carries on along its plan): its moves.
+        for c in pilot.take_passed() {
+            let last = *drive.cells.last().unwrap_or(&c);
+            drive.planned_cost += model.leave_cost(lp.grid(), last, c).unwrap_or(0.0);
+            drive.cells.push(c);
+        }
         let (target, next) = match decision {
             Decision::Arrived => (Target::final_point(goal), goal_cell),
             Decision::NoPath => break DriveOutcome::NoPath,
@@ -74,6 +87,29 @@ pub fn plan_while_drive<B: Body + ?Sized>(
                 (target, next)
             }
         };
+        let from = *drive.waypoints.last().unwrap_or(&start);
+        let (vias, target) = detours(
+            lp.grid(),
+            (here, next),
+            from,
+            legs == 1,
+            target,
+            goal,
+            config,
+        );
+        for via in vias {
+            let leg = Target {
+                point: via,
+                end_speed: p.corner_speed_for(std::f64::consts::FRAC_PI_2, &config.limits),
+                remaining: via.distance(goal),
+                is_final: false,
+            };
+            match drive_leg(&mut lp, &mut drive, &leg, via, None, config) {
+                Leg::Done => {}
+                Leg::Reached => break 'drive DriveOutcome::Reached,
+                Leg::Ended(o) => break 'drive o,
+            }
+        }
         // The leg ends in `next` (its centre is the waypoint); the target
         // the robot steers for may lie further along the plan.
         let leg_end = if target.is_final {
@@ -81,45 +117,10 @@ pub fn plan_while_drive<B: Body + ?Sized>(
         } else {
             lp.grid().center_of(next)
         };
-        let from = *drive.waypoints.last().unwrap_or(&start);
-        let previous = drive
-            .waypoints
-            .len()
-            .checked_sub(2)
-            .map(|i| drive.waypoints[i]);
-        drive.waypoints.push(leg_end);
-        let waypoint = drive.waypoints.len() - 1;
-        lp.controller.new_target();
-        // "Passed" is judged along the leg from where the robot is now: the
-        // pilot may send it back to a cell it has just left.
-        let leg_start = lp.body.pose().point();
-        let budget = lp.t + 10.0 + 4.0 * leg_start.distance(target.point) / config.limits.max_speed;
-        loop {
-            let at = lp.body.pose().point();
-            // A leg ends once the robot has left the cell it started from:
-            // on a grid finer than twice the waypoint tolerance the next
-            // cell's centre is within the tolerance from the start.
-            if !target.is_final
-                && leg_done(leg_start, leg_end, at, p.waypoint_tolerance)
-                && lp.cell() != Some(here)
-            {
-                break;
-            }
-            if !target.is_final && lp.t > budget {
-                break;
-            }
-            let mut cross = segment_distance(at, from, leg_end);
-            if let Some(prev) = previous {
-                cross = cross.min(segment_distance(at, prev, from));
-            }
-            match lp.tick(&target, waypoint, cross) {
-                Tick::Going => {}
-                Tick::Reached => {
-                    drive.time_to_goal = Some(lp.t);
-                    break 'drive DriveOutcome::Reached;
-                }
-                Tick::Ended(o) => break 'drive o,
-            }
+        match drive_leg(&mut lp, &mut drive, &target, leg_end, Some(here), config) {
+            Leg::Done => {}
+            Leg::Reached => break 'drive DriveOutcome::Reached,
+            Leg::Ended(o) => break 'drive o,
         }
         let now = lp.cell().unwrap_or(here);
         if now != next {
@@ -127,9 +128,127 @@ pub fn plan_while_drive<B: Body + ?Sized>(
         }
         here = now;
     };
+    let stalled = lp.stalled;
     drive.samples = lp.samples;
-    drive.outcome = outcome;
+    drive.route_clearance = planning.route_clearance(&drive.waypoints);
+    drive.end(outcome, stalled);
     drive
+}
+
+/// How a leg of a drive ended.
+enum Leg {
+    /// At its end: decide again.
+    Done,
+    /// Within the goal tolerance of the goal.
+    Reached,
+    /// The drive ended.
+    Ended(DriveOutcome),
+}
+
+/// Drives one leg toward `target`, ending at `leg_end` (pushed as a
+/// waypoint): within the waypoint tolerance of it or past it, and, for a
+/// decided move, out of the cell it is `leaving` (on a grid finer than
+/// twice the tolerance the next cell's centre is within the tolerance from
+/// the start), or after a leg time budget (10 s plus four times the leg at
+/// top speed).
+fn drive_leg<B: Body + ?Sized>(
+    lp: &mut ControlLoop<'_, B>,
+    drive: &mut Drive,
+    target: &Target,
+    leg_end: Point2,
+    leaving: Option<Cell>,
+    config: &DriveConfig,
+) -> Leg {
+    let p = config.control;
+    let from = *drive.waypoints.last().unwrap_or(&leg_end);
+    let previous = drive
+        .waypoints
+        .len()
+        .checked_sub(2)
+        .map(|i| drive.waypoints[i]);
+    drive.waypoints.push(leg_end);
+    let waypoint = drive.waypoints.len() - 1;
+    lp.controller.new_target();
+    // "Passed" is judged along the leg from where the robot is now: the
+    // pilot may send it back to a cell it has just left.
+    let leg_start = lp.body.pose().point();
+    let budget = lp.t + 10.0 + 4.0 * leg_start.distance(target.point) / config.limits.max_speed;
+    loop {
+        let at = lp.body.pose().point();
+        let left = leaving.is_none_or(|here| lp.cell() != Some(here));
+        if !target.is_final && leg_done(leg_start, leg_end, at, p.waypoint_tolerance) && left {
+            return Leg::Done;
+        }
+        if !target.is_final && lp.t > budget {
+            return Leg::Done;
+        }
+        let mut cross = segment_distance(at, from, leg_end);
+        if let Some(prev) = previous {
+            cross = cross.min(segment_distance(at, prev, from));
+        }
+        match lp.tick(target, waypoint, cross) {
+            Tick::Going => {}
+            Tick::Reached => {
+                drive.time_to_goal = Some(lp.t);
+                return Leg::Reached;
+            }
+            Tick::Ended(o) => return Leg::Ended(o),
+        }
+    }
+}
+
+/// Where the leg of the move `here -> next` goes before its target, so that
+/// the route keeps the robot's radius from occupied cells where the plan
+/// leaves room: through the free side cell of a diagonal move past an
+/// occupied corner ([`bend`]), and from the exact start (`first` leg, from
+/// `from`), or into the exact goal, through the cell's centre where the
+/// direct leg is less clear. Returns the points, and the target (a target
+/// steering for the goal along a run steers for the goal cell's centre
+/// when the goal's own leg is less clear).
+fn detours(
+    grid: &OccupancyGrid,
+    (here, next): (Cell, Cell),
+    from: Point2,
+    first: bool,
+    mut target: Target,
+    goal: Point2,
+    config: &DriveConfig,
+) -> (Vec<Point2>, Target) {
+    let mut vias = Vec::new();
+    if first && from.distance(grid.center_of(here)) > 1e-9 {
+        let (c, n) = (grid.center_of(here), grid.center_of(next));
+        if !joins_directly(grid, from, c, n, config.radius) {
+            vias.push(c);
+        }
+    }
+    if let Some(side) = bend(grid, here, next) {
+        vias.push(grid.center_of(side));
+    }
+    if let Some(goal_cell) = grid.cell_of(goal).filter(|_| target.point == goal) {
+        let c = grid.center_of(goal_cell);
+        let before =
+            vias.last()
+                .copied()
+                .unwrap_or(if first { from } else { grid.center_of(here) });
+        if c.distance(goal) > 1e-9 && !joins_directly(grid, before, c, goal, config.radius) {
+            if target.is_final {
+                vias.push(c);
+            } else {
+                target.point = c;
+            }
+        }
+    }
+    (vias, target)
+}
+
+/// Whether the leg `a -> c` keeps as far from the occupied cells (up to
+/// `radius`) as the way through `b`.
+fn joins_directly(grid: &OccupancyGrid, a: Point2, b: Point2, c: Point2, radius: f64) -> bool {
+    let clear = |p: Point2, q: Point2| {
+        grid.segment_clearance(p, q, radius)
+            .map_or(radius, |d| d.min(radius))
+    };
+    clear(a, c) >= clear(a, b).min(clear(b, c)) - 1e-12
 }
 
 /// The target of a plan-while-drive leg from `here` to `next`: the goal

@@ -31,7 +31,8 @@ pub struct MainJob {
     /// off (question 12: what the truth's noise adds to the mismatch).
     pub noise_off: Vec<RunReport>,
     /// What resolution buys: every case planned at 1, 0.5, 0.25, 0.1 and
-    /// 0.05 m (its grid's inflation) and driven, seeds 1 to 3.
+    /// 0.05 m with the inflation held in metres, driven by
+    /// [`SWEEP_DRIVES`], seeds [`SWEEP_SEEDS`].
     pub resolution_sweep: ResolutionSweep,
     /// Question 9's table: each case on the finest grid (every case when
     /// none is) planned offline and driven plan then drive by the P and by
@@ -94,39 +95,86 @@ pub struct DynamicStudy {
 /// The main job's resolution sweep.
 #[derive(Debug, Clone)]
 pub struct ResolutionSweep {
-    /// Its axes.
+    /// Its axes as a whole (the planners and modes of [`SWEEP_DRIVES`]): what
+    /// varies, for grouping.
     pub spec: super::sweep::SweepSpec,
-    /// Its runs, in order.
+    /// Its runs, each drive's in turn, numbered in that order.
     pub runs: Vec<super::sweep::SweepRun>,
 }
 
 /// The resolutions of the main job's sweep, m.
 pub const SWEEP_RESOLUTIONS: [f64; 5] = [1.0, 0.5, 0.25, 0.1, 0.05];
 
-/// The main job's resolution sweep of `world`'s cases.
+/// The seeds of each point of the main job's sweep.
+pub const SWEEP_SEEDS: std::ops::RangeInclusive<u64> = 1..=20;
+
+/// The planners of the main job's sweep and the mode each drives in:
+/// offline A* planning then driving, the course's online A* and D* Lite
+/// planning while driving.
+pub const SWEEP_DRIVES: [(PlannerKind, DriveMode); 3] = [
+    (PlannerKind::Offline, DriveMode::PlanThenDrive),
+    (PlannerKind::Online, DriveMode::PlanWhileDrive),
+    (PlannerKind::DStarLite, DriveMode::PlanWhileDrive),
+];
+
+/// How many runs the main job's resolution sweep of `world` drives.
+pub fn sweep_runs(world: &World) -> u64 {
+    let seeds = SWEEP_SEEDS.end() - SWEEP_SEEDS.start() + 1;
+    (world.cases.len() * SWEEP_RESOLUTIONS.len() * SWEEP_DRIVES.len()) as u64 * seeds
+}
+
+/// The main job's resolution sweep of `world`'s cases: every case at
+/// [`SWEEP_RESOLUTIONS`], the inflation held in metres (the world's
+/// largest preset inflation and its shape, for every case and
+/// resolution), each of [`SWEEP_DRIVES`], seeds [`SWEEP_SEEDS`]; `done` is
+/// called once a run. The runs keep their numbers and waypoints, not their
+/// samples.
 ///
 /// # Errors
 /// As [`super::sweep::run_sweep`].
-fn resolution_sweep(world: &World) -> Result<ResolutionSweep> {
+fn resolution_sweep(world: &World, done: &(dyn Fn() + Sync)) -> Result<ResolutionSweep> {
     use super::sweep::{Seeds, SweepFile, run_sweep};
-    let file = SweepFile {
-        resolutions: Some(SWEEP_RESOLUTIONS.to_vec()),
-        seeds: Some(Seeds::Range("1..3".into())),
-        ..SweepFile::default()
+    let seeds = Seeds::Range(format!("{}..{}", SWEEP_SEEDS.start(), SWEEP_SEEDS.end()));
+    let spec_of = |planners: Vec<String>, modes: Vec<String>| {
+        SweepFile {
+            resolutions: Some(SWEEP_RESOLUTIONS.to_vec()),
+            planners: Some(planners),
+            modes: Some(modes),
+            seeds: Some(seeds.clone()),
+            ..SweepFile::default()
+        }
+        .resolve(world)
     };
-    let spec = file.resolve(world)?;
-    let mut runs = Vec::new();
-    run_sweep(
-        world,
-        &spec,
-        0..spec.len(),
-        jobs(),
-        |r| r,
-        |r| {
-            runs.push(r);
-            Ok(())
-        },
+    let names = |v: &mut dyn Iterator<Item = &str>| v.map(String::from).collect::<Vec<_>>();
+    // The whole study's axes, for grouping; each drive's own sweep.
+    let spec = spec_of(
+        names(&mut SWEEP_DRIVES.iter().map(|(p, _)| p.as_str())),
+        names(&mut DriveMode::ALL.iter().map(|m| m.as_str())),
     )?;
+    let mut runs = Vec::new();
+    for (planner, mode) in SWEEP_DRIVES {
+        let part = spec_of(vec![planner.as_str().into()], vec![mode.as_str().into()])?;
+        let offset = runs.len() as u64;
+        run_sweep(
+            world,
+            &part,
+            0..part.len(),
+            jobs(),
+            |mut r| {
+                r.report.drive.samples = Vec::new();
+                if let Some(rd) = r.report.reference.as_mut() {
+                    rd.drive.samples = Vec::new();
+                }
+                done();
+                r
+            },
+            |mut r| {
+                r.point.index += offset;
+                runs.push(r);
+                Ok(())
+            },
+        )?;
+    }
     Ok(ResolutionSweep { spec, runs })
 }
 
@@ -153,11 +201,16 @@ impl MainJob {
 /// heuristic comparison, the drives of [`MainJob::runs`], question 9's
 /// controller table, question 10's off-cell example and question 12's
 /// changing obstacles in `dynamic` (a world with events; `None` runs them
-/// in `world` when it has events, else skips them).
+/// in `world` when it has events, else skips them), and the resolution
+/// sweep, calling `progress` once for each of its [`sweep_runs`] runs.
 ///
 /// # Errors
 /// As [`plan_query`]; `dynamic` without events.
-pub fn main_job(world: &World, dynamic: Option<&World>) -> Result<MainJob> {
+pub fn main_job(
+    world: &World,
+    dynamic: Option<&World>,
+    progress: &(dyn Fn() + Sync),
+) -> Result<MainJob> {
     if world.cases.is_empty() {
         return Err(Error::argument(
             format!("{}: cases", world.source),
@@ -239,7 +292,7 @@ pub fn main_job(world: &World, dynamic: Option<&World>) -> Result<MainJob> {
     let controllers = reports.split_off(n_runs + n_noise_off);
     let noise_off = reports.split_off(n_runs);
     let runs = reports;
-    let resolution_sweep = resolution_sweep(world)?;
+    let resolution_sweep = resolution_sweep(world, progress)?;
     Ok(MainJob {
         plans,
         heuristics,

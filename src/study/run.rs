@@ -140,6 +140,9 @@ pub struct RunReport {
     pub plans: usize,
     /// Planning effort: cells expanded, or neighbours evaluated by online A*.
     pub effort: u64,
+    /// Bytes of the planner's search buffers, from their sizes (offline A*
+    /// planning then driving, and every pilot planning while driving).
+    pub search_bytes: Option<u64>,
     /// Wall time of the whole run.
     pub elapsed: Duration,
 }
@@ -201,6 +204,7 @@ struct ClosedLoop {
     drive: Drive,
     plans: usize,
     effort: u64,
+    search_bytes: Option<u64>,
 }
 
 /// Plans and drives `query`.
@@ -228,14 +232,23 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         stop_on_collision: query.collision == CollisionPolicy::Stop,
         sensing: query.sensing,
         grid: q.params,
+        radius: world.robot.radius,
     };
     let pose = Pose::new(q.start.x, q.start.y, world.robot.start_heading);
     let plan = match query.mode {
         DriveMode::PlanThenDrive => {
             let mut astar = AStar::new(&grid, q.model);
-            Some(plan_on(world, &grid, &mut astar, q)?)
+            let plan = plan_on(world, &grid, &mut astar, q)?;
+            // The walks of the other planners run their own searches.
+            let bytes = (q.planner == crate::plan::PlannerKind::Offline)
+                .then(|| astar.buffer_bytes() as u64);
+            Some((plan, bytes))
         }
         DriveMode::PlanWhileDrive => None,
+    };
+    let (plan, search_bytes) = match plan {
+        Some((p, b)) => (Some(p), b),
+        None => (None, None),
     };
     let setup = Setup {
         world,
@@ -245,6 +258,7 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         goal,
         plan: plan.as_ref(),
         config: &config,
+        search_bytes,
     };
     let run = |body: &mut dyn Body| drive_on(&setup, body);
     let physics = match query.model {
@@ -308,6 +322,7 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         mismatch,
         plans: truth.plans,
         effort: truth.effort,
+        search_bytes: truth.search_bytes,
         elapsed: t0.elapsed(),
     })
 }
@@ -429,6 +444,8 @@ struct Setup<'a> {
     /// The plan (plan-then-drive only).
     plan: Option<&'a PlanReport>,
     config: &'a DriveConfig,
+    /// The offline plan's search buffers, bytes.
+    search_bytes: Option<u64>,
 }
 
 /// One closed loop of the run on `body`.
@@ -441,6 +458,7 @@ fn drive_on(setup: &Setup, body: &mut dyn Body) -> Result<ClosedLoop> {
         goal,
         plan,
         config,
+        ..
     } = *setup;
     let q = &query.plan;
     let mut truth = Truth::of_world(world, &q.params)?;
@@ -457,6 +475,7 @@ fn drive_on(setup: &Setup, body: &mut dyn Body) -> Result<ClosedLoop> {
             drive,
             plans,
             effort: plan.stats.expanded,
+            search_bytes: setup.search_bytes,
         }
     } else {
         let mut pilot = pilot(grid, q, start, goal)?;
@@ -465,6 +484,7 @@ fn drive_on(setup: &Setup, body: &mut dyn Body) -> Result<ClosedLoop> {
             drive,
             plans: pilot.plans(),
             effort: pilot.effort(),
+            search_bytes: Some(pilot.search_bytes()),
         }
     })
 }

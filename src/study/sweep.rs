@@ -15,7 +15,7 @@ use super::{Bodies, PlanQuery, RunQuery, RunReport, run_query};
 use crate::error::{Error, Result};
 use crate::plan::{CostModel, Heuristic, PlannerKind};
 use crate::sim::DriveMode;
-use crate::world::{ControllerKind, Noise, PhysicsNoise, World};
+use crate::world::{ControllerKind, InflationShape, Noise, PhysicsNoise, World};
 
 /// Most runs one sweep may have.
 pub const MAX_RUNS: u64 = 10_000_000;
@@ -28,8 +28,11 @@ pub struct SweepSpec {
     pub cases: Vec<String>,
     /// Planning resolutions, m (`None`: each case's own grid preset).
     pub resolutions: Vec<Option<f64>>,
-    /// Inflation radii, m (`None`: the case's own grid preset's).
+    /// Inflation radii, m, each held for every case and resolution (`None`:
+    /// the case's own grid preset's, for specs built by hand).
     pub inflations: Vec<Option<f64>>,
+    /// The inflation shape held with them.
+    pub inflation_shape: InflationShape,
     /// Planners.
     pub planners: Vec<PlannerKind>,
     /// Heuristics (`None`: the cost model's tight one).
@@ -277,6 +280,29 @@ impl SweepSpec {
         }
     }
 
+    /// One warning for each held inflation below the robot's radius (see
+    /// [`World::margin_warning`]), naming the resolutions it is swept at
+    /// (each case's own grid's where the axis keeps them).
+    pub fn margin_warnings(&self, world: &World) -> Vec<String> {
+        let mut resolutions: Vec<f64> = Vec::new();
+        for r in &self.resolutions {
+            match r {
+                Some(r) => resolutions.push(*r),
+                None => resolutions.extend(self.cases.iter().filter_map(|c| {
+                    let case = world.case(c).ok()?;
+                    Some(world.grid(&case.grid).ok()?.params.resolution)
+                })),
+            }
+        }
+        resolutions.sort_by(|a, b| b.total_cmp(a));
+        resolutions.dedup();
+        self.inflations
+            .iter()
+            .flatten()
+            .filter_map(|&i| world.margin_warning("of the sweep", &resolutions, i))
+            .collect()
+    }
+
     /// The run query of `p` on `world`.
     ///
     /// # Errors
@@ -284,14 +310,15 @@ impl SweepSpec {
     pub fn query(&self, world: &World, p: &SweepPoint) -> Result<RunQuery> {
         let mut q = RunQuery::for_case(world, &p.case, None)?;
         let case_params = q.plan.params;
-        if p.resolution.is_some() || p.inflation.is_some() {
-            let mut params = case_params;
-            if let Some(r) = p.resolution {
-                params.resolution = r;
-            }
-            if let Some(i) = p.inflation {
-                params.inflation = i;
-            }
+        let mut params = case_params;
+        if let Some(r) = p.resolution {
+            params.resolution = r;
+        }
+        if let Some(i) = p.inflation {
+            params.inflation = i;
+            params.inflation_shape = self.inflation_shape;
+        }
+        if params != case_params {
             q.plan =
                 PlanQuery::between(q.plan.start, q.plan.goal, "custom", params, self.cost_model);
             q.plan.case.clone_from(&p.case);
@@ -336,7 +363,7 @@ impl SweepSpec {
             let _ = write!(s, " --world {}", shell_word(w));
         }
         let _ = write!(s, " run --case {}", p.case);
-        if p.resolution.is_some() || p.inflation.is_some() {
+        if q.plan.grid == "custom" {
             let _ = write!(
                 s,
                 " --resolution {} --inflation {} --inflation-shape {}",
@@ -592,8 +619,11 @@ pub struct SweepFile {
     pub cases: Option<Vec<String>>,
     /// Planning resolutions, m (default: each case's grid).
     pub resolutions: Option<Vec<f64>>,
-    /// Inflation radii, m (default: the case grid's).
+    /// Inflation radii, m, each held for every case and resolution
+    /// (default: the world's largest preset inflation).
     pub inflations: Option<Vec<f64>>,
+    /// The inflation shape, `square` or `disk` (default: that preset's).
+    pub inflation_shape: Option<String>,
     /// Planner names (default: offline).
     pub planners: Option<Vec<String>>,
     /// Heuristics (default: the cost model's tight one).
@@ -772,6 +802,7 @@ impl SweepFile {
             cases,
             resolutions,
             inflations,
+            inflation_shape,
             planners,
             heuristics,
             modes,
@@ -818,10 +849,27 @@ impl SweepFile {
                 "at least one seed",
             ));
         }
+        // The planning margin is held in metres: one inflation and shape for
+        // every case and resolution, by default the world's largest.
+        let widest = world
+            .grids
+            .iter()
+            .map(|g| g.params)
+            .reduce(|a, b| if b.inflation > a.inflation { b } else { a })
+            .unwrap_or_default();
+        let inflations = match self.inflations.as_deref() {
+            None => vec![Some(widest.inflation)],
+            given => numbers("inflations", given)?,
+        };
+        let inflation_shape = match &self.inflation_shape {
+            Some(s) => s.parse()?,
+            None => widest.inflation_shape,
+        };
         let spec = SweepSpec {
             cases,
             resolutions: numbers("resolutions", self.resolutions.as_deref())?,
-            inflations: numbers("inflations", self.inflations.as_deref())?,
+            inflations,
+            inflation_shape,
             planners: each(
                 "planners",
                 self.planners.as_deref(),

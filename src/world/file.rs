@@ -1205,7 +1205,7 @@ fn grid(
         ));
     }
     let inflate_bounds = g.inflate_bounds.as_ref().is_some_and(|s| *s.get_ref());
-    grid_warnings(ctx, (i, g), (resolution, inflation), warnings);
+    grid_warnings(ctx, (i, g), inflation, warnings);
     Ok(GridPreset {
         name,
         params: GridParams {
@@ -1219,14 +1219,8 @@ fn grid(
 }
 
 /// The warnings of a grid preset whose fields mean nothing: an inflation
-/// shape or inflated bounds with no inflation, an inflation under one cell
-/// side (it marks no cell beyond the obstacles' own).
-fn grid_warnings(
-    ctx: &Ctx,
-    (i, g): (usize, &RawGrid),
-    (resolution, inflation): (f64, f64),
-    warnings: &mut Vec<String>,
-) {
+/// shape or inflated bounds with no inflation.
+fn grid_warnings(ctx: &Ctx, (i, g): (usize, &RawGrid), inflation: f64, warnings: &mut Vec<String>) {
     let at = |line: usize, field: &str, what: String| {
         format!("{}:{line}: field `grids[{i}].{field}` {what}", ctx.file)
     };
@@ -1245,17 +1239,5 @@ fn grid_warnings(
                 "is true with no inflation: it has no effect".into(),
             ));
         }
-    } else if crate::geometry::snap(inflation / resolution) < 1.0
-        && let Some(s) = &g.inflation
-    {
-        warnings.push(at(
-            ctx.line(s),
-            "inflation",
-            format!(
-                "is {} m, under the cell side {} m: it inflates no cell beyond the obstacles' own (inflation is measured between cell centres)",
-                crate::error::shown(inflation),
-                crate::error::shown(resolution)
-            ),
-        ));
     }
 }

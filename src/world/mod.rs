@@ -367,6 +367,35 @@ impl World {
             .reduce(f64::min)
     }
 
+    /// The warning for a planning grid whose inflation is below the
+    /// robot's radius (a plan that keeps the margin may still bring the
+    /// body into an obstacle), naming the grid, its inflation, its
+    /// resolutions (m) and the radius; `None` when the margin covers the
+    /// robot. A world's own presets are its author's choice: callers warn
+    /// only for grids a user made (`--resolution`, `--inflation`, a sweep's
+    /// axes).
+    pub fn margin_warning(
+        &self,
+        grid: &str,
+        resolutions: &[f64],
+        inflation: f64,
+    ) -> Option<String> {
+        let r = self.robot.radius;
+        let cells: Vec<String> = resolutions
+            .iter()
+            .map(|&v| crate::error::shown(v))
+            .collect();
+        (inflation < r).then(|| {
+            format!(
+                "warning: grid {grid} ({} m cells) is inflated by {} m, less than the robot's radius {} m: a plan may bring the body into an obstacle (an inflation of at least {} m keeps it clear)",
+                cells.join(", "),
+                crate::error::shown(inflation),
+                crate::error::shown(r),
+                crate::error::shown(r)
+            )
+        })
+    }
+
     /// Parses and validates a world from TOML text; `source` names it in errors.
     ///
     /// # Errors

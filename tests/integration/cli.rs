@@ -796,7 +796,7 @@ fn cli_run_writes_trajectory_and_summary_with_the_documented_columns() {
     );
     assert_eq!(
         header(&dir.join("r/summary.csv")),
-        "world,case,grid,resolution,planner,mode,controller,noise,seed,outcome,success,time_to_goal,duration,path_length,planned_length,planned_cost,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,plans,effort,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms"
+        "world,case,grid,resolution,planner,mode,controller,noise,seed,outcome,stuck_cause,success,time_to_goal,duration,path_length,planned_length,planned_cost,route_clearance,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,plans,effort,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms"
     );
     let s = &rows(&dir.join("r/summary.csv"))[0];
     assert_eq!(s["outcome"], "reached");
@@ -910,11 +910,14 @@ fn cli_run_physics_bad_input_exits_two() {
 fn cli_run_on_physics_is_byte_identical_and_stop_ends_collided() {
     let dir = scratch("run-physics");
     let go = |out: &str, extra: &[&str]| {
-        // A physical world of 1 m blocks, as the user may ask for.
+        // A physical world of 1 m blocks, as the user may ask for, under
+        // a plan on 0.5 m cells that passes beside a block's half.
         let mut args = vec![
             "run",
             "--case",
             "coarse-A",
+            "--resolution",
+            "0.5",
             "--truth-resolution",
             "1",
             "--out",
@@ -932,8 +935,7 @@ fn cli_run_on_physics_is_byte_identical_and_stop_ends_collided() {
     let (a, sa) = go("a", &[]);
     let (b, _) = go("b", &[]);
     assert_eq!(a, b);
-    // coarse-A's plan cuts a block's corner: recorded (and no success),
-    // then stopped.
+    // The body meets the block: recorded (and no success), then stopped.
     let collisions: usize = sa["collisions"].parse().unwrap();
     assert!(collisions >= 1, "{sa:?}");
     assert_eq!(sa["success"], "false");

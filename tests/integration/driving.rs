@@ -283,6 +283,7 @@ fn a_body_whose_state_turns_nan_ends_the_run_with_an_outcome() {
         stop_on_collision: false,
         sensing: Sensing::Grid,
         grid: preset.params,
+        radius: world.robot.radius,
     };
     let mut truth = gridnav::plan::Truth::fixed(grid);
     let trip = gridnav::sim::Trip {

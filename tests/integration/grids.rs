@@ -115,7 +115,9 @@ fn ds1_grid_at_other_resolutions_keeps_one_cell_per_landmark() {
 }
 
 #[test]
-fn ds1_fine_disk_inflation_is_a_29_cell_disk_per_landmark() {
+fn ds1_fine_disk_inflation_is_a_45_cell_disk_per_landmark() {
+    // Cells whose centre is within 0.3 m of the landmark's cell: the 7 x 7
+    // square less its 4 corners (their centres are 0.354 m away).
     let w = World::ds1();
     let params = GridParams {
         inflation_shape: InflationShape::Disk,
@@ -124,7 +126,7 @@ fn ds1_fine_disk_inflation_is_a_29_cell_disk_per_landmark() {
     let g = OccupancyGrid::from_world(&w, &params).unwrap();
     assert_eq!(
         g.count(CellState::Occupied) + g.count(CellState::Inflated),
-        15 * 29
+        15 * 45
     );
 }
 
@@ -179,10 +181,13 @@ fn inflate_bounds_gives_the_walls_the_inflation_margin() {
     // 10 x 10 cells: a one-cell margin is the 36 cells of the outer ring.
     assert_eq!(walls(0.5, true).count(CellState::Inflated), 36);
     assert_eq!(walls(1.0, true).count(CellState::Inflated), 100 - 36);
+    // A cell's centre is 0.25 m in from the wall: 0.4 m reaches it, 0.2 m
+    // does not.
+    assert_eq!(walls(0.4, true).count(CellState::Inflated), 36);
     assert_eq!(
-        walls(0.4, true).count(CellState::Inflated),
+        walls(0.2, true).count(CellState::Inflated),
         0,
-        "less than a cell"
+        "less than half a cell"
     );
     assert_eq!(
         walls(1.0, false).count(CellState::Inflated),

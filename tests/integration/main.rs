@@ -18,6 +18,7 @@ mod movingai;
 mod physics;
 mod png;
 mod replanning;
+mod routes;
 mod standalone;
 mod support;
 pub mod sweep;

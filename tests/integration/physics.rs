@@ -153,7 +153,7 @@ fn every_planning_grid_drives_in_the_same_physical_world() {
 }
 
 #[test]
-fn corner_cuts_among_1_m_blocks_are_collisions_that_fail_the_run() {
+fn diagonal_moves_past_1_m_blocks_bend_around_their_corners_without_contact() {
     // On the fixed 0.1 m world every ds1 case is reached without contact.
     let w = World::ds1();
     for case in &w.cases {
@@ -166,75 +166,59 @@ fn corner_cuts_among_1_m_blocks_are_collisions_that_fail_the_run() {
         assert_eq!(r.success(), Some(true), "{}", case.name);
     }
     // A physical world of 1 m blocks (asked for: truth resolution 1 m):
-    // the coarse plans cut the blocks' corners.
+    // the coarse plans' diagonal moves pass the blocks' corners, and the
+    // route bends each through the free side cell's centre, so the body
+    // never meets a block.
     let mut cut_cases = 0;
-    for case in &w.cases {
+    for case in w.cases.iter().filter(|c| c.grid == "coarse") {
         let mut q = RunQuery::for_case(&w, &case.name, None).unwrap();
         q.model = Bodies::Physics;
         q.noise = Noise::NONE;
-        if case.grid == "coarse" {
-            q.physics.truth = TruthGeometry::Cells { resolution: 1.0 };
-        }
+        q.physics.truth = TruthGeometry::Cells { resolution: 1.0 };
         let r = run_query(&w, &q).unwrap();
         let contacts = r.contacts.as_ref().unwrap();
         let cells = &r.plan.as_ref().unwrap().path.as_ref().unwrap().cells;
-        // Diagonal moves that pass the corner of an occupied cell.
-        let corners: Vec<Point2> = cells
+        // Diagonal moves past the corner of an occupied cell, and the side
+        // cell each bends through.
+        let bends: Vec<Point2> = cells
             .windows(2)
             .filter(|m| m[0].ix != m[1].ix && m[0].iy != m[1].iy)
-            .filter(|m| {
-                [Cell::new(m[1].ix, m[0].iy), Cell::new(m[0].ix, m[1].iy)]
-                    .iter()
-                    .any(|&c| r.grid.state(c) == CellState::Occupied)
-            })
-            .map(|m| {
-                let (a, b) = (r.grid.center_of(m[0]), r.grid.center_of(m[1]));
-                Point2::new(f64::midpoint(a.x, b.x), f64::midpoint(a.y, b.y))
+            .filter_map(|m| {
+                let sides = [Cell::new(m[1].ix, m[0].iy), Cell::new(m[0].ix, m[1].iy)];
+                let occupied = sides.map(|c| r.grid.state(c) == CellState::Occupied);
+                match occupied {
+                    [true, false] => Some(r.grid.center_of(sides[1])),
+                    [false, true] => Some(r.grid.center_of(sides[0])),
+                    _ => None,
+                }
             })
             .collect();
-        if case.grid == "coarse" && !corners.is_empty() {
-            cut_cases += 1;
-            assert!(
-                !contacts.episodes.is_empty(),
-                "{}: corner cut not seen",
-                case.name
-            );
-            assert!(
-                r.success() == Some(false),
-                "{}: a run that collided is no success",
-                case.name
-            );
-            let row = gridnav::output::run_summary_row(&w, &r, false);
-            assert_eq!(row.success, Some(false), "{}", case.name);
-            for e in &contacts.episodes {
-                let near = corners.iter().any(|c| c.distance(e.at) < 0.5);
-                assert!(
-                    near,
-                    "{}: collision at {} is at no corner cut",
-                    case.name, e.at
-                );
-            }
+        if bends.is_empty() {
+            continue;
         }
-        if case.grid == "fine" {
+        cut_cases += 1;
+        for b in &bends {
             assert!(
-                contacts.episodes.is_empty(),
-                "{}: {:?}",
+                r.drive.waypoints.iter().any(|p| p.distance(*b) < 1e-9),
+                "{}: no waypoint at the side cell {b}: {:?}",
                 case.name,
-                contacts.episodes
-            );
-            // fine-B starts 1 cm from the east wall; nothing comes closer.
-            assert!(
-                contacts.min_clearance > 0.005,
-                "{}: {}",
-                case.name,
-                contacts.min_clearance
+                r.drive.waypoints
             );
         }
-        if case.grid == "fine" {
-            assert_eq!(r.drive.outcome, DriveOutcome::Reached, "{}", case.name);
-        }
+        assert!(
+            contacts.episodes.is_empty(),
+            "{}: {:?}",
+            case.name,
+            contacts.episodes
+        );
+        assert_eq!(r.success(), Some(true), "{}", case.name);
+        assert!(
+            r.drive.route_clearance.unwrap() >= w.robot.radius,
+            "{}",
+            case.name
+        );
     }
-    assert!(cut_cases >= 2, "the coarse ds1 plans cut corners");
+    assert!(cut_cases >= 2, "the coarse ds1 plans pass corners");
 }
 
 #[test]
@@ -557,7 +541,7 @@ fn every_drive_of_the_main_job_stays_within_the_bodys_limits() {
     // max_alpha m_nominal / m_drawn track_drawn / track_nominal), plus the
     // rolling-resistance feed-forward's error. f32 rounding: 1 %.
     let w = World::ds1();
-    let job = gridnav::study::main_job(&w, None).unwrap();
+    let job = gridnav::study::main_job(&w, None, &|| {}).unwrap();
     let (l, d) = (&w.robot.limits, &w.robot.drive);
     let mut with_noise = 0;
     for r in &job.runs {

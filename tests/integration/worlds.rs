@@ -275,12 +275,9 @@ fn worlds_fields_that_mean_nothing_are_warned_about_with_their_line() {
         "inflation = 0.3          # m",
         "inflation = 0.05          # m",
     );
-    assert_eq!(
-        warnings(&thin),
-        [
-            "w.toml:36: field `grids[1].inflation` is 0.05 m, under the cell side 0.1 m: it inflates no cell beyond the obstacles' own (inflation is measured between cell centres)"
-        ]
-    );
+    // An inflation under one cell side still marks the neighbours (the
+    // margin is held in metres), and a world's own presets do not warn.
+    assert!(warnings(&thin).is_empty(), "{:?}", warnings(&thin));
     // The binary prints each once, and goes on.
     let dir = crate::support::scratch("world-warnings");
     std::fs::write(dir.join("w.toml"), &shaped).unwrap();

@@ -121,7 +121,8 @@ pub struct SweepArgs {
         allow_negative_numbers = true
     )]
     pub resolutions: Option<Vec<f64>>,
-    /// Inflation radii, m (default: each case grid's).
+    /// Inflation radii, m, each held for every case and resolution
+    /// (default: the world's largest preset inflation; ds1: 0.3).
     #[arg(
         long,
         value_name = "M,M",
@@ -129,6 +130,10 @@ pub struct SweepArgs {
         allow_negative_numbers = true
     )]
     pub inflations: Option<Vec<f64>>,
+    /// The inflation shape held with them, `square` or `disk` (default:
+    /// that preset's).
+    #[arg(long, value_name = "SHAPE")]
+    pub inflation_shape: Option<String>,
     /// Planners (default: offline).
     #[arg(long, value_name = "P,P", value_delimiter = ',')]
     pub planners: Option<Vec<String>>,

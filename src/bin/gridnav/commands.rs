@@ -170,6 +170,11 @@ fn grid_params(
         params.max_cells = m;
     }
     params.validate()?;
+    if name == "custom"
+        && let Some(w) = world.margin_warning(&name, &[params.resolution], params.inflation)
+    {
+        eprintln!("{w}");
+    }
     Ok((name, params))
 }
 
@@ -433,7 +438,17 @@ fn main_job(
     png: bool,
     text: &mut String,
 ) -> Result<ExitCode> {
-    let job = study::main_job(world, dynamic)?;
+    // The resolution sweep is most of the job's time: its runs on a bar
+    // (drawn only on a terminal).
+    let bar = indicatif::ProgressBar::new(study::sweep_runs(world));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "resolution sweep: {pos}/{len} runs, {eta} left {wide_bar}",
+        )
+        .map_err(|e| anyhow::anyhow!("progress bar: {e}"))?,
+    );
+    let job = study::main_job(world, dynamic, &|| bar.inc(1))?;
+    bar.finish_and_clear();
     let (main_text, out) = output::files::main_job_outputs(world, &job, dir, timing)?;
     text.push_str(&main_text);
     let out = write_outputs(out, png)?;
@@ -463,6 +478,7 @@ fn sweep_file(a: &SweepArgs) -> Result<gridnav::study::sweep::SweepFile> {
         cases: a.cases.clone(),
         resolutions: a.resolutions.clone(),
         inflations: a.inflations.clone(),
+        inflation_shape: a.inflation_shape.clone(),
         planners: a.planners.clone(),
         heuristics: a.heuristics.clone(),
         modes: a.modes.clone(),
@@ -487,6 +503,7 @@ fn axis_flags_given(a: &SweepArgs) -> bool {
         || a.cases.is_some()
         || a.resolutions.is_some()
         || a.inflations.is_some()
+        || a.inflation_shape.is_some()
         || a.planners.is_some()
         || a.heuristics.is_some()
         || a.modes.is_some()
@@ -579,6 +596,9 @@ fn sweep(
                 dir.display()
             );
         }
+    }
+    for w in spec.margin_warnings(world) {
+        eprintln!("{w}");
     }
     let timing = !manifest.no_timing;
     let (i, n) = manifest.shard()?;

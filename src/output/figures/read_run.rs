@@ -15,7 +15,7 @@ use super::{CollisionRow, ObstacleRow, RunFiles};
 use crate::error::{Error, Result};
 use crate::output::run_rows::{RunSummaryRow, TrajectoryRow, WaypointRow};
 use crate::plan::PlannerKind;
-use crate::sim::{DriveMode, DriveOutcome};
+use crate::sim::{DriveMode, DriveOutcome, StuckCause};
 use crate::study::{Bodies, CollisionPolicy, MAX_OBSTACLE_ROWS, MAX_PERIODS};
 use crate::world::{ControllerKind, MAX_EVENTS, Noise, PhysicsNoise, TruthKind};
 
@@ -361,12 +361,14 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
         noise: r.parsed("noise", |s| Noise::parse(s, "noise"))?,
         seed: r.whole("seed")?,
         outcome: r.parsed("outcome", str::parse::<DriveOutcome>)?,
+        stuck_cause: r.optional("stuck_cause", |r, c| r.parsed(c, str::parse::<StuckCause>))?,
         success: r.optional("success", Record::flag)?,
         time_to_goal: opt_nn("time_to_goal")?,
         duration: nn("duration")?,
         path_length: nn("path_length")?,
         planned_length: nn("planned_length")?,
         planned_cost: nn("planned_cost")?,
+        route_clearance: opt_nn("route_clearance")?,
         final_distance: nn("final_distance")?,
         cross_track_rms: nn("cross_track_rms")?,
         cross_track_max: nn("cross_track_max")?,

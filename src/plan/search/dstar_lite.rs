@@ -68,6 +68,16 @@ pub struct DStarLite {
 }
 
 impl DStarLite {
+    /// Bytes of its buffers: the known map, `g`, `rhs` and the queued keys a
+    /// cell, and the open list's entries.
+    pub fn buffer_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.known.len() * size_of::<crate::grid::CellState>()
+            + (self.g.capacity() + self.rhs.capacity()) * size_of::<ExactCost>()
+            + self.queued.capacity() * size_of::<Option<Key>>()
+            + self.open.capacity() * size_of::<Reverse<(Key, u32)>>()
+    }
+
     /// A planner on the `known` map (copied) from `start` to `goal`, with the
     /// cost model's tight heuristic.
     pub fn new(known: &OccupancyGrid, model: CostModel, start: Cell, goal: Cell) -> Self {

@@ -77,6 +77,9 @@ pub struct Pilot {
     chosen: Option<Cell>,
     /// Moves decided so far.
     moves: usize,
+    /// Cells of the plan the robot went through past the cell it was sent
+    /// to, before the last decision (see [`Pilot::take_passed`]).
+    passed: Vec<Cell>,
     inner: Inner,
 }
 
@@ -191,6 +194,7 @@ impl Pilot {
             last: None,
             chosen: None,
             moves: 0,
+            passed: Vec::new(),
             inner,
         }
     }
@@ -198,6 +202,14 @@ impl Pilot {
     /// The goal cell.
     pub fn goal(&self) -> Cell {
         self.goal
+    }
+
+    /// The cells of the plan the robot went through past the cell it was
+    /// sent to, before the last decision, `here` last (the offline pilot,
+    /// which carries on along its plan from there; empty otherwise):
+    /// moves of the plan the robot made without a decision of their own.
+    pub fn take_passed(&mut self) -> Vec<Cell> {
+        std::mem::take(&mut self.passed)
     }
 
     /// Decides the next move of a robot on `here`, with the true grid now
@@ -221,12 +233,15 @@ impl Pilot {
                 searches,
                 expanded,
             } => {
+                // A robot that ended further along the plan (it overshot
+                // the cell it was sent to) carries on from there: the cells
+                // it went through are the plan's.
+                let skipped = skip_to(path, here);
+                let on_plan = skipped.is_some();
+                self.passed = skipped.unwrap_or_default();
                 if here == goal {
                     Decision::Arrived
                 } else {
-                    // A robot that ended further along the plan (it overshot
-                    // the cell it was sent to) carries on from there.
-                    let on_plan = skip_to(path, here);
                     if first || !(expected || on_plan) || path.is_empty() {
                         let (cost, stats) = astar.search(here, goal, *h);
                         *searches += 1;
@@ -356,6 +371,32 @@ impl Pilot {
             Inner::Online(state) => state.evaluated,
             Inner::Sensing { replans, .. } => replans.iter().map(|r| r.expanded).sum(),
         }
+    }
+
+    /// Bytes of the pilot's search buffers, from their sizes: the A*'s
+    /// per-cell arrays and its plan (offline), the visited flags and
+    /// learned costs (online), the replanner's buffers and the known map
+    /// (sensing).
+    pub fn search_bytes(&self) -> u64 {
+        use std::mem::size_of;
+        let bytes = match &self.inner {
+            Inner::Offline { astar, path, .. } => {
+                astar.buffer_bytes() + path.capacity() * size_of::<Cell>()
+            }
+            Inner::Online(state) => {
+                state.visited.capacity() + state.learned.capacity() * size_of::<f64>()
+            }
+            Inner::Sensing { planner, known, .. } => {
+                known.len() * size_of::<crate::grid::CellState>()
+                    + match planner.as_ref() {
+                        SensingPlanner::DStar(d) => d.buffer_bytes(),
+                        SensingPlanner::AStar { astar, path } => {
+                            astar.buffer_bytes() + path.capacity() * size_of::<Cell>()
+                        }
+                    }
+            }
+        };
+        bytes as u64
     }
 
     /// Plans made so far: searches of the offline pilot, replans of a
@@ -522,7 +563,7 @@ impl SensingPlanner {
                 d.move_to(here);
                 false
             }
-            SensingPlanner::AStar { path, .. } => skip_to(path, here),
+            SensingPlanner::AStar { path, .. } => skip_to(path, here).is_some(),
         }
     }
 
@@ -580,12 +621,16 @@ pub fn walk_pilot(
 
 /// Drops the cells of `path` (the rest of a plan, next cell last) up to and
 /// including `here`; returns whether `here` was on it.
-fn skip_to(path: &mut Vec<Cell>, here: Cell) -> bool {
-    match path.iter().rposition(|&c| c == here) {
-        Some(k) => {
-            path.truncate(k);
-            true
-        }
-        None => false,
-    }
+/// Drops the plan's cells up to `here` (a stored plan has its next cell
+/// last) when `here` is on it; returns the cells dropped after the next
+/// one, `here` last, or `None` when `here` is not on the plan.
+fn skip_to(path: &mut Vec<Cell>, here: Cell) -> Option<Vec<Cell>> {
+    let k = path.iter().rposition(|&c| c == here)?;
+    let passed = path[k..path.len().saturating_sub(1)]
+        .iter()
+        .rev()
+        .copied()
+        .collect();
+    path.truncate(k);
+    Some(passed)
 }
