@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{round_m, run_summary_row, write_atomic};
 use crate::error::{Error, Result};
+use crate::sim::DriveOutcome;
 use crate::study::sweep::{SweepFile, SweepRun, SweepSpec};
 use crate::world::World;
 
@@ -593,6 +594,16 @@ pub struct AggregateRow {
     pub runs: usize,
     /// Successes (reached, no collision).
     pub successes: usize,
+    /// Runs that reached the goal, with or without a collision on the way.
+    pub reached: usize,
+    /// Runs that ended `collided` (`--collisions stop`).
+    pub collided: usize,
+    /// Runs that ended `stuck`.
+    pub stuck: usize,
+    /// Runs that ended `timeout`.
+    pub timeout: usize,
+    /// Runs that ended `no-path`.
+    pub no_path: usize,
     /// Success rate.
     pub success_rate: f64,
     /// 95 % Wilson interval of the success rate.
@@ -605,7 +616,41 @@ pub struct AggregateRow {
     pub stats: Vec<(String, Option<f64>)>,
 }
 
+/// The outcome columns of `aggregate.csv`, in order, each with the run
+/// outcome it counts.
+pub const OUTCOME_COLUMNS: [(&str, DriveOutcome); 5] = [
+    ("reached", DriveOutcome::Reached),
+    ("collided", DriveOutcome::Collided),
+    ("stuck", DriveOutcome::Stuck),
+    ("timeout", DriveOutcome::Timeout),
+    ("no_path", DriveOutcome::NoPath),
+];
+
 impl AggregateRow {
+    /// The group's runs by outcome, in the order of [`OUTCOME_COLUMNS`];
+    /// they sum to `runs`.
+    pub fn outcomes(&self) -> [usize; 5] {
+        [
+            self.reached,
+            self.collided,
+            self.stuck,
+            self.timeout,
+            self.no_path,
+        ]
+    }
+
+    /// Counts one run that ended `outcome`.
+    fn count(&mut self, outcome: DriveOutcome) {
+        let n = match outcome {
+            DriveOutcome::Reached => &mut self.reached,
+            DriveOutcome::Collided => &mut self.collided,
+            DriveOutcome::Stuck => &mut self.stuck,
+            DriveOutcome::Timeout => &mut self.timeout,
+            DriveOutcome::NoPath => &mut self.no_path,
+        };
+        *n += 1;
+    }
+
     /// A metric's statistic by column name.
     pub fn stat(&self, name: &str) -> Option<f64> {
         self.stats
@@ -656,11 +701,12 @@ pub fn wilson(k: usize, n: usize) -> (f64, f64) {
 }
 
 /// Groups `rows` by resolution and every other axis of `spec` that varies;
-/// a group keeps its counts and its metrics' values, not the rows (memory
-/// grows by a dozen numbers a run).
+/// a group keeps its counts (runs, successes, runs by outcome) and its
+/// metrics' values, not the rows (memory grows by a dozen numbers a run).
 ///
 /// # Errors
-/// The rows' own errors.
+/// The rows' own errors; [`Error::Argument`] for a row whose outcome is
+/// none of gridnav's.
 pub fn aggregate(
     rows: impl Iterator<Item = Result<SweepRow>>,
     spec: &SweepSpec,
@@ -714,11 +760,19 @@ pub fn aggregate(
         ];
         // Resolutions sort as numbers: a fixed-width key.
         let res = format!("{:020.9}", r.resolution);
+        let outcome: DriveOutcome = r.outcome.parse().map_err(|_| {
+            Error::argument(
+                format!("runs.csv: run {}: outcome", r.run),
+                &r.outcome,
+                "reached, collided, stuck, timeout or no-path",
+            )
+        })?;
         let g = groups.entry((res, key)).or_insert_with(|| Group {
             head,
             values: vec![Vec::new(); METRICS.len()],
         });
         g.head.runs += 1;
+        g.head.count(outcome);
         g.head.successes += usize::from(r.success == Some(true));
         for (k, (_, get)) in METRICS.iter().enumerate() {
             if let Some(x) = get(&r).filter(|x| x.is_finite()) {
@@ -784,16 +838,8 @@ pub fn write_aggregate(dir: &Path, spec: &SweepSpec) -> Result<String> {
     Ok(aggregate_table(&agg))
 }
 
-/// `aggregate.csv`'s bytes.
-///
-/// # Errors
-/// CSV errors.
-pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let csv_err = |e: csv::Error| Error::Syntax {
-        file: "aggregate.csv".into(),
-        message: e.to_string(),
-    };
+/// The columns of `aggregate.csv`, in order.
+pub fn aggregate_columns() -> Vec<String> {
     let mut head: Vec<String> = [
         "resolution",
         "case",
@@ -806,17 +852,30 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
         "physics_noise",
         "runs",
         "successes",
-        "success_rate",
-        "success_low",
-        "success_high",
     ]
     .map(String::from)
     .into();
+    head.extend(OUTCOME_COLUMNS.map(|(c, _)| c.to_string()));
+    head.extend(["success_rate", "success_low", "success_high"].map(String::from));
     for (name, _) in METRICS {
         for label in ["median", "p10", "p90"] {
             head.push(format!("{name}_{label}"));
         }
     }
+    head
+}
+
+/// `aggregate.csv`'s bytes.
+///
+/// # Errors
+/// CSV errors.
+pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let csv_err = |e: csv::Error| Error::Syntax {
+        file: "aggregate.csv".into(),
+        message: e.to_string(),
+    };
+    let head = aggregate_columns();
     w.write_record(&head).map_err(csv_err)?;
     for a in agg {
         let mut rec = vec![
@@ -831,10 +890,13 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
             a.physics_noise.clone(),
             a.runs.to_string(),
             a.successes.to_string(),
+        ];
+        rec.extend(a.outcomes().map(|n| n.to_string()));
+        rec.extend([
             a.success_rate.to_string(),
             a.success_low.to_string(),
             a.success_high.to_string(),
-        ];
+        ]);
         rec.extend(
             a.stats
                 .iter()
@@ -849,16 +911,18 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// The printed aggregate: one line per group.
+/// The printed aggregate: one line per group, with its runs by outcome
+/// (reached/collided/stuck/timeout/no path).
 pub fn aggregate_table(agg: &[AggregateRow]) -> String {
     let mut s = format!(
-        "{:>10} {:<10} {:<10} {:<16} {:>5} {:>19} {:>9} {:>9} {:>10}\n",
+        "{:>10} {:<10} {:<10} {:<16} {:>5} {:>19} {:>14} {:>9} {:>9} {:>10}\n",
         "resolution",
         "case",
         "planner",
         "mode",
         "runs",
         "success [95% CI]",
+        "r/c/s/t/n",
         "time_s",
         "expanded",
         "xtrack_m"
@@ -870,7 +934,7 @@ pub fn aggregate_table(agg: &[AggregateRow]) -> String {
     for a in agg {
         let _ = writeln!(
             s,
-            "{:>10} {:<10} {:<10} {:<16} {:>5} {:>5.1}% [{:>4.1}, {:>5.1}] {:>9} {:>9} {:>10}",
+            "{:>10} {:<10} {:<10} {:<16} {:>5} {:>5.1}% [{:>4.1}, {:>5.1}] {:>14} {:>9} {:>9} {:>10}",
             a.resolution,
             a.case,
             a.planner,
@@ -879,6 +943,7 @@ pub fn aggregate_table(agg: &[AggregateRow]) -> String {
             100.0 * a.success_rate,
             100.0 * a.success_low,
             100.0 * a.success_high,
+            a.outcomes().map(|n| n.to_string()).join("/"),
             f(a, "time_to_goal_median", 1),
             f(a, "expanded_median", 0),
             f(a, "cross_track_rms_median", 4),

@@ -178,6 +178,11 @@ fn aggregate_html(agg: &[AggregateRow]) -> Table {
             "success",
             "95% low",
             "95% high",
+            "reached",
+            "collided",
+            "stuck",
+            "timeout",
+            "no path",
             "time_s",
             "expanded",
             "clearance_m",
@@ -188,18 +193,22 @@ fn aggregate_html(agg: &[AggregateRow]) -> Table {
         rows: agg
             .iter()
             .map(|a| {
-                vec![
+                let mut row = vec![
                     a.resolution.to_string(),
                     series_label(a),
                     a.runs.to_string(),
                     format!("{:.3}", a.success_rate),
                     format!("{:.3}", a.success_low),
                     format!("{:.3}", a.success_high),
+                ];
+                row.extend(a.outcomes().map(|n| n.to_string()));
+                row.extend([
                     f(a.stat("time_to_goal_median")),
                     f(a.stat("expanded_median")),
                     f(a.stat("min_clearance_median")),
                     f(a.stat("cross_track_rms_median")),
-                ]
+                ]);
+                row
             })
             .collect(),
     }

@@ -21,4 +21,5 @@ mod replanning;
 mod standalone;
 mod support;
 pub mod sweep;
+mod sweep_figures;
 mod worlds;
