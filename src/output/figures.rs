@@ -17,6 +17,7 @@ use crate::study::RunReport;
 use crate::world::{Scene, Shape, World};
 
 mod heuristic_paths;
+mod read_aggregate;
 mod read_heuristic_paths;
 mod read_map;
 mod read_plan;
@@ -27,6 +28,7 @@ pub use self::heuristic_paths::{
     HeuristicGrid, HeuristicPathFiles, HeuristicPathRow, HeuristicPathsFigure, MAX_PATH_PANELS,
     PathCase, PathPanel, heuristic_path_files, heuristic_paths_figure,
 };
+pub use self::read_aggregate::{MAX_AGGREGATE_ROWS, read_aggregate};
 pub use self::read_heuristic_paths::MAX_PATH_MAP_CELLS;
 pub use self::read_plan::MAX_HEURISTIC_BARS;
 
@@ -829,7 +831,8 @@ pub fn heuristics_figure(rows: &[HeuristicRow]) -> HeuristicsFigure {
 /// a run's when the summary has a `mode` column, else a plan's; a folder
 /// with `heuristics.csv` holds the heuristic comparison (with
 /// `heuristic-paths.csv` and each grid's `heuristic-map-GRID.csv` and
-/// `heuristic-grid-GRID.csv`, also its paths figure). Nothing read is
+/// `heuristic-grid-GRID.csv`, also its paths figure); a folder with
+/// `aggregate.csv` is a sweep's, its `figure-N.svg` drawn again. Nothing read is
 /// trusted: every row is checked (see the readers) before a figure is
 /// drawn, and the map's size against the grid's caps before any cell of
 /// it is allocated.
@@ -868,6 +871,14 @@ pub fn redraw_dir(dir: &Path) -> Result<Vec<(PathBuf, String)>> {
                 dir.join("heuristic-paths.svg"),
                 plot::heuristic_paths_svg(&heuristic_paths_figure(&rows, &files))?,
             ));
+        }
+    }
+    // A sweep's folder: its figure-N.svg from aggregate.csv.
+    let agg = dir.join("aggregate.csv");
+    if present(&agg) {
+        let rows = read_aggregate(&agg)?;
+        for f in super::sweep_page::sweep_figures(&rows)? {
+            out.push((dir.join(&f.href), f.svg));
         }
     }
     Ok(out)
@@ -944,10 +955,11 @@ impl RunFiles {
 }
 
 /// One line of a sweep figure: a value against the planning resolution,
-/// with its band.
+/// with its band (drawn as a bar at each point).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandSeries {
-    /// What the line is (a case, a planner, ...).
+    /// What the line is within its panel (a planner, a mode, ...; empty:
+    /// the panel's only line).
     pub label: String,
     /// Per resolution (m): the line's value and the band's low and high.
     pub points: Vec<BandPoint>,
@@ -966,15 +978,75 @@ pub struct BandPoint {
     pub high: f64,
 }
 
-/// A figure of values against resolution, one line a series.
+/// One panel of a sweep figure (small multiples): a case, a planner or a
+/// group of the sweep's other axes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandPanel {
+    /// What the panel is (its title).
+    pub label: String,
+    /// Its lines; a label keeps its colour across the panels.
+    pub series: Vec<BandSeries>,
+}
+
+/// A figure of values against resolution: a panel per case (or planner, or
+/// group), each on the same axes, a line a series with its band as bars.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandFigure {
     /// Title.
     pub title: String,
     /// The value's name and unit.
     pub y_label: String,
-    /// The lines.
-    pub series: Vec<BandSeries>,
+    /// What a point's bar spans (`p10 to p90`, `95 % interval`).
+    pub band_label: String,
+    /// The swept resolutions, m: the log axis has a labelled tick at each.
+    pub resolutions: Vec<f64>,
+    /// The y axis's range when fixed (a rate: 0 to 1), else from the data.
+    pub y_range: Option<(f64, f64)>,
+    /// The panels, in order.
+    pub panels: Vec<BandPanel>,
+}
+
+/// The outcomes a run can end with, as a sweep's outcome figure names and
+/// stacks them (bottom first).
+pub const OUTCOME_NAMES: [&str; 5] = ["reached", "collided", "stuck", "timeout", "no path"];
+
+/// A group's runs by outcome at one resolution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OutcomePoint {
+    /// Planning resolution, m.
+    pub resolution: f64,
+    /// Runs by outcome, in [`OUTCOME_NAMES`] order.
+    pub counts: [usize; 5],
+}
+
+/// One bar series of an outcome panel: a group's bars, a resolution each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutcomeSeries {
+    /// What the bars are within their panel (empty: the only series).
+    pub label: String,
+    /// Per resolution.
+    pub points: Vec<OutcomePoint>,
+}
+
+/// One panel of an outcome figure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutcomePanel {
+    /// What the panel is (its title).
+    pub label: String,
+    /// Its series, side by side at each resolution.
+    pub series: Vec<OutcomeSeries>,
+}
+
+/// Runs by outcome against resolution as stacked bars: a panel per case
+/// (or planner, or group).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutcomeFigure {
+    /// Title.
+    pub title: String,
+    /// The swept resolutions, m: the log axis has a labelled tick at each.
+    pub resolutions: Vec<f64>,
+    /// The panels, in order.
+    pub panels: Vec<OutcomePanel>,
 }
 
 /// A scatter of two quantities, one point per label.

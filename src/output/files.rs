@@ -140,7 +140,7 @@ pub fn redraw_folder(dir: &Path) -> Result<Outputs> {
         return Err(Error::argument(
             "folder",
             dir.display(),
-            "a folder with figure data: summary.csv with map.csv (from plan --svg, run --svg or the main job) or heuristics.csv",
+            "a folder with figure data: summary.csv with map.csv (from plan --svg, run --svg or the main job), heuristics.csv, or a sweep's aggregate.csv",
         ));
     }
     Ok(out)
@@ -722,7 +722,7 @@ fn add_resolution_sweep(
             .map(|r| r.to_string())
             .join(", ")
     );
-    text.push_str(&super::sweep::aggregate_table(&agg));
+    text.push_str(&super::sweep::aggregate_table(&agg, world.robot.radius));
     let mut resolutions: Vec<f64> = agg.iter().map(|a| a.resolution).collect();
     resolutions.sort_by(|a, b| b.total_cmp(a));
     resolutions.dedup();
@@ -762,11 +762,8 @@ fn add_resolution_sweep(
                 .join("; ")
         )
     };
-    for (i, f) in sweep_figures.iter().enumerate() {
-        out.add(
-            dir.join("sweep").join(format!("figure-{}.svg", i + 1)),
-            f.svg.clone().into_bytes(),
-        );
+    for f in &sweep_figures {
+        out.add(dir.join("sweep").join(&f.href), f.svg.clone().into_bytes());
     }
     Ok((sweep_figures, format!("{answer}; {failures}")))
 }

@@ -9,6 +9,7 @@
 //! per cell.
 
 use plotters::coord::Shift;
+use plotters::coord::combinators::{LogCoord, WithKeyPoints};
 use plotters::prelude::*;
 
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
@@ -184,6 +185,10 @@ enum Swatch {
     Cross(RGBColor),
     Triangle(RGBColor),
     Arrow,
+    /// A dot on a vertical bar: a value with its band.
+    Whisker(RGBColor),
+    /// Nothing: a heading among the keys.
+    Blank,
 }
 
 /// A legend entry.
@@ -261,6 +266,16 @@ fn draw_keys(area: &Area<'_>, keys: &[Key], top: i32) -> Result<()> {
                     BLACK.stroke_width(1),
                 ))
                 .map_err(plot_error)?,
+            Swatch::Whisker(c) => {
+                area.draw(&PathElement::new(
+                    vec![(x + 7, y - 8), (x + 7, y + 8)],
+                    c.stroke_width(2),
+                ))
+                .map_err(plot_error)?;
+                area.draw(&Circle::new((x + 7, y), 4, c.filled()))
+                    .map_err(plot_error)?;
+            }
+            Swatch::Blank => {}
         }
         area.draw(&Text::new(
             k.label.clone(),
@@ -768,20 +783,6 @@ pub fn series_svg(f: &RunFigure) -> Result<String> {
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
-}
-
-fn legend_at<'a, 'b: 'a, CT: CoordTranslate>(
-    chart: &mut ChartContext<'a, SVGBackend<'b>, CT>,
-    at: SeriesLabelPosition,
-) -> Result<()> {
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((FONT, 12))
-        .position(at)
-        .draw()
-        .map_err(plot_error)
 }
 
 /// A bar of the heuristic figures: filled when the heuristic is
@@ -1292,109 +1293,397 @@ fn short_number(v: f64) -> String {
     super::trim_zeros(&t).to_string()
 }
 
-/// Values against the planning resolution (log axis, coarse on the right):
-/// a line a series with its band shaded.
+/// One panel of a sweep figure (small multiples), px.
+const SMALL_W: u32 = 330;
+/// Its height, px.
+const SMALL_H: u32 = 280;
+/// Panels a row at most.
+const SMALL_COLS: usize = 3;
+/// Room for a sweep figure's title, px.
+const SMALL_TITLE: u32 = 36;
+/// A sweep figure's text size as plotters takes it: the SVG's `font-size`
+/// is 1/1.24 of it, so 14 prints 11.3 px, the smallest text of a sweep
+/// figure (shown at its natural width).
+const TEXT: u32 = 14;
+/// A panel's title.
+const PANEL_TITLE: u32 = 16;
+/// A sweep figure's title.
+const TITLE: u32 = 19;
+
+/// The colours of the outcomes, in [`super::figures::OUTCOME_NAMES`]
+/// order.
+const OUTCOME_COLORS: [RGBColor; 5] = [
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(127, 127, 127),
+];
+
+/// The width of a legend column whose longest label has `chars`
+/// characters, px.
+fn key_column(chars: usize) -> u32 {
+    (44 + 7 * u32::try_from(chars).unwrap_or(u32::MAX / 8)).clamp(150, 420)
+}
+
+/// A sweep figure's size: `n` panels in rows of [`SMALL_COLS`], a legend
+/// column `key_w` wide on the right.
+fn small_size(n: usize, key_w: u32) -> (u32, u32) {
+    let cols = n.clamp(1, SMALL_COLS);
+    let rows = u32::try_from(n.max(1).div_ceil(cols)).unwrap_or(1);
+    (cols as u32 * SMALL_W + key_w, rows * SMALL_H + SMALL_TITLE)
+}
+
+/// Draws the title on `root`; returns the `n` panels' areas and the legend
+/// column's.
+fn small_multiples<'a>(
+    root: &Area<'a>,
+    title: &str,
+    n: usize,
+) -> Result<(Vec<Area<'a>>, Area<'a>)> {
+    let body = root.titled(title, (FONT, TITLE)).map_err(plot_error)?;
+    let cols = n.clamp(1, SMALL_COLS);
+    let rows = n.max(1).div_ceil(cols);
+    let (panels, keys) = body.split_horizontally(cols as u32 * SMALL_W);
+    let areas = panels
+        .split_evenly((rows, cols))
+        .into_iter()
+        .take(n.max(1))
+        .collect();
+    Ok((areas, keys))
+}
+
+/// The smallest gap between neighbouring resolutions, decades (0.3 for
+/// one resolution), within 0.05 and 0.5.
+fn resolution_gap(resolutions: &[f64]) -> f64 {
+    let mut l: Vec<f64> = resolutions
+        .iter()
+        .filter(|r| r.is_finite() && **r > 0.0)
+        .map(|r| r.log10())
+        .collect();
+    l.sort_by(f64::total_cmp);
+    l.dedup();
+    let gap = l
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::INFINITY, f64::min);
+    if gap.is_finite() {
+        gap.clamp(0.05, 0.5)
+    } else {
+        0.3
+    }
+}
+
+/// A log axis of resolutions whose ticks are exactly `resolutions`.
+fn resolution_axis(resolutions: &[f64]) -> WithKeyPoints<LogCoord<f64>> {
+    let ticks: Vec<f64> = resolutions
+        .iter()
+        .copied()
+        .filter(|r| r.is_finite() && *r > 0.0 && *r <= AXIS_LIMIT)
+        .collect();
+    let (lo, hi) = ticks.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &r| {
+        (lo.min(r), hi.max(r))
+    });
+    let (lo, hi) = if lo.is_finite() { (lo, hi) } else { (0.1, 1.0) };
+    let pad = 10f64.powf(resolution_gap(&ticks) * 0.6);
+    axis(lo / pad, hi * pad).log_scale().with_key_points(ticks)
+}
+
+/// The factor that moves series `k` of `m` beside the others at a
+/// resolution, so that no two series' marks overlap.
+fn dodge(k: usize, m: usize, gap: f64) -> f64 {
+    let m = m.max(1) as f64;
+    10f64.powf((k as f64 - (m - 1.0) / 2.0) * gap * 0.6 / m)
+}
+
+type SweepChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<WithKeyPoints<LogCoord<f64>>, RangedCoordf64>>;
+
+/// A panel's chart: its title, the resolution axis and `y` (about
+/// `y_ticks` labels), the mesh.
+fn sweep_panel<'a, 'b>(
+    area: &'a Area<'b>,
+    title: &str,
+    resolutions: &[f64],
+    (y, y_ticks): (std::ops::Range<f64>, usize),
+    y_label: &str,
+) -> Result<SweepChart<'a, 'b>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, PANEL_TITLE))
+        .margin(8)
+        .x_label_area_size(44)
+        .y_label_area_size(68)
+        .build_cartesian_2d(resolution_axis(resolutions), y)
+        .map_err(plot_error)?;
+    chart
+        .configure_mesh()
+        .x_desc("planning resolution, m (log)")
+        .y_desc(y_label)
+        .x_label_formatter(&|v| short_number(*v))
+        .y_label_formatter(&|v| short_number(*v))
+        .y_labels(y_ticks)
+        .max_light_lines(1)
+        .label_style((FONT, TEXT))
+        .axis_desc_style((FONT, TEXT))
+        .draw()
+        .map_err(plot_error)?;
+    Ok(chart)
+}
+
+/// The series labels of panels in order of first appearance: a label
+/// keeps its colour (its index) in every panel.
+fn series_labels<'a>(labels: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut out: Vec<&str> = Vec::new();
+    for l in labels {
+        if !out.contains(&l) {
+            out.push(l);
+        }
+    }
+    out
+}
+
+fn color_of(labels: &[&str], label: &str) -> RGBColor {
+    PALETTE[labels.iter().position(|l| *l == label).unwrap_or(0) % PALETTE.len()]
+}
+
+/// Values against the planning resolution, small multiples: a panel per
+/// case (or planner, or group) on the same axes; in each, a line a series
+/// through its values with a bar from the band's low to its high end at
+/// each resolution, series side by side (no band covers another). The log
+/// axis has a labelled tick at each swept resolution; the legend stands in
+/// a column beside the panels.
 ///
 /// # Errors
 /// Drawing errors.
 pub fn band_svg(f: &super::figures::BandFigure) -> Result<String> {
-    let pts = f.series.iter().flat_map(|s| &s.points);
-    let [x0, x1, y0, y1] = extent(
-        pts.flat_map(|p| [p.low, p.value, p.high].map(|y| (p.resolution, y))),
-        [0.1, 1.0, 0.0, 1.0],
+    let labels = series_labels(
+        f.panels
+            .iter()
+            .flat_map(|p| &p.series)
+            .map(|s| s.label.as_str()),
     );
-    let pad = ((y1 - y0) * 0.08).max(1e-6);
+    let mut keys: Vec<Key> = labels
+        .iter()
+        .filter(|l| !l.is_empty())
+        .map(|l| key(*l, Swatch::Line(color_of(&labels, l), 2)))
+        .collect();
+    keys.push(key(f.band_label.clone(), Swatch::Whisker(PALETTE[0])));
+    let key_w = key_column(
+        keys.iter()
+            .map(|k| k.label.chars().count())
+            .max()
+            .unwrap_or(0),
+    );
+    let y = f.y_range.unwrap_or_else(|| {
+        let pts = f
+            .panels
+            .iter()
+            .flat_map(|p| &p.series)
+            .flat_map(|s| &s.points);
+        let [_, _, y0, y1] = extent(
+            pts.flat_map(|p| [p.low, p.value, p.high].map(|y| (0.0, y))),
+            [0.0, 0.0, 0.0, 1.0],
+        );
+        let pad = ((y1 - y0) * 0.08).max(1e-6);
+        (y0 - pad, y1 + pad)
+    });
+    let gap = resolution_gap(&f.resolutions);
+    let n = f.panels.len();
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (640, 420)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, small_size(n, key_w)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&f.title, (FONT, 15))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(60)
-            .build_cartesian_2d(
-                axis(x0 / 1.3, x1 * 1.3).log_scale(),
-                axis(y0 - pad, y1 + pad),
-            )
-            .map_err(plot_error)?;
-        chart
-            .configure_mesh()
-            .x_desc("planning resolution, m (log)")
-            .y_desc(&f.y_label)
-            .x_label_formatter(&|v| short_number(*v))
-            .max_light_lines(1)
-            .label_style((FONT, 11))
-            .draw()
-            .map_err(plot_error)?;
-        for (k, s) in f.series.iter().enumerate() {
-            let color = PALETTE[k % PALETTE.len()];
-            let mut band: Vec<(f64, f64)> =
-                s.points.iter().map(|p| (p.resolution, p.high)).collect();
-            band.extend(s.points.iter().rev().map(|p| (p.resolution, p.low)));
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    band,
-                    color.mix(0.15).filled(),
-                )))
-                .map_err(plot_error)?;
-            chart
-                .draw_series(LineSeries::new(
-                    s.points.iter().map(|p| (p.resolution, p.value)),
-                    color.stroke_width(2),
-                ))
-                .map_err(plot_error)?
-                .label(s.label.as_str())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 14, y)], color.stroke_width(2))
-                });
-            chart
-                .draw_series(
-                    s.points
-                        .iter()
-                        .map(|p| Circle::new((p.resolution, p.value), 3, color.filled())),
-                )
-                .map_err(plot_error)?;
+        let (areas, key_area) = small_multiples(&root, &f.title, n)?;
+        for (k, area) in areas.iter().enumerate() {
+            let Some(panel) = f.panels.get(k) else {
+                sweep_panel(
+                    area,
+                    "no runs",
+                    &f.resolutions,
+                    (axis(y.0, y.1), 10),
+                    &f.y_label,
+                )?;
+                continue;
+            };
+            let mut chart = sweep_panel(
+                area,
+                &panel.label,
+                &f.resolutions,
+                (axis(y.0, y.1), 10),
+                &f.y_label,
+            )?;
+            let m = panel.series.len();
+            for (j, s) in panel.series.iter().enumerate() {
+                let color = color_of(&labels, &s.label);
+                let shift = dodge(j, m, gap);
+                let at = |p: &super::figures::BandPoint| p.resolution * shift;
+                chart
+                    .draw_series(s.points.iter().map(|p| {
+                        PathElement::new(
+                            vec![(at(p), p.low), (at(p), p.high)],
+                            color.stroke_width(2),
+                        )
+                    }))
+                    .map_err(plot_error)?;
+                chart
+                    .draw_series(LineSeries::new(
+                        s.points.iter().map(|p| (at(p), p.value)),
+                        color.stroke_width(2),
+                    ))
+                    .map_err(plot_error)?;
+                chart
+                    .draw_series(
+                        s.points
+                            .iter()
+                            .map(|p| Circle::new((at(p), p.value), 4, color.filled())),
+                    )
+                    .map_err(plot_error)?;
+            }
         }
-        legend_at(&mut chart, SeriesLabelPosition::UpperRight)?;
+        draw_keys(&key_area, &keys, 40)?;
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
 }
 
-/// A scatter, a colour a label.
+/// Runs by outcome against the planning resolution as stacked bars, small
+/// multiples: a panel per case (or planner, or group), a bar a series and
+/// resolution (series side by side, each outlined in its colour), the
+/// outcomes stacked from `reached` at the bottom.
+///
+/// # Errors
+/// Drawing errors.
+pub fn outcome_svg(f: &super::figures::OutcomeFigure) -> Result<String> {
+    use super::figures::OUTCOME_NAMES;
+    let labels = series_labels(
+        f.panels
+            .iter()
+            .flat_map(|p| &p.series)
+            .map(|s| s.label.as_str()),
+    );
+    let mut keys: Vec<Key> = (0..OUTCOME_NAMES.len())
+        .rev()
+        .map(|i| key(OUTCOME_NAMES[i], Swatch::Fill(OUTCOME_COLORS[i].to_rgba())))
+        .collect();
+    if labels.iter().any(|l| !l.is_empty()) {
+        keys.push(key("bars, left to right:", Swatch::Blank));
+        keys.extend(
+            labels
+                .iter()
+                .map(|l| key(*l, Swatch::Outline(color_of(&labels, l)))),
+        );
+    }
+    let key_w = key_column(
+        keys.iter()
+            .map(|k| k.label.chars().count())
+            .max()
+            .unwrap_or(0),
+    );
+    let most = f
+        .panels
+        .iter()
+        .flat_map(|p| &p.series)
+        .flat_map(|s| &s.points)
+        .map(|p| p.counts.iter().sum::<usize>())
+        .max()
+        .unwrap_or(1)
+        .max(1) as f64;
+    let gap = resolution_gap(&f.resolutions);
+    let n = f.panels.len();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, small_size(n, key_w)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_error)?;
+        let (areas, key_area) = small_multiples(&root, &f.title, n)?;
+        for (k, area) in areas.iter().enumerate() {
+            let (title, series) = f.panels.get(k).map_or(("no runs", &[][..]), |p| {
+                (p.label.as_str(), p.series.as_slice())
+            });
+            // Whole runs: a label at each count up to 10.
+            let ticks = (most as usize + 1).min(11);
+            let mut chart = sweep_panel(
+                area,
+                title,
+                &f.resolutions,
+                (0.0..most * 1.05, ticks),
+                "runs",
+            )?;
+            let m = series.len();
+            let half = 10f64.powf(gap * 0.25 / m.max(1) as f64);
+            for (j, s) in series.iter().enumerate() {
+                let color = color_of(&labels, &s.label);
+                let shift = dodge(j, m, gap);
+                for p in &s.points {
+                    let x = p.resolution * shift;
+                    let mut base = 0.0;
+                    for (i, &c) in p.counts.iter().enumerate() {
+                        if c == 0 {
+                            continue;
+                        }
+                        let top = base + c as f64;
+                        chart
+                            .draw_series(std::iter::once(Rectangle::new(
+                                [(x / half, base), (x * half, top)],
+                                OUTCOME_COLORS[i].filled(),
+                            )))
+                            .map_err(plot_error)?;
+                        base = top;
+                    }
+                    if m > 1 {
+                        chart
+                            .draw_series(std::iter::once(Rectangle::new(
+                                [(x / half, 0.0), (x * half, base)],
+                                color.stroke_width(2),
+                            )))
+                            .map_err(plot_error)?;
+                    }
+                }
+            }
+        }
+        draw_keys(&key_area, &keys, 40)?;
+        root.present().map_err(plot_error)?;
+    }
+    Ok(svg)
+}
+
+/// A scatter, a colour a label, the legend in a column beside the plot.
 ///
 /// # Errors
 /// Drawing errors.
 pub fn scatter_svg(f: &super::figures::ScatterFigure) -> Result<String> {
     let [x0, x1, y0, y1] = extent(f.points.iter().map(|p| (p.x, p.y)), [0.0, 1.0, 0.0, 1.0]);
     let (px, py) = (((x1 - x0) * 0.08).max(1e-6), ((y1 - y0) * 0.08).max(1e-6));
-    let mut labels: Vec<&str> = Vec::new();
-    for p in &f.points {
-        if !labels.contains(&p.label.as_str()) {
-            labels.push(&p.label);
-        }
-    }
+    let labels = series_labels(f.points.iter().map(|p| p.label.as_str()));
+    let keys: Vec<Key> = labels
+        .iter()
+        .map(|l| key(*l, Swatch::Dot(color_of(&labels, l))))
+        .collect();
+    let key_w = key_column(labels.iter().map(|l| l.chars().count()).max().unwrap_or(0));
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (640, 420)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (640 + key_w, 460)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_error)?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(&f.title, (FONT, 15))
+        let body = root.titled(&f.title, (FONT, TITLE)).map_err(plot_error)?;
+        let (plot, key_area) = body.split_horizontally(640);
+        let mut chart = ChartBuilder::on(&plot)
             .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(60)
+            .x_label_area_size(44)
+            .y_label_area_size(70)
             .build_cartesian_2d(axis(x0 - px, x1 + px), axis(y0 - py, y1 + py))
             .map_err(plot_error)?;
         chart
             .configure_mesh()
             .x_desc(&f.x_label)
             .y_desc(&f.y_label)
-            .label_style((FONT, 11))
+            .x_label_formatter(&|v| short_number(*v))
+            .y_label_formatter(&|v| short_number(*v))
+            .max_light_lines(1)
+            .label_style((FONT, TEXT))
+            .axis_desc_style((FONT, TEXT))
             .draw()
             .map_err(plot_error)?;
-        for (k, label) in labels.iter().enumerate() {
-            let color = PALETTE[k % PALETTE.len()];
+        for label in &labels {
+            let color = color_of(&labels, label);
             chart
                 .draw_series(
                     f.points
@@ -1402,11 +1691,9 @@ pub fn scatter_svg(f: &super::figures::ScatterFigure) -> Result<String> {
                         .filter(|p| p.label == *label)
                         .map(|p| Circle::new((p.x, p.y), 4, color.filled())),
                 )
-                .map_err(plot_error)?
-                .label(*label)
-                .legend(move |(x, y)| Circle::new((x + 6, y), 4, color.filled()));
+                .map_err(plot_error)?;
         }
-        legend_at(&mut chart, SeriesLabelPosition::UpperRight)?;
+        draw_keys(&key_area, &keys, 20)?;
         root.present().map_err(plot_error)?;
     }
     Ok(svg)

@@ -1140,7 +1140,17 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
             crate::study::SWEEP_RESOLUTIONS.map(|r| r.to_string()).join(", "),
             page.sweep_answer
         )],
-        figures: page.sweep.iter().take(4).cloned().collect(),
+        // The success rate, the outcomes, time to goal, planning effort,
+        // clearance and tracking, each linked to its file under sweep/.
+        figures: page
+            .sweep
+            .iter()
+            .take(6)
+            .map(|f| Figure {
+                href: format!("sweep/{}", f.href),
+                ..f.clone()
+            })
+            .collect(),
         ..Section::default()
     });
     answers.push(Answer {

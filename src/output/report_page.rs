@@ -33,6 +33,10 @@ pub struct Figure {
     pub caption: String,
     /// The SVG text.
     pub svg: String,
+    /// The figure's file, relative to the page (empty: none). A linked
+    /// figure spans the row at its natural width, and a click opens the
+    /// file at full size.
+    pub href: String,
 }
 
 impl Figure {
@@ -41,6 +45,7 @@ impl Figure {
         Figure {
             caption: caption.into(),
             svg: svg.into(),
+            href: String::new(),
         }
     }
 }
@@ -86,6 +91,7 @@ figure{margin:0;border:1px solid #e0e0e0;padding:.4em;background:#fff}\
 figure svg{width:100%;height:auto;display:block}\
 figcaption{font-size:.85em;color:#444;margin-top:.3em}\
 figure.player{margin:1em 0;max-width:920px}figure.wide{grid-column:1/-1}\
+figure a>svg{width:auto;max-width:none}\
 .bar{display:flex;gap:.6em;align-items:center;flex-wrap:wrap;margin-bottom:.3em;font-size:.9em}\
 .bar input{flex:1;min-width:120px}\
 .wide{overflow-x:auto}\
@@ -196,15 +202,19 @@ pub fn html(title: &str, intro: &str, summary: &[Answer], sections: &[Section]) 
         if !sec.figures.is_empty() {
             let _ = writeln!(s, "<div class=\"grid\">");
             for f in &sec.figures {
+                let svg = if f.href.is_empty() {
+                    f.svg.trim().to_string()
+                } else {
+                    format!("<a href=\"{}\">{}</a>", escape(&f.href), f.svg.trim())
+                };
                 let _ = writeln!(
                     s,
-                    "<figure{}>{}<figcaption>{}</figcaption></figure>",
-                    if svg_width(&f.svg) >= WIDE {
+                    "<figure{}>{svg}<figcaption>{}</figcaption></figure>",
+                    if svg_width(&f.svg) >= WIDE || !f.href.is_empty() {
                         " class=\"wide\""
                     } else {
                         ""
                     },
-                    f.svg.trim(),
                     escape(&f.caption)
                 );
             }

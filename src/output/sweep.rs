@@ -239,6 +239,58 @@ impl Manifest {
         })
     }
 
+    /// The `gridnav sweep` command line that runs this sweep (this shard),
+    /// run from the folder the sweep ran in, without its `--out` (which
+    /// names the folder, whatever the sweep is).
+    pub fn command(&self) -> String {
+        use crate::study::sweep::{Seeds, shell_word};
+        let mut s = String::from("gridnav");
+        if !self.world_arg.is_empty() {
+            let _ = write!(s, " --world {}", shell_word(&self.world_arg));
+        }
+        s.push_str(" sweep");
+        let f = &self.spec;
+        let mut flag = |name: &str, v: Option<String>| {
+            if let Some(v) = v {
+                let _ = write!(s, " --{name} {}", shell_word(&v));
+            }
+        };
+        let list = |v: &Option<Vec<String>>, sep: &str| v.as_ref().map(|v| v.join(sep));
+        let numbers = |v: &Option<Vec<f64>>| {
+            v.as_ref()
+                .map(|v| v.iter().map(f64::to_string).collect::<Vec<_>>().join(","))
+        };
+        flag("cases", list(&f.cases, ","));
+        flag("resolutions", numbers(&f.resolutions));
+        flag("inflations", numbers(&f.inflations));
+        flag("planners", list(&f.planners, ","));
+        flag("heuristics", list(&f.heuristics, ","));
+        flag("modes", list(&f.modes, ","));
+        flag("controllers", list(&f.controllers, ","));
+        flag("kp-v", numbers(&f.kp_v));
+        flag("ki-v", numbers(&f.ki_v));
+        flag("kp-omega", numbers(&f.kp_omega));
+        flag("ki-omega", numbers(&f.ki_omega));
+        flag("noise", list(&f.noise, ";"));
+        flag("physics-noise", list(&f.physics_noise, ";"));
+        flag(
+            "seeds",
+            f.seeds.as_ref().map(|seeds| match seeds {
+                Seeds::Range(r) => r.clone(),
+                Seeds::List(v) => v.iter().map(u64::to_string).collect::<Vec<_>>().join(","),
+            }),
+        );
+        flag("model", f.model.clone());
+        flag("cost-model", f.cost_model.clone());
+        if self.shard != "1/1" {
+            flag("shard", Some(self.shard.clone()));
+        }
+        if self.no_timing {
+            s.push_str(" --no-timing");
+        }
+        s
+    }
+
     fn text(&self) -> Result<String> {
         toml::to_string(self).map_err(|e| Error::Syntax {
             file: "sweep.toml".into(),
@@ -278,6 +330,7 @@ pub fn shard_len(total: u64, (i, n): (u64, u64)) -> u64 {
 /// until then).
 pub struct SweepFolder {
     dir: PathBuf,
+    manifest: Manifest,
     writer: csv::Writer<std::fs::File>,
     /// Rows in `runs.csv`.
     pub done: u64,
@@ -467,6 +520,9 @@ impl SweepFolder {
                 }
                 let _ = std::fs::remove_file(dir.join("aggregate.csv"));
                 let _ = std::fs::remove_file(dir.join("sweep.html"));
+                for f in figure_files(dir) {
+                    let _ = std::fs::remove_file(f);
+                }
                 // A killed --force sweep's replaced files: resuming it
                 // keeps the new sweep.
                 for f in FOLDER_FILES {
@@ -477,6 +533,7 @@ impl SweepFolder {
                     .from_writer(file);
                 return Ok(SweepFolder {
                     dir: dir.to_path_buf(),
+                    manifest: manifest.clone(),
                     writer,
                     done,
                     undo: None,
@@ -518,6 +575,7 @@ impl SweepFolder {
         match started {
             Ok(file) => Ok(SweepFolder {
                 dir: dir.to_path_buf(),
+                manifest: manifest.clone(),
                 writer: csv::WriterBuilder::new()
                     .has_headers(false)
                     .from_writer(file),
@@ -548,18 +606,25 @@ impl SweepFolder {
         Ok(())
     }
 
-    /// Writes `aggregate.csv` from `runs.csv` and returns the printed table;
-    /// a sweep that started its folder is then kept (see [`SweepFolder`]).
+    /// Writes `aggregate.csv`, `sweep.html` and its figures (with `png`, a
+    /// PNG beside each) from `runs.csv` and returns the printed table; a
+    /// sweep that started its folder is then kept (see [`SweepFolder`]).
     ///
     /// # Errors
     /// I/O and CSV errors (the folder is then put back as it was).
-    pub fn finish(mut self, spec: &SweepSpec) -> Result<String> {
+    pub fn finish(mut self, spec: &SweepSpec, world: &World, png: bool) -> Result<String> {
         let path = self.dir.join("runs.csv");
         self.writer.flush().map_err(|source| Error::Io {
             path: path.clone(),
             source,
         })?;
-        let table = write_aggregate(&self.dir, spec)?;
+        let info = super::sweep_page::SweepInfo {
+            world,
+            manifest: &self.manifest,
+            spec,
+            dir: &self.dir,
+        };
+        let table = write_aggregate(&info, png)?;
         // Done: the files replaced go, and dropping undoes nothing.
         if let Some(undo) = self.undo.take() {
             undo.commit();
@@ -604,6 +669,10 @@ pub struct AggregateRow {
     pub timeout: usize,
     /// Runs that ended `no-path`.
     pub no_path: usize,
+    /// The smallest inflation of the group's runs, m (not a column: the
+    /// page marks a group planned with a margin below the robot's radius).
+    #[serde(skip)]
+    pub inflation_min: f64,
     /// Success rate.
     pub success_rate: f64,
     /// 95 % Wilson interval of the success rate.
@@ -768,11 +837,15 @@ pub fn aggregate(
             )
         })?;
         let g = groups.entry((res, key)).or_insert_with(|| Group {
-            head,
+            head: AggregateRow {
+                inflation_min: f64::INFINITY,
+                ..head
+            },
             values: vec![Vec::new(); METRICS.len()],
         });
         g.head.runs += 1;
         g.head.count(outcome);
+        g.head.inflation_min = g.head.inflation_min.min(r.inflation);
         g.head.successes += usize::from(r.success == Some(true));
         for (k, (_, get)) in METRICS.iter().enumerate() {
             if let Some(x) = get(&r).filter(|x| x.is_finite()) {
@@ -805,12 +878,34 @@ pub fn aggregate(
     Ok(out)
 }
 
-/// Writes `dir/aggregate.csv` from `dir/runs.csv`; returns the table to
-/// print.
+/// The figure files of a sweep folder: `figure-N.svg` and `figure-N.png`.
+fn figure_files(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut out: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .and_then(|n| n.strip_prefix("figure-"))
+                .and_then(|n| n.strip_suffix(".svg").or_else(|| n.strip_suffix(".png")))
+                .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// Writes `aggregate.csv`, `sweep.html` and its figures (`figure-N.svg`,
+/// with `png` a `figure-N.png` beside each) in `info.dir` from its
+/// `runs.csv`, all or nothing; figure files of an earlier sweep there that
+/// these do not replace are removed. Returns the table to print.
 ///
 /// # Errors
 /// I/O and CSV errors.
-pub fn write_aggregate(dir: &Path, spec: &SweepSpec) -> Result<String> {
+pub fn write_aggregate(info: &super::sweep_page::SweepInfo<'_>, png: bool) -> Result<String> {
+    let dir = info.dir;
     let path = dir.join("runs.csv");
     let reader = csv::Reader::from_path(&path).map_err(|e| Error::Syntax {
         file: path.display().to_string(),
@@ -822,20 +917,22 @@ pub fn write_aggregate(dir: &Path, spec: &SweepSpec) -> Result<String> {
             message: e.to_string(),
         })
     });
-    let agg = aggregate(rows, spec)?;
-    let title = format!(
-        "gridnav sweep: {} runs",
-        agg.iter().map(|a| a.runs).sum::<usize>()
-    );
-    // Both files or neither.
+    let agg = aggregate(rows, info.spec)?;
     let mut out = super::Outputs::new();
     out.add(dir.join("aggregate.csv"), aggregate_csv(&agg)?);
-    out.add(
-        dir.join("sweep.html"),
-        super::sweep_page::sweep_page(&title, &agg)?.into_bytes(),
-    );
+    super::sweep_page::add_page(&mut out, info, &agg)?;
+    if png {
+        out.add_pngs()?;
+    }
+    let stale: Vec<PathBuf> = figure_files(dir)
+        .into_iter()
+        .filter(|f| out.paths().all(|p| p != f))
+        .collect();
     out.write()?;
-    Ok(aggregate_table(&agg))
+    for f in stale {
+        let _ = std::fs::remove_file(f);
+    }
+    Ok(aggregate_table(&agg, info.world.robot.radius))
 }
 
 /// The columns of `aggregate.csv`, in order.
@@ -911,13 +1008,15 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// The printed aggregate: one line per group, with its runs by outcome
-/// (reached/collided/stuck/timeout/no path).
-pub fn aggregate_table(agg: &[AggregateRow]) -> String {
+/// The printed aggregate: one line per group, its runs by outcome
+/// (reached/collided/stuck/timeout/no path); a group planned with an
+/// inflation below `robot_radius` is marked `*`, with a footnote.
+pub fn aggregate_table(agg: &[AggregateRow], robot_radius: f64) -> String {
     let mut s = format!(
-        "{:>10} {:<10} {:<10} {:<16} {:>5} {:>19} {:>14} {:>9} {:>9} {:>10}\n",
+        "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>19} {:>14} {:>9} {:>9} {:>10}\n",
         "resolution",
         "case",
+        "inflation",
         "planner",
         "mode",
         "runs",
@@ -931,12 +1030,16 @@ pub fn aggregate_table(agg: &[AggregateRow]) -> String {
         a.stat(k)
             .map_or_else(|| "-".to_string(), |x| format!("{x:.d$}"))
     };
+    let mut marked = false;
     for a in agg {
+        let mark = a.inflation_min < robot_radius;
+        marked |= mark;
         let _ = writeln!(
             s,
-            "{:>10} {:<10} {:<10} {:<16} {:>5} {:>5.1}% [{:>4.1}, {:>5.1}] {:>14} {:>9} {:>9} {:>10}",
-            a.resolution,
+            "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>5.1}% [{:>4.1}, {:>5.1}] {:>14} {:>9} {:>9} {:>10}",
+            format!("{}{}", a.resolution, if mark { "*" } else { " " }),
             a.case,
+            a.inflation,
             a.planner,
             a.mode,
             a.runs,
@@ -949,16 +1052,29 @@ pub fn aggregate_table(agg: &[AggregateRow]) -> String {
             f(a, "cross_track_rms_median", 4),
         );
     }
+    if marked {
+        let _ = writeln!(
+            s,
+            "* planned with an inflation below the robot's radius ({robot_radius} m): the planning margin is smaller than the robot"
+        );
+    }
     s
 }
 
 /// Merges shard folders `dirs` of one sweep into `out`: exactly the files
-/// the unsharded sweep writes. Returns the printed aggregate.
+/// the unsharded sweep writes (with `png`, its figures' PNGs too). Returns
+/// the printed aggregate.
 ///
 /// # Errors
 /// [`Error::Argument`] for folders of different sweeps, missing,
 /// duplicate or unfinished shards; I/O and CSV errors.
-pub fn merge(out: &Path, dirs: &[PathBuf], world: &World, force: bool) -> Result<String> {
+pub fn merge(
+    out: &Path,
+    dirs: &[PathBuf],
+    world: &World,
+    force: bool,
+    png: bool,
+) -> Result<String> {
     let manifests = dirs
         .iter()
         .map(|d| Manifest::read(d))
@@ -1055,7 +1171,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf], world: &World, force: bool) -> Result
         }
         folder.push(&row)?;
     }
-    folder.finish(&spec)
+    folder.finish(&spec, world, png)
 }
 
 /// `tune.csv`: one row per gain setting, best first.

@@ -366,7 +366,7 @@ impl SweepSpec {
 
 /// `s` as one shell word: quoted when it holds anything but letters,
 /// digits and `-_./,`.
-fn shell_word(s: &str) -> String {
+pub(crate) fn shell_word(s: &str) -> String {
     if s.chars()
         .all(|c| c.is_ascii_alphanumeric() || "-_./,".contains(c))
     {

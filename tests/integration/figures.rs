@@ -302,7 +302,18 @@ fn the_report_page_is_well_formed_and_inlines_every_figure_it_names() {
         .collect();
     assert!(figures.len() >= 20, "{} figures", figures.len());
     for f in &figures {
-        let svg = f.children().filter(|c| c.has_tag_name("svg")).count();
+        // Inline, or inside the link that opens its file.
+        let svg = f
+            .children()
+            .flat_map(|c| {
+                if c.has_tag_name("a") {
+                    c.children().collect()
+                } else {
+                    vec![c]
+                }
+            })
+            .filter(|c| c.has_tag_name("svg"))
+            .count();
         let caption = f
             .children()
             .find(|c| c.has_tag_name("figcaption"))

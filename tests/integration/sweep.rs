@@ -27,11 +27,24 @@ fn ok(args: &[&str], dir: &Path) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
+/// A sweep folder's files (its figures too) with their bytes, by name.
 fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    ["sweep.toml", "runs.csv", "aggregate.csv", "sweep.html"]
+    let mut out: Vec<(String, Vec<u8>)> = ["sweep.toml", "runs.csv", "aggregate.csv", "sweep.html"]
         .iter()
         .map(|f| (f.to_string(), std::fs::read(dir.join(f)).unwrap()))
-        .collect()
+        .collect();
+    let mut figures: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("figure-"))
+        .collect();
+    figures.sort();
+    assert!(!figures.is_empty(), "{} has no figure-N.svg", dir.display());
+    out.extend(figures.into_iter().map(|n| {
+        let bytes = std::fs::read(dir.join(&n)).unwrap();
+        (n, bytes)
+    }));
+    out
 }
 
 /// A 2 x 2 x 2 sweep: two cases, two resolutions, two seeds.

@@ -98,8 +98,8 @@ pub enum Command {
     /// success rate, then time to goal, then tracking error; tune.csv.
     Tune(Box<TuneArgs>),
     /// Redraw the SVG figures of a folder (and its sub-folders) from the
-    /// CSV files that `plan --svg`, `run --svg`, `heuristics --svg` or the
-    /// main job wrote there.
+    /// CSV files that `plan --svg`, `run --svg`, `heuristics --svg`, the
+    /// main job or a sweep (figure-N.svg from aggregate.csv) wrote there.
     Plot(PlotArgs),
 }
 
@@ -223,6 +223,10 @@ pub struct SweepArgs {
     /// Replace another sweep's folder.
     #[arg(long)]
     pub force: bool,
+    /// Also write figure-N.png beside each figure-N.svg, rendered at twice
+    /// the SVG's size with the embedded DejaVu Sans.
+    #[arg(long)]
+    pub png: bool,
 }
 
 /// `gridnav tune`.
@@ -299,6 +303,10 @@ pub struct MergeArgs {
     /// Replace another sweep's folder at OUT.
     #[arg(long)]
     pub force: bool,
+    /// Also write figure-N.png beside each figure-N.svg, rendered at twice
+    /// the SVG's size with the embedded DejaVu Sans.
+    #[arg(long)]
+    pub png: bool,
 }
 
 /// `gridnav plot`.

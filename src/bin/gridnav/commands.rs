@@ -48,13 +48,18 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
     }
     if let (true, Some(c)) = (cli.main.png, &cli.command) {
         match c {
-            Command::Plan(_) | Command::Run(_) | Command::Heuristics(_) | Command::Plot(_) => {
+            Command::Plan(_)
+            | Command::Run(_)
+            | Command::Heuristics(_)
+            | Command::Plot(_)
+            | Command::Sweep(_)
+            | Command::Merge(_) => {
                 bail!(
                     "--png comes before the subcommand, where it asks for the main job's PNG figures: put it after the subcommand's name"
                 )
             }
             _ => bail!(
-                "--png renders SVG figures, which only plan, run, heuristics, plot and the main job write (scen, grid, sweep, merge and tune write none; a sweep's figures are inline in sweep.html): drop it"
+                "--png renders SVG figures, which only plan, run, heuristics, sweep, merge, plot and the main job write (scen, grid and tune write none): drop it"
             ),
         }
     }
@@ -607,7 +612,7 @@ fn sweep(
     )?;
     bar.finish_and_clear();
     let done = folder.done;
-    let table = folder.finish(&spec)?;
+    let table = folder.finish(&spec, world, a.png)?;
     say!(
         text,
         "sweep of {} runs on world {} (shard {i}/{n}: {todo} runs, {} run now{}); wrote {}",
@@ -626,7 +631,7 @@ fn sweep(
 }
 
 fn merge(world: &World, a: &MergeArgs, text: &mut String) -> Result<ExitCode> {
-    let table = gridnav::output::sweep::merge(&a.out, &a.dirs, world, a.force)?;
+    let table = gridnav::output::sweep::merge(&a.out, &a.dirs, world, a.force, a.png)?;
     say!(
         text,
         "merged {} shard folders into {}",

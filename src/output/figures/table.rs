@@ -52,14 +52,22 @@ impl Table {
     /// (a folder, a device, a pipe); [`Error::Line`] for an empty file or a
     /// header that lacks, repeats or adds a column.
     pub fn open<T: Serialize + Default>(path: &Path) -> Result<Table> {
+        Table::open_columns(path, &columns_of::<T>()?)
+    }
+
+    /// Opens `path`, a file whose header holds exactly the columns
+    /// `expected` (in any order).
+    ///
+    /// # Errors
+    /// As [`Table::open`].
+    pub fn open_columns(path: &Path, expected: &[String]) -> Result<Table> {
         let file = path.display().to_string();
         let mut reader = reader(path)?;
-        let expected = columns_of::<T>()?;
         let head = match reader.headers() {
             Ok(head) => head.clone(),
             Err(e) => return Err(csv_error(&file, reader.get_ref().get_ref(), &e)),
         };
-        let columns = check_header(&file, &head, &expected)?;
+        let columns = check_header(&file, &head, expected)?;
         Ok(Table {
             file,
             reader,
