@@ -140,7 +140,7 @@ pub fn redraw_folder(dir: &Path) -> Result<Outputs> {
         return Err(Error::argument(
             "folder",
             dir.display(),
-            "a folder with figure data: summary.csv with map.csv (from plan --svg, run --svg or the main job) or heuristics.csv",
+            "a folder with figure data: summary.csv with map.csv (from plan --svg, run --svg or the main job), heuristics.csv, or a sweep's aggregate.csv",
         ));
     }
     Ok(out)
@@ -720,12 +720,9 @@ fn add_resolution_sweep(
         text,
         "What resolution buys: {answer} (see sweep/aggregate.csv):"
     );
-    text.push_str(&super::sweep::aggregate_table(&agg));
-    for (i, f) in sweep_figures.iter().enumerate() {
-        out.add(
-            dir.join("sweep").join(format!("figure-{}.svg", i + 1)),
-            f.svg.clone().into_bytes(),
-        );
+    text.push_str(&super::sweep::aggregate_table(&agg, world.robot.radius));
+    for f in &sweep_figures {
+        out.add(dir.join("sweep").join(&f.href), f.svg.clone().into_bytes());
     }
     Ok((sweep_figures, answer))
 }
@@ -736,6 +733,7 @@ fn add_resolution_sweep(
 /// median factor on cells expanded and on search memory) and what it buys
 /// in time to goal and clearance (medians at the coarsest and finest
 /// resolutions), and the failures by cause.
+#[allow(clippy::too_many_lines)] // one sentence a drive, built in order
 fn resolution_findings(
     spec: &crate::study::sweep::SweepSpec,
     rows: &[super::sweep::SweepRow],
@@ -783,7 +781,7 @@ fn resolution_findings(
             })
         };
         let rate = |res: f64| {
-            let (ok, n) = of(res).fold((0, 0), |(ok, n), r| {
+            let (ok, n) = of(res).fold((0usize, 0usize), |(ok, n), r| {
                 (ok + usize::from(r.success == Some(true)), n + 1)
             });
             (ok, n)

@@ -1136,11 +1136,20 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
         title: "What resolution buys".into(),
         nav: "resolution".into(),
         text: vec![format!(
-            "Every case planned at {} m (each case with its own grid preset's inflation, whatever the resolution) and driven plan then drive, seeds 1 to 3, in the one physical world: the success rate with its 95 % interval and each metric's median with its p10-p90 band against the planning resolution (sweep/ has every run and the aggregate). {}",
-            crate::study::SWEEP_RESOLUTIONS.map(|r| r.to_string()).join(", "),
+            "A study of what resolution alone buys: the physical world, the robot and the planning margin stay the same (the inflation held in metres for every case and resolution: a cell is inflated when its centre is closer than the inflation to an obstacle's cell), and only the planning grid's cell side changes. Each point is every seed's run; the figures show the success rate with its 95 % interval, the outcomes by cause, and each metric's median with its p10-p90 bar against the planning resolution, a panel per case (sweep/ has every run, the aggregate and each figure full size). The finding: {}",
             page.sweep_answer
         )],
-        figures: page.sweep.iter().take(4).cloned().collect(),
+        // The success rate, the outcomes, time to goal, planning effort,
+        // clearance and tracking, each linked to its file under sweep/.
+        figures: page
+            .sweep
+            .iter()
+            .take(6)
+            .map(|f| Figure {
+                href: format!("sweep/{}", f.href),
+                ..f.clone()
+            })
+            .collect(),
         ..Section::default()
     });
     answers.push(Answer {

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{round_m, run_summary_row, write_atomic};
 use crate::error::{Error, Result};
+use crate::sim::DriveOutcome;
 use crate::study::sweep::{SweepFile, SweepRun, SweepSpec};
 use crate::world::World;
 
@@ -251,6 +252,58 @@ impl Manifest {
         })
     }
 
+    /// The `gridnav sweep` command line that runs this sweep (this shard),
+    /// run from the folder the sweep ran in, without its `--out` (which
+    /// names the folder, whatever the sweep is).
+    pub fn command(&self) -> String {
+        use crate::study::sweep::{Seeds, shell_word};
+        let mut s = String::from("gridnav");
+        if !self.world_arg.is_empty() {
+            let _ = write!(s, " --world {}", shell_word(&self.world_arg));
+        }
+        s.push_str(" sweep");
+        let f = &self.spec;
+        let mut flag = |name: &str, v: Option<String>| {
+            if let Some(v) = v {
+                let _ = write!(s, " --{name} {}", shell_word(&v));
+            }
+        };
+        let list = |v: &Option<Vec<String>>, sep: &str| v.as_ref().map(|v| v.join(sep));
+        let numbers = |v: &Option<Vec<f64>>| {
+            v.as_ref()
+                .map(|v| v.iter().map(f64::to_string).collect::<Vec<_>>().join(","))
+        };
+        flag("cases", list(&f.cases, ","));
+        flag("resolutions", numbers(&f.resolutions));
+        flag("inflations", numbers(&f.inflations));
+        flag("planners", list(&f.planners, ","));
+        flag("heuristics", list(&f.heuristics, ","));
+        flag("modes", list(&f.modes, ","));
+        flag("controllers", list(&f.controllers, ","));
+        flag("kp-v", numbers(&f.kp_v));
+        flag("ki-v", numbers(&f.ki_v));
+        flag("kp-omega", numbers(&f.kp_omega));
+        flag("ki-omega", numbers(&f.ki_omega));
+        flag("noise", list(&f.noise, ";"));
+        flag("physics-noise", list(&f.physics_noise, ";"));
+        flag(
+            "seeds",
+            f.seeds.as_ref().map(|seeds| match seeds {
+                Seeds::Range(r) => r.clone(),
+                Seeds::List(v) => v.iter().map(u64::to_string).collect::<Vec<_>>().join(","),
+            }),
+        );
+        flag("model", f.model.clone());
+        flag("cost-model", f.cost_model.clone());
+        if self.shard != "1/1" {
+            flag("shard", Some(self.shard.clone()));
+        }
+        if self.no_timing {
+            s.push_str(" --no-timing");
+        }
+        s
+    }
+
     fn text(&self) -> Result<String> {
         toml::to_string(self).map_err(|e| Error::Syntax {
             file: "sweep.toml".into(),
@@ -290,6 +343,7 @@ pub fn shard_len(total: u64, (i, n): (u64, u64)) -> u64 {
 /// until then).
 pub struct SweepFolder {
     dir: PathBuf,
+    manifest: Manifest,
     writer: csv::Writer<std::fs::File>,
     /// Rows in `runs.csv`.
     pub done: u64,
@@ -479,6 +533,9 @@ impl SweepFolder {
                 }
                 let _ = std::fs::remove_file(dir.join("aggregate.csv"));
                 let _ = std::fs::remove_file(dir.join("sweep.html"));
+                for f in figure_files(dir) {
+                    let _ = std::fs::remove_file(f);
+                }
                 // A killed --force sweep's replaced files: resuming it
                 // keeps the new sweep.
                 for f in FOLDER_FILES {
@@ -489,6 +546,7 @@ impl SweepFolder {
                     .from_writer(file);
                 return Ok(SweepFolder {
                     dir: dir.to_path_buf(),
+                    manifest: manifest.clone(),
                     writer,
                     done,
                     undo: None,
@@ -530,6 +588,7 @@ impl SweepFolder {
         match started {
             Ok(file) => Ok(SweepFolder {
                 dir: dir.to_path_buf(),
+                manifest: manifest.clone(),
                 writer: csv::WriterBuilder::new()
                     .has_headers(false)
                     .from_writer(file),
@@ -560,18 +619,25 @@ impl SweepFolder {
         Ok(())
     }
 
-    /// Writes `aggregate.csv` from `runs.csv` and returns the printed table;
-    /// a sweep that started its folder is then kept (see [`SweepFolder`]).
+    /// Writes `aggregate.csv`, `sweep.html` and its figures (with `png`, a
+    /// PNG beside each) from `runs.csv` and returns the printed table; a
+    /// sweep that started its folder is then kept (see [`SweepFolder`]).
     ///
     /// # Errors
     /// I/O and CSV errors (the folder is then put back as it was).
-    pub fn finish(mut self, spec: &SweepSpec) -> Result<String> {
+    pub fn finish(mut self, spec: &SweepSpec, world: &World, png: bool) -> Result<String> {
         let path = self.dir.join("runs.csv");
         self.writer.flush().map_err(|source| Error::Io {
             path: path.clone(),
             source,
         })?;
-        let table = write_aggregate(&self.dir, spec)?;
+        let info = super::sweep_page::SweepInfo {
+            world,
+            manifest: &self.manifest,
+            spec,
+            dir: &self.dir,
+        };
+        let table = write_aggregate(&info, png)?;
         // Done: the files replaced go, and dropping undoes nothing.
         if let Some(undo) = self.undo.take() {
             undo.commit();
@@ -606,6 +672,20 @@ pub struct AggregateRow {
     pub runs: usize,
     /// Successes (reached, no collision).
     pub successes: usize,
+    /// Runs that reached the goal, with or without a collision on the way.
+    pub reached: usize,
+    /// Runs that ended `collided` (`--collisions stop`).
+    pub collided: usize,
+    /// Runs that ended `stuck`.
+    pub stuck: usize,
+    /// Runs that ended `timeout`.
+    pub timeout: usize,
+    /// Runs that ended `no-path`.
+    pub no_path: usize,
+    /// The smallest inflation of the group's runs, m (not a column: the
+    /// page marks a group planned with a margin below the robot's radius).
+    #[serde(skip)]
+    pub inflation_min: f64,
     /// Success rate.
     pub success_rate: f64,
     /// 95 % Wilson interval of the success rate.
@@ -618,7 +698,41 @@ pub struct AggregateRow {
     pub stats: Vec<(String, Option<f64>)>,
 }
 
+/// The outcome columns of `aggregate.csv`, in order, each with the run
+/// outcome it counts.
+pub const OUTCOME_COLUMNS: [(&str, DriveOutcome); 5] = [
+    ("reached", DriveOutcome::Reached),
+    ("collided", DriveOutcome::Collided),
+    ("stuck", DriveOutcome::Stuck),
+    ("timeout", DriveOutcome::Timeout),
+    ("no_path", DriveOutcome::NoPath),
+];
+
 impl AggregateRow {
+    /// The group's runs by outcome, in the order of [`OUTCOME_COLUMNS`];
+    /// they sum to `runs`.
+    pub fn outcomes(&self) -> [usize; 5] {
+        [
+            self.reached,
+            self.collided,
+            self.stuck,
+            self.timeout,
+            self.no_path,
+        ]
+    }
+
+    /// Counts one run that ended `outcome`.
+    fn count(&mut self, outcome: DriveOutcome) {
+        let n = match outcome {
+            DriveOutcome::Reached => &mut self.reached,
+            DriveOutcome::Collided => &mut self.collided,
+            DriveOutcome::Stuck => &mut self.stuck,
+            DriveOutcome::Timeout => &mut self.timeout,
+            DriveOutcome::NoPath => &mut self.no_path,
+        };
+        *n += 1;
+    }
+
     /// A metric's statistic by column name.
     pub fn stat(&self, name: &str) -> Option<f64> {
         self.stats
@@ -673,11 +787,12 @@ pub fn wilson(k: usize, n: usize) -> (f64, f64) {
 }
 
 /// Groups `rows` by resolution and every other axis of `spec` that varies;
-/// a group keeps its counts and its metrics' values, not the rows (memory
-/// grows by a dozen numbers a run).
+/// a group keeps its counts (runs, successes, runs by outcome) and its
+/// metrics' values, not the rows (memory grows by a dozen numbers a run).
 ///
 /// # Errors
-/// The rows' own errors.
+/// The rows' own errors; [`Error::Argument`] for a row whose outcome is
+/// none of gridnav's.
 pub fn aggregate(
     rows: impl Iterator<Item = Result<SweepRow>>,
     spec: &SweepSpec,
@@ -731,11 +846,23 @@ pub fn aggregate(
         ];
         // Resolutions sort as numbers: a fixed-width key.
         let res = format!("{:020.9}", r.resolution);
+        let outcome: DriveOutcome = r.outcome.parse().map_err(|_| {
+            Error::argument(
+                format!("runs.csv: run {}: outcome", r.run),
+                &r.outcome,
+                "reached, collided, stuck, timeout or no-path",
+            )
+        })?;
         let g = groups.entry((res, key)).or_insert_with(|| Group {
-            head,
+            head: AggregateRow {
+                inflation_min: f64::INFINITY,
+                ..head
+            },
             values: vec![Vec::new(); METRICS.len()],
         });
         g.head.runs += 1;
+        g.head.count(outcome);
+        g.head.inflation_min = g.head.inflation_min.min(r.inflation);
         g.head.successes += usize::from(r.success == Some(true));
         for (k, (_, get)) in METRICS.iter().enumerate() {
             if let Some(x) = get(&r).filter(|x| x.is_finite()) {
@@ -768,12 +895,34 @@ pub fn aggregate(
     Ok(out)
 }
 
-/// Writes `dir/aggregate.csv` from `dir/runs.csv`; returns the table to
-/// print.
+/// The figure files of a sweep folder: `figure-N.svg` and `figure-N.png`.
+fn figure_files(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut out: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .and_then(|n| n.strip_prefix("figure-"))
+                .and_then(|n| n.strip_suffix(".svg").or_else(|| n.strip_suffix(".png")))
+                .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// Writes `aggregate.csv`, `sweep.html` and its figures (`figure-N.svg`,
+/// with `png` a `figure-N.png` beside each) in `info.dir` from its
+/// `runs.csv`, all or nothing; figure files of an earlier sweep there that
+/// these do not replace are removed. Returns the table to print.
 ///
 /// # Errors
 /// I/O and CSV errors.
-pub fn write_aggregate(dir: &Path, spec: &SweepSpec) -> Result<String> {
+pub fn write_aggregate(info: &super::sweep_page::SweepInfo<'_>, png: bool) -> Result<String> {
+    let dir = info.dir;
     let path = dir.join("runs.csv");
     let reader = csv::Reader::from_path(&path).map_err(|e| Error::Syntax {
         file: path.display().to_string(),
@@ -785,32 +934,26 @@ pub fn write_aggregate(dir: &Path, spec: &SweepSpec) -> Result<String> {
             message: e.to_string(),
         })
     });
-    let agg = aggregate(rows, spec)?;
-    let title = format!(
-        "gridnav sweep: {} runs",
-        agg.iter().map(|a| a.runs).sum::<usize>()
-    );
-    // Both files or neither.
+    let agg = aggregate(rows, info.spec)?;
     let mut out = super::Outputs::new();
     out.add(dir.join("aggregate.csv"), aggregate_csv(&agg)?);
-    out.add(
-        dir.join("sweep.html"),
-        super::sweep_page::sweep_page(&title, &agg)?.into_bytes(),
-    );
+    super::sweep_page::add_page(&mut out, info, &agg)?;
+    if png {
+        out.add_pngs()?;
+    }
+    let stale: Vec<PathBuf> = figure_files(dir)
+        .into_iter()
+        .filter(|f| out.paths().all(|p| p != f))
+        .collect();
     out.write()?;
-    Ok(aggregate_table(&agg))
+    for f in stale {
+        let _ = std::fs::remove_file(f);
+    }
+    Ok(aggregate_table(&agg, info.world.robot.radius))
 }
 
-/// `aggregate.csv`'s bytes.
-///
-/// # Errors
-/// CSV errors.
-pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let csv_err = |e: csv::Error| Error::Syntax {
-        file: "aggregate.csv".into(),
-        message: e.to_string(),
-    };
+/// The columns of `aggregate.csv`, in order.
+pub fn aggregate_columns() -> Vec<String> {
     let mut head: Vec<String> = [
         "resolution",
         "case",
@@ -823,17 +966,30 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
         "physics_noise",
         "runs",
         "successes",
-        "success_rate",
-        "success_low",
-        "success_high",
     ]
     .map(String::from)
     .into();
+    head.extend(OUTCOME_COLUMNS.map(|(c, _)| c.to_string()));
+    head.extend(["success_rate", "success_low", "success_high"].map(String::from));
     for (name, _) in METRICS {
         for label in ["median", "p10", "p90"] {
             head.push(format!("{name}_{label}"));
         }
     }
+    head
+}
+
+/// `aggregate.csv`'s bytes.
+///
+/// # Errors
+/// CSV errors.
+pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let csv_err = |e: csv::Error| Error::Syntax {
+        file: "aggregate.csv".into(),
+        message: e.to_string(),
+    };
+    let head = aggregate_columns();
     w.write_record(&head).map_err(csv_err)?;
     for a in agg {
         let mut rec = vec![
@@ -848,10 +1004,13 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
             a.physics_noise.clone(),
             a.runs.to_string(),
             a.successes.to_string(),
+        ];
+        rec.extend(a.outcomes().map(|n| n.to_string()));
+        rec.extend([
             a.success_rate.to_string(),
             a.success_low.to_string(),
             a.success_high.to_string(),
-        ];
+        ]);
         rec.extend(
             a.stats
                 .iter()
@@ -866,16 +1025,20 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// The printed aggregate: one line per group.
-pub fn aggregate_table(agg: &[AggregateRow]) -> String {
+/// The printed aggregate: one line per group, its runs by outcome
+/// (reached/collided/stuck/timeout/no path); a group planned with an
+/// inflation below `robot_radius` is marked `*`, with a footnote.
+pub fn aggregate_table(agg: &[AggregateRow], robot_radius: f64) -> String {
     let mut s = format!(
-        "{:>10} {:<10} {:<10} {:<16} {:>5} {:>19} {:>9} {:>9} {:>10}\n",
+        "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>19} {:>14} {:>9} {:>9} {:>10}\n",
         "resolution",
         "case",
+        "inflation",
         "planner",
         "mode",
         "runs",
         "success [95% CI]",
+        "r/c/s/t/n",
         "time_s",
         "expanded",
         "xtrack_m"
@@ -884,33 +1047,51 @@ pub fn aggregate_table(agg: &[AggregateRow]) -> String {
         a.stat(k)
             .map_or_else(|| "-".to_string(), |x| format!("{x:.d$}"))
     };
+    let mut marked = false;
     for a in agg {
+        let mark = a.inflation_min < robot_radius;
+        marked |= mark;
         let _ = writeln!(
             s,
-            "{:>10} {:<10} {:<10} {:<16} {:>5} {:>5.1}% [{:>4.1}, {:>5.1}] {:>9} {:>9} {:>10}",
-            a.resolution,
+            "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>5.1}% [{:>4.1}, {:>5.1}] {:>14} {:>9} {:>9} {:>10}",
+            format!("{}{}", a.resolution, if mark { "*" } else { " " }),
             a.case,
+            a.inflation,
             a.planner,
             a.mode,
             a.runs,
             100.0 * a.success_rate,
             100.0 * a.success_low,
             100.0 * a.success_high,
+            a.outcomes().map(|n| n.to_string()).join("/"),
             f(a, "time_to_goal_median", 1),
             f(a, "expanded_median", 0),
             f(a, "cross_track_rms_median", 4),
+        );
+    }
+    if marked {
+        let _ = writeln!(
+            s,
+            "* planned with an inflation below the robot's radius ({robot_radius} m): the planning margin is smaller than the robot"
         );
     }
     s
 }
 
 /// Merges shard folders `dirs` of one sweep into `out`: exactly the files
-/// the unsharded sweep writes. Returns the printed aggregate.
+/// the unsharded sweep writes (with `png`, its figures' PNGs too). Returns
+/// the printed aggregate.
 ///
 /// # Errors
 /// [`Error::Argument`] for folders of different sweeps, missing,
 /// duplicate or unfinished shards; I/O and CSV errors.
-pub fn merge(out: &Path, dirs: &[PathBuf], world: &World, force: bool) -> Result<String> {
+pub fn merge(
+    out: &Path,
+    dirs: &[PathBuf],
+    world: &World,
+    force: bool,
+    png: bool,
+) -> Result<String> {
     let manifests = dirs
         .iter()
         .map(|d| Manifest::read(d))
@@ -1007,7 +1188,7 @@ pub fn merge(out: &Path, dirs: &[PathBuf], world: &World, force: bool) -> Result
         }
         folder.push(&row)?;
     }
-    folder.finish(&spec)
+    folder.finish(&spec, world, png)
 }
 
 /// `tune.csv`: one row per gain setting, best first.

@@ -223,6 +223,19 @@ fn detours(
     }
     if let Some(side) = bend(grid, here, next) {
         vias.push(grid.center_of(side));
+        // Round the bend: the leg then ends on `next`'s centre, not further
+        // along a diagonal run that would pass the corner again.
+        if !target.is_final {
+            let corner = config
+                .control
+                .corner_speed_for(std::f64::consts::FRAC_PI_2, &config.limits);
+            target = Target {
+                point: grid.center_of(next),
+                end_speed: target.end_speed.min(corner),
+                remaining: grid.center_of(next).distance(goal),
+                is_final: false,
+            };
+        }
     }
     if let Some(goal_cell) = grid.cell_of(goal).filter(|_| target.point == goal) {
         let c = grid.center_of(goal_cell);

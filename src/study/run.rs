@@ -213,6 +213,7 @@ struct ClosedLoop {
 /// Bad parameters (controller, noise, sensor range, substeps, physics dt,
 /// truth resolution, a start pose in a collider) as [`Error::Argument`]; as
 /// [`super::plan_query`] for the endpoints and the grid.
+#[allow(clippy::too_many_lines)] // the run's steps in order: grid, plan, bodies, drives, metrics
 pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     let t0 = Instant::now();
     let time_limit = checked_run(world, query)?;

@@ -318,13 +318,14 @@ impl SweepSpec {
             params.inflation = i;
             params.inflation_shape = self.inflation_shape;
         }
-        if params != case_params {
+        // The case's own preset when the values are its, else a custom grid.
+        if params == case_params {
+            q.plan.model = self.cost_model;
+            q.plan.heuristic = self.cost_model.default_heuristic();
+        } else {
             q.plan =
                 PlanQuery::between(q.plan.start, q.plan.goal, "custom", params, self.cost_model);
             q.plan.case.clone_from(&p.case);
-        } else {
-            q.plan.model = self.cost_model;
-            q.plan.heuristic = self.cost_model.default_heuristic();
         }
         if let Some(h) = p.heuristic {
             q.plan.heuristic = h;
@@ -393,7 +394,7 @@ impl SweepSpec {
 
 /// `s` as one shell word: quoted when it holds anything but letters,
 /// digits and `-_./,`.
-fn shell_word(s: &str) -> String {
+pub(crate) fn shell_word(s: &str) -> String {
     if s.chars()
         .all(|c| c.is_ascii_alphanumeric() || "-_./,".contains(c))
     {

@@ -22,4 +22,5 @@ mod routes;
 mod standalone;
 mod support;
 pub mod sweep;
+mod sweep_figures;
 mod worlds;

@@ -131,9 +131,21 @@ fn check_png(svg_path: &Path, colour: Option<&str>) {
     for (_, points) in s.polylines.iter().filter(|(c, _)| c == colour) {
         for pair in points.windows(2) {
             let (x, y) = (pair[0].0.midpoint(pair[1].0), pair[0].1.midpoint(pair[1].1));
-            let p = img.pixel((2.0 * x) as u32, (2.0 * y) as u32);
+            // The pixel or one within 2 px of it (at twice the size): the
+            // heading arrows drawn over a trajectory cover its centre line
+            // here and there.
+            let (px, py) = ((2.0 * x) as i64, (2.0 * y) as i64);
             all += 1;
-            if (0..3).all(|c| p[c].abs_diff(want[c]) <= 24) {
+            let near = (-2..=2).any(|dy| {
+                (-2..=2).any(|dx| {
+                    let (qx, qy) = (px + dx, py + dy);
+                    qx >= 0 && qy >= 0 && (qx as u32) < img.width && (qy as u32) < img.height && {
+                        let p = img.pixel(qx as u32, qy as u32);
+                        (0..3).all(|c| p[c].abs_diff(want[c]) <= 24)
+                    }
+                })
+            });
+            if near {
                 on += 1;
             }
         }

@@ -407,11 +407,6 @@ pub fn rows() -> Vec<Bad> {
             &["--png", "scen", "write none", "drop it"],
         ),
         Bad::new(
-            "--png on a sweep, whose figures are inline in sweep.html",
-            &["sweep", "--cases", "fine-A", "--png"],
-            &["--png"],
-        ),
-        Bad::new(
             "--png on grid, which draws no figure",
             &["grid", "--grid", "fine", "--png"],
             &["--png"],
