@@ -113,13 +113,15 @@ fn cli_main_job_with_no_arguments_plans_every_ds1_case() {
     );
     let html = std::fs::read_to_string(dir.join("out/index.html")).unwrap();
     assert!(html.contains("Model mismatch, with the truth's noise on and off"));
-    // What resolution buys: every case at five resolutions, three seeds.
+    // What resolution buys: every case at five resolutions, three
+    // planners (each in its mode), twenty seeds, the inflation held.
     let sweep = rows(&dir.join("out/sweep/runs.csv"));
-    assert_eq!(sweep.len(), 6 * 5 * 3);
+    assert_eq!(sweep.len(), 6 * 5 * 3 * 20);
+    assert!(sweep.iter().all(|r| r["inflation"] == "0.3"));
     let resolutions: std::collections::BTreeSet<&str> =
         sweep.iter().map(|r| r["resolution"].as_str()).collect();
     assert_eq!(resolutions.len(), 5, "{resolutions:?}");
-    assert_eq!(rows(&dir.join("out/sweep/aggregate.csv")).len(), 6 * 5);
+    assert_eq!(rows(&dir.join("out/sweep/aggregate.csv")).len(), 6 * 5 * 3);
     assert!(html.contains("What resolution buys"));
 }
 

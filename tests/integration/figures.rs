@@ -74,6 +74,8 @@ fn run_figures_draw_the_paths_and_markers_of_the_run_and_plot_redraws_them() {
             "run",
             "--case",
             "coarse-A",
+            "--resolution",
+            "0.5",
             "--truth-resolution",
             "1",
             "--out",
@@ -123,7 +125,10 @@ fn run_figures_draw_the_paths_and_markers_of_the_run_and_plot_redraws_them() {
     );
     // A collision marker per episode, plus the legend's.
     let collisions: usize = summary["collisions"].parse().unwrap();
-    assert!(collisions >= 1, "coarse-A cuts a 1 m block's corner");
+    assert!(
+        collisions >= 1,
+        "coarse-A planned on 0.5 m cells meets a 1 m block"
+    );
     assert_eq!(rows(&r.join("collisions.csv")).len(), collisions);
     let marks = count(&els, "circle", &[("fill", "none"), ("stroke", "#D62728")]);
     assert_eq!(marks, collisions + 1);

@@ -350,6 +350,13 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
     let nn = |c: &str| r.non_negative(c);
     let opt_nn = |c: &str| r.optional(c, Record::non_negative);
     let opt_num = |c: &str| r.optional(c, Record::number);
+    let outcome = r.parsed("outcome", str::parse::<DriveOutcome>)?;
+    if r.is_empty("stuck_cause") == (outcome == DriveOutcome::Stuck.as_str()) {
+        return Err(r.bad(
+            "stuck_cause",
+            format!("a cause (contact, free or planner) exactly when the outcome is stuck; the outcome is {outcome}"),
+        ));
+    }
     Ok(RunSummaryRow {
         world,
         case: name(r, "case")?,
@@ -360,7 +367,7 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
         controller: r.parsed("controller", str::parse::<ControllerKind>)?,
         noise: r.parsed("noise", |s| Noise::parse(s, "noise"))?,
         seed: r.whole("seed")?,
-        outcome: r.parsed("outcome", str::parse::<DriveOutcome>)?,
+        outcome,
         stuck_cause: r.optional("stuck_cause", |r, c| r.parsed(c, str::parse::<StuckCause>))?,
         success: r.optional("success", Record::flag)?,
         time_to_goal: opt_nn("time_to_goal")?,

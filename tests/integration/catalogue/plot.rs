@@ -715,6 +715,20 @@ fn run_summary_rows() -> Vec<Bad> {
             &["r/summary.csv:2", "`model`", "bothh", "physics, kinematic or both"],
         ),
         run(
+            "a stuck drive without its cause",
+            summary,
+            ",1,stuck,contact,",
+            ",1,stuck,,",
+            &["r/summary.csv:2", "`stuck_cause`", "exactly when the outcome is stuck"],
+        ),
+        run(
+            "an unknown stuck cause",
+            summary,
+            ",1,stuck,contact,",
+            ",1,stuck,wedged,",
+            &["r/summary.csv:2", "`stuck_cause`", "wedged", "contact"],
+        ),
+        run(
             "a collision that ends before it starts",
             "r/collisions.csv",
             "5.9,5.98,",
