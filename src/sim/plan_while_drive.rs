@@ -17,8 +17,10 @@ use crate::world::Point2;
 /// Drives `pilot`'s decisions from `start` to `goal` on `body`: after each
 /// decision the robot drives to the chosen cell's centre (the goal point
 /// for the goal cell), then the pilot decides from the cell the robot is in.
-/// A leg ends as [`drive_leg`] says. Where the plan leaves room the route
-/// keeps the robot's radius from the occupied cells as
+/// A leg ends when the robot is within the waypoint tolerance of its end or
+/// has passed it, and out of the cell it started from, or after a leg time
+/// budget (10 s plus four times the leg at top speed). Where the plan leaves
+/// room the route keeps the robot's radius from the occupied cells as
 /// [`crate::control::route_points`] does: through the free side cell of a
 /// diagonal move past an occupied corner, and through the start's or the
 /// goal's cell centre where the direct leg is less clear.
