@@ -825,30 +825,13 @@ fn resolution_findings(
         };
         let expanded = factor(&|r| Some(r.expanded as f64).filter(|&e| e > 0.0));
         let memory = factor(&|r| r.search_bytes.map(|b| b as f64));
-        let ends = |get: &dyn Fn(&super::sweep::SweepRow) -> Option<f64>| {
-            let coarse = resolutions
-                .first()
-                .and_then(|&r| median(of(r).filter_map(get).collect()));
-            let fine = resolutions
-                .last()
-                .and_then(|&r| median(of(r).filter_map(get).collect()));
-            match (coarse, fine) {
+        // The medians at the coarsest and the finest resolution, to `d`
+        // decimals.
+        let ends = |get: &dyn Fn(&super::sweep::SweepRow) -> Option<f64>, d: usize| {
+            let at = |r: Option<&f64>| r.and_then(|&r| median(of(r).filter_map(get).collect()));
+            match (at(resolutions.first()), at(resolutions.last())) {
                 (Some(c), Some(f)) => {
-                    format!("{} -> {}", super::decimals(c, 1), super::decimals(f, 1))
-                }
-                _ => "-".into(),
-            }
-        };
-        let ends3 = |get: &dyn Fn(&super::sweep::SweepRow) -> Option<f64>| {
-            let coarse = resolutions
-                .first()
-                .and_then(|&r| median(of(r).filter_map(get).collect()));
-            let fine = resolutions
-                .last()
-                .and_then(|&r| median(of(r).filter_map(get).collect()));
-            match (coarse, fine) {
-                (Some(c), Some(f)) => {
-                    format!("{} -> {}", super::decimals(c, 3), super::decimals(f, 3))
+                    format!("{} -> {}", super::decimals(c, d), super::decimals(f, d))
                 }
                 _ => "-".into(),
             }
@@ -875,8 +858,8 @@ fn resolution_findings(
             plateau.map_or("-".into(), |r| format!("{} m", crate::error::shown(r))),
             times(expanded),
             times(memory),
-            ends(&|r| r.time_to_goal),
-            ends3(&|r| r.min_clearance),
+            ends(&|r| r.time_to_goal, 1),
+            ends(&|r| r.min_clearance, 3),
             if causes.is_empty() {
                 "none".to_string()
             } else {
