@@ -30,10 +30,21 @@ pub struct DriveMetrics {
     pub max_dv_dt_cmd: f64,
     /// Largest |dω/dt| of the commands, rad/s².
     pub max_domega_dt_cmd: f64,
-    /// Largest commanded |v|, m/s.
+    /// Largest executed |v|, m/s: of the samples' velocities (the physics
+    /// body refines it to its speed at every physics step, see
+    /// [`crate::sim::ContactReport::max_speed`]).
     pub max_v: f64,
-    /// Largest commanded |ω|, rad/s.
+    /// Largest executed |ω|, likewise, rad/s.
     pub max_omega: f64,
+    /// Largest commanded |v|, m/s.
+    pub max_v_cmd: f64,
+    /// Largest commanded |ω|, rad/s.
+    pub max_omega_cmd: f64,
+    /// Distance from the pose the robot believed it had to its true pose
+    /// at the last sample, m (0 on a body localized by the truth).
+    pub localization_error_final: f64,
+    /// Largest such distance, m.
+    pub localization_error_max: f64,
 }
 
 /// Measures `drive`, whose goal point is `goal`, at a control period of
@@ -58,6 +69,10 @@ pub fn drive_metrics(drive: &Drive, goal: Point2, period: f64) -> DriveMetrics {
         max_domega_dt_cmd: 0.0,
         max_v: 0.0,
         max_omega: 0.0,
+        max_v_cmd: 0.0,
+        max_omega_cmd: 0.0,
+        localization_error_final: 0.0,
+        localization_error_max: 0.0,
     };
     let mut sq = 0.0;
     let (mut v0, mut w0) = (0.0, 0.0);
@@ -88,8 +103,13 @@ pub fn drive_metrics(drive: &Drive, goal: Point2, period: f64) -> DriveMetrics {
         m.max_domega_dt_cmd = m
             .max_domega_dt_cmd
             .max((x.command.omega - w0).abs() / period);
-        m.max_v = m.max_v.max(x.command.v.abs());
-        m.max_omega = m.max_omega.max(x.command.omega.abs());
+        m.max_v = m.max_v.max(x.velocity.v.abs());
+        m.max_omega = m.max_omega.max(x.velocity.omega.abs());
+        let off = x.estimate.point().distance(x.pose.point());
+        m.localization_error_max = m.localization_error_max.max(off);
+        m.localization_error_final = off;
+        m.max_v_cmd = m.max_v_cmd.max(x.command.v.abs());
+        m.max_omega_cmd = m.max_omega_cmd.max(x.command.omega.abs());
         (v0, w0) = (x.command.v, x.command.omega);
     }
     if !s.is_empty() {

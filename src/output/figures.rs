@@ -13,6 +13,7 @@ use super::run_rows::{RunSummaryRow, TrajectoryRow, WaypointRow};
 use super::{plot, round_m};
 use crate::error::Result;
 use crate::grid::OccupancyGrid;
+use crate::sim::Touched;
 use crate::study::RunReport;
 use crate::world::{Scene, Shape, World};
 
@@ -86,8 +87,10 @@ pub fn map_row(world: &World, grid: &OccupancyGrid) -> MapRow {
 pub struct ObstacleRow {
     /// Time, s.
     pub t: f64,
-    /// Index of the obstacle in the world file.
+    /// Index of the obstacle in the world file, from 0.
     pub obstacle: usize,
+    /// Its name: its `id`, or `#INDEX` without one.
+    pub id: String,
     /// Its bounding box, m.
     pub x_min: f64,
     /// Its bounding box, m.
@@ -98,23 +101,44 @@ pub struct ObstacleRow {
     pub y_max: f64,
 }
 
-/// `collisions.csv`: the physics body's collision episodes.
+/// `collisions.csv`: the physics body's collision episodes (see
+/// [`crate::sim::Episode`]).
 #[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
 pub struct CollisionRow {
     /// When contact began, s.
     pub start: f64,
-    /// When it ended, s (the run's end if it never did).
+    /// When the episode's last contact ended, s (the run's end if it never
+    /// did).
     pub end: f64,
     /// The robot's centre when it began, m.
     pub x: f64,
     /// The robot's centre when it began, m.
     pub y: f64,
+    /// What it touched: the obstacle's `id`, `#INDEX` for an obstacle
+    /// without one, or `#wall` for the world's bounds.
+    pub obstacle: String,
+    /// Where the robot's disk first touched it, m.
+    pub contact_x: f64,
+    /// Where the robot's disk first touched it, m.
+    pub contact_y: f64,
     /// Deepest penetration in the episode, m.
     pub max_penetration: f64,
+    /// Largest normal impulse of one physics step, N s.
+    pub max_impulse: f64,
+    /// Approach speed along the contact normal at impact, m/s.
+    pub impact_speed: f64,
+}
+
+/// The name of what an episode touched.
+pub fn touched_name(world: &World, with: Touched) -> String {
+    match with {
+        Touched::Wall => crate::world::WALL_NAME.to_string(),
+        Touched::Obstacle(i) => world.obstacle_name(i),
+    }
 }
 
 /// The collision rows of a run (none without physics).
-pub fn collision_rows(r: &RunReport) -> Vec<CollisionRow> {
+pub fn collision_rows(world: &World, r: &RunReport) -> Vec<CollisionRow> {
     r.contacts.as_ref().map_or_else(Vec::new, |c| {
         c.episodes
             .iter()
@@ -123,7 +147,12 @@ pub fn collision_rows(r: &RunReport) -> Vec<CollisionRow> {
                 end: round_m(e.end),
                 x: round_m(e.at.x),
                 y: round_m(e.at.y),
+                obstacle: touched_name(world, e.with),
+                contact_x: round_m(e.point.x),
+                contact_y: round_m(e.point.y),
                 max_penetration: round_m(e.max_penetration),
+                max_impulse: round_m(e.max_impulse),
+                impact_speed: round_m(e.impact_speed),
             })
             .collect()
     })
@@ -165,6 +194,7 @@ pub fn obstacle_rows(world: &World, r: &RunReport) -> Vec<ObstacleRow> {
             out.push(ObstacleRow {
                 t: round_m(s.t),
                 obstacle: i,
+                id: world.obstacle_name(i),
                 x_min: round_m(lo.0),
                 y_min: round_m(lo.1),
                 x_max: round_m(hi.0),
@@ -905,7 +935,7 @@ pub fn run_files(world: &World, r: &RunReport, timing: bool) -> RunFiles {
         waypoints: super::waypoint_rows(r),
         trajectory: super::trajectory_rows(r),
         obstacles: obstacle_rows(world, r),
-        collisions: collision_rows(r),
+        collisions: collision_rows(world, r),
     }
 }
 

@@ -83,6 +83,12 @@ pub fn run_outputs(
             dir.join("summary.csv"),
             &[super::run_summary_row(world, r, timing)],
         )?;
+        if r.contacts.is_some() {
+            out.add_csv(
+                dir.join("collisions.csv"),
+                &figures::collision_rows(world, r),
+            )?;
+        }
     }
     Ok(out)
 }

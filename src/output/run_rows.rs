@@ -173,10 +173,15 @@ pub struct RunSummaryRow {
     pub max_dv_dt_cmd: f64,
     /// Largest |dω/dt| of the commands, rad/s².
     pub max_domega_dt_cmd: f64,
-    /// Largest commanded v, m/s.
+    /// Largest executed speed of the body, m/s (the physics body's at
+    /// every physics step).
     pub max_v: f64,
-    /// Largest commanded |ω|, rad/s.
+    /// Largest executed |ω| of the body, rad/s.
     pub max_omega: f64,
+    /// Largest commanded v, m/s.
+    pub max_v_cmd: f64,
+    /// Largest commanded |ω|, rad/s.
+    pub max_omega_cmd: f64,
     /// Plans made (see the README).
     pub plans: usize,
     /// Planning effort: cells expanded, or neighbours evaluated by online A*.
@@ -209,6 +214,14 @@ pub struct RunSummaryRow {
     pub min_clearance: Option<f64>,
     /// When the first collision began, s.
     pub first_collision_t: Option<f64>,
+    /// Where the physics body's controller took its pose from: `truth` or
+    /// `odometry`.
+    pub localization: Option<String>,
+    /// Distance from the pose the controller used to the true pose at the
+    /// end, m (0 under `truth`).
+    pub localization_error_final: Option<f64>,
+    /// Largest such distance over the run, m.
+    pub localization_error_max: Option<f64>,
     /// The kinematic reference's outcome (model `both`).
     pub ref_outcome: Option<String>,
     /// The reference's time to goal, s.
@@ -292,6 +305,8 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
         max_domega_dt_cmd: round_m(m.max_domega_dt_cmd),
         max_v: round_m(m.max_v),
         max_omega: round_m(m.max_omega),
+        max_v_cmd: round_m(m.max_v_cmd),
+        max_omega_cmd: round_m(m.max_omega_cmd),
         plans: r.plans,
         effort: r.effort,
         off_cell: r.drive.off_cell,
@@ -314,6 +329,18 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
                 .is_finite()
                 .then(|| round_m(c.min_clearance))
         }),
+        localization: r
+            .contacts
+            .as_ref()
+            .map(|_| world.robot.localization.as_str().into()),
+        localization_error_final: r
+            .contacts
+            .as_ref()
+            .map(|_| round_m(m.localization_error_final)),
+        localization_error_max: r
+            .contacts
+            .as_ref()
+            .map(|_| round_m(m.localization_error_max)),
         first_collision_t: r
             .contacts
             .as_ref()

@@ -35,6 +35,9 @@ pub(super) enum Tick {
 impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
     pub(super) fn new(body: &'a mut B, truth: &'a mut Truth, config: &'a DriveConfig) -> Self {
         let at = body.pose().point();
+        if config.stop_on_collision {
+            body.stop_at_contact();
+        }
         ControlLoop {
             body,
             truth,
@@ -53,21 +56,25 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
         self.truth.grid()
     }
 
+    /// The robot's cell as it believes (where it decides from).
     pub(super) fn cell(&self) -> Option<Cell> {
-        self.grid().cell_of(self.body.pose().point())
+        self.grid().cell_of(self.body.estimate().point())
     }
 
     /// One control period toward `target`.
     pub(super) fn tick(&mut self, target: &Target, waypoint: usize, cross_track: f64) -> Tick {
         let pose = self.body.pose();
-        if !pose.is_finite() {
+        let estimate = self.body.estimate();
+        if !(pose.is_finite() && estimate.is_finite()) {
             self.stalled = Some(StuckCause::Free);
             return Tick::Ended(DriveOutcome::Stuck);
         }
-        if let Some(c) = self.cell() {
+        // The world's triggers see where the robot is, not where it
+        // believes it is.
+        if let Some(c) = self.grid().cell_of(pose.point()) {
             self.truth.advance(self.t, c);
         }
-        let step = self.controller.command(pose, target);
+        let step = self.controller.command(estimate, target);
         let contact = self.body.in_contact();
         if contact {
             self.last_contact = Some(self.t);
@@ -75,6 +82,7 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
         self.samples.push(Sample {
             t: self.t,
             pose,
+            estimate,
             velocity: self.body.velocity(),
             command: step.command,
             target: target.point,
@@ -95,7 +103,7 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
         if self.t + dt > self.config.time_limit + 1e-9 * dt {
             return Tick::Ended(DriveOutcome::Timeout);
         }
-        if self.config.stop_on_collision && self.body.in_contact() {
+        if self.config.stop_on_collision && self.body.touched() {
             return Tick::Ended(DriveOutcome::Collided);
         }
         if pose.point().distance(self.moved.0) >= STUCK_DISTANCE {

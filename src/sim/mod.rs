@@ -27,11 +27,14 @@ use crate::world::{Point2, RobotLimits, Scene};
 
 pub use self::kinematic::Kinematic;
 pub use self::physics::{
-    BodyDraw, Colliders, ContactReport, Episode, MAX_RECTANGLES, Physics, merged_rectangles,
+    BodyDraw, Colliders, ContactReport, Episode, MAX_RECTANGLES, MAX_SUBSTEPS, MAX_TRAVEL, Physics,
+    Touched, merged_rectangles,
 };
 pub use self::plan_then_drive::plan_then_drive;
 pub use self::plan_while_drive::plan_while_drive;
-pub use crate::world::{DriveTrain, Noise, PhysicsNoise, PhysicsParams, TruthGeometry};
+pub use crate::world::{
+    ContactParams, DriveTrain, Noise, PhysicsNoise, PhysicsParams, TruthGeometry,
+};
 
 /// A robot the loop can drive: the kinematic reference or the physics body.
 pub trait Body {
@@ -39,12 +42,31 @@ pub trait Body {
     fn pose(&self) -> Pose;
     /// The velocity it executed over the last period.
     fn velocity(&self) -> Twist;
+    /// The pose the robot believes it has, on which it is controlled and
+    /// decides: the truth, or the physics body's wheel odometry
+    /// ([`crate::world::Localization`]).
+    fn estimate(&self) -> Pose {
+        self.pose()
+    }
     /// Executes `command` for one control period of `dt` s, with the world's
     /// obstacles as `scene` has them (`None`: a world without events).
     fn step(&mut self, command: Twist, dt: f64, scene: Option<&Scene>);
     /// Whether the body is in contact with an obstacle now.
     fn in_contact(&self) -> bool {
         false
+    }
+    /// From now on, end [`Body::step`] at the first contact, however short
+    /// (the `stop` collision policy: the body checks every physics step).
+    fn stop_at_contact(&mut self) {}
+    /// Whether the body has touched an obstacle since it started.
+    fn touched(&self) -> bool {
+        false
+    }
+    /// The largest speed (m/s) and |yaw rate| (rad/s) the body executed,
+    /// measured by the body itself finer than its samples; `None`: the
+    /// metrics take them from the samples.
+    fn executed_speeds(&self) -> Option<(f64, f64)> {
+        None
     }
     /// Distance from the body to the nearest obstacle now, m, when the body
     /// can measure it.
@@ -219,8 +241,10 @@ pub const STUCK_DISTANCE: f64 = 0.01;
 pub struct Sample {
     /// Time, s.
     pub t: f64,
-    /// The pose.
+    /// The pose (the truth).
     pub pose: Pose,
+    /// The pose the robot believed it had ([`Body::estimate`]).
+    pub estimate: Pose,
     /// The velocity executed over the period before.
     pub velocity: Twist,
     /// The command for the period starting now.

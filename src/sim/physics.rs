@@ -23,29 +23,45 @@
 //!   the body; nothing sets them. A differential-drive actuator turns the
 //!   controller's `(v, ω)` into two wheel forces at `±track/2`: each wheel's
 //!   speed setpoint (ramped within the control period from the last
-//!   command to the new one) is held by a speed loop of time constant τ,
-//!   whose common force is limited to `m·max_accel` and whose differential
+//!   command to the new one) is held by a speed loop of time constant τ
+//!   (a first-order lag discretized exactly for the ramp, so that the step
+//!   does not change its response), whose common force is limited to
+//!   `m·max_accel` and whose differential
 //!   force to `2·I·max_alpha/track` (the motor limits: the assignment's
 //!   accelerations are what the robot can do), plus a feed-forward of the
 //!   rolling resistance `c m g`. Each wheel holds at most `μ m g / 2`
 //!   (traction); a lateral force cancels side-slip up to what friction
-//!   leaves, and above it the robot slides. Contacts with obstacles are
-//!   frictionless (combined by minimum), so a wall takes the normal
-//!   component and traction decides whether the robot stops or slides.
+//!   leaves, and above it the robot slides. Every collider carries the
+//!   world's contact material ([`ContactParams`]: by default frictionless
+//!   and absorbing, so a wall takes the normal component and traction
+//!   decides whether the robot stops or slides).
+//! - **Substeps**: a physics step is cut so that neither the robot nor the
+//!   robot against the fastest mover present travels more than
+//!   [`MAX_TRAVEL`] of the robot's radius in one; speculative contacts
+//!   reach beyond that travel, so an approaching robot is stopped at the
+//!   surface rather than sunk into it, and a mover up to
+//!   [`MAX_MOVER_SPEED`] cannot jump over the robot.
 //! - **Noise of its own** ([`PhysicsNoise`], from the run's seed on a stream
 //!   apart from the kinematic model's): wheel-speed noise and slip per
 //!   control period, and wheel radius, track width and mass errors per run
 //!   (the actuator works with the nominal values, the body is the drawn
 //!   one).
 //! - **Collisions** are real contact: a contact point between the robot and
-//!   an obstacle or wall at a signed distance ≤ 0 after a step
-//!   (`contact_recycling` off, so distances are exact). rapier's speculative
-//!   contacts (distance > 0, within its prediction margin) are not
-//!   collisions. An episode runs from the first step in contact to the
-//!   first step out of it.
+//!   an obstacle or wall at a signed distance ≤ 0 after a step, or a
+//!   speculative contact that pushed the robot in it
+//!   (`contact_recycling` off, so distances are exact). A speculative
+//!   contact that pushed nothing is no collision. Contacts with one
+//!   obstacle (the walls are one) make one [`Episode`] until the robot has
+//!   been apart from it for [`ContactParams::episode_gap`] and moved
+//!   [`ContactParams::episode_gap_distance`] away from where it touched.
+//! - **Odometry**: the wheels' speeds as their encoders read them,
+//!   integrated with the nominal track ([`Body::estimate`] under
+//!   [`Localization::Odometry`]).
 //! - **Executed accelerations** are measured from the body's velocities at
 //!   every physics step, leaving out the steps in which a contact impulse
 //!   acted (a wall stops the robot faster than its motors can).
+
+use std::collections::HashMap;
 
 use rand::SeedableRng;
 use rand::rngs::StdRng;
@@ -61,8 +77,8 @@ use crate::error::{Error, Result};
 use crate::geometry::{Pose, Twist};
 use crate::grid::{Cell, GridParams, OccupancyGrid};
 use crate::world::{
-    DriveTrain, GRAVITY, PhysicsNoise, PhysicsParams, Point2, RobotLimits, Scene, Shape,
-    TruthGeometry, World,
+    ContactParams, DriveTrain, EventAction, GRAVITY, Localization, MAX_MOVER_SPEED, PhysicsNoise,
+    PhysicsParams, Point2, RobotLimits, Scene, Shape, TruthGeometry, World,
 };
 
 /// Above this many merged rectangles, a static world uses a voxels collider.
@@ -89,23 +105,44 @@ impl std::fmt::Display for Colliders {
     }
 }
 
-/// One collision episode.
+/// What the robot touched.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Touched {
+    /// One of the world's bounds (the walls count as one obstacle).
+    Wall,
+    /// The obstacle of this index in the world file.
+    Obstacle(usize),
+}
+
+/// One collision episode: contacts with one obstacle closer than
+/// [`ContactParams::episode_gap`] in time or
+/// [`ContactParams::episode_gap_distance`] in separation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Episode {
     /// When contact began, s.
     pub start: f64,
-    /// When it ended, s (the run's end if it never did).
+    /// When the last contact of the episode ended, s (the run's end if it
+    /// never did).
     pub end: f64,
     /// Where the robot's centre was when it began, m.
     pub at: Point2,
+    /// Where the robot's disk first touched the obstacle, m.
+    pub point: Point2,
+    /// What it touched.
+    pub with: Touched,
     /// Deepest penetration in the episode, m.
     pub max_penetration: f64,
+    /// Largest normal impulse of a physics step in the episode, N s.
+    pub max_impulse: f64,
+    /// Speed at which the robot and the obstacle approached each other
+    /// along the contact normal in the step of first contact, m/s.
+    pub impact_speed: f64,
 }
 
 /// What the physics world measured over a run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactReport {
-    /// Collision episodes, in order.
+    /// Collision episodes, in order of their start.
     pub episodes: Vec<Episode>,
     /// Time in contact, s.
     pub contact_time: f64,
@@ -121,8 +158,14 @@ pub struct ContactReport {
     pub max_dv_dt: f64,
     /// Largest executed |dω/dt|, likewise, rad/s².
     pub max_domega_dt: f64,
+    /// Largest speed of the body at the end of a physics step, m/s.
+    pub max_speed: f64,
+    /// Largest |yaw rate| of the body at the end of a physics step, rad/s.
+    pub max_turn_rate: f64,
     /// Physics steps with a contact impulse on the robot.
     pub impact_steps: u64,
+    /// Physics steps taken (substeps included).
+    pub steps: u64,
     /// The body as drawn for this run (nominal without noise).
     pub body: BodyDraw,
 }
@@ -140,14 +183,34 @@ pub struct BodyDraw {
     pub wheel_scale: [f64; 2],
 }
 
+impl BodyDraw {
+    /// The body of drive train `nominal` drawn from `rng` with `noise`'s
+    /// per-run errors (mass and inertia, track, each wheel's radius).
+    fn drawn(nominal: &DriveTrain, noise: &PhysicsNoise, rng: &mut StdRng) -> BodyDraw {
+        let mass_f = 1.0 + noise.mass * clipped_normal(rng);
+        let track_f = 1.0 + noise.track_width * clipped_normal(rng);
+        let wl = 1.0 + noise.wheel_radius * clipped_normal(rng);
+        let wr = 1.0 + noise.wheel_radius * clipped_normal(rng);
+        BodyDraw {
+            mass: nominal.mass * mass_f,
+            inertia: nominal.inertia * mass_f,
+            track_width: nominal.track_width * track_f,
+            wheel_scale: [wl, wr],
+        }
+    }
+}
+
 /// Obstacle colliders of the physical world.
 enum Obstacles {
     /// Cells at the truth resolution; the cells' obstacle counts and the
-    /// voxels collider for worlds with events.
+    /// voxels collider for worlds with events, and the obstacle each
+    /// occupied cell belongs to (the first in the world file that covers
+    /// it, among the fixed ones).
     Cells {
         grid: OccupancyGrid,
         coverage: Vec<u16>,
         voxels: Option<ColliderHandle>,
+        owners: HashMap<usize, usize>,
     },
     /// One collider per fixed obstacle (index in the scene).
     Shapes {
@@ -187,10 +250,86 @@ pub struct Physics {
     /// Moving obstacles: index, body, collider.
     movers: Vec<(usize, RigidBodyHandle, ColliderHandle)>,
     post_radius: f64,
+    /// The four walls' colliders.
+    walls: Vec<ColliderHandle>,
+    contact: ContactParams,
+    /// Episodes that a contact may still continue.
+    open: Vec<OpenEpisode>,
+    /// Colliders within the prediction distance of the robot, with the
+    /// largest approach speed along the contact normal since they came
+    /// within it, m/s.
+    approaching: Vec<(ColliderHandle, f64)>,
+    /// How the body is run: stopped at contact, coasting.
+    modes: Modes,
+    /// Where the controller's pose comes from.
+    localization: Localization,
+    /// The wheel odometry's pose, in the world frame.
+    odometry: Pose,
+    /// Each encoder's reading error in force (fraction), drawn with the
+    /// wheel noise.
+    encoder_noise: [f64; 2],
+    /// The step of the current substep, s.
+    dh: f64,
+    /// A bound on how fast the robot nears any obstacle in this step, m/s.
+    travel: f64,
+    /// A lower bound on the robot's clearance now, m.
+    clear_bound: f64,
+    /// Measure the clearance after this substep (the last of a period).
+    measure_now: bool,
     report: ContactReport,
     in_contact: bool,
     clearance: f64,
 }
+
+/// How the body is run.
+#[derive(Default)]
+struct Modes {
+    /// End a step at the first contact (the `stop` collision policy).
+    stop_at_contact: bool,
+    /// Motors off: the wheels roll free (the tyres still hold sideways).
+    coasting: bool,
+}
+
+/// An episode a contact may still continue: its index in the report, when
+/// and where the robot last touched its obstacle (the place, on the
+/// obstacle's body when it moves), and how far it has moved away since.
+struct OpenEpisode {
+    episode: usize,
+    with: Touched,
+    last_touch: f64,
+    place: Place,
+    separated: f64,
+}
+
+/// A point on an obstacle: fixed in the world, or on a mover's body.
+#[derive(Clone, Copy)]
+enum Place {
+    Fixed(Vector),
+    OnBody(RigidBodyHandle, Vector),
+}
+
+/// A contact of one physics step: what, where, how deep, how hard.
+struct Touch {
+    with: Touched,
+    point: Vector,
+    place: Place,
+    depth: f64,
+    impulse: f64,
+    approach: f64,
+}
+
+/// No moving thing travels more than this fraction of the robot's radius
+/// in a physics step: a faster robot or mover takes substeps.
+pub const MAX_TRAVEL: f64 = 0.25;
+
+/// Where in a step the solver's substeps weigh the velocity on average,
+/// from its start (0) to its end (1): with the velocity changing evenly
+/// over `n` substeps, each moving the body with the velocity at its end,
+/// `(n + 1) / (2 n)`; rapier's default is `n` = 4.
+const SUBSTEP_WEIGHT: f64 = 5.0 / 8.0;
+
+/// Most substeps of one physics step.
+pub const MAX_SUBSTEPS: u32 = 1024;
 
 /// Checks the physical world's parameters, the robot's limits and drive
 /// train, and that the wheel-speed loop is no faster than the step.
@@ -199,6 +338,19 @@ fn check_inputs(world: &World, params: &PhysicsParams, period: f64) -> Result<()
     params.check_truth_cells(&world.bounds)?;
     world.robot.drive.validate(world.robot.radius)?;
     world.robot.limits.validate()?;
+    for (k, e) in world.events.iter().enumerate() {
+        if let EventAction::Move { speed, .. } = e.action
+            && !(speed > 0.0 && speed <= MAX_MOVER_SPEED)
+        {
+            return Err(Error::argument(
+                format!("events[{k}].speed"),
+                speed,
+                format!(
+                    "a speed > 0 and at most {MAX_MOVER_SPEED} m/s (the physics catches every crossing up to it)"
+                ),
+            ));
+        }
+    }
     if world.robot.drive.motor_time_constant < params.dt {
         return Err(Error::argument(
             "robot.motor_time_constant",
@@ -260,12 +412,9 @@ impl Physics {
             f64::midpoint(b.min.y, b.max.y),
         );
         let local = Frame { origin };
-        let mut world_ = PhysicsWorld::new();
-        world_.gravity = Vector::ZERO;
-        world_.integration_parameters.dt = dt as f32;
-        world_.integration_parameters.contact_recycling = false;
+        let mut world_ = new_world(dt, world.robot.radius);
         let ground = world_.insert_body(RigidBodyBuilder::fixed());
-        add_walls(&mut world_, world, local, ground);
+        let walls = add_walls(&mut world_, world, local, ground);
         let fixed: Vec<(usize, bool)> = (0..scene.len())
             .filter(|&i| !scene.ever_moves(i))
             .map(|i| (i, scene.is_present(i)))
@@ -287,32 +436,21 @@ impl Physics {
         let nominal = world.robot.drive;
         let noise = params.noise;
         let mut rng = physics_rng(seed);
-        let mass_f = 1.0 + noise.mass * clipped_normal(&mut rng);
-        let track_f = 1.0 + noise.track_width * clipped_normal(&mut rng);
-        let wl = 1.0 + noise.wheel_radius * clipped_normal(&mut rng);
-        let wr = 1.0 + noise.wheel_radius * clipped_normal(&mut rng);
-        let drawn = BodyDraw {
-            mass: nominal.mass * mass_f,
-            inertia: nominal.inertia * mass_f,
-            track_width: nominal.track_width * track_f,
-            wheel_scale: [wl, wr],
-        };
-        let (robot, robot_collider) = world_.insert(
-            RigidBodyBuilder::dynamic()
-                .translation(local.vec(start.point()))
-                .rotation(start.theta as f32)
-                .additional_mass_properties(MassProperties::new(
-                    Vector::ZERO,
-                    drawn.mass as f32,
-                    drawn.inertia as f32,
-                ))
-                .can_sleep(false)
-                .ccd_enabled(true),
-            ColliderBuilder::ball(world.robot.radius as f32)
-                .density(0.0)
-                .friction(0.0)
-                .friction_combine_rule(CoefficientCombineRule::Min)
-                .active_events(ActiveEvents::COLLISION_EVENTS),
+        let drawn = BodyDraw::drawn(&nominal, &noise, &mut rng);
+        // Every obstacle and wall, and the robot, carry the contact's
+        // material: whatever the combine rule, the pair has these values.
+        let contact = params.contact;
+        for (_, c) in world_.colliders.iter_mut() {
+            c.set_friction(contact.friction as f32);
+            c.set_restitution(contact.restitution as f32);
+        }
+        let (robot, robot_collider) = add_robot(
+            &mut world_,
+            world,
+            local.vec(start.point()),
+            start.theta,
+            &drawn,
+            contact,
         );
         Ok(Physics {
             world: world_,
@@ -337,6 +475,18 @@ impl Physics {
             fixed,
             movers,
             post_radius,
+            walls,
+            contact,
+            open: Vec::new(),
+            approaching: Vec::new(),
+            modes: Modes::default(),
+            localization: world.robot.localization,
+            odometry: start,
+            encoder_noise: [0.0; 2],
+            dh: dt,
+            travel: 0.0,
+            clear_bound: f64::NEG_INFINITY,
+            measure_now: true,
             report: ContactReport {
                 episodes: Vec::new(),
                 contact_time: 0.0,
@@ -345,12 +495,21 @@ impl Physics {
                 colliders,
                 max_dv_dt: 0.0,
                 max_domega_dt: 0.0,
+                max_speed: 0.0,
+                max_turn_rate: 0.0,
                 impact_steps: 0,
+                steps: 0,
                 body: drawn,
             },
             in_contact: false,
             clearance: f64::INFINITY,
         })
+    }
+
+    /// Switches the motors off (`true`: the wheels roll free, slowed by
+    /// the rolling resistance alone; the tyres still hold sideways) or on.
+    pub fn set_coasting(&mut self, on: bool) {
+        self.modes.coasting = on;
     }
 
     /// What was measured so far.
@@ -397,6 +556,7 @@ impl Physics {
                     grid,
                     coverage,
                     voxels,
+                    ..
                 } => {
                     let cells = grid.shape_cells(&scene.shape_at(i, scene.time()));
                     let Some(collider) = voxels.and_then(|h| self.world.colliders.get_mut(h))
@@ -446,10 +606,20 @@ impl Physics {
         )
     }
 
-    /// The wheel forces (left, right), N, for the wheel-speed setpoints
-    /// `set`: the speed loop of each wheel on its encoder reading, within
-    /// the motor and traction limits.
-    fn wheel_forces(&self, set: [f64; 2], v: f64, omega: f64) -> [f64; 2] {
+    /// The wheel forces (left, right), N, for wheel-speed setpoints that
+    /// ramp from `set0` to `set1` over the step: the speed loop of each
+    /// wheel on its encoder reading, within the motor and traction limits.
+    ///
+    /// The loop is a first-order lag of time constant τ, discretized
+    /// exactly for a setpoint ramping linearly through the step (a
+    /// first-order hold): over a step `h` a wheel at `r` under the ramp
+    /// `u0 → u1` (slope `s`) reaches `u1 − sτ + (r − u0 + sτ) e^{−h/τ}`, so
+    /// the step's velocity change does not depend on `h` as Euler's
+    /// `h (u − r) / τ` does.
+    fn wheel_forces(&self, set0: [f64; 2], set1: [f64; 2], v: f64, omega: f64) -> [f64; 2] {
+        if self.modes.coasting {
+            return [0.0; 2];
+        }
         let nom = &self.nominal;
         let body = &self.drawn;
         let half = body.track_width / 2.0;
@@ -457,15 +627,20 @@ impl Physics {
         // (nominal radius, wheel spinning faster than it rolls by the slip).
         let rolling = [v - omega * half, v + omega * half];
         let read = [0, 1].map(|k| rolling[k] / (body.wheel_scale[k] * (1.0 - self.slip[k])));
-        let err = [0, 1].map(|k| set[k] - read[k]);
         let tau = nom.motor_time_constant;
-        let a = (f64::midpoint(err[0], err[1]) / tau)
+        let h = self.dh;
+        let decay = (-h / tau).exp();
+        let change = [0, 1].map(|k| {
+            let slope_tau = (set1[k] - set0[k]) / h * tau;
+            set1[k] - slope_tau + (read[k] - set0[k] + slope_tau) * decay - read[k]
+        });
+        let a = (f64::midpoint(change[0], change[1]) / h)
             .clamp(-self.limits.max_accel, self.limits.max_accel);
-        let alpha = ((err[1] - err[0]) / nom.track_width / tau)
+        let alpha = ((change[1] - change[0]) / nom.track_width / h)
             .clamp(-self.limits.max_alpha, self.limits.max_alpha);
         // The rolling resistance as the body meets it (never more than
         // stops it within the step), with the nominal mass.
-        let rolling_ff = -rolling_resistance(nom.mass, nom.rolling_resistance, v, self.h);
+        let rolling_ff = -rolling_resistance(nom.mass, nom.rolling_resistance, v, self.dh);
         let common = nom.mass * a + rolling_ff;
         let diff = nom.inertia * alpha / (nom.track_width / 2.0);
         // Traction: each wheel holds at most mu m g / 2.
@@ -507,43 +682,47 @@ impl Physics {
         let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
         let slip = dot(velocity, left_next)
             + dot(self.contact_dv, left_next)
-            + along * self.h / m * dot(forward, left_next);
+            + along * self.dh / m * dot(forward, left_next);
         let total_grip = 2.0 * self.grip();
         let room = (total_grip * total_grip - wheels_sum * wheels_sum)
             .max(0.0)
             .sqrt();
         let along_left = dot(left_mid, left_next).max(0.5);
-        (-m * slip / self.h / along_left).clamp(-room, room)
+        (-m * slip / self.dh / along_left).clamp(-room, room)
     }
 
     /// One physics step toward `command`; movers go to where `scene` has
     /// them.
-    fn physics_step(&mut self, command: Twist, scene: Option<&Scene>) {
+    fn physics_step(&mut self, from: Twist, command: Twist, scene: Option<&Scene>) {
         let frame = self.frame();
         let (theta, v, _, omega) = self.motion();
         let half_nominal = self.nominal.track_width / 2.0;
-        let set = [
-            command.v - command.omega * half_nominal + self.wheel_noise[0],
-            command.v + command.omega * half_nominal + self.wheel_noise[1],
-        ];
-        let wheels = self.wheel_forces(set, v, omega);
+        let set = |c: Twist| {
+            [
+                c.v - c.omega * half_nominal + self.wheel_noise[0],
+                c.v + c.omega * half_nominal + self.wheel_noise[1],
+            ]
+        };
+        let wheels = self.wheel_forces(set(from), set(command), v, omega);
         let before = self.world.bodies[self.robot].linvel();
-        let (s, c) = theta.sin_cos();
-        let forward = Vector::new(c as f32, s as f32);
-        let left = Vector::new(-s as f32, c as f32);
         let half = self.drawn.track_width / 2.0;
         let rolling =
-            rolling_resistance(self.drawn.mass, self.nominal.rolling_resistance, v, self.h);
-        // The heading at the end of the step, from the wheels' torque.
-        let omega_next = omega + (wheels[1] - wheels[0]) * half / self.drawn.inertia * self.h;
-        let (sn, cn) = (theta + omega_next * self.h).sin_cos();
-        let (sm, cm) = (theta + omega_next * self.h / 2.0).sin_cos();
+            rolling_resistance(self.drawn.mass, self.nominal.rolling_resistance, v, self.dh);
+        // The heading at the end of the step, from the wheels' torque; the
+        // forces act in the body's frame half way through the step (the
+        // wheels turn with the body while they push: a force along the
+        // step's first heading is an error of order ω h).
+        let omega_next = omega + (wheels[1] - wheels[0]) * half / self.drawn.inertia * self.dh;
+        let (sn, cn) = (theta + omega_next * self.dh).sin_cos();
+        let (sm, cm) = (theta + omega_next * self.dh / 2.0).sin_cos();
+        let forward = Vector::new(cm as f32, sm as f32);
+        let left = Vector::new(-sm as f32, cm as f32);
         let left_mid = [-sm, cm];
         let lateral_force = self.traction(
             [f64::from(before.x), f64::from(before.y)],
             wheels[0] + wheels[1] + rolling,
             wheels[0] + wheels[1],
-            [c, s],
+            [cm, sm],
             left_mid,
             [-sn, cn],
         );
@@ -568,13 +747,18 @@ impl Physics {
         }
         if let Some(scene) = scene {
             for &(i, body, _) in &self.movers {
-                let (centre, _) =
-                    shape_collider(&scene.shape_at(i, self.t + self.h), self.post_radius, false);
+                let (centre, _) = shape_collider(
+                    &scene.shape_at(i, self.t + self.dh),
+                    self.post_radius,
+                    false,
+                );
                 self.world.bodies[body].set_next_kinematic_translation(frame.vec(centre));
             }
         }
+        self.world.integration_parameters.dt = self.dh as f32;
         self.world.step();
-        self.t += self.h;
+        self.t += self.dh;
+        self.report.steps += 1;
         let p = self.world.bodies[self.robot].translation();
         if !(p.x.is_finite() && p.y.is_finite()) {
             self.failed = true;
@@ -587,28 +771,23 @@ impl Physics {
 
     /// Measures the step just taken from (forward speed `v`, yaw rate
     /// `omega`, velocity `before`) under the force `applied`: contacts and
-    /// their impulse, executed accelerations, episodes, clearance.
+    /// their impulse, executed speeds and accelerations, episodes,
+    /// clearance.
     fn after_step(&mut self, v: f64, omega: f64, before: Vector, applied: Vector) {
-        // Real contact: the deepest contact point at a distance <= 0; an
-        // impulse: the solver pushed the robot this step.
-        let mut deepest = f64::INFINITY;
-        let mut impulse = false;
-        for pair in self
-            .world
-            .narrow_phase
-            .contact_pairs_with(self.robot_collider)
-        {
-            if let Some((_, c)) = pair.find_deepest_contact() {
-                deepest = deepest.min(f64::from(c.dist));
-            }
-            impulse |= pair.total_impulse_magnitude() > 0.0;
-        }
+        let touches = self.touches(before);
+        let impulse = touches.iter().any(|t| t.impulse > 0.0)
+            || self
+                .world
+                .narrow_phase
+                .contact_pairs_with(self.robot_collider)
+                .any(|pair| pair.total_impulse_magnitude() > 0.0);
         let (_, v1, _, omega1) = self.motion();
+        let h = self.dh;
         // The velocity change that the applied forces do not explain.
         self.contact_dv = if impulse {
             let after = self.world.bodies[self.robot].linvel();
             let m = self.drawn.mass;
-            let dv = after - before - applied * (self.h / m) as f32;
+            let dv = after - before - applied * (h / m) as f32;
             [f64::from(dv.x), f64::from(dv.y)]
         } else {
             [0.0; 2]
@@ -616,41 +795,250 @@ impl Physics {
         if impulse {
             self.report.impact_steps += 1;
         } else {
-            if std::env::var("DBG").is_ok() && (v1 - v).abs() / self.h > 0.3 {
-                let (_, _, lat, _) = self.motion();
-                let a = self.world.bodies[self.robot].linvel();
-                eprintln!(
-                    "DBG t {:.2} v {v:.5} v1 {v1:.5} om {omega:.3} lat {lat:.5} applied {applied:?} before {before:?} after {a:?} m {}",
-                    self.t, self.drawn.mass
-                );
-            }
-            self.report.max_dv_dt = self.report.max_dv_dt.max((v1 - v).abs() / self.h);
-            self.report.max_domega_dt = self
-                .report
-                .max_domega_dt
-                .max((omega1 - omega).abs() / self.h);
+            self.report.max_dv_dt = self.report.max_dv_dt.max((v1 - v).abs() / h);
+            self.report.max_domega_dt = self.report.max_domega_dt.max((omega1 - omega).abs() / h);
         }
-        let touching = deepest <= 0.0;
-        if touching {
-            let depth = -deepest;
-            self.report.contact_time += self.h;
+        let speed = f64::from(self.world.bodies[self.robot].linvel().length());
+        self.report.max_speed = self.report.max_speed.max(speed);
+        self.report.max_turn_rate = self.report.max_turn_rate.max(omega1.abs());
+        let depth = touches
+            .iter()
+            .map(|t| t.depth)
+            .fold(f64::NEG_INFINITY, f64::max);
+        self.in_contact = !touches.is_empty();
+        if self.in_contact {
+            self.report.contact_time += h;
             self.report.max_penetration = self.report.max_penetration.max(depth);
-            if !self.in_contact {
-                self.report.episodes.push(Episode {
-                    start: self.t,
-                    end: self.t,
-                    at: self.position(),
-                    max_penetration: depth,
-                });
+        }
+        self.update_episodes(&touches);
+        if self.localization == Localization::Odometry {
+            self.integrate_odometry((v, omega), (v1, omega1));
+        }
+        // The clearance changes by at most the step's travel: a step that
+        // cannot reach below the least clearance so far needs no query,
+        // but the last of a control period does (its sample reads it).
+        self.clear_bound -= self.travel * h;
+        if self.measure_now || self.in_contact || self.clear_bound <= self.report.min_clearance {
+            self.clearance = self.measure_clearance();
+            self.clear_bound = self.clearance;
+            self.report.min_clearance = self.report.min_clearance.min(self.clearance);
+        }
+    }
+
+    /// Advances the wheel odometry over the step just taken, from the
+    /// forward speed and yaw rate before it (`v0`, `omega0`) to those after
+    /// it (`v1`, `omega1`): each wheel's speed is the body's velocity at the
+    /// wheel's point along the heading (`v ∓ ω track/2` with the drawn
+    /// track), read by its encoder through the drawn wheel radius and the
+    /// slip (as the speed loop reads it), with the encoder's noise; the
+    /// odometry integrates the two readings of each step with the nominal
+    /// track, by the trapezoid rule (the solver's substeps move the body
+    /// with the velocity ramping through the step).
+    fn integrate_odometry(&mut self, (v0, omega0): (f64, f64), (v1, omega1): (f64, f64)) {
+        let half = self.drawn.track_width / 2.0;
+        let read = |v: f64, omega: f64| {
+            let ground = [v - omega * half, v + omega * half];
+            let r = [0, 1].map(|k| {
+                ground[k] / (self.drawn.wheel_scale[k] * (1.0 - self.slip[k]))
+                    * (1.0 + self.encoder_noise[k])
+            });
+            (
+                f64::midpoint(r[0], r[1]),
+                (r[1] - r[0]) / self.nominal.track_width,
+            )
+        };
+        let (a, b) = (read(v0, omega0), read(v1, omega1));
+        let h = self.dh;
+        let w = SUBSTEP_WEIGHT;
+        let o = &mut self.odometry;
+        let theta0 = o.theta;
+        o.theta += (a.1 + w * (b.1 - a.1)) * h;
+        let (s0, c0) = theta0.sin_cos();
+        let (s1, c1) = o.theta.sin_cos();
+        o.x += (a.0 * c0 + w * (b.0 * c1 - a.0 * c0)) * h;
+        o.y += (a.0 * s0 + w * (b.0 * s1 - a.0 * s0)) * h;
+    }
+
+    /// The robot's real contacts after a step (a contact point at a signed
+    /// distance <= 0), one per obstacle touched, at its deepest point;
+    /// `before` is the robot's velocity before the step.
+    fn touches(&mut self, before: Vector) -> Vec<Touch> {
+        let mut touches: Vec<Touch> = Vec::new();
+        let centre = self.world.bodies[self.robot].translation();
+        let mut approaching = Vec::new();
+        for pair in self
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.robot_collider)
+        {
+            let Some((manifold, deepest)) = pair.find_deepest_contact() else {
+                continue;
+            };
+            let robot_first = pair.collider1 == self.robot_collider;
+            let other = if robot_first {
+                pair.collider2
+            } else {
+                pair.collider1
+            };
+            // From the robot toward the obstacle.
+            let normal = if robot_first {
+                manifold.data.normal
+            } else {
+                -manifold.data.normal
+            };
+            let dist = f64::from(deepest.dist);
+            // The approach speed since the pair came within the prediction
+            // distance: the speculative contact slows the robot before it
+            // touches, so the step of touching alone would understate it.
+            let other_velocity = self
+                .world
+                .colliders
+                .get(other)
+                .and_then(rapier2d::prelude::Collider::parent)
+                .map_or(Vector::ZERO, |b| self.world.bodies[b].linvel());
+            let approach = f64::from((before - other_velocity).dot(normal)).max(0.0);
+            let approach = self
+                .approaching
+                .iter()
+                .find(|a| a.0 == other)
+                .map_or(approach, |a| a.1.max(approach));
+            approaching.push((other, approach));
+            // Touching: at a distance <= 0, or stopped short of it by the
+            // speculative contact's impulse within this step (a robot that
+            // rebounds at restitution > 0 turns before it reaches the
+            // surface, yet it hit).
+            let impulse = f64::from(pair.total_impulse_magnitude());
+            if dist > 0.0 && impulse <= 0.0 {
+                continue;
             }
-            if let Some(e) = self.report.episodes.last_mut() {
-                e.end = self.t;
-                e.max_penetration = e.max_penetration.max(depth);
+            // The touched point on the robot's disk, and a point just
+            // inside the obstacle (to find its cell).
+            let point = centre + normal * self.radius as f32;
+            let inside = centre + normal * (self.radius + dist / 2.0 + 1e-5) as f32;
+            let Some((with, body)) = self.identify(other, inside) else {
+                continue;
+            };
+            let place = match body {
+                Some(b) => Place::OnBody(b, point - self.world.bodies[b].translation()),
+                None => Place::Fixed(point),
+            };
+            let touch = Touch {
+                with,
+                point,
+                place,
+                depth: (-dist).max(0.0),
+                impulse,
+                approach,
+            };
+            match touches.iter_mut().find(|t| t.with == with) {
+                Some(t) => {
+                    t.impulse += touch.impulse;
+                    if touch.depth > t.depth {
+                        t.depth = touch.depth;
+                        t.point = touch.point;
+                        t.place = touch.place;
+                    }
+                    t.approach = t.approach.max(touch.approach);
+                }
+                None => touches.push(touch),
             }
         }
-        self.in_contact = touching;
-        self.clearance = self.measure_clearance();
-        self.report.min_clearance = self.report.min_clearance.min(self.clearance);
+        touches.sort_by_key(|t| t.with);
+        self.approaching = approaching;
+        touches
+    }
+
+    /// What collider `other` is (a wall, a fixed obstacle, a mover with its
+    /// body), `inside` a point just inside it in the simulation frame.
+    fn identify(
+        &self,
+        other: ColliderHandle,
+        inside: Vector,
+    ) -> Option<(Touched, Option<RigidBodyHandle>)> {
+        if self.walls.contains(&other) {
+            return Some((Touched::Wall, None));
+        }
+        if let Some(&(i, body, _)) = self.movers.iter().find(|m| m.2 == other) {
+            return Some((Touched::Obstacle(i), Some(body)));
+        }
+        match &self.obstacles {
+            Obstacles::Shapes { colliders } => colliders
+                .iter()
+                .find(|c| c.1 == other)
+                .map(|&(i, _)| (Touched::Obstacle(i), None)),
+            Obstacles::Cells { grid, owners, .. } => {
+                let p = self.frame().point(inside);
+                let c = grid.cell_of(p)?;
+                // The point may land a rounding outside the cell touched:
+                // the nearest owned cell around it.
+                let near = (-1i64..=1)
+                    .flat_map(|dy| (-1i64..=1).map(move |dx| (dx, dy)))
+                    .filter_map(|(dx, dy)| {
+                        let ix = u32::try_from(i64::from(c.ix) + dx).ok()?;
+                        let iy = u32::try_from(i64::from(c.iy) + dy).ok()?;
+                        let n = Cell::new(ix, iy);
+                        grid.get(n)?;
+                        let owner = *owners.get(&grid.index(n))?;
+                        Some((dx.abs() + dy.abs(), owner))
+                    })
+                    .min();
+                near.map(|(_, i)| (Touched::Obstacle(i), None))
+            }
+        }
+    }
+
+    /// Opens, continues and closes episodes with this step's `touches`: a
+    /// touch continues its obstacle's open episode; an episode closes once
+    /// the robot has been apart from its obstacle for the episode gap and
+    /// moved the gap distance away from the place last touched.
+    fn update_episodes(&mut self, touches: &[Touch]) {
+        let t = self.t;
+        let centre = self.world.bodies[self.robot].translation();
+        let (gap, gap_distance) = (self.contact.episode_gap, self.contact.episode_gap_distance);
+        let radius = self.radius;
+        let bodies = &self.world.bodies;
+        self.open.retain_mut(|o| {
+            if touches.iter().any(|x| x.with == o.with) {
+                return true;
+            }
+            let place = match o.place {
+                Place::Fixed(p) => p,
+                Place::OnBody(b, offset) => bodies[b].translation() + offset,
+            };
+            let apart = f64::from((centre - place).length()) - radius;
+            o.separated = o.separated.max(apart);
+            !(t - o.last_touch >= gap - 1e-9 && o.separated >= gap_distance)
+        });
+        for x in touches {
+            if let Some(o) = self.open.iter_mut().find(|o| o.with == x.with) {
+                o.last_touch = t;
+                o.place = x.place;
+                o.separated = 0.0;
+                let e = &mut self.report.episodes[o.episode];
+                e.end = t;
+                e.max_penetration = e.max_penetration.max(x.depth);
+                e.max_impulse = e.max_impulse.max(x.impulse);
+                continue;
+            }
+            self.open.push(OpenEpisode {
+                episode: self.report.episodes.len(),
+                with: x.with,
+                last_touch: t,
+                place: x.place,
+                separated: 0.0,
+            });
+            let frame = self.frame();
+            self.report.episodes.push(Episode {
+                start: t,
+                end: t,
+                at: frame.point(centre),
+                point: frame.point(x.point),
+                with: x.with,
+                max_penetration: x.depth,
+                max_impulse: x.impulse,
+                impact_speed: x.approach,
+            });
+        }
     }
 
     /// Distance from the robot's disk to the nearest collider, m.
@@ -661,6 +1049,36 @@ impl Physics {
             Some((_, proj)) if proj.is_inside => -self.radius,
             Some((_, proj)) => f64::from((proj.point - p).length()) - self.radius,
             None => f64::INFINITY,
+        }
+    }
+
+    /// The substeps of the next physics step: enough that neither the
+    /// robot (at its speed now plus what traction can add in the step) nor
+    /// the robot against the fastest mover present travels more than
+    /// [`MAX_TRAVEL`] of the robot's radius in one, at most
+    /// [`MAX_SUBSTEPS`].
+    fn substeps(&mut self, scene: Option<&Scene>) -> u32 {
+        let h = self.h;
+        let v = f64::from(self.world.bodies[self.robot].linvel().length());
+        let mut speed = v + self.nominal.friction * GRAVITY * h;
+        if let Some(scene) = scene {
+            let fastest = self
+                .movers
+                .iter()
+                .filter(|&&(i, ..)| scene.is_present(i))
+                .map(|&(i, ..)| {
+                    let a = scene.shape_at(i, self.t).anchor();
+                    a.distance(scene.shape_at(i, self.t + h).anchor()) / h
+                })
+                .fold(0.0, f64::max);
+            speed += fastest;
+        }
+        self.travel = speed;
+        let n = (speed * h / (MAX_TRAVEL * self.radius)).ceil();
+        if n.is_finite() && n > 1.0 {
+            n.min(f64::from(MAX_SUBSTEPS)) as u32
+        } else {
+            1
         }
     }
 
@@ -678,6 +1096,13 @@ impl Physics {
         for k in 0..2 {
             self.wheel_noise[k] = n.wheel_speed * clipped_normal(&mut self.rng);
             self.slip[k] = (n.slip * clipped_normal(&mut self.rng)).abs().min(0.5);
+        }
+        // Drawn only when asked for: runs without encoder noise keep the
+        // random stream they always had.
+        if n.encoder > 0.0 {
+            for k in 0..2 {
+                self.encoder_noise[k] = n.encoder * clipped_normal(&mut self.rng);
+            }
         }
     }
 }
@@ -716,25 +1141,57 @@ impl Body for Physics {
         Twist::new(v, omega)
     }
 
+    fn estimate(&self) -> Pose {
+        match self.localization {
+            Localization::Truth => self.pose(),
+            Localization::Odometry if self.failed => Pose::new(f64::NAN, f64::NAN, f64::NAN),
+            Localization::Odometry => self.odometry,
+        }
+    }
+
     fn step(&mut self, command: Twist, dt: f64, scene: Option<&Scene>) {
         if let Some(scene) = scene {
             self.sync(scene);
         }
         let n = (dt / self.h).round().max(1.0) as u32;
         let from = self.last_command;
-        for k in 1..=n {
-            self.draw_due_noise();
-            let f = f64::from(k) / f64::from(n);
-            let c = Twist::new(
+        let at = |f: f64| {
+            Twist::new(
                 from.v + (command.v - from.v) * f,
                 from.omega + (command.omega - from.omega) * f,
-            );
-            self.physics_step(c, scene);
-            if self.failed {
-                return;
+            )
+        };
+        for k in 0..n {
+            self.draw_due_noise();
+            let m = self.substeps(scene);
+            let last_step = k + 1 == n;
+            self.dh = self.h / f64::from(m);
+            for j in 0..m {
+                let f = |j: u32| (f64::from(k) + f64::from(j) / f64::from(m)) / f64::from(n);
+                self.measure_now = last_step && j + 1 == m;
+                self.physics_step(at(f(j)), at(f(j + 1)), scene);
+                if self.failed {
+                    return;
+                }
+                if self.modes.stop_at_contact && self.in_contact {
+                    self.last_command = command;
+                    return;
+                }
             }
         }
         self.last_command = command;
+    }
+
+    fn stop_at_contact(&mut self) {
+        self.modes.stop_at_contact = true;
+    }
+
+    fn touched(&self) -> bool {
+        !self.report.episodes.is_empty()
+    }
+
+    fn executed_speeds(&self) -> Option<(f64, f64)> {
+        Some((self.report.max_speed, self.report.max_turn_rate))
     }
 
     fn in_contact(&self) -> bool {
@@ -761,6 +1218,52 @@ impl Body for Physics {
         let (_, toi) = self.world.cast_ray(&ray, 1.0, true, filter)?;
         (toi < 1.0).then(|| frame.point(ray.point_at(toi)))
     }
+}
+
+/// An empty top-down rapier world stepping `dt` for a robot of `radius`.
+fn new_world(dt: f64, radius: f64) -> PhysicsWorld {
+    let mut w = PhysicsWorld::new();
+    w.gravity = Vector::ZERO;
+    let p = &mut w.integration_parameters;
+    p.dt = dt as f32;
+    p.contact_recycling = false;
+    // Speculative contacts out to more than a substep's travel (a quarter
+    // radius): the solver stops an approaching robot at the surface
+    // instead of the CCD clamp's standoff inside it.
+    p.normalized_prediction_distance = (0.3 * radius).max(0.02) as f32;
+    p.normalized_allowed_linear_error = (0.01 * radius).min(0.001) as f32;
+    w
+}
+
+/// The robot's body (`drawn`, at rest at `at` heading `theta` in the
+/// simulation frame) and its disk, of the contact material `contact`.
+fn add_robot(
+    world_: &mut PhysicsWorld,
+    world: &World,
+    at: Vector,
+    theta: f64,
+    drawn: &BodyDraw,
+    contact: ContactParams,
+) -> (RigidBodyHandle, ColliderHandle) {
+    world_.insert(
+        RigidBodyBuilder::dynamic()
+            .translation(at)
+            .rotation(theta as f32)
+            .additional_mass_properties(MassProperties::new(
+                Vector::ZERO,
+                drawn.mass as f32,
+                drawn.inertia as f32,
+            ))
+            .can_sleep(false)
+            .ccd_enabled(true),
+        ColliderBuilder::ball(world.robot.radius as f32)
+            .density(0.0)
+            .friction(contact.friction as f32)
+            .restitution(contact.restitution as f32)
+            .friction_combine_rule(CoefficientCombineRule::Average)
+            .restitution_combine_rule(CoefficientCombineRule::Average)
+            .active_events(ActiveEvents::COLLISION_EVENTS),
+    )
 }
 
 /// The fixed obstacles' colliders as `truth` says (see the module's
@@ -794,11 +1297,18 @@ fn add_obstacles(
             };
             let (colliders, coverage, voxels) =
                 add_cells(world_, scene, fixed, &grid, local, ground);
+            let mut owners = HashMap::new();
+            for &(i, _) in fixed {
+                for c in grid.shape_cells(&scene.shape_at(i, 0.0)) {
+                    owners.entry(grid.index(c)).or_insert(i);
+                }
+            }
             (
                 Obstacles::Cells {
                     grid,
                     coverage,
                     voxels,
+                    owners,
                 },
                 colliders,
                 resolution / 2.0,
@@ -906,7 +1416,12 @@ fn add_movers(
 }
 
 /// The world's bounds as four walls 1 m thick, outside the bounds.
-fn add_walls(w: &mut PhysicsWorld, world: &World, frame: Frame, ground: RigidBodyHandle) {
+fn add_walls(
+    w: &mut PhysicsWorld,
+    world: &World,
+    frame: Frame,
+    ground: RigidBodyHandle,
+) -> Vec<ColliderHandle> {
     let b = &world.bounds;
     let t = 1.0;
     let (cx, cy) = (
@@ -914,17 +1429,20 @@ fn add_walls(w: &mut PhysicsWorld, world: &World, frame: Frame, ground: RigidBod
         f64::midpoint(b.min.y, b.max.y),
     );
     let (hw, hh) = (b.width() / 2.0 + t, b.height() / 2.0 + t);
-    for (x, y, hx, hy) in [
+    [
         (b.min.x - t / 2.0, cy, t / 2.0, hh),
         (b.max.x + t / 2.0, cy, t / 2.0, hh),
         (cx, b.min.y - t / 2.0, hw, t / 2.0),
         (cx, b.max.y + t / 2.0, hw, t / 2.0),
-    ] {
+    ]
+    .into_iter()
+    .map(|(x, y, hx, hy)| {
         w.insert_collider(
             ColliderBuilder::cuboid(hx as f32, hy as f32).translation(frame.vec(Point2::new(x, y))),
             Some(ground),
-        );
-    }
+        )
+    })
+    .collect()
 }
 
 /// One voxels collider with the occupied cells of `cells`; returns it and

@@ -287,11 +287,16 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
             truth,
             reference,
             Some(p.report().clone()),
-            p.executed_accelerations(),
+            (p.executed_accelerations(), p.executed_speeds()),
         )
     } else {
         let mut k = kinematic(query);
-        (run(&mut k)?, None, None, k.executed_accelerations())
+        (
+            run(&mut k)?,
+            None,
+            None,
+            (k.executed_accelerations(), k.executed_speeds()),
+        )
     };
     let period = query.control.period;
     let metrics = truth_metrics(&truth.drive, q.goal, period, executed);
@@ -328,19 +333,26 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     })
 }
 
-/// The metrics of the truth's `drive`, with the accelerations the body
-/// measured itself (`executed`, [`Body::executed_accelerations`]) in place
-/// of those of its samples.
+/// A pair of maxima a body measured itself (`None`: it does not).
+type Executed = Option<(f64, f64)>;
+
+/// The metrics of the truth's `drive`, with the accelerations and speeds
+/// the body measured itself (`executed`, [`Body::executed_accelerations`]
+/// and [`Body::executed_speeds`]) in place of those of its samples.
 fn truth_metrics(
     drive: &crate::sim::Drive,
     goal: crate::geometry::Point2,
     period: f64,
-    executed: Option<(f64, f64)>,
+    executed: (Executed, Executed),
 ) -> DriveMetrics {
     let mut metrics = drive_metrics(drive, goal, period);
-    if let Some((dv, domega)) = executed {
+    if let Some((dv, domega)) = executed.0 {
         metrics.max_dv_dt = dv;
         metrics.max_domega_dt = domega;
+    }
+    if let Some((v, omega)) = executed.1 {
+        metrics.max_v = v;
+        metrics.max_omega = omega;
     }
     metrics
 }

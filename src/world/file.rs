@@ -128,11 +128,16 @@ struct RawPhysics {
     truth_resolution: Option<Spanned<f64>>,
     post_radius: Option<Spanned<f64>>,
     dt: Option<Spanned<f64>>,
+    obstacle_friction: Option<Spanned<f64>>,
+    obstacle_restitution: Option<Spanned<f64>>,
+    episode_gap: Option<Spanned<f64>>,
+    episode_gap_distance: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct RawPhysicsNoise {
+    encoder: Option<Spanned<f64>>,
     wheel_speed: Option<Spanned<f64>>,
     slip: Option<Spanned<f64>>,
     wheel_radius: Option<Spanned<f64>>,
@@ -208,6 +213,7 @@ struct RawRobot {
     friction: Option<Spanned<f64>>,
     rolling_resistance: Option<Spanned<f64>>,
     motor_time_constant: Option<Spanned<f64>>,
+    localization: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -642,24 +648,14 @@ fn physics(
         "physics.dt",
         super::step_dividing(control.period, d.dt),
     )?;
-    let dn = PhysicsNoise::DEFAULT;
-    let sigma = |s: &Option<Spanned<f64>>, name: &str, default: f64, limit: f64| match s {
-        Some(s) => ctx.number(
-            s,
-            &format!("physics_noise.{name}"),
-            &format!("a finite sigma >= 0 and < {limit}"),
-            |v| v >= 0.0 && v < limit,
-        ),
-        None => Ok(default),
+    let noise = physics_noise(ctx, n)?;
+    let contact = contact_params(ctx, r)?;
+    let p = PhysicsParams {
+        dt,
+        truth,
+        noise,
+        contact,
     };
-    let noise = PhysicsNoise {
-        wheel_speed: sigma(&n.wheel_speed, "wheel_speed", dn.wheel_speed, 10.0)?,
-        slip: sigma(&n.slip, "slip", dn.slip, 0.3)?,
-        wheel_radius: sigma(&n.wheel_radius, "wheel_radius", dn.wheel_radius, 0.3)?,
-        track_width: sigma(&n.track_width, "track_width", dn.track_width, 0.3)?,
-        mass: sigma(&n.mass, "mass", dn.mass, 0.3)?,
-    };
-    let p = PhysicsParams { dt, truth, noise };
     if let (Err(e), Some(raw)) = (p.check_truth_cells(bounds), &r.truth_resolution) {
         return Err(Error::Field {
             file: ctx.file.to_string(),
@@ -687,6 +683,66 @@ fn physics(
         });
     }
     Ok(p)
+}
+
+/// `[physics_noise]`: each sigma within its bound.
+fn physics_noise(ctx: &Ctx, n: &RawPhysicsNoise) -> Result<PhysicsNoise> {
+    let dn = PhysicsNoise::DEFAULT;
+    let sigma = |s: &Option<Spanned<f64>>, name: &str, default: f64, limit: f64| match s {
+        Some(s) => ctx.number(
+            s,
+            &format!("physics_noise.{name}"),
+            &format!("a finite sigma >= 0 and < {limit}"),
+            |v| v >= 0.0 && v < limit,
+        ),
+        None => Ok(default),
+    };
+    Ok(PhysicsNoise {
+        wheel_speed: sigma(&n.wheel_speed, "wheel_speed", dn.wheel_speed, 10.0)?,
+        slip: sigma(&n.slip, "slip", dn.slip, 0.3)?,
+        wheel_radius: sigma(&n.wheel_radius, "wheel_radius", dn.wheel_radius, 0.3)?,
+        track_width: sigma(&n.track_width, "track_width", dn.track_width, 0.3)?,
+        mass: sigma(&n.mass, "mass", dn.mass, 0.3)?,
+        encoder: sigma(&n.encoder, "encoder", dn.encoder, 0.3)?,
+    })
+}
+
+/// `[physics]`'s contact material and episode gaps.
+fn contact_params(ctx: &Ctx, r: &RawPhysics) -> Result<super::ContactParams> {
+    let dc = super::ContactParams::DEFAULT;
+    let within = |s: &Option<Spanned<f64>>, name: &str, default: f64, hi: f64, unit: &str| match s {
+        Some(s) => ctx.number(
+            s,
+            &format!("physics.{name}"),
+            &format!("a number from 0 to {hi}{unit}"),
+            |v| (0.0..=hi).contains(&v),
+        ),
+        None => Ok(default),
+    };
+    Ok(super::ContactParams {
+        friction: within(
+            &r.obstacle_friction,
+            "obstacle_friction",
+            dc.friction,
+            10.0,
+            "",
+        )?,
+        restitution: within(
+            &r.obstacle_restitution,
+            "obstacle_restitution",
+            dc.restitution,
+            1.0,
+            "",
+        )?,
+        episode_gap: within(&r.episode_gap, "episode_gap", dc.episode_gap, 3600.0, " s")?,
+        episode_gap_distance: within(
+            &r.episode_gap_distance,
+            "episode_gap_distance",
+            dc.episode_gap_distance,
+            1000.0,
+            " m",
+        )?,
+    })
 }
 
 fn bounds(ctx: &Ctx, b: &RawBounds) -> Result<Bounds> {
@@ -803,11 +859,28 @@ fn robot(ctx: &Ctx, r: &RawRobot, bounds: &Bounds) -> Result<Robot> {
         };
         return Err(field_error(raw, name, v, expected));
     }
+    let localization = localization(ctx, r)?;
     Ok(Robot {
         radius,
         start_heading,
         limits,
         drive,
+        localization,
+    })
+}
+
+/// `robot.localization`: `truth` (the default) or `odometry`.
+fn localization(ctx: &Ctx, r: &RawRobot) -> Result<super::Localization> {
+    Ok(match &r.localization {
+        Some(s) => s.get_ref().parse::<super::Localization>().map_err(|_| {
+            ctx.err(
+                s,
+                "robot.localization",
+                format!("{:?}", shorten(s.get_ref())),
+                "\"truth\" or \"odometry\"",
+            )
+        })?,
+        None => super::Localization::Truth,
     })
 }
 
@@ -1115,7 +1188,15 @@ fn event_action(ctx: &Ctx, i: usize, e: &RawEvent, bounds: &Bounds) -> Result<Ev
                     "a move to have a speed in m/s",
                 ));
             };
-            let speed = ctx.number(sp, &field("speed"), "a speed > 0 m/s", |v| v > 0.0)?;
+            let speed = ctx.number(
+                sp,
+                &field("speed"),
+                &format!(
+                    "a speed > 0 and at most {} m/s (the physics catches every crossing up to it)",
+                    super::MAX_MOVER_SPEED
+                ),
+                |v| v > 0.0 && v <= super::MAX_MOVER_SPEED,
+            )?;
             EventAction::Move { waypoints, speed }
         }
         other => {

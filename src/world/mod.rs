@@ -25,8 +25,9 @@ pub use self::params::{
     InflationShape, MAX_GAIN, MAX_PERIOD, MEMORY_CAP, MIN_PERIOD, NOISE_PERIOD, Noise,
 };
 pub use self::physics::{
-    DEFAULT_PHYSICS_DT, DEFAULT_POST_RADIUS, DriveTrain, GRAVITY, MAX_SUBSTEPS_PER_PERIOD,
-    PhysicsNoise, PhysicsOverrides, PhysicsParams, TruthGeometry, TruthKind, step_dividing,
+    ContactParams, DEFAULT_PHYSICS_DT, DEFAULT_POST_RADIUS, DriveTrain, GRAVITY, Localization,
+    MAX_MOVER_SPEED, MAX_SUBSTEPS_PER_PERIOD, PhysicsNoise, PhysicsOverrides, PhysicsParams,
+    TruthGeometry, TruthKind, step_dividing,
 };
 pub use self::scene::Scene;
 pub use crate::geometry::Point2;
@@ -288,6 +289,9 @@ pub struct Robot {
     pub limits: RobotLimits,
     /// Mass, inertia, wheels, motors and tyres of the physics body.
     pub drive: DriveTrain,
+    /// Where the controller's pose comes from on the physics body (the
+    /// kinematic reference always drives on its own pose).
+    pub localization: Localization,
 }
 
 impl Default for Robot {
@@ -297,6 +301,7 @@ impl Default for Robot {
             start_heading: 0.0,
             limits: RobotLimits::default(),
             drive: DriveTrain::for_radius(0.15),
+            localization: Localization::Truth,
         }
     }
 }
@@ -358,7 +363,21 @@ pub struct World {
     pub warnings: Vec<String>,
 }
 
+/// How the output names the world's bounds when the robot touches them:
+/// not a valid obstacle id, so no obstacle can share it.
+pub const WALL_NAME: &str = "#wall";
+
 impl World {
+    /// The obstacle of index `i` as the output names it: its `id`, or
+    /// `#i` (its index in the world file, from 0) without one. No id starts
+    /// with `#`.
+    pub fn obstacle_name(&self, i: usize) -> String {
+        match self.obstacles.get(i).and_then(|o| o.id.as_ref()) {
+            Some(id) => id.clone(),
+            None => format!("#{i}"),
+        }
+    }
+
     /// The finest grid preset's resolution, m (`None` without presets).
     pub fn finest_resolution(&self) -> Option<f64> {
         self.grids

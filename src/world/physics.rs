@@ -119,6 +119,19 @@ impl DriveTrain {
 }
 
 named_enum! {
+    /// Where the controller's pose comes from on the physics body.
+    pub enum Localization ("localization") {
+        /// The body's true pose (a perfect localizer).
+        Truth = "truth",
+        /// Wheel odometry: the encoders' wheel speeds integrated with the
+        /// nominal wheel radii and track, from the start pose; it drifts
+        /// from the truth as the wheels slip, differ from nominal, or the
+        /// encoders are noisy.
+        Odometry = "odometry",
+    }
+}
+
+named_enum! {
     /// Which geometry the physical world's obstacles have.
     pub enum TruthKind ("truth") {
         /// The obstacle cells at a truth resolution.
@@ -131,9 +144,11 @@ named_enum! {
 /// The default radius of a point obstacle's post in a world of shapes, m.
 pub const DEFAULT_POST_RADIUS: f64 = 0.05;
 
-/// The default physics step, m: the largest step up to it that divides the
-/// control period is taken.
-pub const DEFAULT_PHYSICS_DT: f64 = 0.02;
+/// The default physics step, s: the largest step up to it that divides the
+/// control period is taken. At it, ds1's six drives are within 2 % of their
+/// cross-track RMS and time to goal at 0.001 s (the README's convergence
+/// table; `tests/integration/physics_validation.rs` holds it).
+pub const DEFAULT_PHYSICS_DT: f64 = 0.01;
 
 /// The largest step up to `dt` that divides `period`, s.
 pub fn step_dividing(period: f64, dt: f64) -> f64 {
@@ -201,6 +216,11 @@ pub struct PhysicsNoise {
     pub track_width: f64,
     /// Error of the mass and inertia (fraction), drawn per run.
     pub mass: f64,
+    /// Noise of each wheel encoder's speed reading (fraction of the
+    /// reading), drawn with the wheel-speed noise: what odometry
+    /// integrates on top of the wheels' own errors (optional sixth value,
+    /// default 0).
+    pub encoder: f64,
 }
 
 impl PhysicsNoise {
@@ -211,6 +231,7 @@ impl PhysicsNoise {
         wheel_radius: 0.0,
         track_width: 0.0,
         mass: 0.0,
+        encoder: 0.0,
     };
 
     /// The default: 5 mm/s of wheel-speed noise and 1 % slip per period;
@@ -221,6 +242,7 @@ impl PhysicsNoise {
         wheel_radius: 0.005,
         track_width: 0.01,
         mass: 0.02,
+        encoder: 0.0,
     };
 
     /// Whether every sigma is zero.
@@ -229,7 +251,8 @@ impl PhysicsNoise {
     }
 
     /// Parses `none`, `default`, or `WHEEL_SPEED,SLIP,WHEEL_RADIUS,TRACK,MASS`
-    /// (m/s, then fractions); `what` names the source in errors.
+    /// with an optional sixth `ENCODER` (m/s, then fractions); `what` names
+    /// the source in errors.
     ///
     /// # Errors
     /// [`Error::Argument`] for anything else, a negative sigma, NaN, or a
@@ -240,12 +263,12 @@ impl PhysicsNoise {
             "default" => return Ok(PhysicsNoise::DEFAULT),
             _ => {}
         }
-        let expected = "none, default, or sigmas WHEEL_SPEED,SLIP,WHEEL_RADIUS,TRACK_WIDTH,MASS (m/s, then fractions < 0.3), each finite and >= 0";
+        let expected = "none, default, or sigmas WHEEL_SPEED,SLIP,WHEEL_RADIUS,TRACK_WIDTH,MASS[,ENCODER] (m/s, then fractions < 0.3), each finite and >= 0";
         let parts: Vec<&str> = s.split(',').map(str::trim).collect();
-        if parts.len() != 5 {
+        if !(5..=6).contains(&parts.len()) {
             return Err(Error::argument(what, s, expected));
         }
-        let mut v = [0.0; 5];
+        let mut v = [0.0; 6];
         for (slot, p) in v.iter_mut().zip(&parts) {
             *slot = p
                 .parse::<f64>()
@@ -257,6 +280,7 @@ impl PhysicsNoise {
             wheel_radius: v[2],
             track_width: v[3],
             mass: v[4],
+            encoder: v[5],
         };
         n.validate()
             .map_err(|_| Error::argument(what, s, expected))?;
@@ -274,6 +298,7 @@ impl PhysicsNoise {
             ("physics_noise.wheel_radius", self.wheel_radius, 0.3),
             ("physics_noise.track_width", self.track_width, 0.3),
             ("physics_noise.mass", self.mass, 0.3),
+            ("physics_noise.encoder", self.encoder, 0.3),
         ] {
             if !(v.is_finite() && v >= 0.0 && v < limit) {
                 return Err(Error::argument(
@@ -293,33 +318,111 @@ impl fmt::Display for PhysicsNoise {
             f,
             "{},{},{},{},{}",
             self.wheel_speed, self.slip, self.wheel_radius, self.track_width, self.mass
-        )
+        )?;
+        // The five-value form of a run without encoder noise prints as it
+        // always did.
+        if self.encoder != 0.0 {
+            write!(f, ",{}", self.encoder)?;
+        }
+        Ok(())
     }
 }
+
+/// The fastest a moving obstacle may go, m/s: the robot's own speed cap
+/// ([`crate::world::LIMIT_CAPS`]). At or below it the physics substeps so
+/// that no mover travels more than a quarter of the robot's radius in a
+/// step, and catches every crossing.
+pub const MAX_MOVER_SPEED: f64 = 20.0;
 
 /// Most physics steps in one control period.
 pub const MAX_SUBSTEPS_PER_PERIOD: f64 = 10_000.0;
 
-/// The physical world of a run: its step, its obstacles' geometry and the
-/// truth's noise. A world file's `[physics]` and `[physics_noise]` give the
-/// defaults; the planning grid never changes them.
+/// How the robot meets obstacles: the contact's material, and when two
+/// contacts are one collision episode. `[physics]` in a world file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactParams {
+    /// Coulomb friction between the robot's bumper and an obstacle or wall
+    /// (≥ 0, at most 10; default 0: a smooth bumper, so a wall takes only
+    /// the normal push and the tyres' traction decides whether the robot
+    /// stops or slides along it).
+    pub friction: f64,
+    /// Restitution of that contact, from 0 (default: the bumper absorbs
+    /// the impact) to 1 (elastic): the normal speed after an impact over
+    /// the normal speed before it. The world is top-down: there is no
+    /// bounce height, only a rebound speed.
+    pub restitution: f64,
+    /// Contacts with one obstacle (the walls count as one) closer in time
+    /// than this are one episode, s (default 0.25, ≥ 0).
+    pub episode_gap: f64,
+    /// ... or whose robot did not move away from the place touched by this
+    /// much in between, m (default 0.02, ≥ 0).
+    pub episode_gap_distance: f64,
+}
+
+impl ContactParams {
+    /// A smooth, absorbing bumper; episodes 0.25 s or 2 cm apart.
+    pub const DEFAULT: ContactParams = ContactParams {
+        friction: 0.0,
+        restitution: 0.0,
+        episode_gap: 0.25,
+        episode_gap_distance: 0.02,
+    };
+
+    /// The first field outside its domain: its name (in `[physics]`), value
+    /// and what it accepts.
+    pub fn check(&self) -> Option<FieldProblem> {
+        [
+            ("obstacle_friction", self.friction, 10.0, ""),
+            ("obstacle_restitution", self.restitution, 1.0, ""),
+            ("episode_gap", self.episode_gap, 3600.0, " s"),
+            (
+                "episode_gap_distance",
+                self.episode_gap_distance,
+                1000.0,
+                " m",
+            ),
+        ]
+        .into_iter()
+        .find(|&(_, v, hi, _)| !(v.is_finite() && (0.0..=hi).contains(&v)))
+        .map(|(name, value, hi, unit)| FieldProblem {
+            name,
+            value,
+            expected: format!("a number from 0 to {hi}{unit}"),
+        })
+    }
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        ContactParams::DEFAULT
+    }
+}
+
+/// The physical world of a run: its step, its obstacles' geometry, its
+/// contacts and the truth's noise. A world file's `[physics]` and
+/// `[physics_noise]` give the defaults; the planning grid never changes
+/// them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PhysicsParams {
-    /// Physics step, s; it must divide the control period.
+    /// Physics step, s; it must divide the control period. Faster motion
+    /// takes substeps of it (see [`crate::sim::Physics`]).
     pub dt: f64,
     /// The obstacles' geometry.
     pub truth: TruthGeometry,
     /// The truth's noise.
     pub noise: PhysicsNoise,
+    /// The contact's material and episodes.
+    pub contact: ContactParams,
 }
 
 impl Default for PhysicsParams {
-    /// A 0.02 s step, cells of 0.1 m, default noise.
+    /// A 0.01 s step, cells of 0.1 m, default noise and contacts.
     fn default() -> Self {
         PhysicsParams {
-            dt: 0.02,
+            dt: DEFAULT_PHYSICS_DT,
             truth: TruthGeometry::Cells { resolution: 0.1 },
             noise: PhysicsNoise::DEFAULT,
+            contact: ContactParams::DEFAULT,
         }
     }
 }
@@ -440,7 +543,16 @@ impl PhysicsParams {
                     "a radius > 0 m",
                 ))
             }
-            _ => self.noise.validate(),
+            _ => {
+                if let Some(p) = self.contact.check() {
+                    return Err(Error::argument(
+                        format!("physics.{}", p.name),
+                        p.value,
+                        p.expected,
+                    ));
+                }
+                self.noise.validate()
+            }
         }
     }
 }

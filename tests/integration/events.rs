@@ -54,7 +54,7 @@ fn events_bad_input_names_line_field_and_expectation() {
         "[[events]]\nobstacle = \"box\"\naction = \"move\"\nat = 1.0\nwaypoints = [[1.0, 1.0]]\nspeed = 0.0\n",
     );
     assert!(
-        e.contains("`events[0].speed` is 0, expected a speed > 0 m/s"),
+        e.contains("`events[0].speed` is 0, expected a speed > 0 and at most 20 m/s"),
         "{e}"
     );
     let e = error_of(

@@ -16,6 +16,7 @@ mod heuristics;
 mod layers;
 mod movingai;
 mod physics;
+mod physics_validation;
 mod png;
 mod replanning;
 mod routes;

@@ -296,9 +296,10 @@ fn without_noise_the_reference_and_the_physics_body_agree_in_free_space() {
         assert!(d.spatial_max <= q.control.goal_tolerance, "{mode}: {d:?}");
         // The same commands on the textbook model: apart by the distance
         // covered in that lag at top speed, at most.
+        // (Plus a physics step: the setpoint ramps step by step.)
         let m = r.mismatch.unwrap();
         assert!(
-            m.max_distance <= w.robot.limits.max_speed * lag,
+            m.max_distance <= w.robot.limits.max_speed * (lag + q.physics.dt),
             "{mode}: {m:?}"
         );
         assert_eq!(r.contacts.as_ref().unwrap().episodes.len(), 0);

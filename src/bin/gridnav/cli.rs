@@ -9,6 +9,7 @@ use gridnav::grid::InflationShape;
 use gridnav::plan::{CostModel, Heuristic, PlannerKind};
 use gridnav::sim::{DriveMode, Sensing};
 use gridnav::study::{Bodies, CollisionPolicy};
+use gridnav::world::Localization;
 
 /// A wheeled robot navigating a 2D world: occupancy grids at any resolution,
 /// A* planning (offline, online, D* Lite), a P or PI controller under velocity
@@ -520,7 +521,8 @@ pub struct RunArgs {
     pub model: Bodies,
 
     /// Physics step, s; it must divide the control period (default: the
-    /// world's `[physics] dt`, 0.02 s).
+    /// world's `[physics] dt`, 0.01 s). Faster motion takes substeps of it
+    /// (no mover or robot travels a quarter radius in one).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub physics_dt: Option<f64>,
 
@@ -537,10 +539,19 @@ pub struct RunArgs {
     pub truth_resolution: Option<f64>,
 
     /// Noise of the physics body, drawn from the seed: none, default, or
-    /// sigmas `WHEEL_SPEED,SLIP,WHEEL_RADIUS,TRACK_WIDTH,MASS` (m/s per
-    /// period, then fractions; default: the world's `[physics_noise]`).
+    /// sigmas `WHEEL_SPEED,SLIP,WHEEL_RADIUS,TRACK_WIDTH,MASS[,ENCODER]`
+    /// (m/s per period, then fractions; default: the world's
+    /// `[physics_noise]`; the encoder noise, 0 unless given, reaches only
+    /// odometry).
     #[arg(long, value_name = "SIGMAS", allow_hyphen_values = true)]
     pub physics_noise: Option<String>,
+
+    /// Where the physics body's controller takes its pose from: truth (the
+    /// body's true pose) or odometry (its wheel encoders integrated with
+    /// the nominal wheels and track; it drifts). Default: the world's
+    /// `robot.localization`
+    #[arg(long, value_name = "FROM")]
+    pub localization: Option<Localization>,
 
     /// How plan-while-drive's sensing planners (online, online-revisit,
     /// dstar-lite, replan-astar) learn the obstacles: grid (from the planning

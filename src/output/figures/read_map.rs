@@ -369,6 +369,29 @@ pub fn name(r: &Record<'_>, column: &str) -> Result<String> {
     }
 }
 
+/// The text of column `column` naming an obstacle: a valid id, `#INDEX`,
+/// or `#wall` (see [`crate::world::World::obstacle_name`]).
+///
+/// # Errors
+/// [`Error::Field`] for anything else.
+pub fn obstacle_name(r: &Record<'_>, column: &str) -> Result<String> {
+    let n = r.text(column)?;
+    let index = n
+        .strip_prefix('#')
+        .is_some_and(|i| !i.is_empty() && i.len() <= 9 && i.bytes().all(|b| b.is_ascii_digit()));
+    if is_valid_name(&n) || index || n == crate::world::WALL_NAME {
+        Ok(n)
+    } else {
+        Err(r.bad(
+            column,
+            format!(
+                "an obstacle's id ({NAME_RULE}), #INDEX for one without, or {}",
+                crate::world::WALL_NAME
+            ),
+        ))
+    }
+}
+
 /// The world and resolution of a summary, which must be the map's.
 pub fn same_as_map(r: &Record<'_>, map: &Map) -> Result<(String, f64)> {
     let world = r.text("world")?;

@@ -293,6 +293,7 @@ fn obstacle_row(
     Ok(ObstacleRow {
         t,
         obstacle,
+        id: super::read_map::obstacle_name(r, "id")?,
         x_min,
         y_min,
         x_max,
@@ -307,12 +308,18 @@ fn collision_row(r: &Record<'_>, map: &Map, bounds: &Bounds) -> Result<Collision
     if end < start {
         return Err(r.bad("end", format!("a time >= start ({start:?} s)")));
     }
+    let (contact_x, contact_y) = map.near(r, "contact_x", "contact_y")?;
     Ok(CollisionRow {
         start,
         end,
         x,
         y,
+        obstacle: super::read_map::obstacle_name(r, "obstacle")?,
+        contact_x,
+        contact_y,
         max_penetration: r.non_negative("max_penetration")?,
+        max_impulse: r.non_negative("max_impulse")?,
+        impact_speed: r.non_negative("impact_speed")?,
     })
 }
 
@@ -383,8 +390,10 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
         max_domega_dt: nn("max_domega_dt")?,
         max_dv_dt_cmd: nn("max_dv_dt_cmd")?,
         max_domega_dt_cmd: nn("max_domega_dt_cmd")?,
-        max_v: command(r, "max_v", (0.0, map.row.max_speed), "max_speed")?,
-        max_omega: command(r, "max_omega", (0.0, map.row.max_omega), "max_omega")?,
+        max_v: nn("max_v")?,
+        max_omega: nn("max_omega")?,
+        max_v_cmd: command(r, "max_v_cmd", (0.0, map.row.max_speed), "max_speed")?,
+        max_omega_cmd: command(r, "max_omega_cmd", (0.0, map.row.max_omega), "max_omega")?,
         plans: r.whole("plans")?,
         effort: r.whole("effort")?,
         off_cell: r.whole("off_cell")?,
@@ -416,6 +425,12 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
             )
         })?,
         first_collision_t: opt_nn("first_collision_t")?,
+        localization: r.optional("localization", |r, c| {
+            r.parsed(c, str::parse::<crate::world::Localization>)
+                .map(|l| l.as_str().to_string())
+        })?,
+        localization_error_final: opt_nn("localization_error_final")?,
+        localization_error_max: opt_nn("localization_error_max")?,
         ref_outcome: r.optional("ref_outcome", |r, c| {
             r.parsed(c, str::parse::<DriveOutcome>)
         })?,

@@ -57,8 +57,8 @@ const RUN: [(&str, &str); 6] = [
     ),
     (
         "r/summary.csv",
-        "world,case,grid,resolution,planner,mode,controller,noise,seed,outcome,stuck_cause,success,time_to_goal,duration,path_length,planned_length,planned_cost,route_clearance,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,plans,effort,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms\n\
-         ds1,coarse-A,coarse,1.0,offline,plan-then-drive,pi,\"0.002,0.005,0,0\",1,stuck,contact,false,,16.0,1.658596489,3.828427125,3.0,0.0,1.594443091,0.031830416,0.080267345,0.297983323,5.638647079,0.288,5.579,0.499999986,2.0,1,4,0,161,both,0.02,cells:1,1.0,\"0.005,0.01,0.005,0.01,0.02\",rectangles:14,record,2,9.84,0.00002072,-0.00002071,5.9,reached,11.8,3.869153624,1.583839452,0.004792392,0.044133238,3.477963198,10.426888265,5.113470466,5.113470466,,-2.210557134,\n",
+        "world,case,grid,resolution,planner,mode,controller,noise,seed,outcome,stuck_cause,success,time_to_goal,duration,path_length,planned_length,planned_cost,route_clearance,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,max_v_cmd,max_omega_cmd,plans,effort,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,localization,localization_error_final,localization_error_max,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms\n\
+         ds1,coarse-A,coarse,1.0,offline,plan-then-drive,pi,\"0.002,0.005,0,0\",1,stuck,contact,false,,16.0,1.658596489,3.828427125,3.0,0.0,1.594443091,0.031830416,0.080267345,0.297983323,5.638647079,0.288,5.579,0.499999986,2.0,0.499999986,2.0,1,4,0,161,both,0.02,cells:1,1.0,\"0.005,0.01,0.005,0.01,0.02\",rectangles:14,record,2,9.84,0.00002072,-0.00002071,5.9,truth,0.0,0.0,reached,11.8,3.869153624,1.583839452,0.004792392,0.044133238,3.477963198,10.426888265,5.113470466,5.113470466,,-2.210557134,\n",
     ),
     (
         "r/grid.csv",
@@ -79,9 +79,9 @@ const RUN: [(&str, &str); 6] = [
     ),
     (
         "r/collisions.csv",
-        "start,end,x,y,max_penetration\n\
-         5.9,5.98,0.084667087,-0.039987277,0.00002072\n\
-         6.28,16.0,0.086378336,-0.039996214,5.223e-6\n",
+        "start,end,x,y,obstacle,contact_x,contact_y,max_penetration,max_impulse,impact_speed\n\
+         5.9,5.98,0.084667087,-0.039987277,#3,0.084667087,0.000012723,0.00002072,0.0125,0.21\n\
+         6.28,16.0,0.086378336,-0.039996214,#3,0.086378336,0.000003786,5.223e-6,0.0416,0.02\n",
     ),
 ];
 
@@ -757,7 +757,7 @@ fn run_summary_rows() -> Vec<Bad> {
             )
             .file(
                 "r/obstacles.csv",
-                "t,obstacle,x_min,y_min,x_max,y_max\n0.0,1,0.5,1.0,1.5,2.0\n1.0,1,1.5,1.0,0.5,2.0\n",
+                "t,obstacle,id,x_min,y_min,x_max,y_max\n0.0,1,#1,0.5,1.0,1.5,2.0\n1.0,1,#1,1.5,1.0,0.5,2.0\n",
             ),
             |b, &(path, text)| b.file(path, text),
         ),
@@ -1003,18 +1003,18 @@ fn flag_and_name_rows() -> Vec<Bad> {
 
 /// An obstacles.csv listing 101 obstacles at time 0.
 fn many_obstacles() -> String {
-    let mut text = String::from("t,obstacle,x_min,y_min,x_max,y_max\n");
+    let mut text = String::from("t,obstacle,id,x_min,y_min,x_max,y_max\n");
     for k in 0..=100 {
-        let _ = writeln!(text, "0.0,{k},0.5,1.0,1.5,2.0");
+        let _ = writeln!(text, "0.0,{k},#{k},0.5,1.0,1.5,2.0");
     }
     text
 }
 
 /// An obstacles.csv of 200 001 rows, one obstacle every 10 us.
 fn many_obstacle_rows() -> String {
-    let mut text = String::from("t,obstacle,x_min,y_min,x_max,y_max\n");
+    let mut text = String::from("t,obstacle,id,x_min,y_min,x_max,y_max\n");
     for k in 0..=200_000 {
-        let _ = writeln!(text, "{},1,0.5,1.0,1.5,2.0", f64::from(k) * 1e-5);
+        let _ = writeln!(text, "{},1,#1,0.5,1.0,1.5,2.0", f64::from(k) * 1e-5);
     }
     text
 }
@@ -1099,7 +1099,7 @@ fn obstacle_rows() -> Vec<Bad> {
     vec![
         obstacles(
             "an obstacle listed twice at one time",
-            "t,obstacle,x_min,y_min,x_max,y_max\n0.0,1,0.5,1.0,1.5,2.0\n0.0,1,0.5,1.0,1.5,2.0\n",
+            "t,obstacle,id,x_min,y_min,x_max,y_max\n0.0,1,#1,0.5,1.0,1.5,2.0\n0.0,1,#1,0.5,1.0,1.5,2.0\n",
             &[
                 "r/obstacles.csv:3",
                 "`obstacle`",
@@ -1127,7 +1127,7 @@ fn obstacle_rows() -> Vec<Bad> {
         ),
         obstacles(
             "an obstacle row after the run",
-            "t,obstacle,x_min,y_min,x_max,y_max\n0.0,1,0.5,1.0,1.5,2.0\n20.0,1,0.5,1.0,1.5,2.0\n",
+            "t,obstacle,id,x_min,y_min,x_max,y_max\n0.0,1,#1,0.5,1.0,1.5,2.0\n20.0,1,#1,0.5,1.0,1.5,2.0\n",
             &["r/obstacles.csv:3", "`t`", "20.0", "duration, 16 s"],
         ),
     ]
