@@ -306,7 +306,11 @@ fn mismatch_figure(
             Some((
                 r.divergence_spatial_mean?,
                 r.mismatch_final?,
-                format!("truth noise {}", if r.truth_quiet() { "off" } else { "on" }),
+                if r.localization.as_deref() == Some("odometry") {
+                    "steered by odometry, truth noise on".to_string()
+                } else {
+                    format!("truth noise {}", if r.truth_quiet() { "off" } else { "on" })
+                },
             ))
         },
     )?;

@@ -858,9 +858,14 @@ fn divergence_text(runs: &[&RunFiles]) -> String {
 /// Question 12's paragraph on model mismatch with the truth's noise on and
 /// off.
 fn mismatch_text(rows: &[RunSummaryRow]) -> String {
+    let on_truth = |r: &&RunSummaryRow| r.localization.as_deref() != Some("odometry");
     let by = |none: bool| -> Vec<&RunSummaryRow> {
-        rows.iter().filter(|r| r.truth_quiet() == none).collect()
+        rows.iter()
+            .filter(on_truth)
+            .filter(|r| r.truth_quiet() == none)
+            .collect()
     };
+    let odometry: Vec<&RunSummaryRow> = rows.iter().filter(|r| !on_truth(r)).collect();
     let part = |rs: &[&RunSummaryRow]| {
         format!(
             "the reference stays {} from the body's path on average and the replayed commands end {} from it",
@@ -872,6 +877,26 @@ fn mismatch_text(rows: &[RunSummaryRow]) -> String {
         "Each case's offline plan driven on the dynamic body with its own noise (wheel speed, slip, wheel radius, track width and mass errors drawn from the seed) and without. With the noise, {}; without it, {}. Without noise what is left is the dynamics (the body's inertia, its speed loop's lag and its motor limits against the unicycle that does at once what it is told) and, in a drive that touched an obstacle, the contact that held the body while the replay drove on (mismatch.csv has every number, its collisions column among them).",
         part(&by(false)),
         part(&by(true))
+    ) + &odometry_text(&odometry)
+}
+
+/// Question 12's sentences on the drives that steered by wheel odometry.
+fn odometry_text(rows: &[&RunSummaryRow]) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let reached = rows.iter().filter(|r| r.success == Some(true)).count();
+    format!(
+        " Driven again with the noise on but steered by the body's wheel odometry instead of its true pose (the rows whose localization is odometry), {reached} of {} drives succeed; the odometry ends on average {} from the truth (largest {}), and the robot ends on average {} from the goal point (it drives to where it believes the goal is, and a drive whose estimate has drifted can stall or run out of time). Odometry integrates the encoders through the nominal wheels and track, so the drawn wheel radii, track and slip turn into a drift that grows with the distance driven; the kinematic reference, which knows its pose, stays on average {} from the body's path.",
+        rows.len(),
+        metres(mean_of(
+            rows.iter().filter_map(|r| r.localization_error_final)
+        )),
+        metres(max_of(rows.iter().filter_map(|r| r.localization_error_max))),
+        metres(mean_of(rows.iter().map(|r| r.final_distance))),
+        metres(mean_of(
+            rows.iter().filter_map(|r| r.divergence_spatial_mean)
+        )),
     )
 }
 
@@ -879,6 +904,7 @@ fn mismatch_table(rows: &[RunSummaryRow]) -> Table {
     let head = [
         "case",
         "physics_noise",
+        "localization",
         "success",
         "time_s",
         "ref_time_s",
@@ -887,6 +913,7 @@ fn mismatch_table(rows: &[RunSummaryRow]) -> Table {
         "lag_mean_s",
         "mismatch_final_m",
         "mismatch_max_m",
+        "odometry_err_m",
     ];
     let f = |v: Option<f64>, d: usize| v.map_or_else(|| "-".to_string(), |x| format!("{x:.d$}"));
     let body = rows
@@ -895,6 +922,7 @@ fn mismatch_table(rows: &[RunSummaryRow]) -> Table {
             vec![
                 s.case.clone(),
                 s.physics_noise.clone().unwrap_or_else(|| "-".into()),
+                s.localization.clone().unwrap_or_else(|| "-".into()),
                 super::text::yes_no(s.success).to_string(),
                 f(s.time_to_goal, 1),
                 f(s.ref_time_to_goal, 1),
@@ -903,11 +931,12 @@ fn mismatch_table(rows: &[RunSummaryRow]) -> Table {
                 f(s.divergence_lag_mean, 2),
                 f(s.mismatch_final, 4),
                 f(s.mismatch_max, 4),
+                f(s.localization_error_final, 4),
             ]
         })
         .collect();
     Table {
-        caption: "Model mismatch per case, the truth's noise on and off (mismatch.csv).".into(),
+        caption: "Model mismatch per case: the truth's noise on and off, and steered by odometry; odometry_err_m is the odometry's final distance from the truth (mismatch.csv).".into(),
         head: head.iter().map(ToString::to_string).collect(),
         rows: body,
     }

@@ -332,7 +332,7 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
         localization: r
             .contacts
             .as_ref()
-            .map(|_| world.robot.localization.as_str().into()),
+            .map(|_| q.physics.localization.as_str().into()),
         localization_error_final: r
             .contacts
             .as_ref()

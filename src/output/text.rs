@@ -157,8 +157,12 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
         if let Some(e) = c.episodes.first() {
             let _ = write!(
                 s,
-                "; first at t {:.2} s at ({:.3}, {:.3})",
-                e.start, e.at.x, e.at.y
+                "; first at t {:.2} s at ({:.3}, {:.3}) with {} ({:.3} m/s at impact)",
+                e.start,
+                e.at.x,
+                e.at.y,
+                super::figures::touched_name(world, e.with),
+                e.impact_speed
             );
         }
         s.push('\n');

@@ -319,8 +319,10 @@ struct Touch {
 }
 
 /// No moving thing travels more than this fraction of the robot's radius
-/// in a physics step: a faster robot or mover takes substeps.
-pub const MAX_TRAVEL: f64 = 0.25;
+/// in a physics step: a faster robot or mover takes substeps (a mover
+/// would have to travel four times this, the robot's diameter, to pass it
+/// unseen).
+pub const MAX_TRAVEL: f64 = 0.5;
 
 /// Where in a step the solver's substeps weigh the velocity on average,
 /// from its start (0) to its end (1): with the velocity changing evenly
@@ -480,7 +482,7 @@ impl Physics {
             open: Vec::new(),
             approaching: Vec::new(),
             modes: Modes::default(),
-            localization: world.robot.localization,
+            localization: params.localization,
             odometry: start,
             encoder_noise: [0.0; 2],
             dh: dt,
@@ -766,7 +768,34 @@ impl Physics {
         }
         let applied =
             forward * (wheels[0] + wheels[1] + rolling) as f32 + side * lateral_force as f32;
+        self.correct_integration(before, omega);
         self.after_step(v, omega, before, applied);
+    }
+
+    /// Removes the first-order bias of the solver's integration from a step
+    /// in free space: its substeps move the body with the velocity at the
+    /// end of each, `SUBSTEP_WEIGHT` of the way from the step's first
+    /// velocity to its last, where a velocity changing evenly through the
+    /// step moves it half way; the body is set back by the difference
+    /// (`(SUBSTEP_WEIGHT - 1/2) h Δv`, and likewise its heading). A step
+    /// in which a contact pushed the robot is left as the solver made it.
+    fn correct_integration(&mut self, before: Vector, omega0: f64) {
+        let pushed = self
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.robot_collider)
+            .any(|p| p.total_impulse_magnitude() > 0.0);
+        if pushed {
+            return;
+        }
+        let k = (SUBSTEP_WEIGHT - 0.5) * self.dh;
+        let body = &mut self.world.bodies[self.robot];
+        let dv = body.linvel() - before;
+        let dw = f64::from(body.angvel()) - omega0;
+        let p = body.translation() - dv * k as f32;
+        let theta = f64::from(body.rotation().angle()) - dw * k;
+        body.set_translation(p, false);
+        body.set_rotation(rapier2d::math::Rotation::new(theta as f32), false);
     }
 
     /// Measures the step just taken from (forward speed `v`, yaw rate
@@ -775,12 +804,8 @@ impl Physics {
     /// clearance.
     fn after_step(&mut self, v: f64, omega: f64, before: Vector, applied: Vector) {
         let touches = self.touches(before);
-        let impulse = touches.iter().any(|t| t.impulse > 0.0)
-            || self
-                .world
-                .narrow_phase
-                .contact_pairs_with(self.robot_collider)
-                .any(|pair| pair.total_impulse_magnitude() > 0.0);
+        // A pair that pushed the robot is a touch (see `touches`).
+        let impulse = touches.iter().any(|t| t.impulse > 0.0);
         let (_, v1, _, omega1) = self.motion();
         let h = self.dh;
         // The velocity change that the applied forces do not explain.
@@ -832,8 +857,8 @@ impl Physics {
     /// track), read by its encoder through the drawn wheel radius and the
     /// slip (as the speed loop reads it), with the encoder's noise; the
     /// odometry integrates the two readings of each step with the nominal
-    /// track, by the trapezoid rule (the solver's substeps move the body
-    /// with the velocity ramping through the step).
+    /// track, by the trapezoid rule (heading first, then position along
+    /// the headings at the step's two ends).
     fn integrate_odometry(&mut self, (v0, omega0): (f64, f64), (v1, omega1): (f64, f64)) {
         let half = self.drawn.track_width / 2.0;
         let read = |v: f64, omega: f64| {
@@ -849,7 +874,9 @@ impl Physics {
         };
         let (a, b) = (read(v0, omega0), read(v1, omega1));
         let h = self.dh;
-        let w = SUBSTEP_WEIGHT;
+        // Half way, as the body moves once its integration is corrected
+        // (`correct_integration`).
+        let w = 0.5;
         let o = &mut self.odometry;
         let theta0 = o.theta;
         o.theta += (a.1 + w * (b.1 - a.1)) * h;
@@ -1227,10 +1254,10 @@ fn new_world(dt: f64, radius: f64) -> PhysicsWorld {
     let p = &mut w.integration_parameters;
     p.dt = dt as f32;
     p.contact_recycling = false;
-    // Speculative contacts out to more than a substep's travel (a quarter
+    // Speculative contacts out to more than a substep's travel (half a
     // radius): the solver stops an approaching robot at the surface
     // instead of the CCD clamp's standoff inside it.
-    p.normalized_prediction_distance = (0.3 * radius).max(0.02) as f32;
+    p.normalized_prediction_distance = (0.6 * radius).max(0.02) as f32;
     p.normalized_allowed_linear_error = (0.01 * radius).min(0.001) as f32;
     w
 }

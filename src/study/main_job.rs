@@ -30,6 +30,10 @@ pub struct MainJob {
     /// Every case's offline plan driven again with the physics body's noise
     /// off (question 12: what the truth's noise adds to the mismatch).
     pub noise_off: Vec<RunReport>,
+    /// Every case's offline plan driven again on the body's wheel odometry
+    /// (the truth's noise on): the truth, the odometry and the kinematic
+    /// reference side by side.
+    pub odometry: Vec<RunReport>,
     /// What resolution buys: every case planned at 1, 0.5, 0.25, 0.1 and
     /// 0.05 m with the inflation held in metres, driven by
     /// [`SWEEP_DRIVES`], seeds [`SWEEP_SEEDS`].
@@ -180,7 +184,8 @@ fn resolution_sweep(world: &World, done: &(dyn Fn() + Sync)) -> Result<Resolutio
 
 impl MainJob {
     /// Question 12's runs: each case's offline plan driven with the truth's
-    /// noise on (from [`MainJob::runs`]), then off ([`MainJob::noise_off`]).
+    /// noise on (from [`MainJob::runs`]), then off ([`MainJob::noise_off`]),
+    /// then on odometry ([`MainJob::odometry`]).
     pub fn mismatch_runs<'a>(&'a self, world: &'a World) -> impl Iterator<Item = &'a RunReport> {
         self.runs
             .iter()
@@ -192,6 +197,7 @@ impl MainJob {
                         .is_ok_and(|c| c.grid == r.query.plan.grid)
             })
             .chain(&self.noise_off)
+            .chain(&self.odometry)
     }
 }
 
@@ -287,9 +293,16 @@ pub fn main_job(
         drives.push(q);
     }
     let n_noise_off = world.cases.len();
+    for case in &world.cases {
+        let mut q = RunQuery::for_case(world, &case.name, None)?;
+        q.physics.localization = crate::world::Localization::Odometry;
+        drives.push(q);
+    }
+    let n_odometry = world.cases.len();
     drives.extend(controller_queries(world)?);
     let mut reports = super::sweep::run_all(world, &drives)?;
-    let controllers = reports.split_off(n_runs + n_noise_off);
+    let controllers = reports.split_off(n_runs + n_noise_off + n_odometry);
+    let odometry = reports.split_off(n_runs + n_noise_off);
     let noise_off = reports.split_off(n_runs);
     let runs = reports;
     let resolution_sweep = resolution_sweep(world, progress)?;
@@ -298,6 +311,7 @@ pub fn main_job(
         heuristics,
         runs,
         noise_off,
+        odometry,
         resolution_sweep,
         controllers,
         off_cell: off_cell_example(world)?,

@@ -415,7 +415,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         ));
     }
     let noise = noise(&ctx, &raw.noise)?;
-    let physics = physics(
+    let mut physics = physics(
         &ctx,
         &raw.physics,
         &raw.physics_noise,
@@ -423,6 +423,8 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         &control,
         &bounds,
     )?;
+    // The robot's localization belongs to the physics run.
+    physics.localization = localization(&ctx, &raw.robot)?;
     let name = raw.name.get_ref();
     if !is_valid_world_name(name) {
         return Err(ctx.err(
@@ -655,6 +657,7 @@ fn physics(
         truth,
         noise,
         contact,
+        localization: super::Localization::Truth,
     };
     if let (Err(e), Some(raw)) = (p.check_truth_cells(bounds), &r.truth_resolution) {
         return Err(Error::Field {
@@ -859,13 +862,11 @@ fn robot(ctx: &Ctx, r: &RawRobot, bounds: &Bounds) -> Result<Robot> {
         };
         return Err(field_error(raw, name, v, expected));
     }
-    let localization = localization(ctx, r)?;
     Ok(Robot {
         radius,
         start_heading,
         limits,
         drive,
-        localization,
     })
 }
 

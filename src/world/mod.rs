@@ -289,9 +289,6 @@ pub struct Robot {
     pub limits: RobotLimits,
     /// Mass, inertia, wheels, motors and tyres of the physics body.
     pub drive: DriveTrain,
-    /// Where the controller's pose comes from on the physics body (the
-    /// kinematic reference always drives on its own pose).
-    pub localization: Localization,
 }
 
 impl Default for Robot {
@@ -301,7 +298,6 @@ impl Default for Robot {
             start_heading: 0.0,
             limits: RobotLimits::default(),
             drive: DriveTrain::for_radius(0.15),
-            localization: Localization::Truth,
         }
     }
 }

@@ -146,9 +146,9 @@ pub const DEFAULT_POST_RADIUS: f64 = 0.05;
 
 /// The default physics step, s: the largest step up to it that divides the
 /// control period is taken. At it, ds1's six drives are within 2 % of their
-/// cross-track RMS and time to goal at 0.001 s (the README's convergence
-/// table; `tests/integration/physics_validation.rs` holds it).
-pub const DEFAULT_PHYSICS_DT: f64 = 0.01;
+/// cross-track RMS and time to goal at 0.001 s (within 0.2 %: the README's
+/// convergence table; `tests/integration/physics_validation.rs` holds it).
+pub const DEFAULT_PHYSICS_DT: f64 = 0.02;
 
 /// The largest step up to `dt` that divides `period`, s.
 pub fn step_dividing(period: f64, dt: f64) -> f64 {
@@ -171,6 +171,8 @@ pub struct PhysicsOverrides {
     pub dt: Option<f64>,
     /// The truth's noise.
     pub noise: Option<PhysicsNoise>,
+    /// Where the controller's pose comes from.
+    pub localization: Option<Localization>,
 }
 
 /// The geometry of the physical world's obstacles.
@@ -413,16 +415,20 @@ pub struct PhysicsParams {
     pub noise: PhysicsNoise,
     /// The contact's material and episodes.
     pub contact: ContactParams,
+    /// Where the body's controller takes its pose from (`[robot]
+    /// localization` in a world file).
+    pub localization: Localization,
 }
 
 impl Default for PhysicsParams {
-    /// A 0.01 s step, cells of 0.1 m, default noise and contacts.
+    /// A 0.02 s step, cells of 0.1 m, default noise and contacts.
     fn default() -> Self {
         PhysicsParams {
             dt: DEFAULT_PHYSICS_DT,
             truth: TruthGeometry::Cells { resolution: 0.1 },
             noise: PhysicsNoise::DEFAULT,
             contact: ContactParams::DEFAULT,
+            localization: Localization::Truth,
         }
     }
 }
@@ -473,6 +479,9 @@ impl PhysicsParams {
         }
         if let Some(n) = o.noise {
             p.noise = n;
+        }
+        if let Some(l) = o.localization {
+            p.localization = l;
         }
         Ok(p)
     }

@@ -93,11 +93,20 @@ fn cli_main_job_with_no_arguments_plans_every_ds1_case() {
             r["outcome"] == "reached" && !touched
         );
     }
-    // Question 12: each case with the truth's noise on, then off.
+    // Question 12: each case with the truth's noise on, then off, then
+    // steered by odometry (the noise on).
     let m = rows(&dir.join("out/mismatch.csv"));
-    assert_eq!(m.len(), 12);
+    assert_eq!(m.len(), 18);
+    let (truth, odometry): (Vec<_>, Vec<_>) = m.iter().partition(|r| r["localization"] == "truth");
+    assert_eq!(odometry.len(), 6);
+    assert!(
+        odometry.iter().all(|r| r["localization"] == "odometry"
+            && r["localization_error_final"].parse::<f64>().unwrap() > 0.0),
+        "{odometry:?}"
+    );
     let final_gap = |none: bool| -> Vec<f64> {
-        m.iter()
+        truth
+            .iter()
             .filter(|r| (r["physics_noise"] == "0,0,0,0,0") == none)
             .map(|r| r["mismatch_final"].parse().unwrap())
             .collect()

@@ -53,7 +53,8 @@
 //! - `GRIDNAV_FUZZ_KIND`: only cases of one kind (`world`, `spec`,
 //!   `movingai`, `plot`);
 //! - `GRIDNAV_FUZZ_SECS`: a case's time budget, s (default 10 in debug,
-//!   5 in release; the slowest clean case takes well under a second);
+//!   5 in release; the slowest clean case takes well under a second), plus
+//!   a second for every 2 MB of its inputs;
 //! - `GRIDNAV_FUZZ_CAP`: the memory cap, bytes (default 2 GiB);
 //! - `GRIDNAV_FUZZ_VERBOSE=1`: print every case's steps;
 //! - `GRIDNAV_FUZZ_STRICT=1`: fail on the known failures too (`KNOWN`).
@@ -1269,7 +1270,21 @@ struct Case {
     mutations: Vec<String>,
 }
 
+/// The rate at which a case's inputs stretch its budget, bytes per second:
+/// a mutation may grow a CSV to tens of megabytes within the readers' row
+/// caps, and reading it is no hang (a 46 MB `trajectory.csv` took 4.8 s on
+/// a loaded 2-core machine, 2026-12-20).
+const INPUT_RATE: f64 = 2e6;
+
 impl Case {
+    /// The case's time budget: `cfg`'s, plus a second for every
+    /// [`INPUT_RATE`] bytes of input, so that a slow machine reading a
+    /// large input is not taken for a hang.
+    fn budget(&self, cfg: &Config) -> Duration {
+        let bytes: usize = self.inputs.iter().map(|(_, _, t)| t.len()).sum();
+        cfg.budget + Duration::from_secs_f64(bytes as f64 / INPUT_RATE)
+    }
+
     fn generate(corpus: &Corpus, seed: u64, only: Option<Kind>) -> Case {
         let mut rng = StdRng::seed_from_u64(seed);
         let kind = only.unwrap_or_else(|| match rng.random_range(0..100) {
@@ -1682,7 +1697,7 @@ fn run_guarded(case: &Arc<Case>, cfg: &Config, scratch: &Path) -> Verdict {
         if let Some((trip, size, bt)) = guard.tripped() {
             return Verdict::Alloc(trip, size, bt);
         }
-        if t0.elapsed() > cfg.budget {
+        if t0.elapsed() > case.budget(cfg) {
             // Stop it at its next allocation, and wait a little for the
             // backtrace of where it was.
             guard.cancel();
@@ -1856,9 +1871,9 @@ fn describe(case: &Case, v: &Verdict, cfg: &Config) -> String {
         Verdict::Clean(..) => unreachable!(),
         Verdict::Panic(m, l, _) => format!("PANIC at {l}: {m}"),
         Verdict::Hang(t, at, _) => format!(
-            "HANG: still running after {:.1} s (budget {} s); steps: {at}",
+            "HANG: still running after {:.1} s (budget {:.1} s); steps: {at}",
             t.as_secs_f64(),
-            cfg.budget.as_secs()
+            case.budget(cfg).as_secs_f64()
         ),
         Verdict::Alloc(Trip::Single, n, _) => {
             format!("ALLOC: one allocation of {n} bytes (cap {} bytes)", cfg.cap)

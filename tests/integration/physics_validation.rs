@@ -41,7 +41,7 @@ fn body(w: &World, at: Pose) -> Physics {
 #[test]
 fn the_default_step_is_converged_on_ds1s_six_drives() {
     // Noise off, plan-then-drive on the physics body: the default step
-    // (0.01 s) against 0.001 s. Measured: within 1.7 % (coarse-A's RMS).
+    // (0.02 s) against 0.001 s. Measured: within 0.2 %.
     let w = World::ds1();
     for case in [
         "fine-A", "fine-B", "fine-C", "coarse-A", "coarse-B", "coarse-C",
@@ -277,11 +277,11 @@ fn physics_run(
     noise: Option<PhysicsNoise>,
     seed: u64,
 ) -> gridnav::study::RunReport {
-    let mut w = world.clone();
-    if let Some(l) = localization {
-        w.robot.localization = l;
-    }
+    let w = world.clone();
     let mut q = RunQuery::for_case(&w, case, None).unwrap();
+    if let Some(l) = localization {
+        q.physics.localization = l;
+    }
     q.model = Bodies::Physics;
     q.seed = seed;
     if let Some(n) = noise {
@@ -300,7 +300,7 @@ fn on_odometry(case: &str, noise: PhysicsNoise, seed: u64) -> gridnav::study::Ru
 #[test]
 fn odometry_equals_the_truth_without_noise_and_drifts_with_distance_with_it() {
     // Noise off: the encoders read the body's own wheel speeds, so the
-    // odometry is the truth within 1 mm (measured: at most 0.14 mm).
+    // odometry is the truth within 1 mm (measured: at most 0.76 mm).
     for case in [
         "fine-A", "fine-B", "fine-C", "coarse-A", "coarse-B", "coarse-C",
     ] {

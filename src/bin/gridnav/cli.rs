@@ -521,8 +521,8 @@ pub struct RunArgs {
     pub model: Bodies,
 
     /// Physics step, s; it must divide the control period (default: the
-    /// world's `[physics] dt`, 0.01 s). Faster motion takes substeps of it
-    /// (no mover or robot travels a quarter radius in one).
+    /// world's `[physics] dt`, 0.02 s). Faster motion takes substeps of it
+    /// (no mover or robot travels half a radius in one).
     #[arg(long, value_name = "S", allow_negative_numbers = true)]
     pub physics_dt: Option<f64>,
 

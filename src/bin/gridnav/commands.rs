@@ -294,6 +294,7 @@ fn physics_params(world: &World, a: &RunArgs, period: f64) -> Result<PhysicsPara
         truth: a.truth.as_deref().map(str::parse).transpose()?,
         truth_resolution: a.truth_resolution,
         dt: a.physics_dt,
+        localization: a.localization,
         noise: a
             .physics_noise
             .as_deref()
@@ -305,13 +306,9 @@ fn physics_params(world: &World, a: &RunArgs, period: f64) -> Result<PhysicsPara
         .overridden(&o, period, world.finest_resolution())?)
 }
 
-/// The world with `run`'s limit and localization flags applied to its
-/// robot.
+/// The world with `run`'s limit flags applied to its robot.
 fn with_limits(world: &World, a: &RunArgs) -> Result<World> {
     let mut w = world.clone();
-    if let Some(l) = a.localization {
-        w.robot.localization = l;
-    }
     let l = &mut w.robot.limits;
     for (slot, v) in [
         (&mut l.max_speed, a.max_speed),
