@@ -134,8 +134,9 @@ pub struct Episode {
     pub max_penetration: f64,
     /// Largest normal impulse of a physics step in the episode, N s.
     pub max_impulse: f64,
-    /// Speed at which the robot and the obstacle approached each other
-    /// along the contact normal in the step of first contact, m/s.
+    /// Largest speed at which the robot and the obstacle approached each
+    /// other along the contact normal since they came within rapier's
+    /// prediction distance, up to the step of first contact, m/s.
     pub impact_speed: f64,
 }
 
@@ -164,8 +165,6 @@ pub struct ContactReport {
     pub max_turn_rate: f64,
     /// Physics steps with a contact impulse on the robot.
     pub impact_steps: u64,
-    /// Physics steps taken (substeps included).
-    pub steps: u64,
     /// The body as drawn for this run (nominal without noise).
     pub body: BodyDraw,
 }
@@ -500,7 +499,6 @@ impl Physics {
                 max_speed: 0.0,
                 max_turn_rate: 0.0,
                 impact_steps: 0,
-                steps: 0,
                 body: drawn,
             },
             in_contact: false,
@@ -760,7 +758,6 @@ impl Physics {
         self.world.integration_parameters.dt = self.dh as f32;
         self.world.step();
         self.t += self.dh;
-        self.report.steps += 1;
         let p = self.world.bodies[self.robot].translation();
         if !(p.x.is_finite() && p.y.is_finite()) {
             self.failed = true;
@@ -768,8 +765,13 @@ impl Physics {
         }
         let applied =
             forward * (wheels[0] + wheels[1] + rolling) as f32 + side * lateral_force as f32;
-        self.correct_integration(before, omega);
-        self.after_step(v, omega, before, applied);
+        let touches = self.touches(before);
+        // A pair that pushed the robot is a touch (see `touches`).
+        let pushed = touches.iter().any(|t| t.impulse > 0.0);
+        if !pushed {
+            self.correct_integration(before, omega);
+        }
+        self.after_step(v, omega, before, applied, &touches, pushed);
     }
 
     /// Removes the first-order bias of the solver's integration from a step
@@ -777,17 +779,10 @@ impl Physics {
     /// end of each, `SUBSTEP_WEIGHT` of the way from the step's first
     /// velocity to its last, where a velocity changing evenly through the
     /// step moves it half way; the body is set back by the difference
-    /// (`(SUBSTEP_WEIGHT - 1/2) h Δv`, and likewise its heading). A step
-    /// in which a contact pushed the robot is left as the solver made it.
+    /// (`(SUBSTEP_WEIGHT - 1/2) h Δv`, and likewise its heading). Not for
+    /// a step in which a contact pushed the robot: that is left as the
+    /// solver made it.
     fn correct_integration(&mut self, before: Vector, omega0: f64) {
-        let pushed = self
-            .world
-            .narrow_phase
-            .contact_pairs_with(self.robot_collider)
-            .any(|p| p.total_impulse_magnitude() > 0.0);
-        if pushed {
-            return;
-        }
         let k = (SUBSTEP_WEIGHT - 0.5) * self.dh;
         let body = &mut self.world.bodies[self.robot];
         let dv = body.linvel() - before;
@@ -799,13 +794,18 @@ impl Physics {
     }
 
     /// Measures the step just taken from (forward speed `v`, yaw rate
-    /// `omega`, velocity `before`) under the force `applied`: contacts and
-    /// their impulse, executed speeds and accelerations, episodes,
-    /// clearance.
-    fn after_step(&mut self, v: f64, omega: f64, before: Vector, applied: Vector) {
-        let touches = self.touches(before);
-        // A pair that pushed the robot is a touch (see `touches`).
-        let impulse = touches.iter().any(|t| t.impulse > 0.0);
+    /// `omega`, velocity `before`) under the force `applied`, with its
+    /// `touches` and whether a contact `impulse` pushed the robot: executed
+    /// speeds and accelerations, episodes, odometry, clearance.
+    fn after_step(
+        &mut self,
+        v: f64,
+        omega: f64,
+        before: Vector,
+        applied: Vector,
+        touches: &[Touch],
+        impulse: bool,
+    ) {
         let (_, v1, _, omega1) = self.motion();
         let h = self.dh;
         // The velocity change that the applied forces do not explain.
@@ -835,7 +835,7 @@ impl Physics {
             self.report.contact_time += h;
             self.report.max_penetration = self.report.max_penetration.max(depth);
         }
-        self.update_episodes(&touches);
+        self.update_episodes(touches);
         if self.localization == Localization::Odometry {
             self.integrate_odometry((v, omega), (v1, omega1));
         }
@@ -887,8 +887,9 @@ impl Physics {
     }
 
     /// The robot's real contacts after a step (a contact point at a signed
-    /// distance <= 0), one per obstacle touched, at its deepest point;
-    /// `before` is the robot's velocity before the step.
+    /// distance <= 0, or a speculative one that pushed the robot), one per
+    /// obstacle touched, at its deepest point; `before` is the robot's
+    /// velocity before the step.
     fn touches(&mut self, before: Vector) -> Vec<Touch> {
         let mut touches: Vec<Touch> = Vec::new();
         let centre = self.world.bodies[self.robot].translation();

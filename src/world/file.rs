@@ -710,42 +710,54 @@ fn physics_noise(ctx: &Ctx, n: &RawPhysicsNoise) -> Result<PhysicsNoise> {
     })
 }
 
-/// `[physics]`'s contact material and episode gaps.
+/// `[physics]`'s contact material and episode gaps: each value as written
+/// (finite), then [`super::ContactParams::check`], the error on the line
+/// of the field it is about.
 fn contact_params(ctx: &Ctx, r: &RawPhysics) -> Result<super::ContactParams> {
     let dc = super::ContactParams::DEFAULT;
-    let within = |s: &Option<Spanned<f64>>, name: &str, default: f64, hi: f64, unit: &str| match s {
-        Some(s) => ctx.number(
-            s,
-            &format!("physics.{name}"),
-            &format!("a number from 0 to {hi}{unit}"),
-            |v| (0.0..=hi).contains(&v),
-        ),
-        None => Ok(default),
-    };
-    Ok(super::ContactParams {
-        friction: within(
-            &r.obstacle_friction,
-            "obstacle_friction",
-            dc.friction,
-            10.0,
-            "",
-        )?,
-        restitution: within(
-            &r.obstacle_restitution,
+    let fields = [
+        ("obstacle_friction", &r.obstacle_friction, dc.friction),
+        (
             "obstacle_restitution",
+            &r.obstacle_restitution,
             dc.restitution,
-            1.0,
-            "",
-        )?,
-        episode_gap: within(&r.episode_gap, "episode_gap", dc.episode_gap, 3600.0, " s")?,
-        episode_gap_distance: within(
-            &r.episode_gap_distance,
+        ),
+        ("episode_gap", &r.episode_gap, dc.episode_gap),
+        (
             "episode_gap_distance",
+            &r.episode_gap_distance,
             dc.episode_gap_distance,
-            1000.0,
-            " m",
-        )?,
-    })
+        ),
+    ];
+    let mut v = [0.0; 4];
+    for (slot, (name, raw, default)) in v.iter_mut().zip(&fields) {
+        *slot = match raw {
+            Some(s) => ctx.number(s, &format!("physics.{name}"), "a finite number", |_| true)?,
+            None => *default,
+        };
+    }
+    let c = super::ContactParams {
+        friction: v[0],
+        restitution: v[1],
+        episode_gap: v[2],
+        episode_gap_distance: v[3],
+    };
+    match c.check() {
+        None => Ok(c),
+        Some(p) => {
+            let raw = fields
+                .iter()
+                .find(|f| f.0 == p.name)
+                .and_then(|f| f.1.as_ref());
+            Err(Error::Field {
+                file: ctx.file.to_string(),
+                line: raw.map_or(0, |s| ctx.line(s)),
+                field: format!("physics.{}", p.name),
+                value: crate::error::value_text(p.value),
+                expected: p.expected,
+            })
+        }
+    }
 }
 
 fn bounds(ctx: &Ctx, b: &RawBounds) -> Result<Bounds> {
