@@ -23,6 +23,15 @@
 //!   caps. The robot only drives forward (v ≥ 0), so it never backs up past
 //!   a goal.
 //!
+//! `course-pi` ([`ControllerKind::CoursePi`]) is the course write-up's
+//! controller as written, for comparison: `v = Kp_v·d + Ki_v·Σd` and
+//! `ω = Kp_ω·e + Ki_ω·Σe` with d the distance to the waypoint alone and Σ
+//! a plain sum over control periods (no period factor, so Ki is in 1/s per
+//! period, and no anti-windup: the sums restart only at a new waypoint).
+//! No braking profile and no turning in place; only the actuator layer
+//! (the acceleration limits per period and the velocity caps) applies, and
+//! `integral_limit_*`, `turn_in_place` and `corner_speed` do not.
+//!
 //! [`Route`] turns planned cells into waypoints with a final approach to the
 //! true goal point, and [`Follower`] switches waypoints within a tolerance.
 
@@ -79,7 +88,8 @@ impl Controller {
         &self.params
     }
 
-    /// The integrals (∫d dt, ∫e dt).
+    /// The integrals (∫d dt, ∫e dt; for `course-pi` the plain sums Σd,
+    /// Σe).
     pub fn integrals(&self) -> (f64, f64) {
         (self.int_d, self.int_e)
     }
@@ -106,6 +116,15 @@ impl Controller {
         let pi = p.kind == ControllerKind::Pi;
         let (v_des, w_des) = if target.is_final && d <= p.goal_tolerance {
             (0.0, 0.0)
+        } else if p.kind == ControllerKind::CoursePi {
+            // The write-up's PI: the errors summed once a period, as
+            // written, before they are used.
+            self.int_d += d;
+            self.int_e += e;
+            (
+                p.kp_v * d + p.ki_v * self.int_d,
+                p.kp_omega * e + p.ki_omega * self.int_e,
+            )
         } else {
             // Linear: PI on distance under the caps and braking profiles.
             let cap = l
@@ -203,6 +222,52 @@ mod tests {
         let step = c.command(Pose::new(0.0, 0.0, 0.0), &target);
         assert!(step.command.v.abs() < 1e-12);
         assert!(step.command.omega > 0.0 && step.command.omega <= 5.579 * 0.1 + 1e-12);
+    }
+
+    #[test]
+    fn course_pi_is_the_write_ups_sums_without_braking() {
+        let limits = RobotLimits {
+            max_accel: 100.0,
+            max_alpha: 1000.0,
+            ..RobotLimits::default()
+        };
+        let p = ControlParams {
+            kind: ControllerKind::CoursePi,
+            ..ControlParams::default()
+        };
+        let mut c = Controller::new(p, limits);
+        // A target 0.2 m ahead and 0.1 m left of a robot heading east.
+        let target = Target::final_point(Point2::new(0.2, 0.1));
+        let pose = Pose::new(0.0, 0.0, 0.0);
+        let d = 0.2f64.hypot(0.1);
+        let e = 0.1f64.atan2(0.2);
+        for n in 1..=3u32 {
+            let s = c.command(pose, &target);
+            let n = f64::from(n);
+            // Plain sums: n periods of the same error, no period factor.
+            let v = p.kp_v * d + p.ki_v * n * d;
+            let w = p.kp_omega * e + p.ki_omega * n * e;
+            assert!(
+                (s.command.v - v.min(limits.max_speed)).abs() < 1e-12,
+                "v {}",
+                s.command.v
+            );
+            assert!((s.command.omega - w.min(limits.max_omega)).abs() < 1e-12);
+            let (sd, se) = c.integrals();
+            assert!((sd - n * d).abs() < 1e-12 && (se - n * e).abs() < 1e-12);
+        }
+        // A target behind: no turning in place, the robot drives an arc.
+        let mut c = Controller::new(p, limits);
+        let s = c.command(pose, &Target::final_point(Point2::new(-1.0, 0.1)));
+        assert!(s.command.v > 0.1 && s.command.omega > 0.0);
+        // No anti-windup: the sum grows without bound while the robot is
+        // pinned (here the velocity caps hold the command).
+        let mut c = Controller::new(p, limits);
+        let far = Target::final_point(Point2::new(3.0, 0.0));
+        for _ in 0..1000 {
+            c.command(pose, &far);
+        }
+        assert!((c.integrals().0 - 3000.0).abs() < 1e-9);
     }
 
     #[test]

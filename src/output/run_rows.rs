@@ -132,7 +132,7 @@ pub struct RunSummaryRow {
     pub planner: String,
     /// `plan-then-drive` or `plan-while-drive`.
     pub mode: String,
-    /// `p` or `pi`.
+    /// `p`, `pi` or `course-pi`.
     pub controller: String,
     /// Noise sigmas `XY,THETA,V,OMEGA` (m, rad, m/s, rad/s).
     pub noise: String,

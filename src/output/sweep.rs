@@ -41,7 +41,7 @@ pub struct SweepRow {
     pub heuristic: String,
     /// `plan-then-drive` or `plan-while-drive`.
     pub mode: String,
-    /// `p` or `pi`.
+    /// `p`, `pi` or `course-pi`.
     pub controller: String,
     /// Gains.
     pub kp_v: f64,
@@ -1029,8 +1029,18 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
 /// (reached/collided/stuck/timeout/no path); a group planned with an
 /// inflation below `robot_radius` is marked `*`, with a footnote.
 pub fn aggregate_table(agg: &[AggregateRow], robot_radius: f64) -> String {
-    let mut s = format!(
-        "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>19} {:>14} {:>9} {:>9} {:>10}\n",
+    // The controller axis is a column only when it varies (it names the
+    // gains too).
+    let ctrl_width = agg
+        .iter()
+        .filter(|a| a.controller != "all")
+        .map(|a| a.controller.len().max("controller".len()))
+        .max();
+    let ctrl = |name: &str| ctrl_width.map_or_else(String::new, |w| format!("{name:<w$} "));
+    let mut s = ctrl("controller");
+    let _ = write!(
+        s,
+        "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>19} {:>14} {:>9} {:>9} {:>10}",
         "resolution",
         "case",
         "inflation",
@@ -1043,6 +1053,7 @@ pub fn aggregate_table(agg: &[AggregateRow], robot_radius: f64) -> String {
         "expanded",
         "xtrack_m"
     );
+    s.push('\n');
     let f = |a: &AggregateRow, k: &str, d: usize| {
         a.stat(k)
             .map_or_else(|| "-".to_string(), |x| format!("{x:.d$}"))
@@ -1051,6 +1062,7 @@ pub fn aggregate_table(agg: &[AggregateRow], robot_radius: f64) -> String {
     for a in agg {
         let mark = a.inflation_min < robot_radius;
         marked |= mark;
+        s += &ctrl(&a.controller);
         let _ = writeln!(
             s,
             "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>5.1}% [{:>4.1}, {:>5.1}] {:>14} {:>9} {:>9} {:>10}",
@@ -1196,7 +1208,7 @@ pub fn merge(
 pub struct TuneRow {
     /// Rank, from 1.
     pub rank: usize,
-    /// `p` or `pi`.
+    /// `p`, `pi` or `course-pi`.
     pub controller: String,
     /// Gains.
     pub kp_v: f64,
@@ -1242,7 +1254,7 @@ pub fn tune_rows(scores: &[crate::study::sweep::GainScore]) -> Vec<TuneRow> {
 /// The ranking as text, the first `most` rows.
 pub fn tune_table(rows: &[TuneRow], most: usize) -> String {
     let mut s = format!(
-        "{:>4} {:<4} {:>6} {:>6} {:>8} {:>8} {:>5} {:>8} {:>7} {:>9}\n",
+        "{:>4} {:<9} {:>6} {:>6} {:>8} {:>8} {:>5} {:>8} {:>7} {:>9}\n",
         "rank",
         "ctrl",
         "kp_v",
@@ -1257,7 +1269,7 @@ pub fn tune_table(rows: &[TuneRow], most: usize) -> String {
     for r in rows.iter().take(most) {
         let _ = writeln!(
             s,
-            "{:>4} {:<4} {:>6} {:>6} {:>8} {:>8} {:>5} {:>7.1}% {:>7} {:>9.4}",
+            "{:>4} {:<9} {:>6} {:>6} {:>8} {:>8} {:>5} {:>7.1}% {:>7} {:>9.4}",
             r.rank,
             r.controller,
             r.kp_v,

@@ -631,7 +631,7 @@ pub struct SweepFile {
     pub heuristics: Option<Vec<String>>,
     /// Drive modes (default: plan-then-drive).
     pub modes: Option<Vec<String>>,
-    /// Controllers, `p` or `pi` (default: the world's).
+    /// Controllers, `p`, `pi` or `course-pi` (default: the world's).
     pub controllers: Option<Vec<String>>,
     /// Gain `kp_v` values (default: the world's).
     pub kp_v: Option<Vec<f64>>,
@@ -923,7 +923,7 @@ impl SweepFile {
 /// cases and seeds.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GainScore {
-    /// `p` or `pi`.
+    /// `p`, `pi` or `course-pi`.
     pub controller: ControllerKind,
     /// The gains `kp_v`, `ki_v`, `kp_omega`, `ki_omega`.
     pub gains: [f64; 4],

@@ -526,7 +526,7 @@ fn control_fields(ctx: &Ctx, r: &RawControl) -> Result<ControlParams> {
                 s,
                 "control.controller",
                 format!("{:?}", s.get_ref()),
-                "p or pi",
+                "p, pi or course-pi",
             )
         })?,
         None => d.kind,

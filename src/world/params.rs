@@ -102,8 +102,13 @@ named_enum! {
     pub enum ControllerKind ("controller") {
         /// Proportional only (the integral gains are ignored).
         P = "p",
-        /// Proportional-integral.
+        /// Proportional-integral, with braking profiles, turning in place
+        /// and anti-windup (gridnav's own).
         Pi = "pi",
+        /// The course write-up's PI as written: `v = kp_v·d + ki_v·Σd` and
+        /// `ω = kp_ω·e + ki_ω·Σe`, plain sums over control periods, no
+        /// braking, no turning in place, no anti-windup.
+        CoursePi = "course-pi",
     }
 }
 

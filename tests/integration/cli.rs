@@ -870,7 +870,7 @@ fn cli_run_bad_input_exits_two() {
         &["--mode", "teleport"],
         "plan-then-drive or plan-while-drive",
     );
-    bad(&["--controller", "pid"], "p or pi");
+    bad(&["--controller", "pid"], "p, pi or course-pi");
     bad(&["--substeps", "0"], "substeps is 0");
     bad(&["--max-accel", "-0.2"], "--max-accel");
     bad(&["--max-speed", "NaN"], "--max-speed");
@@ -954,4 +954,130 @@ fn cli_run_on_physics_is_byte_identical_and_stop_ends_collided() {
     let (_, ss) = go("c", &["--collisions", "stop"]);
     assert_eq!(ss["outcome"], "collided");
     assert_eq!(ss["collisions"], "1");
+}
+
+#[test]
+fn cli_course_pi_drives_fine_a_to_its_goal_and_its_integral_matters() {
+    let dir = scratch("course-pi");
+    let o = gridnav(
+        &[
+            "run",
+            "--case",
+            "fine-A",
+            "--controller",
+            "course-pi",
+            "--out",
+            "run",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = &rows(&dir.join("run/summary.csv"))[0];
+    assert_eq!(
+        (s["controller"].as_str(), s["outcome"].as_str()),
+        ("course-pi", "reached")
+    );
+    // The world's caps hold the command: 0.5 m/s and 2 rad/s on ds1.
+    let v: f64 = s["max_v_cmd"].parse().unwrap();
+    assert!(v <= 0.5 + 1e-9, "max_v_cmd {v}");
+    // Without them the wound-up sum drives the command past the cap.
+    let o = gridnav(
+        &[
+            "run",
+            "--case",
+            "fine-A",
+            "--controller",
+            "course-pi",
+            "--no-speed-caps",
+            "--out",
+            "free",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = &rows(&dir.join("free/summary.csv"))[0];
+    let v: f64 = s["max_v_cmd"].parse().unwrap();
+    assert!(v > 0.5 && v <= 20.0, "max_v_cmd {v}");
+    // The flag and an explicit cap are one choice too many.
+    let o = gridnav(
+        &[
+            "run",
+            "--no-speed-caps",
+            "--max-speed",
+            "1",
+            "--case",
+            "fine-A",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
+
+#[test]
+fn cli_course_pi_is_a_value_of_tune_and_sweep() {
+    let dir = scratch("course-pi-axes");
+    // Unlike pi's anti-windup integral, course-pi's sum changes the drive:
+    // settings that differ only in ki_v give different medians.
+    let o = gridnav(
+        &[
+            "tune",
+            "--controllers",
+            "course-pi",
+            "--cases",
+            "fine-A",
+            "--seeds",
+            "1..3",
+            "--kp-v",
+            "1.5",
+            "--kp-omega",
+            "4",
+            "--ki-v",
+            "0,0.2",
+            "--ki-omega",
+            "0",
+            "--out",
+            "tune",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let t = rows(&dir.join("tune/tune.csv"));
+    assert_eq!(t.len(), 2);
+    assert!(t.iter().all(|r| r["controller"] == "course-pi"));
+    assert_ne!(
+        (
+            &t[0]["time_to_goal_median"],
+            &t[0]["cross_track_rms_median"]
+        ),
+        (
+            &t[1]["time_to_goal_median"],
+            &t[1]["cross_track_rms_median"]
+        )
+    );
+    // A value of the sweep's controller axis, a column of its table.
+    let o = gridnav(
+        &[
+            "sweep",
+            "--cases",
+            "fine-A",
+            "--controllers",
+            "p,course-pi",
+            "--seeds",
+            "1..2",
+            "--out",
+            "sweep",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let kinds: Vec<String> = rows(&dir.join("sweep/runs.csv"))
+        .iter()
+        .map(|r| r["controller"].clone())
+        .collect();
+    assert_eq!(kinds, ["p", "p", "course-pi", "course-pi"]);
+    assert!(
+        stdout(&o).contains("course-pi 1.5 0.2 4 0.2"),
+        "{}",
+        stdout(&o)
+    );
 }

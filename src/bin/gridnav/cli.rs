@@ -12,7 +12,7 @@ use gridnav::study::{Bodies, CollisionPolicy};
 use gridnav::world::Localization;
 
 /// A wheeled robot navigating a 2D world: occupancy grids at any resolution,
-/// A* planning (offline, online, D* Lite), a P or PI controller under velocity
+/// A* planning (offline, online, D* Lite), a P or PI controller (or the course's plain PI) under velocity
 /// and acceleration limits, a force-driven rapier2d body as the truth and
 /// the noisy kinematic unicycle as the reference.
 ///
@@ -72,7 +72,7 @@ pub enum Command {
     /// Plan one query (offline A*, or an online or replanning planner
     /// walking the grid cell by cell) and print its summary.
     Plan(PlanArgs),
-    /// Plan and drive one case with the world's controller (P or PI) under
+    /// Plan and drive one case with the world's controller (P, PI or the course's plain PI) under
     /// the robot's velocity and acceleration limits, on the rapier2d body
     /// and the noisy kinematic unicycle side by side; with --out, writes
     /// summary.csv, trajectory.csv, waypoints.csv and the plan's files.
@@ -144,7 +144,7 @@ pub struct SweepArgs {
     /// Drive modes (default: plan-then-drive).
     #[arg(long, value_name = "M,M", value_delimiter = ',')]
     pub modes: Option<Vec<String>>,
-    /// Controllers, p and/or pi (default: the world's).
+    /// Controllers: p, pi and/or course-pi (default: the world's).
     #[arg(long, value_name = "C,C", value_delimiter = ',')]
     pub controllers: Option<Vec<String>>,
     /// Gain `kp_v` values (default: the world's).
@@ -252,7 +252,7 @@ pub struct TuneArgs {
         default_value = "plan-then-drive"
     )]
     pub modes: Vec<String>,
-    /// Controllers.
+    /// Controllers: p, pi and/or course-pi.
     #[arg(long, value_name = "C,C", value_delimiter = ',', default_value = "pi")]
     pub controllers: Vec<String>,
     /// Gain `kp_v` values.
@@ -449,9 +449,17 @@ pub struct RunArgs {
     #[arg(long, value_name = "MODE", default_value = "plan-then-drive")]
     pub mode: DriveMode,
 
-    /// Controller: p or pi (default: the world's `[control]`, else pi).
+    /// Controller: p, pi, or course-pi (the course write-up's PI as
+    /// written: plain sums, no braking, no turning in place, no
+    /// anti-windup). Default: the world's `[control]`, else pi.
     #[arg(long, value_name = "KIND")]
     pub controller: Option<ControllerKind>,
+
+    /// Drop the velocity caps (`robot.max_speed` and `max_omega`) to the
+    /// physics' own bounds, 20 m/s and 100 rad/s, to show what they change
+    /// (the write-up had none); the acceleration limits still apply.
+    #[arg(long, conflicts_with_all = ["max_speed", "max_omega"])]
+    pub no_speed_caps: bool,
 
     /// Noise of the kinematic model: none, default (2 mm and 0.005 rad per
     /// 0.1 s on the pose, a random walk scaled with the period), or sigmas

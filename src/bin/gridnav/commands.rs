@@ -310,6 +310,10 @@ fn physics_params(world: &World, a: &RunArgs, period: f64) -> Result<PhysicsPara
 fn with_limits(world: &World, a: &RunArgs) -> Result<World> {
     let mut w = world.clone();
     let l = &mut w.robot.limits;
+    if a.no_speed_caps {
+        l.max_speed = gridnav::world::LIMIT_CAPS.max_speed;
+        l.max_omega = gridnav::world::LIMIT_CAPS.max_omega;
+    }
     for (slot, v) in [
         (&mut l.max_speed, a.max_speed),
         (&mut l.max_omega, a.max_omega),
