@@ -237,8 +237,15 @@ pub fn player(id: &str, caption: &str, drives: &[Drive]) -> String {
             s,
             "<option value=\"{i}\">{}</option>",
             super::report::escape(&format!(
-                "{} on {} · {}, {} · {}",
-                sm.case, sm.grid, sm.planner, sm.mode, sm.outcome
+                "{} on {} · {}, {} · {}, noise {}, seed {} · {}",
+                sm.case,
+                sm.grid,
+                sm.planner,
+                sm.mode,
+                sm.controller,
+                if sm.quiet() { "off" } else { "on" },
+                sm.seed,
+                sm.outcome
             ))
         );
     }

@@ -12,7 +12,7 @@ use super::{Outputs, figures};
 use crate::error::{Error, Result};
 use crate::grid::OccupancyGrid;
 use crate::plan::PlannerKind;
-use crate::study::{MainJob, PlanReport, RunReport};
+use crate::study::{CONTROLLER_SEEDS, MainJob, PlanReport, RunReport};
 use crate::world::World;
 
 /// Adds a plan's `path.csv` and `expanded.csv` (and `replans.csv` for a
@@ -164,7 +164,8 @@ pub fn main_job_outputs(
     dir: &Path,
     timing: bool,
 ) -> Result<(String, Outputs)> {
-    let mut text = main_text(world, job, timing);
+    let seed_rows = seed_rows(world, job, timing);
+    let mut text = main_text(world, job, &seed_rows, timing);
     let text = &mut text;
     let mut out = Outputs::new();
     let summary: Vec<_> = job
@@ -198,6 +199,7 @@ pub fn main_job_outputs(
         .map(|r| super::run_summary_row(world, r, timing))
         .collect();
     out.add_csv(dir.join("mismatch.csv"), &mismatch_rows)?;
+    out.add_csv(dir.join("seeds.csv"), &seed_rows)?;
     let run_files = add_runs(world, &job.runs, &dir.join("runs"), timing, &mut out)?;
     let hrows: Vec<_> = job
         .heuristics
@@ -242,6 +244,7 @@ pub fn main_job_outputs(
         resolution: &resolution,
         mismatch: &mismatch_rows,
         mismatch_figure,
+        seeds: &seed_rows,
         controllers: &q.controllers,
         controllers_figure: q.controllers_figure.clone(),
         off_cell: (d.off_cell, job.off_cell.tried),
@@ -258,9 +261,22 @@ pub fn main_job_outputs(
     Ok((std::mem::take(text), out))
 }
 
+/// `seeds.csv`'s rows: each headline drive (the main runs, then the
+/// odometry drives) at its first seed, then at every other seed.
+fn seed_rows(world: &World, job: &MainJob, timing: bool) -> Vec<super::RunSummaryRow> {
+    let more = (CONTROLLER_SEEDS.end() - CONTROLLER_SEEDS.start()) as usize;
+    job.runs
+        .iter()
+        .chain(&job.odometry)
+        .zip(job.seeded.chunks(more.max(1)))
+        .flat_map(|(first, rest)| std::iter::once(first).chain(rest))
+        .map(|r| super::run_summary_row(world, r, timing))
+        .collect()
+}
+
 /// The main job's printed text before its sweep and questions: the plans,
 /// the drives and the heuristics.
-fn main_text(world: &World, job: &MainJob, timing: bool) -> String {
+fn main_text(world: &World, job: &MainJob, seeds: &[super::RunSummaryRow], timing: bool) -> String {
     let mut text = String::new();
     let text = &mut text;
     say!(
@@ -281,6 +297,14 @@ fn main_text(world: &World, job: &MainJob, timing: bool) -> String {
         world.control.kind.as_str().to_uppercase()
     );
     text.push_str(&text::run_table(world, &job.runs, timing));
+    text.push('\n');
+    say!(
+        text,
+        "The same drives and the odometry-steered ones over seeds {} to {}: the first seed's (the one above) beside the medians [95 % intervals] (see seeds.csv):",
+        CONTROLLER_SEEDS.start(),
+        CONTROLLER_SEEDS.end()
+    );
+    text.push_str(&super::report::seeds_table(&seeds.iter().collect::<Vec<_>>(), "", true).text());
     text.push('\n');
     say!(
         text,
@@ -364,7 +388,12 @@ fn drives<'a>(
         runs: drives,
         dynamic: dynamic_drives,
         off_cell,
-        controllers: of(&q.controller_files, &job.controllers),
+        controllers: q
+            .controller_files
+            .iter()
+            .zip(job.controllers.iter().filter(|r| MainJob::played(r)))
+            .map(|(f, r)| drive_of(world, f, r))
+            .collect(),
         noise_off: of(&q.noise_off_files, &job.noise_off),
     }
 }
@@ -496,16 +525,15 @@ fn files_of(world: &World, runs: &[RunReport], timing: bool) -> Vec<figures::Run
         .collect()
 }
 
-/// Question 9's `controllers.csv` and `controllers.svg`, question 10's
-/// `off-cell/`, question 12's `dynamic.csv` and `dynamic/`.
-fn add_questions(
+/// Question 9's `controllers.csv`, `controllers.svg` and printed Table 1.
+fn add_controllers(
     world: &World,
     job: &MainJob,
     dir: &Path,
     timing: bool,
     out: &mut Outputs,
     text: &mut String,
-) -> Result<Questions> {
+) -> Result<(Vec<super::RunSummaryRow>, super::report::Figure)> {
     let controllers: Vec<_> = job
         .controllers
         .iter()
@@ -514,7 +542,7 @@ fn add_questions(
     out.add_csv(dir.join("controllers.csv"), &controllers)?;
     let controllers_figure = scatter_figure(
         &controllers,
-        "question 9: P against PI, noise on and off: time to goal against tracking error",
+        "question 9: P, PI and the course's PI, noise on and off: time to goal against tracking error",
         "time to goal (s)",
         "cross-track RMS (m)",
         |r| {
@@ -536,9 +564,25 @@ fn add_questions(
     text.push('\n');
     say!(
         text,
-        "Question 9, P against PI with the noise on and off (see controllers.csv):"
+        "Question 9, Table 1: P, PI and the course's PI, the noise off and on over seeds {} to {} (means, 95 % intervals; see controllers.csv):",
+        CONTROLLER_SEEDS.start(),
+        CONTROLLER_SEEDS.end()
     );
-    text.push_str(&text::run_table(world, &job.controllers, timing));
+    text.push_str(&super::report::controllers_table(&controllers).text());
+    Ok((controllers, controllers_figure))
+}
+
+/// Question 9's `controllers.csv` and `controllers.svg`, question 10's
+/// `off-cell/`, question 12's `dynamic.csv` and `dynamic/`.
+fn add_questions(
+    world: &World,
+    job: &MainJob,
+    dir: &Path,
+    timing: bool,
+    out: &mut Outputs,
+    text: &mut String,
+) -> Result<Questions> {
+    let (controllers, controllers_figure) = add_controllers(world, job, dir, timing, out, text)?;
     let off_cell = match &job.off_cell.run {
         Some(r) => {
             let f = figures::run_files(world, r, timing);
@@ -598,7 +642,12 @@ fn add_questions(
             .iter()
             .map(|r| self::static_cells(world, r))
             .collect::<Result<Vec<_>>>()?,
-        controller_files: files_of(world, &job.controllers, timing),
+        controller_files: job
+            .controllers
+            .iter()
+            .filter(|r| MainJob::played(r))
+            .map(|r| figures::run_files(world, r, timing))
+            .collect(),
         noise_off_files: files_of(world, &job.noise_off, timing),
     })
 }

@@ -24,6 +24,7 @@ pub mod report;
 pub mod report_page;
 mod rows;
 mod run_rows;
+pub mod spread;
 pub mod sweep;
 pub mod sweep_page;
 pub mod text;

@@ -8,6 +8,7 @@ use std::fmt::Write as _;
 use super::anim::{self, Drive};
 use super::figures::{PlanFiles, RunFiles};
 pub use super::report_page::{Answer, Figure, Section, Table, escape, html};
+use super::spread::{Estimate, SeedGroup};
 use super::{HeuristicRow, RunSummaryRow, SummaryRow};
 use crate::error::Result;
 use crate::world::World;
@@ -81,6 +82,8 @@ pub struct MainPage<'a> {
     pub mismatch: &'a [RunSummaryRow],
     /// The model-mismatch figure.
     pub mismatch_figure: Figure,
+    /// `seeds.csv`: the headline drives over every seed.
+    pub seeds: &'a [RunSummaryRow],
     /// `controllers.csv`: question 9's table.
     pub controllers: &'a [RunSummaryRow],
     /// Its figure.
@@ -506,44 +509,154 @@ fn heuristics_section(page: &MainPage) -> (Section, Answer) {
     )
 }
 
-/// Question 9's table: each case by P and PI, noise on and off.
-fn controllers_table(rows: &[RunSummaryRow]) -> Table {
+/// Table 1's groups: each case, controller and noise, over its seeds.
+fn controller_groups(rows: &[RunSummaryRow]) -> Vec<SeedGroup<'_>> {
+    SeedGroup::of(rows, |r| {
+        (r.case.clone(), r.controller.clone(), noise_label(r))
+    })
+}
+
+/// Question 9's Table 1: each case by each controller, the noise off
+/// (one run) and on (over the seeds): means with 95 % intervals.
+pub fn controllers_table(rows: &[RunSummaryRow]) -> Table {
     let head = [
         "case",
         "controller",
         "noise",
-        "outcome",
+        "seeds",
+        "success",
         "time_s",
+        "driven/planned",
         "xtrack_rms_m",
-        "xtrack_max_m",
         "final_m",
-        "max_dv_dt",
-        "max_domega_dt",
-        "ref_time_s",
+        "max_v_cmd",
     ];
-    let f = |v: f64, d: usize| format!("{v:.d$}");
     Table {
-        caption: "Table 1: each case on the finest grid driven plan then drive by the P and the PI controller, with the noise (the reference's and the truth's) on and off (controllers.csv).".into(),
+        caption: "Table 1: every case driven plan then drive by gridnav's P and PI and by the course's PI as written (course-pi), the noise (the reference's and the truth's) off and on; with it on, means over the seeds with their 95 % Student-t intervals (time over the reached drives). driven/planned is the length the body drove over the planned length (an orbit shows as a large ratio); max_v_cmd the largest commanded speed, m/s (controllers.csv has every run)."
+            .into(),
         head: head.iter().map(ToString::to_string).collect(),
-        rows: rows
+        rows: controller_groups(rows)
             .iter()
-            .map(|s| {
+            .map(|g| {
+                let s = g.first();
                 vec![
                     s.case.clone(),
                     s.controller.clone(),
                     noise_label(s).into(),
-                    s.outcome.clone(),
-                    seconds(s.time_to_goal),
-                    f(s.cross_track_rms, 4),
-                    f(s.cross_track_max, 4),
-                    f(s.final_distance, 4),
-                    f(s.max_dv_dt, 3),
-                    f(s.max_domega_dt, 3),
-                    seconds(s.ref_time_to_goal),
+                    g.seeds(),
+                    format!("{}/{}", g.successes(), g.rows.len()),
+                    Estimate::show(g.mean(|r| r.time_to_goal), 1),
+                    Estimate::show(
+                        g.mean(|r| {
+                            (r.planned_length > 0.0).then(|| r.path_length / r.planned_length)
+                        }),
+                        2,
+                    ),
+                    Estimate::show(g.mean(|r| Some(r.cross_track_rms)), 4),
+                    Estimate::show(g.mean(|r| Some(r.final_distance)), 4),
+                    Estimate::show(g.mean(|r| Some(r.max_v_cmd)), 3),
                 ]
             })
             .collect(),
     }
+}
+
+/// A headline table over seeds: each drive of `rows` (grouped by case,
+/// grid, planner, mode and what steered it) with its first seed's numbers
+/// (the played drive) beside the medians over every seed with their 95 %
+/// distribution-free intervals; `mismatch` adds the model-mismatch columns.
+pub fn seeds_table(rows: &[&RunSummaryRow], caption: &str, mismatch: bool) -> Table {
+    let groups = SeedGroup::of(rows.iter().copied(), |r| {
+        (
+            r.case.clone(),
+            r.grid.clone(),
+            r.planner.clone(),
+            r.mode.clone(),
+            r.localization.clone(),
+            r.truth_quiet(),
+        )
+    });
+    let mut head: Vec<String> = [
+        "case",
+        "grid",
+        "planner",
+        "mode",
+        "steered",
+        "seeds",
+        "success",
+        "time_s 1st",
+        "time_s median",
+        "max_v_cmd median",
+        "xtrack_rms_m 1st",
+        "xtrack_rms_m median",
+        "collided",
+    ]
+    .iter()
+    .map(ToString::to_string)
+    .collect();
+    if mismatch {
+        head.extend(["diverg_mean_m median", "replay_final_m median"].map(String::from));
+    }
+    let rows = groups
+        .iter()
+        .map(|g| {
+            let s = g.first();
+            let mut row = vec![
+                s.case.clone(),
+                s.grid.clone(),
+                s.planner.clone(),
+                s.mode.clone(),
+                s.localization.clone().unwrap_or_else(|| "truth".into()),
+                g.seeds(),
+                format!("{}/{}", g.successes(), g.rows.len()),
+                s.time_to_goal
+                    .map_or_else(|| "-".into(), |t| format!("{t:.1}")),
+                Estimate::show(g.median(|r| r.time_to_goal), 1),
+                Estimate::show(g.median(|r| Some(r.max_v_cmd)), 3),
+                format!("{:.4}", s.cross_track_rms),
+                Estimate::show(g.median(|r| Some(r.cross_track_rms)), 4),
+                format!(
+                    "{}/{}",
+                    g.rows
+                        .iter()
+                        .filter(|r| r.collisions.unwrap_or(0) > 0)
+                        .count(),
+                    g.rows.len()
+                ),
+            ];
+            if mismatch {
+                row.push(Estimate::show(g.median(|r| r.divergence_spatial_mean), 4));
+                row.push(Estimate::show(g.median(|r| r.mismatch_final), 4));
+            }
+            row
+        })
+        .collect();
+    Table {
+        caption: format!(
+            "{caption} Over seeds 1 to 20 with the noise on (the reference's and the truth's): the first seed's drive (the one played, 1st) beside the medians over every seed with their distribution-free 95 % intervals (order statistics 6 and 15 of 20; time over the reached drives); max_v_cmd is the largest commanded speed, m/s (planning while driving, the speed at which the robot can still stop within the cells it knows); success counts reached without a collision, collided the drives with one (seeds.csv has every drive)."
+        ),
+        head,
+        rows,
+    }
+}
+
+/// The seeds table's rows of `page` that `keep` picks.
+fn seed_rows<'a>(
+    page: &MainPage<'a>,
+    keep: impl Fn(&RunSummaryRow, bool) -> bool,
+) -> Vec<&'a RunSummaryRow> {
+    page.seeds
+        .iter()
+        .filter(|r| {
+            let own = page.world.case(&r.case).is_ok_and(|c| c.grid == r.grid);
+            keep(r, own)
+        })
+        .collect()
+}
+
+/// Whether a run steered by its true pose.
+fn on_truth(r: &RunSummaryRow) -> bool {
+    r.localization.as_deref() != Some("odometry")
 }
 
 /// "on" or "off": whether a run had noise (on the reference or the truth).
@@ -551,28 +664,82 @@ fn noise_label(s: &RunSummaryRow) -> &'static str {
     if s.quiet() { "off" } else { "on" }
 }
 
-/// Question 9's table in words: each variant's means over the cases.
+/// Question 9's table in words, from its numbers: whether the PI's
+/// integral counters the noise (PI against P, noise on, case by case) and
+/// where the course's unbounded sums wind up (course-pi against PI).
 fn controllers_text(rows: &[RunSummaryRow]) -> String {
-    let mut parts = Vec::new();
-    for kind in ["p", "pi"] {
-        for noise in ["off", "on"] {
-            let of: Vec<&RunSummaryRow> = rows
-                .iter()
-                .filter(|s| s.controller == kind && noise_label(s) == noise)
-                .collect();
-            if of.is_empty() {
-                continue;
-            }
-            let ok = of.iter().filter(|s| s.success == Some(true)).count();
-            parts.push(format!(
-                "{} with noise {noise}: {ok} of {} reached, mean time {}, mean cross-track RMS {}, mean final distance {}",
-                kind.to_uppercase(),
-                of.len(),
-                seconds(mean_of(of.iter().filter_map(|s| s.time_to_goal))),
-                metres(mean_of(of.iter().map(|s| s.cross_track_rms))),
-                metres(mean_of(of.iter().map(|s| s.final_distance))),
+    let groups = controller_groups(rows);
+    let find = |case: &str, ctrl: &str, noise: &str| {
+        groups.iter().find(|g| {
+            let s = g.first();
+            s.case == case && s.controller == ctrl && noise_label(s) == noise
+        })
+    };
+    let mut cases: Vec<&str> = Vec::new();
+    for g in &groups {
+        if !cases.contains(&g.first().case.as_str()) {
+            cases.push(&g.first().case);
+        }
+    }
+    let xt = |r: &RunSummaryRow| Some(r.cross_track_rms);
+    let (mut better, mut worse, mut same) = (Vec::new(), Vec::new(), Vec::new());
+    for &c in &cases {
+        let (Some(p), Some(pi)) = (find(c, "p", "on"), find(c, "pi", "on")) else {
+            continue;
+        };
+        let (Some(ep), Some(epi)) = (p.mean(xt), pi.mean(xt)) else {
+            continue;
+        };
+        if epi.below(&ep) {
+            better.push(c);
+        } else if ep.below(&epi) {
+            worse.push(c);
+        } else {
+            same.push(c);
+        }
+    }
+    let list = |v: &[&str]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    let mut parts = vec![format!(
+        "with the noise on, PI's mean cross-track RMS lies below P's beyond both 95 % intervals on {} of {} cases ({}), above on {} ({}), and the intervals overlap on {} ({}): {}",
+        better.len(),
+        cases.len(),
+        list(&better),
+        worse.len(),
+        list(&worse),
+        same.len(),
+        list(&same),
+        if better.len() > cases.len() / 2 {
+            "the integral does counter the noise"
+        } else {
+            "gridnav's PI, whose integral is held by anti-windup and restarts at each waypoint, does not measurably counter the noise: its braking profile, not its integral, sets the tracking"
+        }
+    )];
+    let ratio =
+        |r: &RunSummaryRow| (r.planned_length > 0.0).then(|| r.path_length / r.planned_length);
+    let mut wound = Vec::new();
+    for &c in &cases {
+        if let (Some(cp), Some(pi)) = (find(c, "course-pi", "on"), find(c, "pi", "on")) {
+            let ok = cp.successes();
+            let r = cp.mean(ratio);
+            wound.push(format!(
+                "{c} {ok}/{} succeeded, driven/planned {} (PI {})",
+                cp.rows.len(),
+                Estimate::show(r, 2),
+                Estimate::show(pi.mean(ratio), 2),
             ));
         }
+    }
+    if !wound.is_empty() {
+        parts.push(format!(
+            "the course's PI, whose sums grow every period with no bound, winds up: its distance sum keeps v at the cap after the waypoint is close, and a robot at 0.5 m/s that cannot turn tighter than v/omega_max circles the waypoint until the noise or a pass lets it on, so the driven length grows (noise on: {})",
+            wound.join("; ")
+        ));
     }
     parts.join("; ")
 }
@@ -637,13 +804,23 @@ fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Answer; 2])>
         ),
             players(
                 "play-q9t",
-                "Play Table 1's drives: each case by the P and the PI controller, the noise off and on, in the table's order.",
+                "Play Table 1's drives: each case by P, PI and the course's PI, the noise off and on (the first seed), in the table's order.",
                 page.controller_drives,
             ),
         ]
         .concat(),
         figures,
-        tables: vec![run_table(&rs), controllers_table(page.controllers)],
+        tables: vec![
+            run_table(&rs),
+            seeds_table(
+                &seed_rows(page, |r, own| {
+                    own && on_truth(r) && r.mode == "plan-then-drive"
+                }),
+                "The drives above over seeds.",
+                false,
+            ),
+            controllers_table(page.controllers),
+        ],
         ..Section::default()
     };
     Ok((
@@ -741,7 +918,16 @@ fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Answer)> {
             &all,
         ),
         figures,
-        tables: vec![run_table(&all.iter().map(|d| d.files).collect::<Vec<_>>())],
+        tables: vec![
+            run_table(&all.iter().map(|d| d.files).collect::<Vec<_>>()),
+            seeds_table(
+                &seed_rows(page, |r, own| {
+                    own && on_truth(r) && r.mode == "plan-while-drive"
+                }),
+                "The drives planned while driving over seeds.",
+                false,
+            ),
+        ],
         ..Section::default()
     };
     Ok((
@@ -773,7 +959,29 @@ fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Answer) {
         .filter(on_more)
         .collect();
     let rs = files(&ds);
-    let text = across_grids_text(&rs);
+    let picked = |r: &RunSummaryRow| {
+        rs.iter().any(|f| {
+            let s = &f.summary;
+            (
+                s.case.as_str(),
+                s.grid.as_str(),
+                s.planner.as_str(),
+                s.mode.as_str(),
+            ) == (
+                r.case.as_str(),
+                r.grid.as_str(),
+                r.planner.as_str(),
+                r.mode.as_str(),
+            )
+        })
+    };
+    let seeds = seed_rows(page, |r, _| on_truth(r) && picked(r));
+    let text = across_grids_text(
+        &rs,
+        &seeds,
+        &page.world.robot.limits,
+        page.world.control.period,
+    );
     let section = Section {
         id: "q11".into(),
         title: "11. Coarse against fine".into(),
@@ -793,7 +1001,10 @@ fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Answer) {
                 )
             })
             .collect(),
-        tables: vec![run_table(&rs)],
+        tables: vec![
+            run_table(&rs),
+            seeds_table(&seeds, "The same drives over seeds.", false),
+        ],
         ..Section::default()
     };
     (
@@ -807,8 +1018,15 @@ fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Answer) {
     )
 }
 
-/// Question 11's paragraph, from the drives on more than one grid.
-fn across_grids_text(runs: &[&RunFiles]) -> String {
+/// Question 11's paragraph, from the drives on more than one grid (and
+/// the same drives over seeds): outcomes, clearance and times, and the
+/// speed cap that sensing one cell ahead sets on each grid.
+fn across_grids_text(
+    runs: &[&RunFiles],
+    seeds: &[&RunSummaryRow],
+    limits: &crate::world::RobotLimits,
+    period: f64,
+) -> String {
     let mut grids: Vec<(&str, f64)> = Vec::new();
     for r in runs {
         let s = &r.summary;
@@ -820,6 +1038,8 @@ fn across_grids_text(runs: &[&RunFiles]) -> String {
         return "No case of this world has a grid coarser than the finest preset.".into();
     }
     let truth = runs[0].summary.truth.clone().unwrap_or_else(|| "-".into());
+    // Per grid: cell side, the speed its sensing allows, the median time.
+    let mut summary: Vec<(f64, f64, f64)> = Vec::new();
     let mut text = format!(
         "Each case whose grid is coarser than the finest preset, planned while driving by the online A* on its own grid and on the finest, in one physical world (obstacles as {truth}, whatever the planning grid)."
     );
@@ -829,12 +1049,47 @@ fn across_grids_text(runs: &[&RunFiles]) -> String {
             .copied()
             .filter(|r| r.summary.grid == g)
             .collect();
+        let over: Vec<&RunSummaryRow> = seeds.iter().copied().filter(|r| r.grid == g).collect();
+        let times: Vec<f64> = over.iter().filter_map(|r| r.time_to_goal).collect();
+        let caps: Vec<f64> = over.iter().map(|r| r.max_v_cmd).collect();
+        let stop = crate::control::braking_speed(res, 0.0, limits.max_accel, period);
+        if let Some(m) = super::spread::mean(&times) {
+            summary.push((res, stop.min(limits.max_speed), m.value));
+        }
         let _ = write!(
             text,
-            " On {g} ({res} m cells): {}, the smallest clearance was {}, the mean time to goal {}.",
+            " On {g} ({res} m cells): {}, the smallest clearance was {}, the mean time to goal {} (over the seeds {}); the commanded speed peaked at {} m/s ({} to {} over the seeds' drives): a robot that knows the cell it is sent to and no further must stop within it, and braking at {} m/s^2 one period late stops within one {res} m cell from {:.3} m/s{}.",
             outcomes(&on),
             metres(min_of(on.iter().filter_map(|r| r.summary.min_clearance))),
             seconds(mean_of(on.iter().filter_map(|r| r.summary.time_to_goal))),
+            Estimate::show(super::spread::mean(&times), 1),
+            max_of(on.iter().map(|r| r.summary.max_v_cmd))
+                .map_or_else(|| "-".into(), |v| format!("{v:.3}")),
+            min_of(caps.iter().copied()).map_or_else(|| "-".into(), |v| format!("{v:.3}")),
+            max_of(caps.iter().copied()).map_or_else(|| "-".into(), |v| format!("{v:.3}")),
+            limits.max_accel,
+            stop,
+            if stop >= limits.max_speed {
+                format!(
+                    ", above the {} m/s speed cap, which binds instead",
+                    limits.max_speed
+                )
+            } else {
+                " (a little more on a diagonal or while the next cell is decided)".to_string()
+            },
+        );
+    }
+    // The finest grid slower than the coarsest, under a lower cap: say so.
+    summary.sort_by(|a, b| a.0.total_cmp(&b.0));
+    if let (Some(fine), Some(coarse)) = (summary.first(), summary.last())
+        && fine.0 < coarse.0
+        && fine.1 < coarse.1
+        && fine.2 > coarse.2
+    {
+        let _ = write!(
+            text,
+            " So the {} m grid's drives take longer (mean over the seeds {:.1} s against {:.1} s) for the speed the sensing allows ({:.3} against {:.3} m/s), not for the path.",
+            fine.0, fine.2, coarse.2, fine.1, coarse.1
         );
     }
     text
@@ -1134,7 +1389,14 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
         title: "12. Collisions and model divergence".into(),
         nav: "12 collisions".into(),
         text: vec![divergence.clone()],
-        tables: vec![run_table(&every)],
+        tables: vec![
+            run_table(&every),
+            seeds_table(
+                &seed_rows(page, |r, _| on_truth(r)),
+                "Every drive above over seeds.",
+                false,
+            ),
+        ],
         ..Section::default()
     });
     let mismatch = mismatch_text(page.mismatch);
@@ -1149,7 +1411,16 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
             "Play the offline drives with the truth's noise off: the ghost (green) is the kinematic reference with its own noise.",
             page.noise_off_drives,
         ),
-        tables: vec![mismatch_table(page.mismatch)],
+        tables: vec![
+            mismatch_table(page.mismatch),
+            seeds_table(
+                &seed_rows(page, |r, own| {
+                    own && r.planner == "offline" && r.mode == "plan-then-drive"
+                }),
+                "The mismatch with the truth's noise on, steered by the true pose and by odometry, over seeds.",
+                true,
+            ),
+        ],
     });
     answers.push(Answer {
         question: "12. Collisions, noise and model mismatch".into(),

@@ -61,6 +61,47 @@ pub struct Table {
     pub rows: Vec<Vec<String>>,
 }
 
+impl Table {
+    /// The table as plain text: the caption-less columns padded to their
+    /// widest cell, text left and numbers right.
+    pub fn text(&self) -> String {
+        let cols = self.head.len();
+        let width = |c: usize| {
+            std::iter::once(&self.head[c])
+                .chain(self.rows.iter().filter_map(|r| r.get(c)))
+                .map(|x| x.chars().count())
+                .max()
+                .unwrap_or(0)
+        };
+        let widths: Vec<usize> = (0..cols).map(width).collect();
+        let numeric = |c: usize| {
+            self.rows
+                .iter()
+                .filter_map(|r| r.get(c))
+                .all(|x| x == "-" || x.starts_with(|ch: char| ch.is_ascii_digit() || ch == '-'))
+        };
+        let right: Vec<bool> = (0..cols).map(numeric).collect();
+        let line = |cells: &[String]| {
+            let mut l = String::new();
+            for (c, x) in cells.iter().enumerate().take(cols) {
+                if c > 0 {
+                    l.push_str("  ");
+                }
+                let w = widths[c];
+                if right[c] {
+                    let _ = write!(l, "{x:>w$}");
+                } else {
+                    let _ = write!(l, "{x:<w$}");
+                }
+            }
+            l.trim_end().to_string() + "\n"
+        };
+        std::iter::once(line(&self.head))
+            .chain(self.rows.iter().map(|r| line(r)))
+            .collect()
+    }
+}
+
 /// A row of the page's summary: a question, its answer in numbers, and the
 /// section that shows it.
 #[derive(Debug, Clone, Default)]

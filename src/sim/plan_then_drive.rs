@@ -61,7 +61,9 @@ pub fn plan_then_drive<B: Body + ?Sized>(
     let mut lp = ControlLoop::new(body, truth, config);
     let tolerance = config.control.waypoint_tolerance;
     let outcome = loop {
-        if follower.update(lp.body.pose().point(), tolerance) {
+        // The robot switches waypoints where it believes it is (its
+        // estimate); the tracking error is measured on the truth.
+        if follower.update(lp.body.estimate().point(), tolerance) {
             lp.controller.new_target();
         }
         let i = follower.index();

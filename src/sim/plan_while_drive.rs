@@ -172,13 +172,17 @@ fn drive_leg<B: Body + ?Sized>(
     let waypoint = drive.waypoints.len() - 1;
     lp.controller.new_target();
     // "Passed" is judged along the leg from where the robot is now: the
-    // pilot may send it back to a cell it has just left.
-    let leg_start = lp.body.pose().point();
+    // pilot may send it back to a cell it has just left. The robot judges
+    // it from where it believes it is (its estimate: the truth unless it
+    // steers by odometry); the tracking error is measured on the truth.
+    let leg_start = lp.body.estimate().point();
     let budget = lp.t + 10.0 + 4.0 * leg_start.distance(target.point) / config.limits.max_speed;
     loop {
         let at = lp.body.pose().point();
+        let believed = lp.body.estimate().point();
         let left = leaving.is_none_or(|here| lp.cell() != Some(here));
-        if !target.is_final && leg_done(leg_start, leg_end, at, p.waypoint_tolerance) && left {
+        if !target.is_final && leg_done(leg_start, leg_end, believed, p.waypoint_tolerance) && left
+        {
             return Leg::Done;
         }
         if !target.is_final && lp.t > budget {

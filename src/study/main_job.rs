@@ -34,14 +34,22 @@ pub struct MainJob {
     /// (the truth's noise on): the truth, the odometry and the kinematic
     /// reference side by side.
     pub odometry: Vec<RunReport>,
+    /// The headline drives over more seeds: each of [`MainJob::runs`] and
+    /// [`MainJob::odometry`] again for each of [`CONTROLLER_SEEDS`] after
+    /// the first (that one is the played drive), in that order, query by
+    /// query then seed by seed; without their samples.
+    pub seeded: Vec<RunReport>,
     /// What resolution buys: every case planned at 1, 0.5, 0.25, 0.1 and
     /// 0.05 m with the inflation held in metres, driven by
     /// [`SWEEP_DRIVES`], seeds [`SWEEP_SEEDS`].
     pub resolution_sweep: ResolutionSweep,
-    /// Question 9's table: each case on the finest grid (every case when
-    /// none is) planned offline and driven plan then drive by the P and by
-    /// the PI controller, each with the noise on (the reference's and the
-    /// truth's, the world's) and off: [`CONTROLLER_VARIANTS`] in order.
+    /// Question 9's table: every case on its own grid planned offline and
+    /// driven plan then drive by each of [`CONTROLLERS`], first with the
+    /// noise off (seed 1: the seed changes nothing then), then with the
+    /// noise on (the reference's and the truth's, the world's) for each of
+    /// [`CONTROLLER_SEEDS`] (the course's PI within
+    /// [`COURSE_PI_TIME_LIMIT`]); case order, then controller order. Only the
+    /// played drives keep their samples (see [`MainJob::played`]).
     pub controllers: Vec<RunReport>,
     /// Question 10's example of a robot landing in a cell it was not sent
     /// to, and the online A* carrying on from there.
@@ -51,14 +59,25 @@ pub struct MainJob {
     pub dynamic: Option<DynamicStudy>,
 }
 
-/// Question 9's controller variants, in order: the controller and whether
-/// the noise is on.
-pub const CONTROLLER_VARIANTS: [(ControllerKind, bool); 4] = [
-    (ControllerKind::P, false),
-    (ControllerKind::P, true),
-    (ControllerKind::Pi, false),
-    (ControllerKind::Pi, true),
+/// Question 9's controllers, in order: gridnav's P and PI, and the
+/// course write-up's PI as written.
+pub const CONTROLLERS: [ControllerKind; 3] = [
+    ControllerKind::P,
+    ControllerKind::Pi,
+    ControllerKind::CoursePi,
 ];
+
+/// The time limit of question 9's table's drives by the course's PI, s:
+/// 3.5 times the slowest ds1 case's drive (coarse-C, 34 s), so that a
+/// robot orbiting a waypoint ends `timeout` rather than driving on to the
+/// default limit (it otherwise costs the main job more than all else). P
+/// and PI drive to the default limit, as the headline drives do, so that
+/// the world's own controller's drives are those drives.
+pub const COURSE_PI_TIME_LIMIT: f64 = 120.0;
+
+/// The seeds of question 9's table with the noise on, and of the headline
+/// tables of questions 9 to 12.
+pub const CONTROLLER_SEEDS: std::ops::RangeInclusive<u64> = 1..=20;
 
 /// The truth's noise of question 10's search: the world's, with the wheel
 /// speed noise raised to 5 cm/s and the slip to 5 % a period.
@@ -183,6 +202,13 @@ fn resolution_sweep(world: &World, done: &(dyn Fn() + Sync)) -> Result<Resolutio
 }
 
 impl MainJob {
+    /// Whether a run of the seeded tables is one the page plays and whose
+    /// files are written: the first seed, or the noise off.
+    pub fn played(r: &RunReport) -> bool {
+        r.query.seed == *CONTROLLER_SEEDS.start()
+            || (r.query.noise == Noise::NONE && r.query.physics.noise == PhysicsNoise::NONE)
+    }
+
     /// Question 12's runs: each case's offline plan driven with the truth's
     /// noise on (from [`MainJob::runs`]), then off ([`MainJob::noise_off`]),
     /// then on odometry ([`MainJob::odometry`]).
@@ -217,20 +243,7 @@ pub fn main_job(
     dynamic: Option<&World>,
     progress: &(dyn Fn() + Sync),
 ) -> Result<MainJob> {
-    if world.cases.is_empty() {
-        return Err(Error::argument(
-            format!("{}: cases", world.source),
-            "none",
-            "at least one [[cases]] table: the main job plans and drives every case",
-        ));
-    }
-    if let Some(d) = dynamic.filter(|d| d.events.is_empty()) {
-        return Err(Error::argument(
-            format!("{}: events", d.source),
-            "none",
-            "a world with [[events]]: question 12 drives it to see obstacles change",
-        ));
-    }
+    check_worlds(world, dynamic)?;
     let model = CostModel::Course;
     let mut queries = Vec::new();
     for case in &world.cases {
@@ -299,9 +312,17 @@ pub fn main_job(
         drives.push(q);
     }
     let n_odometry = world.cases.len();
+    let seeded = more_seeds(
+        drives[..n_runs]
+            .iter()
+            .chain(&drives[n_runs + n_noise_off..]),
+    );
+    let n_seeded = seeded.len();
+    drives.extend(seeded);
     drives.extend(controller_queries(world)?);
-    let mut reports = super::sweep::run_all(world, &drives)?;
-    let controllers = reports.split_off(n_runs + n_noise_off + n_odometry);
+    let mut reports = drive_all(world, &drives)?;
+    let controllers = reports.split_off(n_runs + n_noise_off + n_odometry + n_seeded);
+    let seeded = reports.split_off(n_runs + n_noise_off + n_odometry);
     let odometry = reports.split_off(n_runs + n_noise_off);
     let noise_off = reports.split_off(n_runs);
     let runs = reports;
@@ -312,11 +333,31 @@ pub fn main_job(
         runs,
         noise_off,
         odometry,
+        seeded,
         resolution_sweep,
         controllers,
         off_cell: off_cell_example(world)?,
         dynamic: dynamic_study(world, dynamic)?,
     })
+}
+
+/// The main job's worlds: cases to drive, and events in `dynamic`.
+fn check_worlds(world: &World, dynamic: Option<&World>) -> Result<()> {
+    if world.cases.is_empty() {
+        return Err(Error::argument(
+            format!("{}: cases", world.source),
+            "none",
+            "at least one [[cases]] table: the main job plans and drives every case",
+        ));
+    }
+    if let Some(d) = dynamic.filter(|d| d.events.is_empty()) {
+        return Err(Error::argument(
+            format!("{}: events", d.source),
+            "none",
+            "a world with [[events]]: question 12 drives it to see obstacles change",
+        ));
+    }
+    Ok(())
 }
 
 /// The cases on the world's finest grid preset (every case when none is).
@@ -347,18 +388,78 @@ fn jobs() -> usize {
 /// Question 9's table's queries: [`MainJob::controllers`].
 fn controller_queries(world: &World) -> Result<Vec<RunQuery>> {
     let mut runs = Vec::new();
-    for case in finest_cases(world) {
-        for (kind, noisy) in CONTROLLER_VARIANTS {
-            let mut q = RunQuery::for_case(world, case, None)?;
+    for case in &world.cases {
+        for kind in CONTROLLERS {
+            let mut q = RunQuery::for_case(world, &case.name, None)?;
             q.control.kind = kind;
-            if !noisy {
-                q.noise = Noise::NONE;
-                q.physics.noise = PhysicsNoise::NONE;
+            if kind == ControllerKind::CoursePi {
+                q.plan.time_limit = Some(COURSE_PI_TIME_LIMIT);
             }
-            runs.push(q);
+            let mut quiet = q.clone();
+            quiet.noise = Noise::NONE;
+            quiet.physics.noise = PhysicsNoise::NONE;
+            runs.push(quiet);
+            for seed in CONTROLLER_SEEDS {
+                runs.push(RunQuery { seed, ..q.clone() });
+            }
         }
     }
     Ok(runs)
+}
+
+/// Each of `queries` again for each of [`CONTROLLER_SEEDS`] after the
+/// first, query by query.
+fn more_seeds<'a>(queries: impl Iterator<Item = &'a RunQuery>) -> Vec<RunQuery> {
+    queries
+        .flat_map(|q| {
+            CONTROLLER_SEEDS
+                .skip(1)
+                .map(move |seed| RunQuery { seed, ..q.clone() })
+        })
+        .collect()
+}
+
+/// Every drive of `queries` on every core, in the queries' order; the
+/// seeded tables' drives drop the samples the page does not play on the
+/// worker, so that memory holds the played drives' alone, and a query
+/// asked twice (Table 1's drives by the world's own controller are the
+/// headline drives over seeds) is driven once.
+fn drive_all(world: &World, queries: &[RunQuery]) -> Result<Vec<RunReport>> {
+    let (unique, of) = dedupe(queries);
+    let unique = super::sweep::par_map(&unique, |q| {
+        let mut r = super::run_query(world, q)?;
+        keep_played(std::slice::from_mut(&mut r));
+        Ok(r)
+    })
+    .into_iter()
+    .collect::<Result<Vec<_>>>()?;
+    Ok(of.iter().map(|&i| unique[i].clone()).collect())
+}
+
+/// The distinct queries of `queries` in first-seen order, and for each
+/// query the index of its copy there.
+fn dedupe(queries: &[RunQuery]) -> (Vec<RunQuery>, Vec<usize>) {
+    let mut unique: Vec<RunQuery> = Vec::new();
+    let mut of = Vec::with_capacity(queries.len());
+    for q in queries {
+        // Most repeats share the seed: compare that first.
+        let at = unique.iter().position(|u| u.seed == q.seed && u == q);
+        of.push(at.unwrap_or_else(|| {
+            unique.push(q.clone());
+            unique.len() - 1
+        }));
+    }
+    (unique, of)
+}
+
+/// Drops the samples of the runs the page does not play.
+fn keep_played(runs: &mut [RunReport]) {
+    for r in runs.iter_mut().filter(|r| !MainJob::played(r)) {
+        r.drive.samples = Vec::new();
+        if let Some(rd) = r.reference.as_mut() {
+            rd.drive.samples = Vec::new();
+        }
+    }
 }
 
 /// Question 10's search: [`OffCellExample`].

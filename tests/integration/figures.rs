@@ -568,8 +568,9 @@ fn plot_skips_a_byte_order_mark_and_blank_lines_in_every_file() {
 }
 
 /// The main job's answers beyond the plans and drives: question 9's table
-/// (every fine case by P and PI, noise off and on; with the noise off the
-/// executed accelerations keep to the limits), question 10's off-cell example
+/// (every case by P, PI and course-pi, noise off once and on over 20 seeds;
+/// with the noise off the executed accelerations keep to the limits), the
+/// headline drives over seeds, question 10's off-cell example
 /// (a run that landed elsewhere, with the raised truth noise) and question
 /// 12's changing obstacles (offline A* stuck on fine-A's dropped obstacle,
 /// D* Lite reaching).
@@ -578,19 +579,49 @@ fn the_main_job_answers_questions_9_10_and_12_in_its_files() {
     let dir = scratch("fig-answers");
     gridnav(&["--out", "o", "--no-timing"], &dir);
     let controllers = rows(&dir.join("o/controllers.csv"));
-    assert_eq!(controllers.len(), 12, "3 fine cases x 4 variants");
-    for case in ["fine-A", "fine-B", "fine-C"] {
-        let of: Vec<_> = controllers.iter().filter(|r| r["case"] == case).collect();
-        let kinds: Vec<&str> = of.iter().map(|r| r["controller"].as_str()).collect();
-        assert_eq!(kinds, ["p", "p", "pi", "pi"], "{case}");
-        for r in &of {
-            assert_eq!(r["outcome"], "reached", "{case}");
-            if r["noise"].split(',').all(|x| x.parse::<f64>() == Ok(0.0)) {
-                let dv: f64 = r["max_dv_dt"].parse().unwrap();
-                // Within 0.1 % of the limit (the physics step's rounding).
-                assert!(dv <= 0.288 * 1.001, "{case}: {dv} m/s^2 with the noise off");
+    assert_eq!(controllers.len(), 6 * 3 * 21, "6 cases x 3 controllers x 21");
+    let quiet = |r: &std::collections::HashMap<String, String>| {
+        [&r["noise"], &r["physics_noise"]]
+            .iter()
+            .all(|n| n.split(',').all(|x| x.parse::<f64>() == Ok(0.0)))
+    };
+    for case in ["coarse-A", "coarse-B", "coarse-C", "fine-A", "fine-B", "fine-C"] {
+        for kind in ["p", "pi", "course-pi"] {
+            let of: Vec<_> = controllers
+                .iter()
+                .filter(|r| r["case"] == case && r["controller"] == kind)
+                .collect();
+            // The noise off once, then on over seeds 1 to 20.
+            assert!(quiet(of[0]), "{case} {kind}");
+            let seeds: Vec<&str> = of[1..].iter().map(|r| r["seed"].as_str()).collect();
+            let want: Vec<String> = (1..=20).map(|s: u32| s.to_string()).collect();
+            assert_eq!(seeds, want, "{case} {kind}");
+            assert!(of[1..].iter().all(|r| !quiet(r)), "{case} {kind}");
+            if kind == "course-pi" {
+                continue;
+            }
+            for r in &of {
+                assert_eq!(r["outcome"], "reached", "{case} {kind} seed {}", r["seed"]);
+                if quiet(r) {
+                    let dv: f64 = r["max_dv_dt"].parse().unwrap();
+                    // Within 0.1 % of the limit (the physics step's rounding).
+                    assert!(dv <= 0.288 * 1.001, "{case}: {dv} m/s^2 with the noise off");
+                }
             }
         }
+    }
+    // The headline drives over seeds: the 27 main drives and the 6
+    // odometry-steered ones, each at seeds 1 to 20, the first the played one.
+    let seeds = rows(&dir.join("o/seeds.csv"));
+    assert_eq!(seeds.len(), 33 * 20);
+    let runs = rows(&dir.join("o/runs.csv"));
+    for (i, run) in runs.iter().enumerate() {
+        let first = &seeds[i * 20];
+        assert_eq!(first["seed"], "1");
+        for k in ["case", "grid", "planner", "mode", "time_to_goal", "cross_track_rms"] {
+            assert_eq!(first[k], run[k], "{k} of run {i}");
+        }
+        assert_eq!(seeds[i * 20 + 19]["seed"], "20");
     }
     let off: Vec<_> = std::fs::read_dir(dir.join("o/off-cell"))
         .unwrap()
