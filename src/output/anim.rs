@@ -161,6 +161,7 @@ fn drive_json(d: &Drive) -> String {
             0,
         );
     }
+    phys_array(&mut s, f);
     array(&mut s, "wp", f.waypoints.iter().flat_map(|w| [w.x, w.y]), 4);
     array(&mut s, "t", truth.iter().map(|r| r.t), 3);
     array(&mut s, "x", truth.iter().map(|r| r.x), 4);
@@ -223,6 +224,25 @@ fn drive_json(d: &Drive) -> String {
     s
 }
 
+/// The physical obstacles' pieces as the player draws them: shape (0 a
+/// box of cells or a rectangle, 1 a circle) and box, five numbers a piece.
+fn phys_array(s: &mut String, f: &super::figures::RunFiles) {
+    array(
+        s,
+        "phys",
+        f.truth.iter().flat_map(|t| {
+            [
+                f64::from(u8::from(t.shape == "circle")),
+                t.x_min,
+                t.y_min,
+                t.x_max,
+                t.y_max,
+            ]
+        }),
+        4,
+    );
+}
+
 /// A player of `drives` (a choice among them, play, pause, scrub, speed)
 /// with the id `id`, as HTML; [`SCRIPT`] brings it to life.
 pub fn player(id: &str, caption: &str, drives: &[Drive]) -> String {
@@ -237,10 +257,11 @@ pub fn player(id: &str, caption: &str, drives: &[Drive]) -> String {
             s,
             "<option value=\"{i}\">{}</option>",
             super::report::escape(&format!(
-                "{} on {} · {}, {} · {}, noise {}, seed {} · {}",
+                "{} on {} · {} ({}), {} · {}, noise {}, seed {} · {}",
                 sm.case,
                 sm.grid,
                 sm.planner,
+                sm.cost_model,
                 sm.mode,
                 sm.controller,
                 if sm.quiet() { "off" } else { "on" },

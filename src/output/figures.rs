@@ -61,6 +61,9 @@ pub struct MapRow {
     pub max_accel: f64,
     /// The robot's angular acceleration limit, rad/s².
     pub max_alpha: f64,
+    /// The robot's radius, m (its disk drawn at the start, at each
+    /// collision and at the end of a run).
+    pub robot_radius: f64,
 }
 
 /// The map row of `grid` in `world`.
@@ -78,6 +81,7 @@ pub fn map_row(world: &World, grid: &OccupancyGrid) -> MapRow {
         max_omega: world.robot.limits.max_omega,
         max_accel: world.robot.limits.max_accel,
         max_alpha: world.robot.limits.max_alpha,
+        robot_radius: world.robot.radius,
     }
 }
 
@@ -99,6 +103,111 @@ pub struct ObstacleRow {
     pub x_max: f64,
     /// Its bounding box, m.
     pub y_max: f64,
+}
+
+/// `truth.csv`: the physical world's fixed obstacles as the physics body
+/// meets them, a row a piece: with `cells` truth, each obstacle's cells at
+/// the truth resolution merged into rows of cells (shape `cells`); with
+/// `shapes` truth, each rectangle (`rect`) and each circle or point's
+/// post (`circle`, its bounding box). Obstacles that events change are in
+/// `obstacles.csv` instead.
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
+pub struct TruthRow {
+    /// Index of the obstacle in the world file, from 0.
+    pub obstacle: usize,
+    /// Its name: its `id`, or `#INDEX` without one.
+    pub id: String,
+    /// `cells`, `rect` or `circle`.
+    pub shape: String,
+    /// The piece's box (a circle's bounding box), m.
+    pub x_min: f64,
+    /// The piece's box, m.
+    pub y_min: f64,
+    /// The piece's box, m.
+    pub x_max: f64,
+    /// The piece's box, m.
+    pub y_max: f64,
+}
+
+/// The most rows `truth.csv` may hold (a row of cells a piece: a world at
+/// the most cells has fewer rows than cells).
+pub const MAX_TRUTH_ROWS: usize = 1 << 20;
+
+/// `truth.csv`'s rows of run `r` (none without physics).
+pub fn truth_rows(world: &World, r: &RunReport) -> Vec<TruthRow> {
+    use crate::world::TruthGeometry;
+    if r.contacts.is_none() {
+        return Vec::new();
+    }
+    let changing = |i: usize| world.events.iter().any(|e| e.obstacle == i);
+    let fixed = world
+        .obstacles
+        .iter()
+        .enumerate()
+        .filter(|&(i, o)| o.present && !changing(i));
+    let row = |i: usize, shape: &str, lo: (f64, f64), hi: (f64, f64)| TruthRow {
+        obstacle: i,
+        id: world.obstacle_name(i),
+        shape: shape.into(),
+        x_min: round_m(lo.0),
+        y_min: round_m(lo.1),
+        x_max: round_m(hi.0),
+        y_max: round_m(hi.1),
+    };
+    let mut out = Vec::new();
+    match r.query.physics.truth {
+        TruthGeometry::Cells { resolution } => {
+            let params = crate::world::GridParams {
+                resolution,
+                inflation: 0.0,
+                ..crate::world::GridParams::default()
+            };
+            let Ok(grid) = OccupancyGrid::from_shapes(&world.bounds, std::iter::empty(), &params)
+            else {
+                return out;
+            };
+            for (i, o) in fixed {
+                let mut cells = grid.shape_cells(&o.shape);
+                cells.sort_by_key(|c| (c.iy, c.ix));
+                let mut k = 0;
+                while k < cells.len() && out.len() < MAX_TRUTH_ROWS {
+                    let first = cells[k];
+                    let mut last = first;
+                    while k + 1 < cells.len()
+                        && cells[k + 1].iy == first.iy
+                        && cells[k + 1].ix == last.ix + 1
+                    {
+                        k += 1;
+                        last = cells[k];
+                    }
+                    k += 1;
+                    let (a, b) = (grid.center_of(first), grid.center_of(last));
+                    let h = resolution / 2.0;
+                    out.push(row(i, "cells", (a.x - h, a.y - h), (b.x + h, b.y + h)));
+                }
+            }
+        }
+        TruthGeometry::Shapes { post_radius } => {
+            for (i, o) in fixed {
+                out.push(match o.shape {
+                    Shape::Rect { min, max } => row(i, "rect", (min.x, min.y), (max.x, max.y)),
+                    Shape::Circle { center: c, radius } => row(
+                        i,
+                        "circle",
+                        (c.x - radius, c.y - radius),
+                        (c.x + radius, c.y + radius),
+                    ),
+                    Shape::Point { at } => row(
+                        i,
+                        "circle",
+                        (at.x - post_radius, at.y - post_radius),
+                        (at.x + post_radius, at.y + post_radius),
+                    ),
+                });
+            }
+        }
+    }
+    out
 }
 
 /// `collisions.csv`: the physics body's collision episodes (see
@@ -620,6 +729,13 @@ pub struct RunFigure {
     pub collisions: Vec<(f64, f64)>,
     /// Changing obstacles over time.
     pub obstacles: Vec<ObstacleRow>,
+    /// The physical world's fixed obstacles.
+    pub truth: Vec<TruthRow>,
+    /// The truth's setting, as in the summary (`cells:0.1`, ...).
+    pub truth_label: String,
+    /// The robot's disk: its radius, m, and where it is drawn (the start,
+    /// each collision, the end).
+    pub disks: (f64, Vec<(f64, f64)>),
     /// Start point, m.
     pub start: (f64, f64),
     /// Goal point, m.
@@ -665,6 +781,32 @@ pub struct RunFiles {
     pub obstacles: Vec<ObstacleRow>,
     /// `collisions.csv` (empty without physics).
     pub collisions: Vec<CollisionRow>,
+    /// `truth.csv` (empty without physics).
+    pub truth: Vec<TruthRow>,
+}
+
+/// The poses of `rows` a second apart, for heading arrows.
+fn every_second(rows: &[TrajectoryRow]) -> Vec<(f64, f64, f64)> {
+    let mut arrows = Vec::new();
+    let mut next = 0.0;
+    for r in rows {
+        if r.t + 1e-9 >= next {
+            arrows.push((r.x, r.y, r.theta));
+            next += 1.0;
+        }
+    }
+    arrows
+}
+
+/// Where a run figure draws the robot's disk: the start, each collision,
+/// the end.
+fn disk_places(body: &[(f64, f64)], collisions: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    body.first()
+        .into_iter()
+        .chain(collisions)
+        .chain(body.last())
+        .copied()
+        .collect()
 }
 
 impl RunFiles {
@@ -673,14 +815,7 @@ impl RunFiles {
         let s = &self.summary;
         // Rows past the truth's end repeat its last pose.
         let truth = &self.trajectory[..s.steps.min(self.trajectory.len())];
-        let mut arrows = Vec::new();
-        let mut next = 0.0;
-        for r in truth {
-            if r.t + 1e-9 >= next {
-                arrows.push((r.x, r.y, r.theta));
-                next += 1.0;
-            }
-        }
+        let arrows = every_second(truth);
         let collisions: Vec<(f64, f64)> = self.collisions.iter().map(|c| (c.x, c.y)).collect();
         let wp: Vec<(f64, f64)> = self.waypoints.iter().map(|w| (w.x, w.y)).collect();
         let body: Vec<(f64, f64)> = truth.iter().map(|r| (r.x, r.y)).collect();
@@ -689,6 +824,7 @@ impl RunFiles {
             .iter()
             .filter_map(|r| r.ref_x.zip(r.ref_y))
             .collect();
+        let disks = disk_places(&body, &collisions);
         let mut map = MapData::new(&self.map, &self.cells);
         map.view = map.route_view(
             wp.iter()
@@ -753,6 +889,9 @@ impl RunFiles {
             arrows,
             collisions,
             obstacles: self.obstacles.clone(),
+            truth: self.truth.clone(),
+            truth_label: s.truth.clone().unwrap_or_default(),
+            disks: (self.map.robot_radius, disks),
             start: wp.first().copied().unwrap_or_default(),
             goal: wp.last().copied().unwrap_or_default(),
             waypoints: wp,
@@ -936,6 +1075,7 @@ pub fn run_files(world: &World, r: &RunReport, timing: bool) -> RunFiles {
         trajectory: super::trajectory_rows(r),
         obstacles: obstacle_rows(world, r),
         collisions: collision_rows(world, r),
+        truth: truth_rows(world, r),
     }
 }
 
@@ -976,6 +1116,7 @@ impl RunFiles {
         }
         if self.summary.collisions.is_some() {
             out.add_csv(dir.join("collisions.csv"), &self.collisions)?;
+            out.add_csv(dir.join("truth.csv"), &self.truth)?;
         }
         for (name, svg) in self.svgs()? {
             out.add(dir.join(name), svg.into_bytes());

@@ -223,6 +223,7 @@ pub fn main_job_outputs(
     let (sweep_figures, sweep_answer) =
         add_resolution_sweep(world, job, dir, timing, &mut out, text)?;
     let q = add_questions(world, job, dir, timing, &mut out, text)?;
+    let lessons = add_lessons(job, dir, timing, &mut out, text)?;
     let mismatch_figure = mismatch_figure(&mismatch_rows, dir, &mut out)?;
     let d = drives(world, job, &run_files, &q);
     let page = super::report::main_job_page(&super::report::MainPage {
@@ -245,6 +246,7 @@ pub fn main_job_outputs(
         mismatch: &mismatch_rows,
         mismatch_figure,
         seeds: &seed_rows,
+        lessons: lesson_page(job, lessons.as_ref()),
         controllers: &q.controllers,
         controllers_figure: q.controllers_figure.clone(),
         off_cell: (d.off_cell, job.off_cell.tried),
@@ -523,6 +525,107 @@ fn files_of(world: &World, runs: &[RunReport], timing: bool) -> Vec<figures::Run
     runs.iter()
         .map(|r| figures::run_files(world, r, timing))
         .collect()
+}
+
+/// The lessons' part of the page, when the job has them.
+fn lesson_page<'a>(
+    job: &'a MainJob,
+    files: Option<&'a LessonFiles>,
+) -> Option<super::report::LessonPage<'a>> {
+    let (l, f) = job.lessons.as_ref().zip(files)?;
+    Some(super::report::LessonPage {
+        trap_world: &l.trap_world,
+        trap: f
+            .trap
+            .iter()
+            .zip(&l.trap)
+            .map(|(f, r)| drive_of(&l.trap_world, f, r))
+            .collect(),
+        heuristics_world: &l.heuristics_world,
+        heuristics: f.heuristics.clone(),
+        heuristic_figures: f.figures.clone(),
+    })
+}
+
+/// The lessons' files (ds1's main job): the trap's runs and the
+/// ds1-heuristics comparison.
+struct LessonFiles {
+    /// The trap's runs' files.
+    trap: Vec<figures::RunFiles>,
+    /// ds1-heuristics' rows.
+    heuristics: Vec<super::HeuristicRow>,
+    /// Its figures: the bars and the paths.
+    figures: Vec<super::report::Figure>,
+}
+
+/// The lessons' `trap.csv` and `trap/` (a folder a drive, named by its
+/// label and cost model), and `ds1-heuristics/` (what `gridnav
+/// heuristics --out` writes), with their printed tables.
+fn add_lessons(
+    job: &MainJob,
+    dir: &Path,
+    timing: bool,
+    out: &mut Outputs,
+    text: &mut String,
+) -> Result<Option<LessonFiles>> {
+    let Some(l) = &job.lessons else {
+        return Ok(None);
+    };
+    let w = &l.trap_world;
+    let rows: Vec<_> = l
+        .trap
+        .iter()
+        .map(|r| super::run_summary_row(w, r, timing))
+        .collect();
+    out.add_csv(dir.join("trap.csv"), &rows)?;
+    let mut trap = Vec::new();
+    for r in &l.trap {
+        let files = figures::run_files(w, r, timing);
+        let name = format!("{}~{}", r.query.label(w), r.query.plan.model.as_str());
+        files.add_to(out, &dir.join("trap").join(name))?;
+        trap.push(files);
+    }
+    text.push('\n');
+    say!(
+        text,
+        "Question 12, the never-revisit trap: {}'s {} case planned while driving (see trap.csv):",
+        w.name,
+        crate::study::TRAP_CASE
+    );
+    text.push_str(&super::report::trap_table(&rows.iter().collect::<Vec<_>>()).text());
+    let hw = &l.heuristics_world;
+    let hdir = dir.join(&hw.name);
+    let h = heuristics_outputs(hw, &l.heuristics, &hdir, true, timing)?;
+    let svg = |name: &str| {
+        h.bytes(&hdir.join(name))
+            .map(|b| String::from_utf8_lossy(b).into_owned())
+    };
+    let figures = [
+        ("heuristics.svg", "On ds1-heuristics: the cost above the optimum (top) and the cells expanded (bottom) per case and heuristic."),
+        ("heuristic-paths.svg", "On ds1-heuristics: each heuristic's path per case, an inadmissible heuristic's panel outlined and its path dashed."),
+    ]
+    .iter()
+    .filter_map(|(name, caption)| svg(name).map(|s| super::report::Figure::new(*caption, s)))
+    .collect();
+    out.extend(h);
+    let heuristics: Vec<_> = l
+        .heuristics
+        .iter()
+        .map(|r| super::heuristic_row(hw, r, timing))
+        .collect();
+    text.push('\n');
+    say!(
+        text,
+        "Question 2 on {}, where an over-estimate costs (see {}/heuristics.csv):",
+        hw.name,
+        hw.name
+    );
+    text.push_str(&text::heuristic_summary(&l.heuristics));
+    Ok(Some(LessonFiles {
+        trap,
+        heuristics,
+        figures,
+    }))
 }
 
 /// Question 9's `controllers.csv`, `controllers.svg` and printed Table 1.

@@ -142,6 +142,19 @@ impl Outputs {
         Ok(())
     }
 
+    /// Adds every file of `other`, in its order.
+    pub fn extend(&mut self, other: Outputs) {
+        self.files.extend(other.files);
+    }
+
+    /// The bytes of the file at `path`, if the set has it.
+    pub fn bytes(&self, path: &Path) -> Option<&[u8]> {
+        self.files
+            .iter()
+            .find(|(p, _)| p == path)
+            .map(|(_, b)| b.as_slice())
+    }
+
     /// The paths in the set, in the order added.
     pub fn paths(&self) -> impl Iterator<Item = &Path> {
         self.files.iter().map(|(p, _)| p.as_path())

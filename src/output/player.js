@@ -45,6 +45,18 @@
       }
       cells(d.inf, "#c6d3ea");
       cells(d.occ, "#47566e");
+      // The physical world's fixed obstacles over the planning cells:
+      // [shape (0 cells or rect, 1 circle), x0, y0, x1, y1] each.
+      var phys = el(svg, "g", {fill: "#e6781e", "fill-opacity": 0.85, stroke: "#555", "stroke-width": stroke / 2});
+      for (var p = 0; p < d.phys.length; p += 5) {
+        var px0 = d.phys[p + 1], py0 = d.phys[p + 2], px1 = d.phys[p + 3], py1 = d.phys[p + 4];
+        if (px1 < lo[0] || px0 > hi[0] || py1 < lo[1] || py0 > hi[1]) { continue; }
+        if (d.phys[p] === 1) {
+          el(phys, "ellipse", {cx: (px0 + px1) / 2, cy: -(py0 + py1) / 2, rx: (px1 - px0) / 2, ry: (py1 - py0) / 2});
+        } else {
+          el(phys, "rect", {x: px0, y: -py1, width: px1 - px0, height: py1 - py0});
+        }
+      }
       if (640 * res / w >= 6) {
         var g = el(svg, "g", {stroke: "#e4e4e4", "stroke-width": stroke / 2});
         // Whole cells counted, not a sum of steps that drifts short.

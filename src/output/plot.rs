@@ -32,6 +32,8 @@ const GOAL: RGBColor = RGBColor(214, 39, 40);
 const REPLAN: RGBColor = RGBColor(255, 127, 14);
 const MOVER: RGBColor = RGBColor(148, 103, 189);
 const SENSED: RGBColor = RGBColor(120, 200, 215);
+const TRUTH: RGBColor = RGBColor(230, 120, 30);
+const DISK: RGBColor = RGBColor(120, 20, 20);
 const FONT: &str = "sans-serif";
 
 #[expect(
@@ -453,9 +455,133 @@ fn endpoints(
     Ok(())
 }
 
+/// A closed polygon of 48 points round the circle in `(x0, y0)-(x1, y1)`.
+fn circle_points(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<(f64, f64)> {
+    let (cx, cy, r) = (0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.25 * (x1 - x0 + y1 - y0));
+    (0..=48)
+        .map(|k| {
+            let a = std::f64::consts::TAU * f64::from(k) / 48.0;
+            (cx + r * a.cos(), cy + r * a.sin())
+        })
+        .collect()
+}
+
+/// Draws the physical world's fixed obstacles over the planning cells,
+/// each named on the map, and lists their names in the legend.
+fn draw_truth(chart: &mut MapChart<'_, '_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
+    let v = f.map.view;
+    let inside = |t: &&super::figures::TruthRow| {
+        t.x_max > v.x_min && t.x_min < v.x_max && t.y_max > v.y_min && t.y_min < v.y_max
+    };
+    let shown: Vec<&super::figures::TruthRow> = f.truth.iter().filter(inside).collect();
+    if shown.is_empty() {
+        return Ok(());
+    }
+    let clip = |t: &super::figures::TruthRow| {
+        [
+            (t.x_min.max(v.x_min), t.y_min.max(v.y_min)),
+            (t.x_max.min(v.x_max), t.y_max.min(v.y_max)),
+        ]
+    };
+    chart
+        .draw_series(
+            shown
+                .iter()
+                .filter(|t| t.shape != "circle")
+                .map(|t| Rectangle::new(clip(t), TRUTH.mix(0.85).filled())),
+        )
+        .map_err(plot_error)?;
+    chart
+        .draw_series(
+            shown
+                .iter()
+                .filter(|t| t.shape != "circle")
+                .map(|t| Rectangle::new(clip(t), BLACK.mix(0.5).stroke_width(1))),
+        )
+        .map_err(plot_error)?;
+    chart
+        .draw_series(shown.iter().filter(|t| t.shape == "circle").map(|t| {
+            Polygon::new(
+                circle_points(t.x_min, t.y_min, t.x_max, t.y_max),
+                TRUTH.mix(0.85).filled(),
+            )
+        }))
+        .map_err(plot_error)?;
+    // Each obstacle's name just right of its pieces' box, at its top.
+    let mut names: Vec<(&str, f64, f64)> = Vec::new();
+    for t in &shown {
+        match names.iter_mut().find(|(n, _, _)| *n == t.id) {
+            Some(e) => {
+                e.1 = e.1.max(t.x_max);
+                e.2 = e.2.max(t.y_max);
+            }
+            None => names.push((&t.id, t.x_max, t.y_max)),
+        }
+    }
+    let gap = 0.01 * (v.x_max - v.x_min);
+    for n in &mut names {
+        n.1 += gap;
+    }
+    chart
+        .draw_series(names.iter().map(|&(n, x, y)| {
+            Text::new(
+                n.to_string(),
+                (x.max(v.x_min), y.min(v.y_max)),
+                (FONT, 11).into_font().color(&TRUTH),
+            )
+        }))
+        .map_err(plot_error)?;
+    keys.push(key(
+        format!("physical obstacles ({})", f.truth_label),
+        Swatch::Outline(TRUTH),
+    ));
+    // Their names, a few a legend row.
+    let mut line = String::new();
+    for (i, (n, _, _)) in names.iter().enumerate() {
+        let piece = if i + 1 < names.len() {
+            format!("{n}, ")
+        } else {
+            (*n).to_string()
+        };
+        if line.chars().count() + piece.chars().count() > 30 && !line.is_empty() {
+            keys.push(key(
+                std::mem::take(&mut line).trim_end().to_string(),
+                Swatch::Blank,
+            ));
+        }
+        line.push_str(&piece);
+    }
+    if !line.is_empty() {
+        keys.push(key(line, Swatch::Blank));
+    }
+    Ok(())
+}
+
+/// Draws the robot's disk (its radius, to scale) at each of `f.disks`.
+fn draw_disks(chart: &mut MapChart<'_, '_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
+    let (r, at) = &f.disks;
+    if at.is_empty() || *r <= 0.0 {
+        return Ok(());
+    }
+    chart
+        .draw_series(at.iter().map(|&(x, y)| {
+            PathElement::new(
+                circle_points(x - r, y - r, x + r, y + r),
+                DISK.stroke_width(1),
+            )
+        }))
+        .map_err(plot_error)?;
+    keys.push(key(
+        "robot disk (start, collisions, end)",
+        Swatch::Ring(DISK),
+    ));
+    Ok(())
+}
+
 /// Draws a run's map layers on `area`, its legend entries into `keys`.
 fn draw_run(area: &Area<'_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
     let mut chart = draw_map(area, &f.map, &[], keys)?;
+    draw_truth(&mut chart, f, keys)?;
     let v = f.map.view;
     // Moving and changing obstacles over time, later ones darker.
     let t_end = f
@@ -531,6 +657,7 @@ fn draw_run(area: &Area<'_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
             .map_err(plot_error)?;
         keys.push(key("collision", Swatch::Ring(PHYSICS)));
     }
+    draw_disks(&mut chart, f, keys)?;
     endpoints(&mut chart, f.start, f.goal, keys)
 }
 

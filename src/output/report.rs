@@ -63,6 +63,22 @@ fn run_table(runs: &[&RunFiles]) -> Table {
     super::columns::render_cells(&super::columns::RUN_COLUMNS, &rows)
 }
 
+/// The lessons' part of the page: the trap's drives and the
+/// ds1-heuristics comparison.
+#[derive(Debug, Clone)]
+pub struct LessonPage<'a> {
+    /// The trap world.
+    pub trap_world: &'a World,
+    /// Its drives, in [`crate::study::TRAP_DRIVES`]' order.
+    pub trap: Vec<Drive<'a>>,
+    /// The ds1-heuristics world.
+    pub heuristics_world: &'a World,
+    /// Its comparison's rows.
+    pub heuristics: Vec<HeuristicRow>,
+    /// Its figures.
+    pub heuristic_figures: Vec<Figure>,
+}
+
 /// What the main job's page is made of.
 #[derive(Debug, Clone)]
 pub struct MainPage<'a> {
@@ -82,6 +98,8 @@ pub struct MainPage<'a> {
     pub mismatch: &'a [RunSummaryRow],
     /// The model-mismatch figure.
     pub mismatch_figure: Figure,
+    /// The lessons ds1's cases cannot show (ds1's main job only).
+    pub lessons: Option<LessonPage<'a>>,
     /// `seeds.csv`: the headline drives over every seed.
     pub seeds: &'a [RunSummaryRow],
     /// `controllers.csv`: question 9's table.
@@ -287,7 +305,7 @@ fn run_caption(r: &RunFiles, name: &str) -> String {
     let head = format!("{} on {} ({}, {})", s.case, s.grid, s.planner, s.mode);
     if name == "run.svg" {
         format!(
-            "{head}: {}, time to goal {}, cross-track RMS {:.3} m, {} collisions, smallest clearance {}; the body's path (red) against the plan, the reference's (green), heading arrows (black) every second.",
+            "{head}: {}, time to goal {}, cross-track RMS {:.3} m, {} collisions, smallest clearance {}; the body's path (red) against the plan, the reference's (green), heading arrows (black) every second, over the planning grid's cells the physical obstacles (orange, named) and the robot's disk at the start, each collision and the end.",
             s.outcome,
             seconds(s.time_to_goal),
             s.cross_track_rms,
@@ -429,6 +447,105 @@ fn heuristics_table(rows: &[HeuristicRow]) -> Table {
     }
 }
 
+/// The heuristic comparison's paths that are not optimal, in words.
+fn worse_paths(rows: &[HeuristicRow]) -> Vec<String> {
+    rows.iter()
+        .filter(|r| !r.optimal && r.cost.is_some())
+        .map(|r| {
+            format!(
+                "{} on {}@{} costs {} against {}",
+                r.heuristic,
+                r.case,
+                r.grid,
+                cost(r.cost),
+                cost(r.optimal_cost)
+            )
+        })
+        .collect()
+}
+
+/// Question 12's trap: the online A* that never revisits a cell, stuck in
+/// a dead end, against the planners that revisit, and the course model's
+/// online A* planning into the wall.
+fn trap_section(page: &MainPage) -> Result<Section> {
+    let Some(l) = &page.lessons else {
+        return Ok(Section {
+            id: "q12t".into(),
+            title: "12. The never-revisit trap".into(),
+            nav: "12 trap".into(),
+            text: vec!["Skipped: ds1's main job drives worlds/trap.toml here to show an online A* that never revisits a cell getting stuck; this world's job does not.".into()],
+            ..Section::default()
+        });
+    };
+    let rs = files(&l.trap);
+    let said = |planner: &str, model: &str| {
+        rs.iter()
+            .find(|r| r.summary.planner == planner && r.summary.cost_model == model)
+            .map_or_else(
+                || "-".to_string(),
+                |r| {
+                    let s = &r.summary;
+                    format!(
+                        "{}{} after {} driven, {} collisions",
+                        s.outcome,
+                        s.stuck_cause
+                            .as_deref()
+                            .map_or_else(String::new, |c| format!(" ({c})")),
+                        metres(Some(s.path_length)),
+                        s.collisions.map_or_else(|| "-".into(), |c| c.to_string())
+                    )
+                },
+            )
+    };
+    let w = l.trap_world;
+    let text = vec![
+        format!(
+            "The course's online A* moves to the best neighbour it has not visited and never returns to a cell. In {} ({}), a U-shaped dead end opens toward the start and away from the goal: planning while driving {} under the octile model, where a wall is impassable, the online A* walks into the dead end and, every neighbour of its last cell a wall or visited, is stuck: {}. The revisiting online A* (LRTA*: it may return, and raises the cost of what it leaves) backs out: {}; D* Lite, which replans over everything it has seen, too: {}.",
+            w.name,
+            w.source,
+            crate::study::TRAP_CASE,
+            said("online", "octile"),
+            said("online-revisit", "octile"),
+            said("dstar-lite", "octile"),
+        ),
+        format!(
+            "Why the course model does not show the trap: under it an obstacle cell is not a wall but a cell of cost 1000, so the online A* at the dead end's last cell still has unvisited neighbours (the wall's cells) and takes one rather than stopping. It plans through the wall; the body cannot pass it: {}. The planner never reports the trap, and only the physics shows that its plan was not drivable.",
+            said("online", "course")
+        ),
+    ];
+    Ok(Section {
+        id: "q12t".into(),
+        title: "12. The never-revisit trap".into(),
+        nav: "12 trap".into(),
+        text,
+        players: players(
+            "play-q12t",
+            "Play the trap's drives: the online A* under octile (stuck), the revisiting online A* and D* Lite (out of the dead end), and the online A* under the course model (into the wall).",
+            &l.trap,
+        ),
+        figures: run_figures(&rs, false)?,
+        tables: vec![trap_table(
+            &rs.iter().map(|r| &r.summary).collect::<Vec<_>>(),
+        )],
+    })
+}
+
+/// The trap's table: the run columns with the cost model after the
+/// planner (two of its drives differ only in that).
+pub fn trap_table(rows: &[&RunSummaryRow]) -> Table {
+    let mut t = super::columns::render_cells(&super::columns::RUN_COLUMNS, rows);
+    let at = t
+        .head
+        .iter()
+        .position(|h| h == "planner")
+        .map_or(0, |i| i + 1);
+    t.head.insert(at, "cost_model".into());
+    for (row, r) in t.rows.iter_mut().zip(rows) {
+        row.insert(at, r.cost_model.clone());
+    }
+    t
+}
+
 /// Question 2: the heuristic comparison.
 fn heuristics_section(page: &MainPage) -> (Section, Answer) {
     let rows = page.heuristics;
@@ -453,20 +570,7 @@ fn heuristics_section(page: &MainPage) -> (Section, Answer) {
             .map(|r| r.expanded)
             .sum()
     };
-    let worse: Vec<String> = rows
-        .iter()
-        .filter(|r| !r.optimal && r.cost.is_some())
-        .map(|r| {
-            format!(
-                "{} on {}@{} costs {} against {}",
-                r.heuristic,
-                r.case,
-                r.grid,
-                cost(r.cost),
-                cost(r.optimal_cost)
-            )
-        })
-        .collect();
+    let worse = worse_paths(rows);
     let totals = names
         .iter()
         .map(|(n, _)| format!("{n} {}", expanded(n)))
@@ -482,21 +586,50 @@ fn heuristics_section(page: &MainPage) -> (Section, Answer) {
             format!("paths not optimal: {}", worse.join("; "))
         }
     );
-    let table = heuristics_table(rows);
+    let (lesson, mut figures, mut tables) = match &page.lessons {
+        Some(l) => {
+            let w = worse_paths(&l.heuristics);
+            (
+                format!(
+                    "On ds1's cases no heuristic does worse, so ds1's main job also compares them on {} ({}: {} cases on ds1's landmarks and fine grid where an over-estimate costs): {}. An admissible heuristic never gives up optimality; an inadmissible one may, in return for fewer cells expanded.",
+                    l.heuristics_world.name,
+                    l.heuristics_world.source,
+                    l.heuristics_world.cases.len(),
+                    if w.is_empty() {
+                        "every heuristic still found an optimal path".to_string()
+                    } else {
+                        format!("paths not optimal: {}", w.join("; "))
+                    }
+                ),
+                l.heuristic_figures.clone(),
+                vec![heuristics_table(&l.heuristics)],
+            )
+        }
+        None => (
+            "(ds1's main job also compares the heuristics on ds1-heuristics, whose cases show what an over-estimate costs; this world's job does not.)".to_string(),
+            Vec::new(),
+            Vec::new(),
+        ),
+    };
+    figures.splice(0..0, page.heuristic_figures.iter().cloned());
+    tables.insert(0, heuristics_table(rows));
     let section = Section {
         id: "q2".into(),
         title: "2. Heuristics".into(),
-        text: vec![format!(
-            "A heuristic is admissible when it never over-estimates the cost to go. Under the {model} cost model a diagonal move costs what a straight one does, so the Chebyshev distance is the tight admissible heuristic; {} over-estimate on diagonals and may cost optimality. Cells expanded over every case: {totals}. {}",
-            list(false),
-            if worse.is_empty() {
-                "On these cases every heuristic still found an optimal path.".to_string()
-            } else {
-                format!("Paths that are not optimal: {}.", worse.join("; "))
-            }
-        )],
-        figures: page.heuristic_figures.clone(),
-        tables: vec![table],
+        text: vec![
+            format!(
+                "A heuristic is admissible when it never over-estimates the cost to go. Under the {model} cost model a diagonal move costs what a straight one does, so the Chebyshev distance is the tight admissible heuristic; {} over-estimate on diagonals and may cost optimality. Cells expanded over every case: {totals}. {}",
+                list(false),
+                if worse.is_empty() {
+                    "On these cases every heuristic still found an optimal path.".to_string()
+                } else {
+                    format!("Paths that are not optimal: {}.", worse.join("; "))
+                }
+            ),
+            lesson,
+        ],
+        figures,
+        tables,
         ..Section::default()
     };
     (
@@ -717,7 +850,7 @@ fn controllers_text(rows: &[RunSummaryRow]) -> String {
         if better.len() > cases.len() / 2 {
             "the integral does counter the noise"
         } else {
-            "gridnav's PI, whose integral is held by anti-windup and restarts at each waypoint, does not measurably counter the noise: its braking profile, not its integral, sets the tracking"
+            "gridnav's PI (its integral held by anti-windup and restarted at each waypoint; P is the same controller without it) does not measurably counter the noise on these cases"
         }
     )];
     let ratio =
@@ -799,7 +932,7 @@ fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Answer; 2])>
         players: [
             players(
             "play-q9",
-            "Play a drive: the body (orange disk, red in contact; collisions marked red as they happen) with its heading and trail, the plan (dashed blue) and the waypoint it drives to (blue ring), the kinematic reference's ghost with its heading (green). Choose the drive above.",
+            "Play a drive: the body (orange disk, red in contact; collisions marked red as they happen) with its heading and trail, the plan (dashed blue) and the waypoint it drives to (blue ring), the kinematic reference's ghost with its heading (green), over the planning grid's cells (dark: occupied, light: inflated) the physical obstacles the body meets (orange). Choose the drive above.",
             &all,
         ),
             players(
@@ -996,7 +1129,7 @@ fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Answer) {
             .iter()
             .map(|(c, svg)| {
                 Figure::new(
-                    format!("{c} planned while driving on each grid, side by side: the same physical world, the planning cells differ."),
+                    format!("{c} planned while driving on each grid, side by side: the same physical world (its obstacles orange and named), the planning cells differ."),
                     svg.clone(),
                 )
             })
@@ -1361,27 +1494,9 @@ fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Answ
     Ok((sections, answers))
 }
 
-/// The report page of the main job: the summary, then one section per
-/// question group of the assignment with its prose, figures, drives and
-/// tables.
-///
-/// # Errors
-/// As the figures' drawing.
-pub fn main_job_page(page: &MainPage) -> Result<String> {
-    let pick = Pick { page };
-    let (mut sections, mut answers) = plan_sections(page, &pick)?;
-    let (heuristics, h_answer) = heuristics_section(page);
-    sections.insert(1, heuristics);
-    answers.insert(1, h_answer);
-    let (drive, drive_answers) = drive_section(page, &pick)?;
-    sections.push(drive);
-    answers.extend(drive_answers);
-    let (planning, p_answer) = planning_section(page, &pick)?;
-    sections.push(planning);
-    answers.push(p_answer);
-    let (across, a_answer) = across_grids_section(page, &pick);
-    sections.push(across);
-    answers.push(a_answer);
+/// Question 12's collisions and model-mismatch sections, and its answer.
+fn collision_sections(page: &MainPage) -> (Vec<Section>, Answer) {
+    let mut sections = Vec::new();
     let every: Vec<&RunFiles> = page.runs.iter().map(|d| d.files).collect();
     let divergence = divergence_text(&every);
     sections.push(Section {
@@ -1422,11 +1537,41 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
             ),
         ],
     });
-    answers.push(Answer {
-        question: "12. Collisions, noise and model mismatch".into(),
-        answer: divergence,
-        id: "q12".into(),
-    });
+    (
+        sections,
+        Answer {
+            question: "12. Collisions, noise and model mismatch".into(),
+            answer: divergence,
+            id: "q12".into(),
+        },
+    )
+}
+
+/// The report page of the main job: the summary, then one section per
+/// question group of the assignment with its prose, figures, drives and
+/// tables.
+///
+/// # Errors
+/// As the figures' drawing.
+pub fn main_job_page(page: &MainPage) -> Result<String> {
+    let pick = Pick { page };
+    let (mut sections, mut answers) = plan_sections(page, &pick)?;
+    let (heuristics, h_answer) = heuristics_section(page);
+    sections.insert(1, heuristics);
+    answers.insert(1, h_answer);
+    let (drive, drive_answers) = drive_section(page, &pick)?;
+    sections.push(drive);
+    answers.extend(drive_answers);
+    let (planning, p_answer) = planning_section(page, &pick)?;
+    sections.push(planning);
+    answers.push(p_answer);
+    let (across, a_answer) = across_grids_section(page, &pick);
+    sections.push(across);
+    answers.push(a_answer);
+    let (q12, q12_answer) = collision_sections(page);
+    sections.extend(q12);
+    answers.push(q12_answer);
+    sections.push(trap_section(page)?);
     if let Some((dynamic, d_answer)) = dynamic_section(page)? {
         sections.push(dynamic);
         answers.push(d_answer);

@@ -130,6 +130,8 @@ pub struct RunSummaryRow {
     pub resolution: f64,
     /// The planner.
     pub planner: String,
+    /// The cost model it planned under: `course` or `octile`.
+    pub cost_model: String,
     /// `plan-then-drive` or `plan-while-drive`.
     pub mode: String,
     /// `p`, `pi` or `course-pi`.
@@ -283,6 +285,7 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
         grid: q.plan.grid.clone(),
         resolution: q.plan.params.resolution,
         planner: q.plan.planner.as_str().into(),
+        cost_model: q.plan.model.as_str().into(),
         mode: q.mode.as_str().into(),
         controller: q.control.kind.as_str().into(),
         noise: q.noise.to_string(),

@@ -57,6 +57,72 @@ pub struct MainJob {
     /// Question 12's changing obstacles: a world with events, every case
     /// of it driven by [`DYNAMIC_PLANNERS`].
     pub dynamic: Option<DynamicStudy>,
+    /// The course's lessons that ds1's own cases cannot show, for the
+    /// world named `ds1` only (`None` elsewhere).
+    pub lessons: Option<Lessons>,
+}
+
+/// The trap's drives, in order: the planner and the cost model, each
+/// planning while driving `escape`.
+pub const TRAP_DRIVES: [(PlannerKind, CostModel); 4] = [
+    (PlannerKind::Online, CostModel::Octile),
+    (PlannerKind::OnlineRevisit, CostModel::Octile),
+    (PlannerKind::DStarLite, CostModel::Octile),
+    (PlannerKind::Online, CostModel::Course),
+];
+
+/// The case of the trap world the lessons drive.
+pub const TRAP_CASE: &str = "escape";
+
+/// What ds1's cases cannot teach, shown on other worlds.
+#[derive(Debug, Clone)]
+pub struct Lessons {
+    /// Question 12: the trap world (`worlds/trap.toml`).
+    pub trap_world: World,
+    /// Its `escape` case planned while driving by each of
+    /// [`TRAP_DRIVES`]: the online A* that never revisits a cell stuck in
+    /// the dead end under `octile` (walls impassable), the revisiting
+    /// online planner and D* Lite out of it, and the online A* under the
+    /// course model, for which a wall is a cell of cost 1000.
+    pub trap: Vec<RunReport>,
+    /// Question 2: the ds1-heuristics world
+    /// (`worlds/ds1-heuristics.toml`).
+    pub heuristics_world: World,
+    /// Its heuristic comparison under the course model, every case.
+    pub heuristics: Vec<HeuristicComparison>,
+}
+
+/// The lessons for `world` when it is ds1 (by name).
+///
+/// # Errors
+/// As [`run_query`](super::run_query) and [`compare_heuristics`].
+fn lessons(world: &World) -> Result<Option<Lessons>> {
+    if world.name != "ds1" {
+        return Ok(None);
+    }
+    let trap_world = World::trap();
+    let mut queries = Vec::new();
+    for (planner, model) in TRAP_DRIVES {
+        let mut q = RunQuery::for_case(&trap_world, TRAP_CASE, None)?;
+        q.plan = PlanQuery::for_case(&trap_world, TRAP_CASE, None, model)?;
+        q.plan.planner = planner;
+        q.mode = DriveMode::PlanWhileDrive;
+        queries.push(q);
+    }
+    let trap = super::sweep::run_all(&trap_world, &queries)?;
+    let heuristics_world = World::ds1_heuristics();
+    let hq = heuristics_world
+        .cases
+        .iter()
+        .map(|c| PlanQuery::for_case(&heuristics_world, &c.name, None, CostModel::Course))
+        .collect::<Result<Vec<_>>>()?;
+    let heuristics = compare_heuristics(&heuristics_world, &hq, &default_heuristics())?;
+    Ok(Some(Lessons {
+        trap_world,
+        trap,
+        heuristics_world,
+        heuristics,
+    }))
 }
 
 /// Question 9's controllers, in order: gridnav's P and PI, and the
@@ -338,6 +404,7 @@ pub fn main_job(
         controllers,
         off_cell: off_cell_example(world)?,
         dynamic: dynamic_study(world, dynamic)?,
+        lessons: lessons(world)?,
     })
 }
 

@@ -25,9 +25,9 @@ pub use self::heuristics::{
     default_heuristics,
 };
 pub use self::main_job::{
-    CONTROLLER_SEEDS, CONTROLLERS, COURSE_PI_TIME_LIMIT, DYNAMIC_PLANNERS, DynamicStudy, MainJob,
-    OFF_CELL_NOISE, OFF_CELL_SEEDS, OffCellExample, ResolutionSweep, SWEEP_DRIVES,
-    SWEEP_RESOLUTIONS, SWEEP_SEEDS, main_job, sweep_runs,
+    CONTROLLER_SEEDS, CONTROLLERS, COURSE_PI_TIME_LIMIT, DYNAMIC_PLANNERS, DynamicStudy, Lessons,
+    MainJob, OFF_CELL_NOISE, OFF_CELL_SEEDS, OffCellExample, ResolutionSweep, SWEEP_DRIVES,
+    SWEEP_RESOLUTIONS, SWEEP_SEEDS, TRAP_CASE, TRAP_DRIVES, main_job, sweep_runs,
 };
 pub use self::plan::{ExpandedCell, PlanQuery, PlanReport, plan_query};
 use self::plan::{endpoint, in_case, plan_on, sensing_of};

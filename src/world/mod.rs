@@ -45,6 +45,21 @@ pub const DS1_DYNAMIC_TOML: &str = include_str!("../../worlds/ds1-dynamic.toml")
 /// The label under which the embedded ds1-dynamic world reports its errors.
 pub const DS1_DYNAMIC_LABEL: &str = "worlds/ds1-dynamic.toml (embedded)";
 
+/// The trap world (a dead end between start and goal), embedded for the
+/// ds1 main job's question 12: an online A* that never revisits a cell.
+pub const TRAP_TOML: &str = include_str!("../../worlds/trap.toml");
+
+/// The label under which the embedded trap world reports its errors.
+pub const TRAP_LABEL: &str = "worlds/trap.toml (embedded)";
+
+/// ds1 with cases where an inadmissible heuristic costs optimality,
+/// embedded for the ds1 main job's question 2.
+pub const DS1_HEURISTICS_TOML: &str = include_str!("../../worlds/ds1-heuristics.toml");
+
+/// The label under which the embedded ds1-heuristics world reports its
+/// errors.
+pub const DS1_HEURISTICS_LABEL: &str = "worlds/ds1-heuristics.toml (embedded)";
+
 /// The world's rectangle, m. Invariant: `min.x < max.x`, `min.y < max.y`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bounds {
@@ -454,6 +469,23 @@ impl World {
     pub fn ds1_dynamic() -> World {
         World::from_toml_str(DS1_DYNAMIC_TOML, DS1_DYNAMIC_LABEL)
             .expect("the embedded ds1-dynamic world is valid")
+    }
+
+    /// The embedded trap world (`trap`).
+    ///
+    /// # Panics
+    /// Never in a released build: the embedded file is validated by the tests.
+    pub fn trap() -> World {
+        World::from_toml_str(TRAP_TOML, TRAP_LABEL).expect("the embedded trap world is valid")
+    }
+
+    /// The embedded ds1-heuristics world.
+    ///
+    /// # Panics
+    /// Never in a released build: the embedded file is validated by the tests.
+    pub fn ds1_heuristics() -> World {
+        World::from_toml_str(DS1_HEURISTICS_TOML, DS1_HEURISTICS_LABEL)
+            .expect("the embedded ds1-heuristics world is valid")
     }
 
     /// The case named `name`.

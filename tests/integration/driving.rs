@@ -388,3 +388,18 @@ fn a_run_with_no_path_reports_where_the_robot_stands() {
     assert!((r.metrics.final_distance - case.start.distance(case.goal)).abs() < 1e-12);
     assert!(r.drive.planned_length().to_bits() == 0.0f64.to_bits());
 }
+
+/// A robot steering by its wheel odometry switches waypoints where it
+/// believes it is: it used to wait at a waypoint its estimate had reached
+/// and its true pose had not, turning in place until it was `stuck`.
+#[test]
+fn odometry_steered_drives_switch_waypoints_on_the_estimate() {
+    let world = World::ds1();
+    for seed in [1, 3] {
+        let mut q = RunQuery::for_case(&world, "coarse-A", None).unwrap();
+        q.physics.localization = gridnav::world::Localization::Odometry;
+        q.seed = seed;
+        let r = run_query(&world, &q).unwrap();
+        assert_eq!(r.drive.outcome, DriveOutcome::Reached, "seed {seed}");
+    }
+}

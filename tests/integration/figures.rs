@@ -510,8 +510,8 @@ fn plot_draws_extreme_numbers_in_range_without_panicking() {
     let files = [
         (
             "map.csv",
-            "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha\n\
-             huge,0,0,1e300,1e300,1e299,10,10,20,100,100,1000\n",
+            "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha,robot_radius\n\
+             huge,0,0,1e300,1e300,1e299,10,10,20,100,100,1000,1\n",
         ),
         (
             "summary.csv",
@@ -579,13 +579,19 @@ fn the_main_job_answers_questions_9_10_and_12_in_its_files() {
     let dir = scratch("fig-answers");
     gridnav(&["--out", "o", "--no-timing"], &dir);
     let controllers = rows(&dir.join("o/controllers.csv"));
-    assert_eq!(controllers.len(), 6 * 3 * 21, "6 cases x 3 controllers x 21");
+    assert_eq!(
+        controllers.len(),
+        6 * 3 * 21,
+        "6 cases x 3 controllers x 21"
+    );
     let quiet = |r: &std::collections::HashMap<String, String>| {
         [&r["noise"], &r["physics_noise"]]
             .iter()
             .all(|n| n.split(',').all(|x| x.parse::<f64>() == Ok(0.0)))
     };
-    for case in ["coarse-A", "coarse-B", "coarse-C", "fine-A", "fine-B", "fine-C"] {
+    for case in [
+        "coarse-A", "coarse-B", "coarse-C", "fine-A", "fine-B", "fine-C",
+    ] {
         for kind in ["p", "pi", "course-pi"] {
             let of: Vec<_> = controllers
                 .iter()
@@ -618,7 +624,14 @@ fn the_main_job_answers_questions_9_10_and_12_in_its_files() {
     for (i, run) in runs.iter().enumerate() {
         let first = &seeds[i * 20];
         assert_eq!(first["seed"], "1");
-        for k in ["case", "grid", "planner", "mode", "time_to_goal", "cross_track_rms"] {
+        for k in [
+            "case",
+            "grid",
+            "planner",
+            "mode",
+            "time_to_goal",
+            "cross_track_rms",
+        ] {
             assert_eq!(first[k], run[k], "{k} of run {i}");
         }
         assert_eq!(seeds[i * 20 + 19]["seed"], "20");
@@ -647,4 +660,74 @@ fn the_main_job_answers_questions_9_10_and_12_in_its_files() {
     assert_eq!(outcome("fine-A", "offline"), "stuck");
     assert_eq!(outcome("fine-A", "dstar-lite"), "reached");
     assert_eq!(outcome("fine-A", "online"), "reached");
+    lessons_are_answered(&dir.join("o"));
+}
+
+/// `run.svg` draws the physical world's obstacles (`truth.csv`) over the
+/// planning grid's cells and names them in its legend, and the robot's
+/// disk; with `--truth shapes` the pieces are the shapes.
+#[test]
+fn run_figures_draw_the_physical_obstacles_and_name_them() {
+    let dir = scratch("fig-truth");
+    gridnav(&["run", "--case", "coarse-B", "--svg", "--out", "r"], &dir);
+    let truth = rows(&dir.join("r/truth.csv"));
+    // ds1's 15 landmarks, each a single 0.1 m truth cell.
+    assert_eq!(truth.len(), 15);
+    for t in &truth {
+        assert_eq!(t["shape"], "cells");
+        let w: f64 = t["x_max"].parse::<f64>().unwrap() - t["x_min"].parse::<f64>().unwrap();
+        assert!((w - 0.1).abs() < 1e-9, "{t:?}");
+    }
+    let svg = read(&dir.join("r/run.svg"));
+    assert!(svg.contains("physical obstacles (cells:0.1)"), "legend");
+    assert!(svg.contains("L12") && svg.contains("L20"), "names");
+    assert!(svg.contains("robot disk (start, collisions, end)"));
+    gridnav(
+        &[
+            "run", "--case", "coarse-B", "--truth", "shapes", "--svg", "--out", "s",
+        ],
+        &dir,
+    );
+    let shapes = rows(&dir.join("s/truth.csv"));
+    assert_eq!(shapes.len(), 15);
+    assert!(shapes.iter().all(|t| t["shape"] == "circle"), "posts");
+    assert!(read(&dir.join("s/run.svg")).contains("physical obstacles (shapes:"));
+}
+
+/// Question 12's trap and question 2's over-estimates, in ds1's main job
+/// folder `o` and on its page.
+fn lessons_are_answered(o: &Path) {
+    // Question 12's trap and question 2's over-estimates, on ds1's page.
+    let trap = rows(&o.join("trap.csv"));
+    let got: Vec<(&str, &str, &str)> = trap
+        .iter()
+        .map(|r| {
+            (
+                r["planner"].as_str(),
+                r["cost_model"].as_str(),
+                r["outcome"].as_str(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        got,
+        [
+            ("online", "octile", "stuck"),
+            ("online-revisit", "octile", "reached"),
+            ("dstar-lite", "octile", "reached"),
+            ("online", "course", "stuck"),
+        ]
+    );
+    assert_eq!(trap[0]["stuck_cause"], "planner", "trapped by the dead end");
+    assert_eq!(trap[3]["stuck_cause"], "contact", "planned into the wall");
+    assert!(trap[3]["collisions"].parse::<u32>().unwrap() >= 1);
+    let over = rows(&o.join("ds1-heuristics/heuristics.csv"));
+    assert!(
+        over.iter().any(|r| r["optimal"] == "false"),
+        "an over-estimate costs on ds1-heuristics"
+    );
+    let page = read(&o.join("index.html"));
+    for name in ["trap", "ds1-heuristics", "id=\"q12t\"", "course-pi"] {
+        assert!(page.contains(name), "the page names {name}");
+    }
 }

@@ -19,9 +19,11 @@ use gridnav::world::Localization;
 /// With no subcommand, runs the main job on the world (the embedded ds1 by
 /// default): offline and online A* on every case and the coarse cases on
 /// the fine grid, the heuristic comparison, every case driven on the
-/// physics body with the reference (plan then drive, plan while driving),
-/// the model mismatch with the truth's noise on and off; printed as tables
-/// and written under `--out` with a report page (index.html).
+/// physics body with the reference (plan then drive, plan while driving)
+/// at seed 1 and over seeds 1 to 20, Table 1 (P, PI and course-pi), the
+/// model mismatch with the truth's noise on and off, the resolution study,
+/// and for ds1 the trap and ds1-heuristics lessons; printed as tables and
+/// written under `--out` with a report page (index.html).
 #[derive(Debug, Parser)]
 #[command(name = "gridnav", version, about, long_about)]
 pub struct Cli {

@@ -13,6 +13,9 @@ use crate::error::{Error, Result, derived};
 use crate::grid::{HARD_MAX_CELLS, snap};
 use crate::world::{LIMIT_CAPS, NAME_RULE, WORLD_NAME_RULE, is_valid_name, is_valid_world_name};
 
+/// The largest robot radius a map row may give, m (a world's longest side).
+const MAX_ROBOT_RADIUS: f64 = 1e5;
+
 /// A checked `map.csv`: its row, and the areas the other files' points
 /// must lie in.
 #[derive(Debug, Clone)]
@@ -306,6 +309,11 @@ fn map(r: &Record<'_>) -> Result<Map> {
         max_omega: cap("max_omega", LIMIT_CAPS.max_omega, "rad/s")?,
         max_accel: cap("max_accel", LIMIT_CAPS.max_accel, "m/s^2")?,
         max_alpha: cap("max_alpha", LIMIT_CAPS.max_alpha, "rad/s^2")?,
+        robot_radius: r.number_where(
+            "robot_radius",
+            |v| v > 0.0 && v <= MAX_ROBOT_RADIUS,
+            &format!("a radius > 0 and <= {MAX_ROBOT_RADIUS} m"),
+        )?,
     };
     let (w, h) = (x_max - x_min, y_max - y_min);
     Ok(Map {

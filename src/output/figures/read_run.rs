@@ -11,7 +11,7 @@ use std::path::Path;
 use super::read_map::{Map, name, same_as_map, shown_m};
 use super::read_plan::{Rising, read_grid};
 use super::table::{Record, Table};
-use super::{CollisionRow, ObstacleRow, RunFiles};
+use super::{CollisionRow, ObstacleRow, RunFiles, TruthRow};
 use crate::error::{Error, Result};
 use crate::output::run_rows::{RunSummaryRow, TrajectoryRow, WaypointRow};
 use crate::plan::PlannerKind;
@@ -73,6 +73,16 @@ pub fn read_run(dir: &Path, map: &Map) -> Result<RunFiles> {
         Some(mut t) => t.rows(|r| collision_row(r, map, &bounds))?,
         None => Vec::new(),
     };
+    let truth = match Table::open_optional::<TruthRow>(&dir.join("truth.csv"))? {
+        Some(mut t) => {
+            let mut n = 0usize;
+            t.rows(|r| {
+                n += 1;
+                truth_row(r, map, n)
+            })?
+        }
+        None => Vec::new(),
+    };
     Ok(RunFiles {
         summary,
         map: map.row.clone(),
@@ -81,6 +91,7 @@ pub fn read_run(dir: &Path, map: &Map) -> Result<RunFiles> {
         trajectory,
         obstacles,
         collisions,
+        truth,
     })
 }
 
@@ -323,6 +334,42 @@ fn collision_row(r: &Record<'_>, map: &Map, bounds: &Bounds) -> Result<Collision
     })
 }
 
+/// A `truth.csv` row (the `n`th): a named piece of a fixed obstacle, its
+/// box near the map and not inverted.
+fn truth_row(r: &Record<'_>, map: &Map, n: usize) -> Result<TruthRow> {
+    if n > super::MAX_TRUTH_ROWS {
+        return Err(Error::Line {
+            file: r.file().to_string(),
+            line: r.line(),
+            message: format!(
+                "row {n}, expected at most {} rows (a row of cells a piece)",
+                super::MAX_TRUTH_ROWS
+            ),
+        });
+    }
+    let shape = r.text("shape")?;
+    if !["cells", "rect", "circle"].contains(&shape.as_str()) {
+        return Err(r.bad("shape", "cells, rect or circle"));
+    }
+    let (x_min, y_min) = map.near(r, "x_min", "y_min")?;
+    let (x_max, y_max) = map.near(r, "x_max", "y_max")?;
+    if x_max <= x_min {
+        return Err(r.bad("x_max", format!("a number > x_min ({x_min:?})")));
+    }
+    if y_max <= y_min {
+        return Err(r.bad("y_max", format!("a number > y_min ({y_min:?})")));
+    }
+    Ok(TruthRow {
+        obstacle: r.whole("obstacle")?,
+        id: super::read_map::obstacle_name(r, "id")?,
+        shape,
+        x_min,
+        y_min,
+        x_max,
+        y_max,
+    })
+}
+
 /// `cells:RES` or `shapes:POST_RADIUS`, the value finite and > 0.
 fn truth(s: &str) -> Result<()> {
     let bad = || {
@@ -370,6 +417,7 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
         grid: name(r, "grid")?,
         resolution,
         planner: r.parsed("planner", str::parse::<PlannerKind>)?,
+        cost_model: r.parsed("cost_model", str::parse::<crate::plan::CostModel>)?,
         mode: r.parsed("mode", str::parse::<DriveMode>)?,
         controller: r.parsed("controller", str::parse::<ControllerKind>)?,
         noise: r.parsed("noise", |s| Noise::parse(s, "noise"))?,

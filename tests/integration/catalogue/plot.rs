@@ -15,8 +15,8 @@ use super::Bad;
 const PLAN: [(&str, &str); 5] = [
     (
         "p/map.csv",
-        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha\n\
-         ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0,0.288,5.579\n",
+        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha,robot_radius\n\
+         ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0,0.288,5.579,0.04\n",
     ),
     (
         "p/summary.csv",
@@ -52,13 +52,13 @@ const PLAN: [(&str, &str); 5] = [
 const RUN: [(&str, &str); 6] = [
     (
         "r/map.csv",
-        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha\n\
-         ds1,-2.0,-6.0,5.0,6.0,1.0,7,12,0.5,2.0,0.288,5.579\n",
+        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha,robot_radius\n\
+         ds1,-2.0,-6.0,5.0,6.0,1.0,7,12,0.5,2.0,0.288,5.579,0.04\n",
     ),
     (
         "r/summary.csv",
-        "world,case,grid,resolution,planner,mode,controller,noise,seed,outcome,stuck_cause,success,time_to_goal,duration,path_length,planned_length,planned_cost,route_clearance,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,max_v_cmd,max_omega_cmd,plans,effort,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,localization,localization_error_final,localization_error_max,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms\n\
-         ds1,coarse-A,coarse,1.0,offline,plan-then-drive,pi,\"0.002,0.005,0,0\",1,stuck,contact,false,,16.0,1.658596489,3.828427125,3.0,0.0,1.594443091,0.031830416,0.080267345,0.297983323,5.638647079,0.288,5.579,0.499999986,2.0,0.499999986,2.0,1,4,0,161,both,0.02,cells:1,1.0,\"0.005,0.01,0.005,0.01,0.02\",rectangles:14,record,2,9.84,0.00002072,-0.00002071,5.9,truth,0.0,0.0,reached,11.8,3.869153624,1.583839452,0.004792392,0.044133238,3.477963198,10.426888265,5.113470466,5.113470466,,-2.210557134,\n",
+        "world,case,grid,resolution,planner,cost_model,mode,controller,noise,seed,outcome,stuck_cause,success,time_to_goal,duration,path_length,planned_length,planned_cost,route_clearance,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,max_v_cmd,max_omega_cmd,plans,effort,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,localization,localization_error_final,localization_error_max,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms\n\
+         ds1,coarse-A,coarse,1.0,offline,course,plan-then-drive,pi,\"0.002,0.005,0,0\",1,stuck,contact,false,,16.0,1.658596489,3.828427125,3.0,0.0,1.594443091,0.031830416,0.080267345,0.297983323,5.638647079,0.288,5.579,0.499999986,2.0,0.499999986,2.0,1,4,0,161,both,0.02,cells:1,1.0,\"0.005,0.01,0.005,0.01,0.02\",rectangles:14,record,2,9.84,0.00002072,-0.00002071,5.9,truth,0.0,0.0,reached,11.8,3.869153624,1.583839452,0.004792392,0.044133238,3.477963198,10.426888265,5.113470466,5.113470466,,-2.210557134,\n",
     ),
     (
         "r/grid.csv",
@@ -109,8 +109,8 @@ const HEURISTIC_PATHS: [(&str, &str); 4] = [
     ),
     (
         "hp/heuristic-map-coarse.csv",
-        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha\n\
-         ds1,-2.0,-6.0,5.0,6.0,1.0,7,12,0.5,2.0,0.288,5.579\n",
+        "world,x_min,y_min,x_max,y_max,resolution,width,height,max_speed,max_omega,max_accel,max_alpha,robot_radius\n\
+         ds1,-2.0,-6.0,5.0,6.0,1.0,7,12,0.5,2.0,0.288,5.579,0.04\n",
     ),
     (
         "hp/heuristic-grid-coarse.csv",
@@ -381,7 +381,7 @@ fn map_rows() -> Vec<Bad> {
             "two map rows",
             map,
             &format!(
-                "{}ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0,0.288,5.579\n",
+                "{}ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0,0.288,5.579,0.04\n",
                 PLAN[0].1
             ),
             &["p/map.csv:3", "a second row"],
@@ -393,7 +393,10 @@ fn map_rows() -> Vec<Bad> {
             &edited(
                 &PLAN,
                 map,
-                &[("ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0,0.288,5.579\n", "")],
+                &[(
+                    "ds1,-2.0,-6.0,5.0,6.0,0.1,70,120,0.5,2.0,0.288,5.579,0.04\n",
+                    "",
+                )],
             ),
             &["p/map.csv:2", "no row under the header"],
         ),
