@@ -467,10 +467,22 @@ fn add_runs(
     timing: bool,
     out: &mut Outputs,
 ) -> Result<Vec<figures::RunFiles>> {
+    add_runs_named(world, runs, dir, timing, out, |r| r.query.label(world))
+}
+
+/// [`add_runs`] with each run's folder named by `name`.
+fn add_runs_named(
+    world: &World,
+    runs: &[RunReport],
+    dir: &Path,
+    timing: bool,
+    out: &mut Outputs,
+    name: impl Fn(&RunReport) -> String,
+) -> Result<Vec<figures::RunFiles>> {
     let mut run_files = Vec::new();
     for r in runs {
         let files = figures::run_files(world, r, timing);
-        files.add_to(out, &dir.join(r.query.label(world)))?;
+        files.add_to(out, &dir.join(name(r)))?;
         run_files.push(files);
     }
     Ok(run_files)
@@ -578,13 +590,10 @@ fn add_lessons(
         .map(|r| super::run_summary_row(w, r, timing))
         .collect();
     out.add_csv(dir.join("trap.csv"), &rows)?;
-    let mut trap = Vec::new();
-    for r in &l.trap {
-        let files = figures::run_files(w, r, timing);
-        let name = format!("{}~{}", r.query.label(w), r.query.plan.model.as_str());
-        files.add_to(out, &dir.join("trap").join(name))?;
-        trap.push(files);
-    }
+    // Two of its drives differ only in the cost model: it names them too.
+    let trap = add_runs_named(w, &l.trap, &dir.join("trap"), timing, out, |r| {
+        format!("{}~{}", r.query.label(w), r.query.plan.model.as_str())
+    })?;
     text.push('\n');
     say!(
         text,

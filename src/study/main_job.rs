@@ -495,7 +495,7 @@ fn drive_all(world: &World, queries: &[RunQuery]) -> Result<Vec<RunReport>> {
     let (unique, of) = dedupe(queries);
     let unique = super::sweep::par_map(&unique, |q| {
         let mut r = super::run_query(world, q)?;
-        keep_played(std::slice::from_mut(&mut r));
+        drop_unplayed_samples(&mut r);
         Ok(r)
     })
     .into_iter()
@@ -519,9 +519,9 @@ fn dedupe(queries: &[RunQuery]) -> (Vec<RunQuery>, Vec<usize>) {
     (unique, of)
 }
 
-/// Drops the samples of the runs the page does not play.
-fn keep_played(runs: &mut [RunReport]) {
-    for r in runs.iter_mut().filter(|r| !MainJob::played(r)) {
+/// Drops a run's samples unless the page plays it ([`MainJob::played`]).
+fn drop_unplayed_samples(r: &mut RunReport) {
+    if !MainJob::played(r) {
         r.drive.samples = Vec::new();
         if let Some(rd) = r.reference.as_mut() {
             rd.drive.samples = Vec::new();
