@@ -23,7 +23,7 @@ use crate::error::{Error, Result};
 use crate::world::{Bounds, Point2, Scene, Shape, World};
 
 pub use self::movingai::{MovingAiMap, parse_movingai_map};
-pub use self::truth::Truth;
+pub use self::truth::{DYNAMIC_BYTES_PER_CELL, MAX_REINFLATION_VISITS, Truth, reinflation_visits};
 pub use crate::world::{
     BYTES_PER_CELL, DEFAULT_MAX_CELLS, GridParams, HARD_MAX_CELLS, InflationShape, MEMORY_CAP,
 };
@@ -271,38 +271,86 @@ impl OccupancyGrid {
     }
 
     /// Keeps `self` equal to `observed.with_obstacles(<observed's occupied
-    /// cells>, params)` after the cells `changed` of `observed` changed:
-    /// only the cells within the inflation radius of a changed cell are
-    /// redone, each once, O(changed · K²) for a kernel of K cells, whatever
-    /// the grid's size. `observed` holds free and occupied cells and has
-    /// `self`'s size.
+    /// cells>, params)` after the cells `changed` of `observed` changed.
+    /// `observed` holds free and occupied cells and has `self`'s size.
+    ///
+    /// The grid is cut into square tiles of [`reinflation_tile`] cells a
+    /// side (at least the kernel's width); every tile within the inflation
+    /// radius of a changed cell is redone whole by the full inflation's
+    /// O(cells) passes over the tile grown by the radius. Memory: the list
+    /// of tiles (at most four a changed cell) and one grown tile, at most
+    /// `(3 · tile)²` cells, whatever the grid's size and the radius. Work:
+    /// at most nine cells visited per cell of the tiles redone.
     pub fn reinflate_around(
         &mut self,
         observed: &OccupancyGrid,
         changed: &[Cell],
         params: &GridParams,
     ) {
-        let half = raster::kernel(self.radius_cells(params), params.inflation_shape);
+        let radius = self.radius_cells(params);
+        let half = raster::kernel(radius, params.inflation_shape);
+        let k = half.len().saturating_sub(1) as u32;
         let (w, h) = (self.width, self.height);
         let band = self.bounds_band(params);
-        // Changed cells near each other share most of their kernels.
-        let mut affected: Vec<Cell> = changed
-            .iter()
-            .flat_map(|&c| kernel_cells(c, &half, w, h))
-            .collect();
-        affected.sort_unstable_by_key(|c| (c.iy, c.ix));
-        affected.dedup();
-        for q in affected {
-            let state = if observed.state(q) == CellState::Occupied {
-                CellState::Occupied
-            } else if (params.inflate_bounds && self.near_bounds(q, band))
-                || kernel_cells(q, &half, w, h).any(|o| observed.state(o) == CellState::Occupied)
-            {
-                CellState::Inflated
-            } else {
-                CellState::Free
-            };
-            self.set(q, state);
+        let tile = reinflation_tile(k);
+        let mut tiles: Vec<(u32, u32)> = Vec::new();
+        for c in changed {
+            let (x0, x1) = (c.ix.saturating_sub(k) / tile, (c.ix + k).min(w - 1) / tile);
+            let (y0, y1) = (c.iy.saturating_sub(k) / tile, (c.iy + k).min(h - 1) / tile);
+            for ty in y0..=y1 {
+                for tx in x0..=x1 {
+                    tiles.push((ty, tx));
+                }
+            }
+        }
+        tiles.sort_unstable();
+        tiles.dedup();
+        let mut grown: Option<OccupancyGrid> = None;
+        for (ty, tx) in tiles {
+            // The tile, and the tile grown by the kernel (clipped).
+            let (qx0, qy0) = (tx * tile, ty * tile);
+            let (qx1, qy1) = ((qx0 + tile).min(w), (qy0 + tile).min(h));
+            let (sx0, sy0) = (qx0.saturating_sub(k), qy0.saturating_sub(k));
+            let (sx1, sy1) = ((qx1 + k).min(w), (qy1 + k).min(h));
+            let (sw, sh) = (sx1 - sx0, sy1 - sy0);
+            let g = grown.get_or_insert_with(|| OccupancyGrid {
+                origin: self.origin,
+                resolution: self.resolution,
+                width: 0,
+                height: 0,
+                cells: Vec::new(),
+            });
+            g.width = sw;
+            g.height = sh;
+            g.cells.clear();
+            for y in sy0..sy1 {
+                let row = (y * w) as usize;
+                g.cells.extend(
+                    observed.cells[row + sx0 as usize..row + sx1 as usize]
+                        .iter()
+                        .map(|&s| {
+                            if s == CellState::Occupied {
+                                CellState::Occupied
+                            } else {
+                                CellState::Free
+                            }
+                        }),
+                );
+            }
+            raster::inflate(g, radius, params.inflation_shape);
+            for y in qy0..qy1 {
+                for x in qx0..qx1 {
+                    let q = Cell::new(x, y);
+                    let mut state = g.cells[((y - sy0) * sw + (x - sx0)) as usize];
+                    if state == CellState::Free
+                        && params.inflate_bounds
+                        && self.near_bounds(q, band)
+                    {
+                        state = CellState::Inflated;
+                    }
+                    self.set(q, state);
+                }
+            }
         }
     }
 
@@ -486,6 +534,23 @@ impl OccupancyGrid {
         Some(Cell::new(ix, iy))
     }
 
+    /// The cell containing `p`, or for a point outside the grid the cell
+    /// nearest to it (`None` only for a point that is not finite): where a
+    /// robot that believes it is a hair past a wall decides from.
+    pub fn nearest_cell(&self, p: Point2) -> Option<Cell> {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return None;
+        }
+        let axis = |offset: f64, n: u32| {
+            let q = snap(offset / self.resolution).floor();
+            q.clamp(0.0, f64::from(n - 1)) as u32
+        };
+        Some(Cell::new(
+            axis(p.x - self.origin.x, self.width),
+            axis(p.y - self.origin.y, self.height),
+        ))
+    }
+
     fn axis_index(&self, offset: f64, n: u32) -> Option<u32> {
         let q = snap(offset / self.resolution);
         if !(q >= 0.0 && q <= f64::from(n)) {
@@ -577,21 +642,11 @@ pub fn merged_runs(
     Some(done)
 }
 
-/// The cells of the inflation kernel `half` (see `raster::kernel`; empty:
-/// the cell alone) around `c` on a `w` x `h` grid. The kernel is
-/// symmetric: these are also the cells whose kernel holds `c`.
-fn kernel_cells(c: Cell, half: &[usize], w: u32, h: u32) -> impl Iterator<Item = Cell> + '_ {
-    let rows = half.len().max(1) as i64;
-    (1 - rows..rows).flat_map(move |dy| {
-        let hw = half
-            .get(dy.unsigned_abs() as usize)
-            .map_or(0, |&x| x as i64);
-        (-hw..=hw).filter_map(move |dx| {
-            let (x, y) = (i64::from(c.ix) + dx, i64::from(c.iy) + dy);
-            (x >= 0 && y >= 0 && x < i64::from(w) && y < i64::from(h))
-                .then(|| Cell::new(x as u32, y as u32))
-        })
-    })
+/// The side, in cells, of the tiles [`OccupancyGrid::reinflate_around`]
+/// redoes for a kernel reaching `k` cells: the kernel's width (a changed
+/// cell's kernel then touches at most 2 x 2 tiles), at least 32.
+pub fn reinflation_tile(k: u32) -> u32 {
+    k.saturating_mul(2).saturating_add(1).max(32)
 }
 
 #[cfg(test)]

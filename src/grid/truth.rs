@@ -100,7 +100,7 @@ impl Truth {
     /// Advances the clock to `t` (s) with the robot on `robot`; returns
     /// whether the grid changed.
     pub fn advance(&mut self, t: f64, robot: Cell) -> bool {
-        let Some(d) = &mut self.dynamic else {
+        let Some(d) = self.dynamic.as_deref_mut() else {
             return false;
         };
         let at = self.grid.center_of(robot);
@@ -108,7 +108,8 @@ impl Truth {
             return false;
         }
         let mut touched = Vec::new();
-        for i in 0..d.shapes.len() {
+        // Only the obstacles some event changes: not a scan of them all.
+        for &i in d.scene.changing() {
             let now = d.scene.present_shape(i).copied();
             if now == d.shapes[i] {
                 continue;
@@ -146,6 +147,73 @@ impl Truth {
         self.grid.reinflate_around(&d.occupied, &touched, &d.params);
         true
     }
+}
+
+/// The most cell visits the re-inflation of a world's changing obstacles
+/// may cost one plan or run, estimated before it starts
+/// ([`reinflation_visits`]): about a minute of one core.
+pub const MAX_REINFLATION_VISITS: f64 = 2e10;
+
+/// Bytes a cell a changing grid keeps beside the grid: each cell's
+/// obstacle count (4) and the occupied cells alone (1).
+pub const DYNAMIC_BYTES_PER_CELL: u64 = 5;
+
+/// An upper estimate of the cells [`OccupancyGrid::reinflate_around`]
+/// visits over a plan or run on `world`'s grid at `params` whose clock
+/// advances every `interval` s for at most `horizon` s (`None`: until the
+/// motions end): each appearing or vanishing obstacle redoes the tiles
+/// within the inflation radius of its bounding box once, and a moving
+/// obstacle those of where it was and where it is at every advance while
+/// it moves. Each tile redone visits its tile grown by the radius.
+pub fn reinflation_visits(
+    world: &World,
+    params: &GridParams,
+    interval: f64,
+    horizon: Option<f64>,
+) -> f64 {
+    if world.events.is_empty() || !(params.resolution > 0.0 && interval > 0.0) {
+        return 0.0;
+    }
+    let res = params.resolution;
+    let (w, h) = super::grid_size(&world.bounds, res);
+    let diagonal = w.hypot(h) + 1.0;
+    let half = raster::kernel(
+        (params.inflation / res).min(diagonal),
+        params.inflation_shape,
+    );
+    let k = half.len().saturating_sub(1) as f64;
+    let tile = f64::from(super::reinflation_tile(k as u32));
+    // The tiles an extent of `n` cells touches on a side of `side` cells,
+    // and the cells each of them visits on that side.
+    let tiles = |n: f64, side: f64| (((n + 2.0 * k) / tile).ceil() + 1.0).min((side / tile).ceil());
+    let grown = |side: f64| (tile + 2.0 * k).min(side);
+    let redo = |shape: &Shape| {
+        let (dx, dy) = match *shape {
+            Shape::Point { .. } => (0.0, 0.0),
+            Shape::Circle { radius, .. } => (2.0 * radius, 2.0 * radius),
+            Shape::Rect { min, max } => (max.x - min.x, max.y - min.y),
+        };
+        let (nx, ny) = ((dx / res).ceil() + 1.0, (dy / res).ceil() + 1.0);
+        tiles(nx, w) * tiles(ny, h) * grown(w) * grown(h)
+    };
+    let mut visits = 0.0;
+    for e in &world.events {
+        let shape = &world.obstacles[e.obstacle].shape;
+        visits += match &e.action {
+            crate::world::EventAction::Appear | crate::world::EventAction::Vanish => redo(shape),
+            crate::world::EventAction::Move { waypoints, speed } => {
+                let mut at = shape.anchor();
+                let mut length = 0.0;
+                for &p in waypoints {
+                    length += at.distance(p);
+                    at = p;
+                }
+                let moving = horizon.map_or(length / speed, |t| t.min(length / speed));
+                2.0 * redo(shape) * ((moving / interval).ceil() + 1.0)
+            }
+        };
+    }
+    visits
 }
 
 #[cfg(test)]

@@ -23,6 +23,8 @@ pub(super) struct ControlLoop<'a, B: Body + ?Sized> {
     last_contact: Option<f64>,
     /// Why the loop ended the drive `stuck`, when it did.
     pub(super) stalled: Option<StuckCause>,
+    /// Plan-while-drive's legs in a row that ended before a period passed.
+    pub(super) instant_legs: u32,
 }
 
 /// What one control period ended in.
@@ -49,6 +51,7 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
             moved: (at, 0.0),
             last_contact: None,
             stalled: None,
+            instant_legs: 0,
         }
     }
 
@@ -59,6 +62,13 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
     /// The robot's cell as it believes (where it decides from).
     pub(super) fn cell(&self) -> Option<Cell> {
         self.grid().cell_of(self.body.estimate().point())
+    }
+
+    /// The cell the robot believes it is in, or the nearest one when it
+    /// believes it is off the grid (the kinematic model has no walls):
+    /// where plan-while-drive decides from.
+    pub(super) fn nearest_cell(&self) -> Option<Cell> {
+        self.grid().nearest_cell(self.body.estimate().point())
     }
 
     /// One control period toward `target`.

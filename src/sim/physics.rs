@@ -246,6 +246,8 @@ pub struct Physics {
     obstacles: Obstacles,
     /// Fixed obstacles, with their presence as applied.
     fixed: Vec<(usize, bool)>,
+    /// The entries of `fixed` whose obstacle an event switches.
+    toggled: Vec<usize>,
     /// Moving obstacles: index, body, collider.
     movers: Vec<(usize, RigidBodyHandle, ColliderHandle)>,
     post_radius: f64,
@@ -420,6 +422,9 @@ impl Physics {
             .filter(|&i| !scene.ever_moves(i))
             .map(|i| (i, scene.is_present(i)))
             .collect();
+        let toggled: Vec<usize> = (0..fixed.len())
+            .filter(|&k| scene.changing().binary_search(&fixed[k].0).is_ok())
+            .collect();
         let (obstacles, colliders, post_radius) = add_obstacles(
             &mut world_,
             world,
@@ -473,6 +478,7 @@ impl Physics {
             t: 0.0,
             failed: false,
             obstacles,
+            toggled,
             fixed,
             movers,
             post_radius,
@@ -535,7 +541,8 @@ impl Physics {
     /// returns how many voxels (or shape colliders) changed.
     pub fn sync(&mut self, scene: &Scene) -> usize {
         let mut edits = 0;
-        for k in 0..self.fixed.len() {
+        // Only the obstacles some event switches: not a scan of them all.
+        for &k in &self.toggled {
             let (i, was) = self.fixed[k];
             let now = scene.is_present(i);
             if now == was {
@@ -990,10 +997,14 @@ impl Physics {
             return Some((Touched::Obstacle(i), Some(body)));
         }
         match &self.obstacles {
-            Obstacles::Shapes { colliders } => colliders
-                .iter()
-                .find(|c| c.1 == other)
-                .map(|&(i, _)| (Touched::Obstacle(i), None)),
+            // Each shape's collider carries its obstacle's index + 1.
+            Obstacles::Shapes { .. } => self
+                .world
+                .colliders
+                .get(other)
+                .and_then(|c| c.user_data.checked_sub(1))
+                .and_then(|i| usize::try_from(i).ok())
+                .map(|i| (Touched::Obstacle(i), None)),
             Obstacles::Cells { grid, owners, .. } => {
                 let p = self.frame().point(inside);
                 let c = grid.cell_of(p)?;
@@ -1348,7 +1359,10 @@ fn add_obstacles(
                 let shape = scene.shape_at(i, 0.0);
                 let (centre, builder) = shape_collider(&shape, post_radius, true);
                 let h = world_.insert_collider(
-                    builder.translation(local.vec(centre)).density(0.0),
+                    builder
+                        .translation(local.vec(centre))
+                        .density(0.0)
+                        .user_data(i as u128 + 1),
                     Some(ground),
                 );
                 if let Some(c) = world_.colliders.get_mut(h) {

@@ -124,7 +124,7 @@ pub fn plan_while_drive<B: Body + ?Sized>(
             Leg::Reached => break 'drive DriveOutcome::Reached,
             Leg::Ended(o) => break 'drive o,
         }
-        let now = lp.cell().unwrap_or(here);
+        let now = lp.nearest_cell().unwrap_or(here);
         if now != next {
             drive.off_cell += 1;
         }
@@ -177,15 +177,33 @@ fn drive_leg<B: Body + ?Sized>(
     // steers by odometry); the tracking error is measured on the truth.
     let leg_start = lp.body.estimate().point();
     let budget = lp.t + 10.0 + 4.0 * leg_start.distance(target.point) / config.limits.max_speed;
+    // A leg may end before its first period (the robot already past the
+    // next cell's centre within the tolerance): the pilot then decides
+    // again at once. Past `INSTANT_LEGS` such legs in a row the leg drives
+    // a period first, so that every simulated period costs at most that
+    // many decisions (and the clock reaches the time limit).
+    let instant = lp.instant_legs < INSTANT_LEGS;
+    let ticks = lp.steps;
     loop {
         let at = lp.body.pose().point();
         let believed = lp.body.estimate().point();
-        let left = leaving.is_none_or(|here| lp.cell() != Some(here));
-        if !target.is_final && leg_done(leg_start, leg_end, believed, p.waypoint_tolerance) && left
+        // A robot that believes it is off the grid (the kinematic model has
+        // no walls) is in the cell nearest to it.
+        let left = leaving.is_none_or(|here| lp.nearest_cell() != Some(here));
+        if !target.is_final
+            && leg_done(leg_start, leg_end, believed, p.waypoint_tolerance)
+            && left
+            && (instant || lp.steps > ticks)
         {
+            lp.instant_legs = if lp.steps > ticks {
+                0
+            } else {
+                lp.instant_legs + 1
+            };
             return Leg::Done;
         }
         if !target.is_final && lp.t > budget {
+            lp.instant_legs = 0;
             return Leg::Done;
         }
         let mut cross = segment_distance(at, from, leg_end);
@@ -342,6 +360,11 @@ fn leg_target(
         is_final: false,
     }
 }
+
+/// The most legs in a row that may end before a control period passes
+/// (each one decision of the pilot): more cells than a waypoint tolerance
+/// of 0.05 m spans on a 0.01 m grid.
+const INSTANT_LEGS: u32 = 8;
 
 /// The most cells a plan-while-drive leg looks ahead along the plan.
 const RUN_CELLS: usize = 64;

@@ -257,6 +257,11 @@ pub fn plan_query(world: &World, query: &PlanQuery) -> Result<PlanReport> {
     query.validate()?;
     world.robot.limits.validate()?;
     check_memory(world, query)?;
+    check_events(
+        world,
+        query,
+        query.params.resolution / world.robot.limits.max_speed,
+    )?;
     let grid = OccupancyGrid::from_world(world, &query.params)?;
     let mut astar = AStar::new(&grid, query.model);
     plan_on(world, &grid, &mut astar, query)
@@ -276,7 +281,13 @@ pub(super) fn check_memory(world: &World, query: &PlanQuery) -> Result<()> {
     if w * h > query.params.max_cells as f64 {
         return Ok(()); // refused against max_cells when the grid is built
     }
-    let per_cell = query.planner.bytes_per_cell();
+    // A world with events keeps each cell's obstacle count beside it.
+    let per_cell = query.planner.bytes_per_cell()
+        + if world.events.is_empty() {
+            0
+        } else {
+            crate::grid::DYNAMIC_BYTES_PER_CELL
+        };
     let need = w * h * per_cell as f64;
     if need > MEMORY_CAP as f64 {
         return Err(Error::argument(
@@ -290,6 +301,37 @@ pub(super) fn check_memory(world: &World, query: &PlanQuery) -> Result<()> {
                 crate::error::count(h),
                 need / f64::from(1u32 << 30),
                 MEMORY_CAP / per_cell
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Refuses a plan or run whose changing obstacles would cost more
+/// re-inflation work than [`crate::grid::MAX_REINFLATION_VISITS`] cell
+/// visits, its clock advancing every `interval` s (`plan`: a cell at the
+/// robot's top speed; `run`: a control period) up to the query's time
+/// limit.
+///
+/// # Errors
+/// [`Error::Argument`] naming the resolution and inflation, the estimate
+/// and the bound.
+pub(super) fn check_events(world: &World, query: &PlanQuery, interval: f64) -> Result<()> {
+    use crate::grid::{MAX_REINFLATION_VISITS, reinflation_visits};
+    let visits = reinflation_visits(world, &query.params, interval, query.time_limit);
+    if visits > MAX_REINFLATION_VISITS {
+        return Err(Error::argument(
+            "resolution and inflation",
+            format!(
+                "{} m and {} m",
+                crate::error::shown(query.params.resolution),
+                crate::error::shown(query.params.inflation)
+            ),
+            format!(
+                "a grid whose moving and appearing obstacles gridnav can re-inflate in at most {:.0e} cell visits (about a minute): these events need about {:.1e}, one advance every {} s; coarsen the resolution, shrink the inflation or shorten the time limit",
+                MAX_REINFLATION_VISITS,
+                visits,
+                crate::error::derived(interval)
             ),
         ));
     }

@@ -366,6 +366,7 @@ fn checked_run(world: &World, query: &RunQuery) -> Result<f64> {
     query.plan.validate()?;
     super::plan::check_memory(world, &query.plan)?;
     query.control.validate()?;
+    super::plan::check_events(world, &query.plan, query.control.period)?;
     query.noise.validate()?;
     world.robot.limits.validate()?;
     query

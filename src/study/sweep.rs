@@ -204,6 +204,7 @@ impl SweepSpec {
                     };
                     let mut q = self.query(world, &p)?;
                     crate::grid::OccupancyGrid::from_world(world, &q.plan.params)?;
+                    super::plan::check_events(world, &q.plan, q.control.period)?;
                     for &planner in &self.planners {
                         q.plan.planner = planner;
                         super::plan::check_memory(world, &q.plan)?;

@@ -50,6 +50,8 @@ pub struct Scene {
     motion: Vec<Option<Motion>>,
     fired: Vec<bool>,
     events: Vec<(usize, EventTrigger, EventAction)>,
+    /// The obstacles some event names, ascending.
+    changing: Vec<usize>,
     /// The clock, s.
     time: f64,
 }
@@ -66,7 +68,11 @@ impl Scene {
     /// ```
     pub fn new(world: &World) -> Self {
         let n = world.obstacles.len();
+        let mut changing: Vec<usize> = world.events.iter().map(|e| e.obstacle).collect();
+        changing.sort_unstable();
+        changing.dedup();
         Scene {
+            changing,
             shapes: world.obstacles.iter().map(|o| o.shape).collect(),
             present: world.obstacles.iter().map(|o| o.present).collect(),
             motion: vec![None; n],
@@ -129,8 +135,8 @@ impl Scene {
                 }
             }
         }
-        for (i, m) in self.motion.iter().enumerate() {
-            if let Some(m) = m {
+        for &i in &self.changing {
+            if let Some(m) = &self.motion[i] {
                 let (a, b) = (self.shapes[i].anchor(), m.at(t));
                 if a != b {
                     self.shapes[i] = self.shapes[i].translated(b.x - a.x, b.y - a.y);
@@ -140,6 +146,12 @@ impl Scene {
         }
         self.time = t;
         changed
+    }
+
+    /// The obstacles some event names (appears, vanishes or moves),
+    /// ascending: the only ones whose shape or presence can change.
+    pub fn changing(&self) -> &[usize] {
+        &self.changing
     }
 
     /// Number of obstacles (present or not), in the world's order.

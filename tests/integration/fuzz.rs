@@ -208,9 +208,39 @@ fn toml_files(dir: &Path) -> Vec<TextFile> {
     paths.iter().map(|p| read_text(p)).collect()
 }
 
+/// A world of thousands of obstacles: 2 m x 2 m with a 0.002 m robot and
+/// 10 000 landmarks on every other cell of its 0.01 m grid (200 x 200
+/// cells), where plan-while-drive's legs once ended without a period
+/// passing and a 2 s drive took 30 s of wall time.
+pub fn dense_world_text() -> String {
+    let mut text = String::from(
+        "name = \"dense\"\n[bounds]\nx_min = 0.0\nx_max = 2.0\ny_min = 0.0\ny_max = 2.0\n\
+         [robot]\nradius = 0.002\n[[grids]]\nname = \"g\"\nresolution = 0.01\n\
+         [[cases]]\nname = \"a\"\nstart = [0.005, 0.005]\ngoal = [1.985, 1.985]\ngrid = \"g\"\n\
+         [[cases]]\nname = \"edge\"\nstart = [0.005, 0.005]\ngoal = [1.985, 0.005]\ngrid = \"g\"\n",
+    );
+    for i in 0..100 {
+        for j in 0..100 {
+            let (x, y) = (
+                f64::from(2 * i + 1) * 0.01 + 0.005,
+                f64::from(2 * j + 1) * 0.01 + 0.005,
+            );
+            let _ = write!(
+                text,
+                "[[obstacles]]\nkind = \"point\"\nat = [{x:.3}, {y:.3}]\n"
+            );
+        }
+    }
+    text
+}
+
 impl Corpus {
     fn load() -> Corpus {
-        let worlds = toml_files(&root().join("worlds"));
+        let mut worlds = toml_files(&root().join("worlds"));
+        worlds.push(TextFile {
+            name: "dense.toml (generated)".into(),
+            text: dense_world_text(),
+        });
         let specs = toml_files(&root().join("worlds/sweeps"));
         let data = crate::support::data().join("movingai");
         let maps = [
@@ -1446,6 +1476,9 @@ impl Steps {
             Err(e) => {
                 let msg = e.to_string();
                 assert!(!msg.trim().is_empty(), "{name}: an error without a message");
+                if let Some(j) = crate::support::jargon(&msg) {
+                    panic!("{name}: a message in parser jargon ({j}): {msg}");
+                }
                 let short: String = msg.chars().take(160).collect();
                 let _ = write!(self.log, "{name}: err ({short}); ");
                 None

@@ -2,6 +2,7 @@
 
 mod alloc_count;
 mod astar;
+mod bounds;
 mod browser;
 mod catalogue;
 mod cli;

@@ -142,3 +142,24 @@ pub fn csv_rows(path: &std::path::Path) -> Vec<std::collections::HashMap<String,
         })
         .collect()
 }
+
+/// Parser and system jargon a message to the user must not hold:
+/// serde's, Rust's number parsers', and a bare `(os error N)`.
+pub const JARGON: &[&str] = &[
+    "invalid type",
+    "expected u64",
+    "expected f64",
+    "invalid digit",
+    "untagged",
+    "deserialize",
+];
+
+/// The jargon `message` holds, if any.
+pub fn jargon(message: &str) -> Option<String> {
+    let lower = message.to_lowercase();
+    if let Some(j) = JARGON.iter().find(|j| lower.contains(*j)) {
+        return Some((*j).to_string());
+    }
+    let at = lower.find("(os error ")?;
+    Some(lower[at..].chars().take(16).collect())
+}
