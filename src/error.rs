@@ -7,25 +7,29 @@
 
 use std::path::PathBuf;
 
+mod words;
+
+pub use self::words::{io_words, plain};
+
 /// Errors of gridnav's library.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// A file could not be read or written (the operating system's reason
     /// is the source, printed after the path in an error chain).
-    #[error("{}", path.display())]
+    #[error("{}: {}", path.display(), io_words(source))]
     Io {
         /// The file.
         path: PathBuf,
-        /// What the operating system said.
-        #[source]
+        /// What the operating system said (shown in words, without its
+        /// error number).
         source: std::io::Error,
     },
 
     /// A file is not valid TOML, or does not fit the world schema (unknown
     /// field, wrong type, missing field). The message carries the line and
     /// column.
-    #[error("{file}: {message}")]
+    #[error("{file}: {}", plain(message))]
     Syntax {
         /// The file (or `<embedded ds1>`).
         file: String,
@@ -49,7 +53,7 @@ pub enum Error {
     },
 
     /// A line of a text format (`.map`, `.scen`) is malformed.
-    #[error("{file}:{line}: {message}")]
+    #[error("{file}:{line}: {}", plain(message))]
     Line {
         /// The file.
         file: String,

@@ -29,6 +29,7 @@ pub mod sweep;
 pub mod sweep_page;
 pub mod text;
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
@@ -184,6 +185,12 @@ impl Outputs {
                 if dir.exists() && !dir.is_dir() {
                     return Err(blocked(dir, "is a file, expected a folder for the outputs"));
                 }
+                if dangling(dir) {
+                    return Err(blocked(
+                        dir,
+                        "is a link to something that does not exist, expected a folder for the outputs",
+                    ));
+                }
             }
         }
         let mut made_dirs: Vec<PathBuf> = Vec::new();
@@ -262,6 +269,180 @@ impl Outputs {
         }
         Ok(())
     }
+}
+
+impl Outputs {
+    /// Writes the set as the whole of the folder `dir`, replacing what it
+    /// held: every file is written into a new folder beside it
+    /// (`.NAME.gridnav-new`), which then takes `dir`'s place by a rename;
+    /// the old folder, renamed aside first (`.NAME.gridnav-old`), is then
+    /// removed. Nothing of the old folder survives beside the new files,
+    /// and on an error the old folder is back and the new one gone. Every
+    /// path must lie under `dir`.
+    ///
+    /// # Errors
+    /// [`Error::Io`] naming the folder or file that could not be written.
+    pub fn replace_folder(&self, dir: &Path) -> Result<()> {
+        let io = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| Error::Io { path, source }
+        };
+        let (new, old) = beside(dir)?;
+        for stale in [&new, &old] {
+            if stale.symlink_metadata().is_ok() {
+                remove_any(stale).map_err(io(stale))?;
+            }
+        }
+        std::fs::create_dir(&new).map_err(io(&new))?;
+        let staged = self.files.iter().try_for_each(|(path, bytes)| {
+            let rel = path.strip_prefix(dir).map_err(|_| Error::Io {
+                path: path.clone(),
+                source: std::io::Error::other(format!("is not under {}", dir.display())),
+            })?;
+            let target = new.join(rel);
+            if let Some(parent) = target.parent() {
+                std::fs::create_dir_all(parent).map_err(io(path))?;
+            }
+            std::fs::write(&target, bytes).map_err(io(path))
+        });
+        if let Err(e) = staged {
+            let _ = std::fs::remove_dir_all(&new);
+            return Err(e);
+        }
+        let had = dir.symlink_metadata().is_ok();
+        if had && let Err(e) = std::fs::rename(dir, &old) {
+            let _ = std::fs::remove_dir_all(&new);
+            return Err(io(dir)(e));
+        }
+        if let Err(e) = std::fs::rename(&new, dir) {
+            if had {
+                let _ = std::fs::rename(&old, dir);
+            }
+            let _ = std::fs::remove_dir_all(&new);
+            return Err(io(dir)(e));
+        }
+        if had {
+            remove_any(&old).map_err(io(&old))?;
+        }
+        Ok(())
+    }
+}
+
+/// The folders beside `dir` that [`Outputs::replace_folder`] stages the
+/// new files in and moves the old ones to.
+fn beside(dir: &Path) -> Result<(PathBuf, PathBuf)> {
+    let name = dir
+        .file_name()
+        .filter(|n| !n.is_empty() && *n != "." && *n != "..")
+        .ok_or_else(|| Error::Io {
+            path: dir.to_path_buf(),
+            source: std::io::Error::other(
+                "does not name a folder of its own (a main job replaces its folder whole): give a folder's name, such as out",
+            ),
+        })?;
+    let parent = dir.parent().filter(|p| !p.as_os_str().is_empty());
+    let at = |suffix: &str| {
+        let mut n = std::ffi::OsString::from(".");
+        n.push(name);
+        n.push(suffix);
+        parent.map_or_else(|| PathBuf::from(&n), |p| p.join(&n))
+    };
+    Ok((at(".gridnav-new"), at(".gridnav-old")))
+}
+
+/// Removes a file, a link or a folder with everything in it.
+fn remove_any(path: &Path) -> std::io::Result<()> {
+    if path.symlink_metadata()?.is_dir() {
+        std::fs::remove_dir_all(path)
+    } else {
+        std::fs::remove_file(path)
+    }
+}
+
+/// Whether `path` is a symbolic link to nothing.
+fn dangling(path: &Path) -> bool {
+    path.symlink_metadata()
+        .is_ok_and(|m| m.file_type().is_symlink())
+        && !path.exists()
+}
+
+/// The manifest a main job writes at the top of its folder: the world, the
+/// command and the version that made it. A main job replaces only a folder
+/// that is missing, empty or holds one.
+pub const MAIN_MANIFEST: &str = "main.toml";
+
+/// The manifest's first line, which marks a folder as a main job's.
+const MAIN_MARK: &str = "# gridnav main job";
+
+/// The manifest of a main job on the world `world` (its file, or `None`
+/// for the embedded ds1) run as `command`.
+pub fn main_manifest(world: &str, world_file: Option<&Path>, command: &str) -> String {
+    let quote = |s: &str| {
+        let mut q = String::from("\"");
+        for c in s.chars() {
+            match c {
+                '"' => q.push_str("\\\""),
+                '\\' => q.push_str("\\\\"),
+                c if c.is_control() => {
+                    let _ = write!(q, "\\u{:04X}", u32::from(c));
+                }
+                c => q.push(c),
+            }
+        }
+        q.push('"');
+        q
+    };
+    format!(
+        "{MAIN_MARK}: this folder is one main job's output; the next main job given\n\
+         # this folder replaces it whole.\n\
+         version = {}\nworld = {}\nworld_file = {}\ncommand = {}\n",
+        quote(env!("CARGO_PKG_VERSION")),
+        quote(world),
+        quote(
+            &world_file.map_or_else(|| "(embedded ds1)".to_string(), |p| p.display().to_string())
+        ),
+        quote(command),
+    )
+}
+
+/// Checks that the main job may write `dir`: missing, empty, or holding an
+/// earlier main job's [`MAIN_MANIFEST`]; any other folder only with
+/// `force`.
+///
+/// # Errors
+/// [`Error::Argument`] (`--out`) naming the folder and what it holds.
+pub fn check_main_folder(dir: &Path, force: bool) -> Result<()> {
+    let refuse = |what: String| {
+        Err(Error::argument(
+            "--out",
+            dir.display(),
+            format!("a folder for the main job's files: {what}"),
+        ))
+    };
+    if dangling(dir) {
+        return refuse("it is a link to something that does not exist".into());
+    }
+    let Ok(meta) = std::fs::metadata(dir) else {
+        return Ok(());
+    };
+    if !meta.is_dir() {
+        return refuse("it is a file".into());
+    }
+    beside(dir)?;
+    let mut entries = std::fs::read_dir(dir).map_err(|source| Error::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    if entries.next().is_none() || force {
+        return Ok(());
+    }
+    let manifest = std::fs::read_to_string(dir.join(MAIN_MANIFEST)).unwrap_or_default();
+    if manifest.starts_with(MAIN_MARK) {
+        return Ok(());
+    }
+    refuse(format!(
+        "it holds files and no {MAIN_MANIFEST} of an earlier main job, and the main job replaces its folder whole: name a new or empty folder, or give --force to replace this one"
+    ))
 }
 
 /// The temporary file beside `path` that is renamed into it.

@@ -27,12 +27,41 @@ pub const MAX_NAME: usize = 64;
 pub const NAME_RULE: &str = "a name of 1 to 64 letters, digits, '-', '_' or '.', starting with a letter or digit (names become file names and flag values)";
 
 /// What a world's name must be, as messages say it.
-pub const WORLD_NAME_RULE: &str = "a world name of 1 to 64 characters, none a control character";
+pub const WORLD_NAME_RULE: &str =
+    "a world name of 1 to 64 characters, none a control or format (invisible) character";
 
 /// Whether `n` is a valid world name ([`WORLD_NAME_RULE`]): it is shown, not
 /// made a file name.
 pub fn is_valid_world_name(n: &str) -> bool {
-    (1..=MAX_NAME).contains(&n.chars().count()) && !n.chars().any(char::is_control)
+    (1..=MAX_NAME).contains(&n.chars().count()) && hidden_char(n, true).is_none()
+}
+
+/// The first character of `text` that is not visible text, as `U+XXXX`
+/// with what it is: a format character (Unicode category Cf: the
+/// bidirectional overrides and isolates, zero-width spaces and joiners,
+/// the byte order mark, soft hyphens, tags), and with `controls` a
+/// control character (Cc) too.
+pub fn hidden_char(text: &str, controls: bool) -> Option<String> {
+    text.chars().find_map(|c| {
+        let what = if is_format_char(c) {
+            "a format character (invisible: a bidirectional control, zero-width character or the like)"
+        } else if controls && c.is_control() {
+            "a control character"
+        } else {
+            return None;
+        };
+        Some(format!("U+{:04X}, {what}", u32::from(c)))
+    })
+}
+
+/// Whether `c` is in Unicode's general category Cf (format), as of
+/// Unicode 15.
+fn is_format_char(c: char) -> bool {
+    matches!(u32::from(c),
+        0x00AD | 0x0600..=0x0605 | 0x061C | 0x06DD | 0x070F | 0x0890..=0x0891 | 0x08E2
+        | 0x180E | 0x200B..=0x200F | 0x202A..=0x202E | 0x2060..=0x2064 | 0x2066..=0x206F
+        | 0xFEFF | 0xFFF9..=0xFFFB | 0x110BD | 0x110CD | 0x13430..=0x1343F
+        | 0x1BCA0..=0x1BCA3 | 0x1D173..=0x1D17A | 0xE0001 | 0xE0020..=0xE007F)
 }
 
 /// Whether `n` is a valid name of a case, grid or obstacle ([`NAME_RULE`]):
@@ -43,6 +72,18 @@ pub fn is_valid_name(n: &str) -> bool {
         && n.starts_with(|c: char| c.is_ascii_alphanumeric())
         && n.chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
+}
+
+/// The 1-based line of the first top-level `key = ...` in `text` (0 when
+/// none is found).
+fn line_of_key(text: &str, key: &str) -> usize {
+    text.lines()
+        .position(|l| {
+            l.trim_start()
+                .strip_prefix(key)
+                .is_some_and(|r| r.trim_start().starts_with('='))
+        })
+        .map_or(0, |i| i + 1)
 }
 
 /// `s` cut to 40 characters for a message.
@@ -349,10 +390,71 @@ impl Ctx<'_> {
     }
 }
 
+/// A table written in the other form than the schema's, in words: the
+/// one-table sections (`[robot]`) as an array of tables (`[[robot]]`), or
+/// a list (`[[grids]]`) as one table. Looked for when the TOML does not
+/// fit the schema.
+fn table_form(text: &str, file: &str) -> Option<Error> {
+    const ONE: &[&str] = &[
+        "bounds",
+        "robot",
+        "control",
+        "physics",
+        "physics_noise",
+        "noise",
+    ];
+    const MANY: &[&str] = &["grids", "cases", "obstacles", "events"];
+    text.lines().enumerate().find_map(|(i, line)| {
+        let t = line.split('#').next().unwrap_or("").trim();
+        let message = if let Some(name) = t.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+            let name = name.trim();
+            ONE.contains(&name).then(|| {
+                format!("`[{name}]` is one table; write `[{name}]`, not `[[{name}]]`")
+            })?
+        } else {
+            let name = t.strip_prefix('[').and_then(|r| r.strip_suffix(']'))?.trim();
+            MANY.contains(&name).then(|| {
+                format!(
+                    "`[[{name}]]` is a list of tables, one for each entry; write `[[{name}]]`, not `[{name}]`"
+                )
+            })?
+        };
+        Some(Error::Line {
+            file: file.to_string(),
+            line: i + 1,
+            message,
+        })
+    })
+}
+
+/// The world's name and description are visible text.
+fn check_texts(ctx: &Ctx, raw: &RawWorld) -> Result<()> {
+    let name = raw.name.get_ref();
+    if !is_valid_world_name(name) {
+        let rule = match hidden_char(name, true) {
+            Some(c) => format!("{WORLD_NAME_RULE}, and visible text: it holds {c}"),
+            None => WORLD_NAME_RULE.to_string(),
+        };
+        return Err(ctx.err(&raw.name, "name", format!("{:?}", shorten(name)), &rule));
+    }
+    if let Some(c) = hidden_char(&raw.description, false) {
+        return Err(Error::Field {
+            file: ctx.file.to_string(),
+            line: line_of_key(ctx.text, "description"),
+            field: "description".into(),
+            value: format!("{:?}", shorten(&raw.description)),
+            expected: format!("visible text: it holds {c}"),
+        });
+    }
+    Ok(())
+}
+
 pub(super) fn parse(text: &str, file: &str) -> Result<World> {
-    let raw: RawWorld = toml::from_str(text).map_err(|e| Error::Syntax {
-        file: file.to_string(),
-        message: e.to_string().trim_end().to_string(),
+    let raw: RawWorld = toml::from_str(text).map_err(|e| {
+        table_form(text, file).unwrap_or_else(|| Error::Syntax {
+            file: file.to_string(),
+            message: e.to_string().trim_end().to_string(),
+        })
     })?;
     let ctx = Ctx { text, file };
     let bounds = bounds(&ctx, &raw.bounds)?;
@@ -425,15 +527,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
     )?;
     // The robot's localization belongs to the physics run.
     physics.localization = localization(&ctx, &raw.robot)?;
-    let name = raw.name.get_ref();
-    if !is_valid_world_name(name) {
-        return Err(ctx.err(
-            &raw.name,
-            "name",
-            format!("{:?}", shorten(name)),
-            WORLD_NAME_RULE,
-        ));
-    }
+    check_texts(&ctx, &raw)?;
     Ok(World {
         control,
         noise,

@@ -446,6 +446,14 @@ fn cli_course_start_on_a_landmark_is_legal_and_costs() {
 fn cli_outputs_are_byte_identical_without_timing() {
     let dir = scratch("determinism");
     let mut printed = Vec::new();
+    // Folder `a` first holds another world's main job, which the ds1 job
+    // replaces whole: the two trees compared below then also show that
+    // nothing of it survives.
+    std::fs::create_dir_all(dir.join("a")).unwrap();
+    std::fs::write(dir.join("a/tiny.toml"), TINY_WORLD).unwrap();
+    let o = gridnav(&["--world", "tiny.toml", "--out", "out"], &dir.join("a"));
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("a/out/plans/across+online").is_dir());
     // The second run on one thread: the thread count changes nothing.
     for (run, threads) in [("a", "2"), ("b", "1")] {
         std::fs::create_dir_all(dir.join(run)).unwrap();
@@ -488,6 +496,80 @@ fn cli_outputs_are_byte_identical_without_timing() {
     }
     let s = rows(&dir.join("a/out/summary.csv"));
     assert!(s.iter().all(|r| r["plan_ms"].is_empty()));
+    // Beside the folder: nothing staged or set aside is left.
+    let mut beside: Vec<String> = std::fs::read_dir(dir.join("a"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    beside.sort();
+    assert_eq!(beside, ["out", "tiny.toml"]);
+    let manifest = std::fs::read_to_string(dir.join("a/out/main.toml")).unwrap();
+    assert!(
+        manifest.starts_with("# gridnav main job")
+            && manifest.contains("world = \"ds1\"")
+            && manifest.contains("command = \"gridnav --no-timing --out out\""),
+        "{manifest}"
+    );
+}
+
+/// A world whose main job takes a second: one case on a 0.5 m grid.
+const TINY_WORLD: &str = "name = \"tiny\"\n[bounds]\nx_min = 0.0\nx_max = 4.0\ny_min = 0.0\ny_max = 3.0\n\
+    [[grids]]\nname = \"g\"\nresolution = 0.5\n\
+    [[cases]]\nname = \"across\"\nstart = [0.25, 0.25]\ngoal = [3.75, 2.75]\ngrid = \"g\"\n\
+    [[obstacles]]\nkind = \"rect\"\nmin = [1.5, 0.0]\nmax = [2.0, 2.0]\n";
+
+/// The main job writes only a folder that is missing, empty or an earlier
+/// main job's: any other is refused before the job runs (exit 2, the
+/// folder untouched) unless `--force` is given; a file or a dangling link
+/// is refused in words.
+#[test]
+fn cli_main_job_owns_its_folder() {
+    let dir = scratch("main-folder");
+    std::fs::write(dir.join("tiny.toml"), TINY_WORLD).unwrap();
+    std::fs::create_dir_all(dir.join("mine")).unwrap();
+    std::fs::write(dir.join("mine/notes.txt"), "my notes").unwrap();
+    let o = gridnav(&["--world", "tiny.toml", "--out", "mine"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("--out is mine, expected a folder for the main job's files")
+            && e.contains("no main.toml")
+            && e.contains("--force"),
+        "{e}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("mine/notes.txt")).unwrap(),
+        "my notes"
+    );
+    let o = gridnav(&["--world", "tiny.toml", "--out", "mine", "--force"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!dir.join("mine/notes.txt").exists());
+    assert!(dir.join("mine/main.toml").is_file() && dir.join("mine/index.html").is_file());
+    // An earlier main job's folder is replaced without --force.
+    let o = gridnav(&["--world", "tiny.toml", "--out", "mine"], &dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    std::fs::write(dir.join("file"), "x").unwrap();
+    let o = gridnav(&["--world", "tiny.toml", "--out", "file"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("it is a file"), "{}", stderr(&o));
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink(dir.join("nowhere"), dir.join("dangling")).unwrap();
+        for args in [
+            &["--world", "tiny.toml", "--out", "dangling"][..],
+            &["plan", "--case", "fine-A", "--out", "dangling/x"][..],
+        ] {
+            let o = gridnav(args, &dir);
+            assert_eq!(o.status.code(), Some(2));
+            let e = stderr(&o);
+            assert!(
+                e.contains("a link to something that does not exist") && !e.contains("os error"),
+                "{e}"
+            );
+        }
+    }
+    let o = gridnav(&["--force", "plan", "--case", "fine-A"], &dir);
+    assert_eq!(o.status.code(), Some(2));
 }
 
 #[test]

@@ -48,6 +48,13 @@ pub struct MainArgs {
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 
+    /// Replace the --out folder whole even when it holds files and no
+    /// main.toml of an earlier main job (without it such a folder is
+    /// refused; a missing or empty folder, or an earlier main job's, is
+    /// replaced whole either way).
+    #[arg(long)]
+    pub force: bool,
+
     /// The main job's world with changing obstacles for question 12 (a
     /// world file with [[events]]); default: the world itself when it has
     /// events, else the embedded ds1-dynamic with the embedded ds1, else
@@ -117,7 +124,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "A,B", value_delimiter = ',')]
     pub cases: Option<Vec<String>>,
     /// Planning resolutions, m (default: each case's own grid).
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "M,M",
         value_delimiter = ',',
@@ -126,7 +133,7 @@ pub struct SweepArgs {
     pub resolutions: Option<Vec<f64>>,
     /// Inflation radii, m, each held for every case and resolution
     /// (default: the world's largest preset inflation; ds1: 0.3).
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "M,M",
         value_delimiter = ',',
@@ -150,7 +157,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "C,C", value_delimiter = ',')]
     pub controllers: Option<Vec<String>>,
     /// Gain `kp_v` values (default: the world's).
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "K,K",
         value_delimiter = ',',
@@ -158,7 +165,7 @@ pub struct SweepArgs {
     )]
     pub kp_v: Option<Vec<f64>>,
     /// Gain `ki_v` values.
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "K,K",
         value_delimiter = ',',
@@ -166,7 +173,7 @@ pub struct SweepArgs {
     )]
     pub ki_v: Option<Vec<f64>>,
     /// Gain `kp_omega` values.
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "K,K",
         value_delimiter = ',',
@@ -174,7 +181,7 @@ pub struct SweepArgs {
     )]
     pub kp_omega: Option<Vec<f64>>,
     /// Gain `ki_omega` values.
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "K,K",
         value_delimiter = ',',
@@ -209,7 +216,7 @@ pub struct SweepArgs {
     #[arg(long, value_name = "MODEL")]
     pub cost_model: Option<String>,
     /// Threads (default: all cores); the files do not depend on it.
-    #[arg(long, value_name = "N")]
+    #[arg(value_parser = whole::<usize>, long, value_name = "N")]
     pub jobs: Option<usize>,
     /// Run only slice I of N (1-based; deterministic: every run whose
     /// index is I-1 modulo N), into its own folder; `gridnav merge` joins
@@ -258,7 +265,7 @@ pub struct TuneArgs {
     #[arg(long, value_name = "C,C", value_delimiter = ',', default_value = "pi")]
     pub controllers: Vec<String>,
     /// Gain `kp_v` values.
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "K,K",
         value_delimiter = ',',
@@ -266,7 +273,7 @@ pub struct TuneArgs {
     )]
     pub kp_v: Vec<f64>,
     /// Gain `ki_v` values.
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "K,K",
         value_delimiter = ',',
@@ -274,7 +281,7 @@ pub struct TuneArgs {
     )]
     pub ki_v: Vec<f64>,
     /// Gain `kp_omega` values.
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "K,K",
         value_delimiter = ',',
@@ -282,7 +289,7 @@ pub struct TuneArgs {
     )]
     pub kp_omega: Vec<f64>,
     /// Gain `ki_omega` values.
-    #[arg(
+    #[arg(value_parser = number,
         long,
         value_name = "K,K",
         value_delimiter = ',',
@@ -290,10 +297,10 @@ pub struct TuneArgs {
     )]
     pub ki_omega: Vec<f64>,
     /// Threads (default: all cores).
-    #[arg(long, value_name = "N")]
+    #[arg(value_parser = whole::<usize>, long, value_name = "N")]
     pub jobs: Option<usize>,
     /// Rows to print.
-    #[arg(long, value_name = "N", default_value_t = 10)]
+    #[arg(value_parser = whole::<usize>, long, value_name = "N", default_value_t = 10)]
     pub top: usize,
     /// Folder for tune.csv (every setting, ranked).
     #[arg(long, value_name = "DIR")]
@@ -341,12 +348,12 @@ pub struct GridChoice {
     pub grid: Option<String>,
 
     /// Cell side in metres, instead of a preset.
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "M", allow_negative_numbers = true)]
     pub resolution: Option<f64>,
 
     /// Inflation radius in metres (overrides the preset's; default 0 with
     /// `--resolution`).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "M", allow_negative_numbers = true)]
     pub inflation: Option<f64>,
 
     /// Inflation shape: square or disk.
@@ -354,7 +361,7 @@ pub struct GridChoice {
     pub inflation_shape: Option<InflationShape>,
 
     /// Largest grid allowed, in cells.
-    #[arg(long, value_name = "N")]
+    #[arg(value_parser = whole::<u64>, long, value_name = "N")]
     pub max_cells: Option<u64>,
 }
 
@@ -397,18 +404,18 @@ pub struct QueryArgs {
 
     /// Loop guard of the online planners: most moves before the outcome
     /// `stuck` (default: 20 a grid cell).
-    #[arg(long, value_name = "N")]
+    #[arg(value_parser = whole::<usize>, long, value_name = "N")]
     pub max_steps: Option<usize>,
 
     /// Sensor range of dstar-lite and replan-astar in metres, with line of
     /// sight (default: one cell side, which senses the 8 neighbours).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "M", allow_negative_numbers = true)]
     pub sensor_range: Option<f64>,
 
     /// Time limit of the run in seconds (`plan`: the robot moves one cell a
     /// step at the world's `robot.max_speed`; `run`: default 600 s); past it
     /// the outcome is `timeout`.
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "S", allow_negative_numbers = true)]
     pub time_limit: Option<f64>,
 }
 
@@ -471,57 +478,57 @@ pub struct RunArgs {
     pub noise: Option<String>,
 
     /// Seed of the noise.
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    #[arg(value_parser = whole::<u64>, long, value_name = "N", default_value_t = 1)]
     pub seed: u64,
 
     /// Control period, s.
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "S", allow_negative_numbers = true)]
     pub period: Option<f64>,
 
     /// Integration steps per control period of the kinematic model.
-    #[arg(long, value_name = "N", default_value_t = 1)]
+    #[arg(value_parser = whole::<u32>, long, value_name = "N", default_value_t = 1)]
     pub substeps: u32,
 
     /// Proportional gain on distance, 1/s.
-    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "K", allow_negative_numbers = true)]
     pub kp_v: Option<f64>,
 
     /// Integral gain on distance, 1/s^2.
-    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "K", allow_negative_numbers = true)]
     pub ki_v: Option<f64>,
 
     /// Proportional gain on heading error, 1/s.
-    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "K", allow_negative_numbers = true)]
     pub kp_omega: Option<f64>,
 
     /// Integral gain on heading error, 1/s^2.
-    #[arg(long, value_name = "K", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "K", allow_negative_numbers = true)]
     pub ki_omega: Option<f64>,
 
     /// Speed cap, m/s (default: the world's `robot.max_speed`).
-    #[arg(long, value_name = "M/S", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "M/S", allow_negative_numbers = true)]
     pub max_speed: Option<f64>,
 
     /// Angular speed cap, rad/s (default: the world's `robot.max_omega`).
-    #[arg(long, value_name = "RAD/S", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "RAD/S", allow_negative_numbers = true)]
     pub max_omega: Option<f64>,
 
     /// Linear acceleration limit, m/s^2 (default: the world's
     /// `robot.max_accel`, 0.288 on ds1).
-    #[arg(long, value_name = "M/S2", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "M/S2", allow_negative_numbers = true)]
     pub max_accel: Option<f64>,
 
     /// Angular acceleration limit, rad/s^2 (default: the world's
     /// `robot.max_alpha`, 5.579 on ds1).
-    #[arg(long, value_name = "RAD/S2", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "RAD/S2", allow_negative_numbers = true)]
     pub max_alpha: Option<f64>,
 
     /// A waypoint is reached within this distance, m (or once passed).
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "M", allow_negative_numbers = true)]
     pub waypoint_tolerance: Option<f64>,
 
     /// The goal is reached within this distance, m.
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "M", allow_negative_numbers = true)]
     pub goal_tolerance: Option<f64>,
 
     /// Bodies to drive: physics (the rapier2d body), kinematic (the noisy
@@ -533,7 +540,7 @@ pub struct RunArgs {
     /// Physics step, s; it must divide the control period (default: the
     /// world's `[physics] dt`, 0.02 s). Faster motion takes substeps of it
     /// (no mover or robot travels half a radius in one).
-    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "S", allow_negative_numbers = true)]
     pub physics_dt: Option<f64>,
 
     /// The physical world's obstacles: cells (the obstacle cells at the
@@ -545,7 +552,7 @@ pub struct RunArgs {
     /// Cell side of the obstacle colliders, m (default: the world's
     /// `[physics] truth_resolution`, its finest grid preset). The planning
     /// grid never changes the physical world unless this flag says so.
-    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    #[arg(value_parser = number, long, value_name = "M", allow_negative_numbers = true)]
     pub truth_resolution: Option<f64>,
 
     /// Noise of the physics body, drawn from the seed: none, default, or
@@ -634,7 +641,7 @@ pub struct ScenArgs {
     pub scen: PathBuf,
 
     /// Solve every K-th query (1: all).
-    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = positive::<u64>)]
     pub every: u64,
 
     /// Heuristic (default octile).
@@ -668,6 +675,36 @@ fn parse_point(s: &str) -> Result<Point2, String> {
     } else {
         Err(bad())
     }
+}
+
+/// A whole number flag's value: refused in words (clap's own message is
+/// Rust's "invalid digit found in string").
+fn whole<T: TryFrom<u64>>(s: &str) -> Result<T, String> {
+    let t = s.trim();
+    let n: u64 = t.parse().map_err(|_| {
+        if t.starts_with('-') {
+            "expected a whole number, 0 or more".to_string()
+        } else {
+            "expected a whole number (0, 1, 2, ...)".to_string()
+        }
+    })?;
+    T::try_from(n).map_err(|_| format!("expected a whole number, {n} is too large"))
+}
+
+/// A whole number of at least 1.
+fn positive<T: TryFrom<u64>>(s: &str) -> Result<T, String> {
+    match s.trim().parse::<u64>() {
+        Ok(0) => Err("expected a whole number of at least 1".into()),
+        _ => whole(s).map_err(|e| e.replace("(0, 1, 2, ...)", "of at least 1")),
+    }
+}
+
+/// A number flag's value: refused in words (clap's own message is Rust's
+/// "invalid float literal"). Range checks are the library's.
+fn number(s: &str) -> Result<f64, String> {
+    s.trim()
+        .parse()
+        .map_err(|_| "expected a number, such as 0.5 or 1e-3".to_string())
 }
 
 #[cfg(test)]

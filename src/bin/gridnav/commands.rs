@@ -69,15 +69,27 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
             w.display()
         );
     }
+    if cli.main.force && cli.command.is_some() {
+        bail!(
+            "--force lets the main job replace a folder that is not an earlier main job's; subcommands write only their own files: drop it"
+        );
+    }
     let code = match &cli.command {
-        None => main_job(
-            &world()?,
-            dynamic_world(cli.main.world.as_deref(), cli.main.dynamic.as_deref())?.as_ref(),
-            cli.main.out.as_deref().unwrap_or(Path::new("out")),
-            timing,
-            cli.main.png,
-            text_ref,
-        ),
+        None => {
+            let dir = cli.main.out.as_deref().unwrap_or(Path::new("out"));
+            output::check_main_folder(dir, cli.main.force)?;
+            let world = world()?;
+            let manifest =
+                output::main_manifest(&world.name, cli.main.world.as_deref(), &command_line());
+            main_job(
+                &world,
+                dynamic_world(cli.main.world.as_deref(), cli.main.dynamic.as_deref())?.as_ref(),
+                (dir, &manifest),
+                timing,
+                cli.main.png,
+                text_ref,
+            )
+        }
         Some(Command::Plan(a)) => plan(&world()?, a, timing, text_ref),
         Some(Command::Run(a)) => run_case(&world()?, a, timing, text_ref),
         Some(Command::Heuristics(a)) => heuristics(&world()?, a, timing, text_ref),
@@ -440,10 +452,33 @@ fn dynamic_world(world: Option<&Path>, dynamic: Option<&Path>) -> Result<Option<
     })
 }
 
+/// The command line as typed, each word quoted where the shell would need
+/// it.
+fn command_line() -> String {
+    let word = |a: String| {
+        if !a.is_empty()
+            && a.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=,:+@%".contains(c))
+        {
+            a
+        } else {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        }
+    };
+    let mut args = std::env::args();
+    let _ = args.next();
+    std::iter::once("gridnav".to_string())
+        .chain(args.map(word))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The main job into `dir` (replaced whole, with `manifest` as its
+/// main.toml).
 fn main_job(
     world: &World,
     dynamic: Option<&World>,
-    dir: &Path,
+    (dir, manifest): (&Path, &str),
     timing: bool,
     png: bool,
     text: &mut String,
@@ -459,9 +494,16 @@ fn main_job(
     );
     let job = study::main_job(world, dynamic, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let (main_text, out) = output::files::main_job_outputs(world, &job, dir, timing)?;
+    let (main_text, mut out) = output::files::main_job_outputs(world, &job, dir, timing)?;
     text.push_str(&main_text);
-    let out = write_outputs(out, png)?;
+    out.add(
+        dir.join(output::MAIN_MANIFEST),
+        manifest.as_bytes().to_vec(),
+    );
+    if png {
+        out.add_pngs()?;
+    }
+    out.replace_folder(dir)?;
     text.push('\n');
     say!(
         text,

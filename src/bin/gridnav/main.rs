@@ -21,7 +21,26 @@ fn main() -> ExitCode {
             code
         }
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // The chain in the user's words: an operating-system error
+            // without its number, a parser's without Rust type names.
+            let mut message = String::new();
+            for (i, cause) in e.chain().enumerate() {
+                if i > 0 {
+                    message.push_str(": ");
+                }
+                match cause.downcast_ref::<std::io::Error>() {
+                    Some(io) => message.push_str(&gridnav::error::io_words(io)),
+                    None => message.push_str(&cause.to_string()),
+                }
+                // gridnav's I/O error already says what the system said.
+                if matches!(
+                    cause.downcast_ref::<gridnav::Error>(),
+                    Some(gridnav::Error::Io { .. })
+                ) {
+                    break;
+                }
+            }
+            eprintln!("error: {}", gridnav::error::plain(&message));
             ExitCode::from(2)
         }
     }

@@ -4,6 +4,15 @@
 
 use super::Bad;
 
+/// `o`, a symbolic link to nothing (elsewhere, a plain file: the row then
+/// checks the file's refusal).
+fn dangling_o(dir: &std::path::Path) {
+    #[cfg(unix)]
+    std::os::unix::fs::symlink(dir.join("nowhere"), dir.join("o")).unwrap();
+    #[cfg(not(unix))]
+    std::fs::write(dir.join("o"), "").unwrap();
+}
+
 #[expect(clippy::too_many_lines, reason = "a table: one row a line")]
 pub fn rows() -> Vec<Bad> {
     vec![
@@ -279,11 +288,70 @@ pub fn rows() -> Vec<Bad> {
         )
         .prepare(|dir| std::fs::create_dir_all(dir.join("o/summary.csv")).unwrap()),
         Bad::new(
-            "the main job's index.html is a folder: nothing is written",
+            "the main job's folder holds files of its own (no main.toml): refused, untouched",
             &["--out", "o"],
-            &["o/index.html", "is a folder"],
+            &[
+                "--out is o",
+                "no main.toml of an earlier main job",
+                "--force",
+            ],
         )
         .prepare(|dir| std::fs::create_dir_all(dir.join("o/index.html")).unwrap()),
+        Bad::new(
+            "the main job's --out is a file",
+            &["--out", "o"],
+            &["--out is o", "it is a file"],
+        )
+        .file("o", "not a folder"),
+        Bad::new(
+            "the main job's --out is a dangling link, refused in words",
+            &["--out", "o"],
+            &["--out is o", "a link to something that does not exist"],
+        )
+        .prepare(dangling_o),
+        Bad::new(
+            "--force on a subcommand",
+            &["--force", "grid"],
+            &["--force", "drop it"],
+        ),
+        Bad::new(
+            "a word for a whole number, refused in words",
+            &["sweep", "--jobs", "abc", "--out", "o"],
+            &["--jobs", "abc", "expected a whole number"],
+        ),
+        Bad::new(
+            "a fraction for a seed",
+            &["run", "--case", "fine-A", "--seed", "1.5"],
+            &["--seed", "1.5", "expected a whole number"],
+        ),
+        Bad::new(
+            "a word for a number",
+            &["run", "--case", "fine-A", "--max-speed", "fast"],
+            &["--max-speed", "fast", "expected a number"],
+        ),
+        Bad::new(
+            "re-inflating the moving post at 1 mm: refused up front with the bound",
+            &[
+                "--world",
+                "w.toml",
+                "plan",
+                "--case",
+                "fine-C",
+                "--resolution",
+                "0.001",
+                "--inflation",
+                "0.3",
+                "--cost-model",
+                "octile",
+                "--planner",
+                "dstar-lite",
+            ],
+            &[
+                "resolution and inflation is 0.001 m and 0.3 m",
+                "2e10 cell visits",
+            ],
+        )
+        .file("w.toml", include_str!("../../../worlds/ds1-dynamic.toml")),
         Bad::new(
             "a negative noise sigma is a value, not a flag",
             &["run", "--case", "fine-A", "--noise", "-0.1,0.2"],

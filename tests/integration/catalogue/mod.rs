@@ -129,6 +129,9 @@ fn every_bad_input_is_refused_naming_what_is_wrong() {
         if err.contains("panicked") {
             wrong.push("panicked".to_string());
         }
+        if let Some(j) = crate::support::jargon(&err) {
+            wrong.push(format!("message in parser jargon ({j})"));
+        }
         if row.code == 2 && listing(&dir) != before {
             wrong.push("the refusal changed the folder's files".to_string());
         }

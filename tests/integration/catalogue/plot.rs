@@ -194,6 +194,13 @@ fn heuristic_path_rows() -> Vec<Bad> {
         ),
         missing,
         accel,
+        plan(
+            "a boolean that is neither true nor false, refused in words",
+            "p/summary.csv",
+            "chebyshev,true,offline",
+            "chebyshev,maybe,offline",
+            &["p/summary.csv:2", "true or false"],
+        ),
     ]
 }
 
@@ -1164,7 +1171,7 @@ fn file_rows() -> Vec<Bad> {
             "path.csv missing",
             p,
             no_path_csv,
-            &["p/path.csv", "No such file"],
+            &["p/path.csv", "does not exist"],
         ),
         plan_folder(
             "a field that is not UTF-8",

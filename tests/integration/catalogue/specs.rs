@@ -14,6 +14,16 @@ pub fn rows() -> Vec<Bad> {
         spec("not TOML", "cases = [\n", &["s.toml"]),
         spec("an unknown key", "colour = 3\n", &["s.toml", "colour"]),
         spec(
+            "a fraction among the seeds, refused in words",
+            "seeds = [1.5]\n",
+            &["s.toml", "line 1", "expected a whole number"],
+        ),
+        spec(
+            "an array for the model",
+            "model = [\"both\"]\n",
+            &["s.toml", "line 1", "is an array, expected text in quotes"],
+        ),
+        spec(
             "a key of the wrong type",
             "cases = \"fine-A\"\n",
             &["s.toml", "cases"],

@@ -178,6 +178,49 @@ fn table() -> Vec<Bad> {
         // Syntax and structure.
         world("not TOML", "name = \n".into(), GRID, &["w.toml", "line 1"]),
         world(
+            "[[robot]], an array of one-table sections",
+            edit("[robot]", "[[robot]]"),
+            GRID,
+            &[
+                "w.toml:",
+                "`[robot]` is one table; write `[robot]`, not `[[robot]]`",
+            ],
+        ),
+        world(
+            "[grids], one table for a list",
+            DS1.replacen("[[grids]]", "[grids]", 1),
+            GRID,
+            &["w.toml:", "write `[[grids]]`, not `[grids]`"],
+        ),
+        world(
+            "text for a number of metres",
+            edit("radius = 0.04", "radius = \"small\""),
+            GRID,
+            &["w.toml", "line", "radius", "expected a number of metres"],
+        ),
+        world(
+            "a table for a number",
+            edit("max_speed = 0.5", "max_speed = { v = 0.5 }"),
+            GRID,
+            &[
+                "w.toml",
+                "max_speed",
+                "is a table, expected a number in m/s",
+            ],
+        ),
+        world(
+            "a world name with a right-to-left override and a zero-width space",
+            DS1.replacen("name = \"ds1\"", "name = \"ds\u{202e}1\u{200b}\"", 1),
+            GRID,
+            &["w.toml:5", "`name`", "U+202E", "format character"],
+        ),
+        world(
+            "a description with a zero-width space",
+            DS1.replacen("description = \"", "description = \"\u{200b}", 1),
+            GRID,
+            &["w.toml:6", "`description`", "U+200B"],
+        ),
+        world(
             "an unknown key",
             edit("[robot]", "[robot]\ncolour = \"red\""),
             GRID,
@@ -230,7 +273,11 @@ fn table() -> Vec<Bad> {
             "a start with one number",
             edit("start = [0.5, -1.5]", "start = [0.5]"),
             GRID,
-            &["w.toml", "line 41", "invalid length 1"],
+            &[
+                "w.toml",
+                "line 41",
+                "is an array of 1 value, expected a point",
+            ],
         ),
         world(
             "a start outside the bounds",
