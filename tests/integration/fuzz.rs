@@ -89,6 +89,10 @@ use rand::{RngExt, SeedableRng};
 use crate::alloc_count::{Guard, Trip};
 use crate::support::root;
 
+/// The most bytes a fuzzed plan's planner may need (cells times its bytes
+/// a cell): below the guard's default cap of 2 GiB.
+const PLAN_BYTES: f64 = 1.5e9;
+
 /// The largest planning grid a fuzzed drive runs on, cells.
 const DRIVE_CELLS: f64 = 250_000.0;
 
@@ -1529,6 +1533,15 @@ fn exercise_world(world: &World, rng: &mut StdRng, log: &mut Steps) {
         PlanQuery::for_case(world, &case, None, model)
     }) {
         q.set_planner(planner);
+        // The library plans within its own memory cap (8 GiB); the
+        // fuzzer's guard is smaller, so a plan it would need more for is
+        // not fuzzed (a D* Lite plan on a 24-million-cell grid is legal).
+        let (w, h) = gridnav::grid::grid_size(&world.bounds, q.params.resolution);
+        let need = w * h * planner.bytes_per_cell() as f64;
+        if need > PLAN_BYTES {
+            log.note(&format!("no plan: {planner} needs about {need:.1e} bytes"));
+            return;
+        }
         if rng.random_bool(0.3) {
             q.heuristic = heuristic(rng);
         }
