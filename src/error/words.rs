@@ -72,6 +72,10 @@ fn plain_line(line: &str, key: Option<&str>) -> String {
             "expected true or false",
         ),
         ("unknown variant", "unknown value"),
+        ("` as i128", "`"),
+        ("` as u128", "`"),
+        ("` as i64", "`"),
+        ("` as u64", "`"),
     ] {
         l = l.replace(from, to);
     }

@@ -151,8 +151,10 @@ impl Truth {
 
 /// The most cell visits the re-inflation of a world's changing obstacles
 /// may cost one plan or run, estimated before it starts
-/// ([`reinflation_visits`]): about a minute of one core.
-pub const MAX_REINFLATION_VISITS: f64 = 2e10;
+/// ([`reinflation_visits`]): about half a minute of one core (about 3e8
+/// visits a second measured; ten moving 2 m boxes estimated at 1.9e10 took
+/// 66 s).
+pub const MAX_REINFLATION_VISITS: f64 = 1e10;
 
 /// Bytes a cell a changing grid keeps beside the grid: each cell's
 /// obstacle count (4) and the occupied cells alone (1).

@@ -1,4 +1,4 @@
-//! Output files: CSV rows with a stable, documented schema (README.md,
+//! Output files: CSV rows with a stable, documented schema (docs/outputs.md,
 //! "Output files"), and writing them so that no half-written file is left.
 //!
 //! Files are built in memory first ([`Outputs`]); [`Outputs::write`] then
@@ -411,7 +411,7 @@ pub fn main_manifest(world: &str, world_file: Option<&Path>, command: &str) -> S
 ///
 /// # Errors
 /// [`Error::Argument`] (`--out`) naming the folder and what it holds.
-pub fn check_main_folder(dir: &Path, force: bool) -> Result<()> {
+pub fn check_main_folder(dir: &Path, force: bool, inputs: &[&Path]) -> Result<()> {
     let refuse = |what: String| {
         Err(Error::argument(
             "--out",
@@ -422,6 +422,14 @@ pub fn check_main_folder(dir: &Path, force: bool) -> Result<()> {
     if dangling(dir) {
         return refuse("it is a link to something that does not exist".into());
     }
+    if dir
+        .symlink_metadata()
+        .is_ok_and(|m| m.file_type().is_symlink())
+    {
+        return refuse(
+            "it is a symbolic link, and the main job replaces its folder whole: give the folder it points to, or a new one".into(),
+        );
+    }
     let Ok(meta) = std::fs::metadata(dir) else {
         return Ok(());
     };
@@ -429,6 +437,26 @@ pub fn check_main_folder(dir: &Path, force: bool) -> Result<()> {
         return refuse("it is a file".into());
     }
     beside(dir)?;
+    // Replacing the folder must not take the working folder or the
+    // inputs with it.
+    if let Ok(real) = std::fs::canonicalize(dir) {
+        if std::env::current_dir()
+            .and_then(std::fs::canonicalize)
+            .is_ok_and(|cwd| cwd.starts_with(&real))
+        {
+            return refuse(
+                "it is the working folder or holds it, which replacing it whole would delete: name a folder inside it".into(),
+            );
+        }
+        for input in inputs {
+            if std::fs::canonicalize(input).is_ok_and(|p| p.starts_with(&real)) {
+                return refuse(format!(
+                    "it holds the input {}, which replacing it whole would delete: name another folder",
+                    input.display()
+                ));
+            }
+        }
+    }
     let mut entries = std::fs::read_dir(dir).map_err(|source| Error::Io {
         path: dir.to_path_buf(),
         source,

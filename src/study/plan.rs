@@ -321,14 +321,14 @@ pub(super) fn check_events(world: &World, query: &PlanQuery, interval: f64) -> R
     let visits = reinflation_visits(world, &query.params, interval, query.time_limit);
     if visits > MAX_REINFLATION_VISITS {
         return Err(Error::argument(
-            "resolution and inflation",
+            "resolution",
             format!(
-                "{} m and {} m",
+                "{} m (inflation {} m)",
                 crate::error::shown(query.params.resolution),
                 crate::error::shown(query.params.inflation)
             ),
             format!(
-                "a grid whose moving and appearing obstacles gridnav can re-inflate in at most {:.0e} cell visits (about a minute): these events need about {:.1e}, one advance every {} s; coarsen the resolution, shrink the inflation or shorten the time limit",
+                "a grid whose moving and appearing obstacles gridnav can re-inflate in at most {:.0e} cell visits (about half a minute): these events need about {:.1e}, one advance every {} s; coarsen the resolution, shrink the inflation or shorten the time limit",
                 MAX_REINFLATION_VISITS,
                 visits,
                 crate::error::derived(interval)

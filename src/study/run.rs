@@ -399,8 +399,10 @@ fn checked_run(world: &World, query: &RunQuery) -> Result<f64> {
         ));
     }
     check_obstacle_rows(world, time_limit)?;
+    // Checked whether or not the physics runs: a bad value is refused,
+    // not ignored.
+    query.physics.validate(period)?;
     if query.model != Bodies::Kinematic {
-        query.physics.validate(period)?;
         let dt = query.physics.dt;
         if time_limit / dt > MAX_PHYSICS_STEPS {
             return Err(Error::argument(

@@ -235,15 +235,30 @@ impl SweepSpec {
         fn show<T: fmt::Debug>(v: &[T]) -> Vec<String> {
             v.iter().map(|x| format!("{x:?}")).collect()
         }
+        fn shown<T: fmt::Display>(v: &[T]) -> Vec<String> {
+            v.iter().map(ToString::to_string).collect()
+        }
+        fn optional<T: fmt::Display>(v: &[Option<T>]) -> Vec<String> {
+            v.iter()
+                .map(|x| {
+                    x.as_ref()
+                        .map_or_else(|| "the default".to_string(), ToString::to_string)
+                })
+                .collect()
+        }
         dup("cases", &self.cases)?;
         dup("resolutions", &show(&self.resolutions))?;
         dup("inflations", &show(&self.inflations))?;
-        dup("planners", &show(&self.planners))?;
-        dup("heuristics", &show(&self.heuristics))?;
-        dup("modes", &show(&self.modes))?;
-        dup("controllers", &show(&self.controllers))?;
+        dup("planners", &shown(&self.planners))?;
+        dup("heuristics", &optional(&self.heuristics))?;
+        dup("modes", &shown(&self.modes))?;
+        dup("controllers", &optional(&self.controllers))?;
         for (g, name) in self.gains.iter().zip(GAIN_NAMES) {
-            dup(name, &show(g))?;
+            let values: Vec<String> = g
+                .iter()
+                .map(|v| v.map_or_else(|| "the world's value".to_string(), |v| v.to_string()))
+                .collect();
+            dup(name, &values)?;
         }
         dup("noise", &show(&self.noise))?;
         dup("physics_noise", &show(&self.physics_noise))?;

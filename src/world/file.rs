@@ -27,25 +27,31 @@ pub const MAX_NAME: usize = 64;
 pub const NAME_RULE: &str = "a name of 1 to 64 letters, digits, '-', '_' or '.', starting with a letter or digit (names become file names and flag values)";
 
 /// What a world's name must be, as messages say it.
-pub const WORLD_NAME_RULE: &str =
-    "a world name of 1 to 64 characters, none a control or format (invisible) character";
+pub const WORLD_NAME_RULE: &str = "a world name of 1 to 64 characters, not all spaces, none a control, format (invisible) or line-separator character";
 
 /// Whether `n` is a valid world name ([`WORLD_NAME_RULE`]): it is shown, not
 /// made a file name.
 pub fn is_valid_world_name(n: &str) -> bool {
-    (1..=MAX_NAME).contains(&n.chars().count()) && hidden_char(n, true).is_none()
+    (1..=MAX_NAME).contains(&n.chars().count())
+        && hidden_char(n, &[]).is_none()
+        && !n.chars().all(char::is_whitespace)
 }
 
 /// The first character of `text` that is not visible text, as `U+XXXX`
 /// with what it is: a format character (Unicode category Cf: the
 /// bidirectional overrides and isolates, zero-width spaces and joiners,
-/// the byte order mark, soft hyphens, tags), and with `controls` a
-/// control character (Cc) too.
-pub fn hidden_char(text: &str, controls: bool) -> Option<String> {
+/// the byte order mark, soft hyphens, tags), a line or paragraph
+/// separator, an invisible filler, or a control character (Cc) other than
+/// those `allowed`.
+pub fn hidden_char(text: &str, allowed: &[char]) -> Option<String> {
     text.chars().find_map(|c| {
         let what = if is_format_char(c) {
             "a format character (invisible: a bidirectional control, zero-width character or the like)"
-        } else if controls && c.is_control() {
+        } else if matches!(c, '\u{2028}' | '\u{2029}') {
+            "a line or paragraph separator"
+        } else if matches!(c, '\u{115F}' | '\u{1160}' | '\u{3164}' | '\u{FFA0}') {
+            "an invisible filler"
+        } else if c.is_control() && !allowed.contains(&c) {
             "a control character"
         } else {
             return None;
@@ -431,13 +437,13 @@ fn table_form(text: &str, file: &str) -> Option<Error> {
 fn check_texts(ctx: &Ctx, raw: &RawWorld) -> Result<()> {
     let name = raw.name.get_ref();
     if !is_valid_world_name(name) {
-        let rule = match hidden_char(name, true) {
+        let rule = match hidden_char(name, &[]) {
             Some(c) => format!("{WORLD_NAME_RULE}, and visible text: it holds {c}"),
             None => WORLD_NAME_RULE.to_string(),
         };
         return Err(ctx.err(&raw.name, "name", format!("{:?}", shorten(name)), &rule));
     }
-    if let Some(c) = hidden_char(&raw.description, false) {
+    if let Some(c) = hidden_char(&raw.description, &['\t', '\n', '\r']) {
         return Err(Error::Field {
             file: ctx.file.to_string(),
             line: line_of_key(ctx.text, "description"),

@@ -123,8 +123,8 @@ fn re_inflation_beyond_its_work_bound_is_refused_up_front() {
     let (world, q) = fine_c(0.001);
     let e = plan_query(&world, &q).unwrap_err().to_string();
     assert!(
-        e.contains("resolution and inflation is 0.001 m and 0.3 m")
-            && e.contains("at most 2e10 cell visits")
+        e.contains("resolution is 0.001 m (inflation 0.3 m)")
+            && e.contains("at most 1e10 cell visits")
             && e.contains("coarsen the resolution"),
         "{e}"
     );

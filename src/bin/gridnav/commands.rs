@@ -77,7 +77,11 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
     let code = match &cli.command {
         None => {
             let dir = cli.main.out.as_deref().unwrap_or(Path::new("out"));
-            output::check_main_folder(dir, cli.main.force)?;
+            let inputs: Vec<&Path> = [cli.main.world.as_deref(), cli.main.dynamic.as_deref()]
+                .into_iter()
+                .flatten()
+                .collect();
+            output::check_main_folder(dir, cli.main.force, &inputs)?;
             let world = world()?;
             let manifest =
                 output::main_manifest(&world.name, cli.main.world.as_deref(), &command_line());

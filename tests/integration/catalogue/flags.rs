@@ -347,8 +347,8 @@ pub fn rows() -> Vec<Bad> {
                 "dstar-lite",
             ],
             &[
-                "resolution and inflation is 0.001 m and 0.3 m",
-                "2e10 cell visits",
+                "resolution is 0.001 m (inflation 0.3 m)",
+                "1e10 cell visits",
             ],
         )
         .file("w.toml", include_str!("../../../worlds/ds1-dynamic.toml")),
