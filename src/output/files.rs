@@ -152,7 +152,7 @@ pub fn redraw_folder(dir: &Path) -> Result<Outputs> {
     Ok(out)
 }
 
-/// The main job's text and whole file tree under `dir` (see the README):
+/// The main job's text and whole file tree under `dir` (see docs/cli.md):
 /// the tables it prints, every plan's and run's files and figures, the
 /// CSV files of all of them, the heuristic comparison, the report page.
 ///

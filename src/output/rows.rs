@@ -1,5 +1,5 @@
 //! The CSV row types and their construction from reports. Column names and
-//! order are a stable schema: scripts rely on them, and the README documents
+//! order are a stable schema: scripts rely on them, and docs/outputs.md documents
 //! each one. Empty fields mean "none" (no path) or "not measured"
 //! (timings when the caller asked for reproducible files).
 

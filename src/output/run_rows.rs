@@ -1,6 +1,6 @@
 //! The CSV rows of a run: `trajectory.csv` (one row per control period) and
 //! the run's `summary.csv` (one row per run). The columns extend the plan
-//! schema's names (`outcome`, `t`, `x`, `y`) and the README documents each.
+//! schema's names (`outcome`, `t`, `x`, `y`) and docs/outputs.md documents each.
 
 use serde::{Deserialize, Serialize};
 
@@ -184,7 +184,7 @@ pub struct RunSummaryRow {
     pub max_v_cmd: f64,
     /// Largest commanded |ω|, rad/s.
     pub max_omega_cmd: f64,
-    /// Plans made (see the README).
+    /// Plans made (see docs/outputs.md).
     pub plans: usize,
     /// Planning effort: cells expanded, or neighbours evaluated by online A*.
     pub effort: u64,

@@ -146,7 +146,7 @@ pub const DEFAULT_POST_RADIUS: f64 = 0.05;
 
 /// The default physics step, s: the largest step up to it that divides the
 /// control period is taken. At it, ds1's six drives are within 2 % of their
-/// cross-track RMS and time to goal at 0.001 s (within 0.2 %: the README's
+/// cross-track RMS and time to goal at 0.001 s (within 0.2 %: docs/models.md's
 /// convergence table; `tests/integration/physics_validation.rs` holds it).
 pub const DEFAULT_PHYSICS_DT: f64 = 0.02;
 

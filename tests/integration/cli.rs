@@ -581,10 +581,28 @@ fn cli_help_lists_every_subcommand() {
     }
 }
 
-/// The README's example commands (indented lines starting `gridnav`), with
-/// continuation lines joined; placeholders (upper-case words, brackets) skipped.
+/// The reference documents whose examples are run and digested, in order:
+/// the README, then `docs/` as the README's sections were.
+pub(crate) const DOCS: &[&str] = &[
+    "README.md",
+    "docs/cli.md",
+    "docs/course.md",
+    "docs/models.md",
+    "docs/outputs.md",
+    "docs/errors.md",
+    "docs/performance.md",
+    "docs/cluster.md",
+];
+
+/// The example commands of the README and `docs/` (indented lines starting
+/// `gridnav`), with continuation lines joined; placeholders (upper-case
+/// words, brackets) skipped.
 pub(crate) fn readme_examples() -> Vec<Vec<String>> {
-    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let text: String = DOCS
+        .iter()
+        .map(|d| std::fs::read_to_string(root().join(d)).unwrap())
+        .collect::<Vec<_>>()
+        .join("\n");
     let mut out = Vec::new();
     let mut lines = text.lines();
     while let Some(line) = lines.next() {
@@ -610,6 +628,39 @@ pub(crate) fn readme_examples() -> Vec<Vec<String>> {
         }
     }
     out
+}
+
+/// The README's quick start, line by line in an empty folder: the copy,
+/// then each `gridnav` line.
+#[test]
+fn cli_readme_quick_start_runs() {
+    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let start = text.find("## Quick start").expect("a quick start");
+    let block = &text[start..];
+    let block = &block[block.find("```sh\n").unwrap() + 6..];
+    let block = &block[..block.find("```").unwrap()];
+    let dir = scratch("quick-start");
+    let mut ran = 0;
+    for line in block.lines() {
+        let words: Vec<&str> = line
+            .split_whitespace()
+            .take_while(|w| !w.starts_with('#'))
+            .collect();
+        match words.as_slice() {
+            ["cp", from, to] => {
+                std::fs::copy(root().join(from), dir.join(to)).unwrap();
+            }
+            ["gridnav", args @ ..] => {
+                let o = gridnav(args, &dir);
+                assert!(o.status.success(), "{line}: {}", stderr(&o));
+                ran += 1;
+            }
+            other => panic!("a quick-start line this test cannot run: {other:?}"),
+        }
+    }
+    assert_eq!(ran, 2);
+    assert!(dir.join("my-world-out/index.html").is_file());
+    assert!(dir.join("my-world-out/main.toml").is_file());
 }
 
 #[test]

@@ -287,10 +287,10 @@ fn a_rows_command_reproduces_the_row() {
 
 #[test]
 fn the_readme_sweep_spec_parses() {
-    let text = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let text = std::fs::read_to_string(root().join("docs/cli.md")).unwrap();
     let start = text
         .find("```toml\n# a sweep spec")
-        .expect("README has the sweep spec example");
+        .expect("docs/cli.md has the sweep spec example");
     let body = &text[start + "```toml\n".len()..];
     let spec = &body[..body.find("```").unwrap()];
     let shipped =

@@ -117,7 +117,7 @@ pub enum Command {
 #[derive(Debug, Args)]
 pub struct SweepArgs {
     /// A sweep spec (TOML; its keys are these flags' names with `_`, see
-    /// the README); flags given as well override its keys.
+    /// docs/cli.md); flags given as well override its keys.
     #[arg(long, value_name = "FILE")]
     pub spec: Option<PathBuf>,
     /// Cases: `all` (default) or names, comma separated.
