@@ -97,13 +97,17 @@ fn escapes(base: &Path, path: &str) -> bool {
     false
 }
 
-/// Whether the `..` path on this line is a Rust `include_*!` or `#[path]`
-/// literal, which the compiler takes relative to the file, not the root.
-fn file_relative(path: &Path, line: &str) -> bool {
-    path.extension().is_some_and(|e| e == "rs")
+/// Whether the `..` path `p` on this line is a Rust `include_*!` or
+/// `#[path]` literal, which the compiler takes relative to the file, or a
+/// Markdown link's target (`](p)`), which a reader's viewer does: not
+/// relative to the root.
+fn file_relative(path: &Path, line: &str, p: &str) -> bool {
+    let rust = path.extension().is_some_and(|e| e == "rs")
         && (line.contains("include_str!")
             || line.contains("include_bytes!")
-            || line.contains("#[path"))
+            || line.contains("#[path"));
+    let link = path.extension().is_some_and(|e| e == "md") && line.contains(&format!("]({p}"));
+    rust || link
 }
 
 /// Where the tracked file `rel` (outside `tests/data/`) reaches above the
@@ -113,7 +117,7 @@ fn reaches_above_root(rel: &Path, text: &str) -> Vec<String> {
     let mut found = Vec::new();
     for (n, p) in dotdot_paths(text) {
         let line = lines[n - 1];
-        let base = if file_relative(rel, line) {
+        let base = if file_relative(rel, line, &p) {
             rel.parent().unwrap_or(Path::new("")).to_path_buf()
         } else {
             // Run-time paths (commands in the README and CI, paths joined to
