@@ -55,12 +55,19 @@ pub const MAX_FILL_CELLS: f64 = 2.5e8;
 /// The cells `shape`'s bounding box spans at `res` m cells, at most the
 /// grid's `w` x `h`.
 fn shape_cells_estimate(shape: &Shape, res: f64, w: f64, h: f64) -> f64 {
+    let (nx, ny) = shape_span(shape, res);
+    nx.min(w) * ny.min(h)
+}
+
+/// The columns and rows `shape`'s bounding box may span at `res` m cells
+/// (a point: one).
+fn shape_span(shape: &Shape, res: f64) -> (f64, f64) {
     let (dx, dy) = match *shape {
-        Shape::Point { .. } => return 1.0,
+        Shape::Point { .. } => (0.0, 0.0),
         Shape::Circle { radius, .. } => (2.0 * radius, 2.0 * radius),
         Shape::Rect { min, max } => (max.x - min.x, max.y - min.y),
     };
-    ((dx / res).ceil() + 1.0).min(w) * ((dy / res).ceil() + 1.0).min(h)
+    ((dx / res).ceil() + 1.0, (dy / res).ceil() + 1.0)
 }
 
 /// The error for a grid of `w` x `h` cells of `resolution` m over `cap`,
@@ -261,8 +268,12 @@ impl OccupancyGrid {
     /// diagonal: no two cells are farther apart, so the clamp is exact and
     /// a radius of 1e308 m inflates what the diagonal does.
     fn radius_cells(&self, params: &GridParams) -> f64 {
-        let diagonal = f64::from(self.width).hypot(f64::from(self.height)) + 1.0;
-        (params.inflation / self.resolution).min(diagonal)
+        radius_cells(
+            params.inflation,
+            self.resolution,
+            f64::from(self.width),
+            f64::from(self.height),
+        )
     }
 
     /// Whether `c` lies in the `band` cells next to the bounds.
@@ -305,7 +316,13 @@ impl OccupancyGrid {
         }
         tiles.sort_unstable();
         tiles.dedup();
-        let mut grown: Option<OccupancyGrid> = None;
+        let mut g = OccupancyGrid {
+            origin: self.origin,
+            resolution: self.resolution,
+            width: 0,
+            height: 0,
+            cells: Vec::new(),
+        };
         for (ty, tx) in tiles {
             // The tile, and the tile grown by the kernel (clipped).
             let (qx0, qy0) = (tx * tile, ty * tile);
@@ -313,31 +330,16 @@ impl OccupancyGrid {
             let (sx0, sy0) = (qx0.saturating_sub(k), qy0.saturating_sub(k));
             let (sx1, sy1) = ((qx1 + k).min(w), (qy1 + k).min(h));
             let (sw, sh) = (sx1 - sx0, sy1 - sy0);
-            let g = grown.get_or_insert_with(|| OccupancyGrid {
-                origin: self.origin,
-                resolution: self.resolution,
-                width: 0,
-                height: 0,
-                cells: Vec::new(),
-            });
             g.width = sw;
             g.height = sh;
             g.cells.clear();
+            // `observed` holds free and occupied cells only.
             for y in sy0..sy1 {
                 let row = (y * w) as usize;
-                g.cells.extend(
-                    observed.cells[row + sx0 as usize..row + sx1 as usize]
-                        .iter()
-                        .map(|&s| {
-                            if s == CellState::Occupied {
-                                CellState::Occupied
-                            } else {
-                                CellState::Free
-                            }
-                        }),
-                );
+                g.cells
+                    .extend_from_slice(&observed.cells[row + sx0 as usize..row + sx1 as usize]);
             }
-            raster::inflate(g, radius, params.inflation_shape);
+            raster::inflate(&mut g, radius, params.inflation_shape);
             for y in qy0..qy1 {
                 for x in qx0..qx1 {
                     let q = Cell::new(x, y);
@@ -640,6 +642,12 @@ pub fn merged_runs(
     }
     done.sort_unstable_by_key(|(a, _)| (a.iy, a.ix));
     Some(done)
+}
+
+/// An inflation of `inflation` m in cell sides on a `w` x `h` grid of `res`
+/// m cells, clamped to its diagonal (see [`OccupancyGrid::radius_cells`]).
+fn radius_cells(inflation: f64, res: f64, w: f64, h: f64) -> f64 {
+    (inflation / res).min(w.hypot(h) + 1.0)
 }
 
 /// The side, in cells, of the tiles [`OccupancyGrid::reinflate_around`]

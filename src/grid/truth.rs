@@ -178,9 +178,8 @@ pub fn reinflation_visits(
     }
     let res = params.resolution;
     let (w, h) = super::grid_size(&world.bounds, res);
-    let diagonal = w.hypot(h) + 1.0;
     let half = raster::kernel(
-        (params.inflation / res).min(diagonal),
+        super::radius_cells(params.inflation, res, w, h),
         params.inflation_shape,
     );
     let k = half.len().saturating_sub(1) as f64;
@@ -190,12 +189,7 @@ pub fn reinflation_visits(
     let tiles = |n: f64, side: f64| (((n + 2.0 * k) / tile).ceil() + 1.0).min((side / tile).ceil());
     let grown = |side: f64| (tile + 2.0 * k).min(side);
     let redo = |shape: &Shape| {
-        let (dx, dy) = match *shape {
-            Shape::Point { .. } => (0.0, 0.0),
-            Shape::Circle { radius, .. } => (2.0 * radius, 2.0 * radius),
-            Shape::Rect { min, max } => (max.x - min.x, max.y - min.y),
-        };
-        let (nx, ny) = ((dx / res).ceil() + 1.0, (dy / res).ceil() + 1.0);
+        let (nx, ny) = super::shape_span(shape, res);
         tiles(nx, w) * tiles(ny, h) * grown(w) * grown(h)
     };
     let mut visits = 0.0;
