@@ -40,8 +40,10 @@ pub mod geometry;
 pub mod grid;
 pub mod metrics;
 mod named;
+#[macro_use]
 pub mod output;
 pub mod plan;
+pub mod report;
 pub mod sim;
 pub mod study;
 pub mod world;

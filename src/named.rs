@@ -14,7 +14,7 @@ pub(crate) fn one_of(names: &[&str]) -> String {
 /// Declares an enum whose variants each have a name (used on the command
 /// line and in files): `as_str`, `Display`, `FromStr` (an
 /// [`crate::error::Error::Argument`] naming `$what` and listing every name),
-/// `ALL` in declaration order and `names()`.
+/// `ALL` in declaration order, `named()` and `names()`.
 macro_rules! named_enum {
     (
         $(#[$meta:meta])*
@@ -37,6 +37,12 @@ macro_rules! named_enum {
                 match self {
                     $($name::$variant => $text),+
                 }
+            }
+
+            /// The variant named `name`, if any: a name read back from a
+            /// file, as a value to compare.
+            pub fn named(name: &str) -> Option<Self> {
+                Self::ALL.into_iter().find(|v| v.as_str() == name)
             }
 
             /// The accepted names, as errors list them ("a, b or c").

@@ -1,6 +1,6 @@
 //! The main job: every question of the assignment answered on a world at
 //! once (the plans, the heuristic comparison, the drives, the model
-//! mismatch); `output::files` writes its tree.
+//! mismatch); `report` writes its tree.
 
 use super::{
     HeuristicComparison, PlanQuery, PlanReport, RunQuery, RunReport, compare_heuristics,

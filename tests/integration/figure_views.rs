@@ -5,7 +5,9 @@
 //! heuristics cost more), redrawn byte for byte.
 
 use gridnav::World;
-use gridnav::output::figures::{self, MapData, View, rates, sensed_cells, unwrap_angles};
+use gridnav::output::bundles;
+use gridnav::output::figures::{MapData, View, rates, sensed_cells, unwrap_angles};
+use gridnav::output::rows::MapRow;
 use gridnav::plan::{CostModel, PlannerKind};
 use gridnav::study::{self, PlanQuery};
 
@@ -15,18 +17,20 @@ use crate::support::{csv_rows, root, scratch};
 /// The view is whole cells of the map inside its bounds.
 fn assert_on_cells(view: &View, map: &MapData) {
     let whole = |v: f64, origin: f64| {
-        let n = (v - origin) / map.resolution;
+        let n = (v - origin) / map.row.resolution;
         (n - n.round()).abs() < 1e-6
     };
-    assert!(view.x_min >= map.x_min - 1e-9 && view.x_max <= map.x_max + 1e-9);
-    assert!(view.y_min >= map.y_min - 1e-9 && view.y_max <= map.y_max + 1e-9);
+    assert!(view.x_min >= map.row.x_min - 1e-9 && view.x_max <= map.row.x_max + 1e-9);
+    assert!(view.y_min >= map.row.y_min - 1e-9 && view.y_max <= map.row.y_max + 1e-9);
     for (v, o) in [
-        (view.x_min, map.x_min),
-        (view.x_max, map.x_min),
-        (view.y_min, map.y_min),
-        (view.y_max, map.y_min),
+        (view.x_min, map.row.x_min),
+        (view.x_max, map.row.x_min),
+        (view.y_min, map.row.y_min),
+        (view.y_max, map.row.y_min),
     ] {
-        assert!(whole(v, o) || (v - map.x_max).abs() < 1e-9 || (v - map.y_max).abs() < 1e-9);
+        assert!(
+            whole(v, o) || (v - map.row.x_max).abs() < 1e-9 || (v - map.row.y_max).abs() < 1e-9
+        );
     }
 }
 
@@ -39,7 +43,7 @@ fn plan_views_crop_to_the_route_and_keep_all_of_it() {
             q.planner = planner;
             q.record_expanded = true;
             let r = study::plan_query(&w, &q).unwrap();
-            let f = figures::plan_files(&w, &r, false).figure();
+            let f = bundles::plan_files(&w, &r, false).figure();
             let v = f.map.view;
             assert_on_cells(&v, &f.map);
             assert!(v.contains(f.start) && v.contains(f.goal), "{}", case.name);
@@ -58,7 +62,10 @@ fn plan_views_crop_to_the_route_and_keep_all_of_it() {
                 );
             }
             if case.grid == "fine" {
-                let (w0, h0) = (f.map.x_max - f.map.x_min, f.map.y_max - f.map.y_min);
+                let (w0, h0) = (
+                    f.map.row.x_max - f.map.row.x_min,
+                    f.map.row.y_max - f.map.row.y_min,
+                );
                 assert!(
                     (v.x_max - v.x_min) * (v.y_max - v.y_min) < 0.5 * w0 * h0,
                     "{}: the fine view is cropped ({v:?})",
@@ -111,7 +118,7 @@ fn run_views_keep_the_trajectories_and_the_legend_is_beside_the_map() {
     let mut q = gridnav::study::RunQuery::for_case(&w, "fine-C", None).unwrap();
     q.plan.record_expanded = true;
     let r = study::run_query(&w, &q).unwrap();
-    let f = figures::run_files(&w, &r, false).figure();
+    let f = bundles::run_files(&w, &r, false).figure();
     assert!(f.body.len() > 10 && f.reference.len() > 10);
     for &p in f.body.iter().chain(&f.reference).chain(&f.waypoints) {
         assert!(f.map.view.contains(p), "{p:?} outside {:?}", f.map.view);
@@ -125,7 +132,7 @@ fn online_astar_senses_the_8_neighbours_of_each_cell_it_leaves() {
     let mut q = PlanQuery::for_case(&w, "coarse-B", None, CostModel::Course).unwrap();
     q.planner = PlannerKind::Online;
     let r = study::plan_query(&w, &q).unwrap();
-    let f = figures::plan_files(&w, &r, false).figure();
+    let f = bundles::plan_files(&w, &r, false).figure();
     let walk: Vec<(u32, u32)> = r
         .path
         .as_ref()
@@ -156,7 +163,7 @@ fn online_astar_senses_the_8_neighbours_of_each_cell_it_leaves() {
         "the visited cells are not drawn as expanded"
     );
     assert_eq!(f.sensed_label, "sensed (8 neighbours a step)");
-    let svg = gridnav::output::plan_svg(&f).unwrap();
+    let svg = gridnav::output::draw::plan_svg(&f).unwrap();
     assert!(svg.contains("sensed (8 neighbours a step)"));
     assert!(!svg.contains(">expanded<"));
 }
@@ -164,17 +171,21 @@ fn online_astar_senses_the_8_neighbours_of_each_cell_it_leaves() {
 #[test]
 fn sensed_cells_of_a_known_walk_are_its_neighbourhood_less_the_walk() {
     let map = MapData {
-        x_min: 0.0,
-        y_min: 0.0,
-        x_max: 5.0,
-        y_max: 5.0,
-        resolution: 1.0,
-        width: 5,
-        height: 5,
-        max_speed: 0.5,
-        max_omega: 2.0,
-        max_accel: 0.288,
-        max_alpha: 5.579,
+        row: MapRow {
+            world: "test".into(),
+            x_min: 0.0,
+            y_min: 0.0,
+            x_max: 5.0,
+            y_max: 5.0,
+            resolution: 1.0,
+            width: 5,
+            height: 5,
+            max_speed: 0.5,
+            max_omega: 2.0,
+            max_accel: 0.288,
+            max_alpha: 5.579,
+            robot_radius: 0.2,
+        },
         occupied: vec![],
         inflated: vec![],
         view: View {
@@ -210,7 +221,7 @@ fn unwrapped_heading_never_jumps_more_than_pi_between_samples() {
     let w = World::ds1();
     let q = gridnav::study::RunQuery::for_case(&w, "fine-A", None).unwrap();
     let r = study::run_query(&w, &q).unwrap();
-    let f = figures::run_files(&w, &r, false).figure();
+    let f = bundles::run_files(&w, &r, false).figure();
     let raw: Vec<f64> = r.drive.samples.iter().map(|s| s.pose.theta).collect();
     assert!(
         raw.windows(2).any(|w| (w[1] - w[0]).abs() > pi),

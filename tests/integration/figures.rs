@@ -242,7 +242,7 @@ fn fine_a_dstar_view() -> gridnav::output::figures::View {
     q.sensor_range = Some(1.0);
     q.record_expanded = true;
     let r = gridnav::study::plan_query(&w, &q).unwrap();
-    gridnav::output::figures::plan_files(&w, &r, false)
+    gridnav::output::bundles::plan_files(&w, &r, false)
         .figure()
         .map
         .view

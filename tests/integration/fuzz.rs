@@ -74,8 +74,9 @@ use std::sync::{Arc, Mutex, Once, mpsc};
 use std::time::{Duration, Instant};
 
 use gridnav::grid::parse_movingai_map;
-use gridnav::output::files::{heuristics_outputs, plan_outputs, redraw_folder, run_outputs};
-use gridnav::output::{figures, files, text};
+use gridnav::output::bundles::{self, heuristics_outputs, plan_outputs, run_outputs};
+use gridnav::output::readback::redraw_folder;
+use gridnav::output::text;
 use gridnav::plan::{CostModel, Heuristic, PlannerKind, parse_scenarios, solve_scenarios};
 use gridnav::sim::{DriveMode, Sensing};
 use gridnav::study::sweep::SweepFile;
@@ -1433,7 +1434,7 @@ impl Case {
                         };
                         let _ = text::scen_summary(&job, false);
                         let _ = text::scen_mismatches(&job, 20);
-                        log.step("rows", || files::scen_outputs(&job, scratch, false));
+                        log.step("rows", || bundles::scen_outputs(&job, scratch, false));
                     }
                 }
             }
@@ -1559,7 +1560,7 @@ fn exercise_world(world: &World, rng: &mut StdRng, log: &mut Steps) {
             if r.grid.len() <= 1 << 20 {
                 let _ = text::plan_ascii(&r);
             }
-            log.step("plan svg", || figures::plan_files(world, &r, false).svgs());
+            log.step("plan svg", || bundles::plan_files(world, &r, false).svgs());
         }
     }
     // Drives on a grid of more than DRIVE_CELLS cells take longer than a
@@ -1595,7 +1596,7 @@ fn exercise_world(world: &World, rng: &mut StdRng, log: &mut Steps) {
         if let Some(r) = log.step(&name, || run_query(world, &q)) {
             log.note(&format!("{:?}", r.drive.outcome));
             let _ = text::describe_run(world, &r, false);
-            log.step("run svg", || figures::run_files(world, &r, false).svgs());
+            log.step("run svg", || bundles::run_files(world, &r, false).svgs());
         }
     }
 }

@@ -6,14 +6,27 @@ use std::path::Path;
 
 use crate::support::root;
 
-/// The documented layer order, bottom first.
-fn layers() -> Vec<String> {
+/// The layer order `ARCHITECTURE.md` states on the line starting with
+/// `prefix`, bottom first.
+fn stated_order(prefix: &str) -> Vec<String> {
     let text = std::fs::read_to_string(root().join("ARCHITECTURE.md")).unwrap();
     let line = text
         .lines()
-        .find_map(|l| l.strip_prefix("Layers, bottom to top: "))
-        .expect("ARCHITECTURE.md states the layer order");
-    line.split(',').map(|s| s.trim().to_string()).collect()
+        .find_map(|l| l.strip_prefix(prefix))
+        .unwrap_or_else(|| panic!("ARCHITECTURE.md states `{prefix}...`"));
+    line.split(',')
+        .map(|s| s.trim().trim_end_matches('.').to_string())
+        .collect()
+}
+
+/// The documented layer order, bottom first.
+fn layers() -> Vec<String> {
+    stated_order("Layers, bottom to top: ")
+}
+
+/// The documented order of `output`'s own layers, bottom first.
+fn output_layers() -> Vec<String> {
+    stated_order("Output's layers, bottom to top: ")
 }
 
 /// The top-level module a library file belongs to (`None` for `lib.rs`).
@@ -44,22 +57,17 @@ fn ident(s: &str) -> String {
         .collect()
 }
 
-/// The top-level modules named by the paths in `text` of a file whose
-/// module path is `here` (such as `["plan", "walk"]` for
-/// `plan/walk/pilot.rs`): `crate::m` (also inside grouped, nested and
-/// multi-line `crate::{...}` imports) and `super::` paths that climb to the
-/// crate root (flagged: inside an inline `mod tests` a chain climbs one
-/// module less, so such a name may be a local item). With their lines.
-fn imports(text: &str, here: &[String]) -> Vec<(usize, String, bool)> {
-    let code = code_of(text);
+/// The modules named right after `prefix` in `code` (also inside grouped,
+/// nested and multi-line `prefix{...}` imports: the names at the group's
+/// top level), with their lines.
+fn named_after(code: &str, prefix: &str) -> Vec<(usize, String)> {
     let line_of = |at: usize| code[..at].matches('\n').count() + 1;
     let mut out = Vec::new();
     let mut from = 0;
-    while let Some(i) = code[from..].find("crate::") {
+    while let Some(i) = code[from..].find(prefix) {
         let at = from + i;
-        let rest = &code[at + "crate::".len()..];
+        let rest = &code[at + prefix.len()..];
         if let Some(group) = rest.strip_prefix('{') {
-            // The group's top-level items: names at brace depth 0.
             let mut depth = 0;
             let mut item_start = true;
             for (k, ch) in group.char_indices() {
@@ -69,18 +77,25 @@ fn imports(text: &str, here: &[String]) -> Vec<(usize, String, bool)> {
                     '}' => depth -= 1,
                     ',' if depth == 0 => item_start = true,
                     c if item_start && (c.is_ascii_alphanumeric() || c == '_') => {
-                        out.push((line_of(at), ident(&group[k..]), false));
+                        out.push((line_of(at), ident(&group[k..])));
                         item_start = false;
                     }
                     _ => {}
                 }
             }
         } else {
-            out.push((line_of(at), ident(rest), false));
+            out.push((line_of(at), ident(rest)));
         }
-        from = at + "crate::".len();
+        from = at + prefix.len();
     }
-    // super:: chains that reach the crate root name a top-level module.
+    out
+}
+
+/// The names after `super::` chains in `code` that climb at least `ups`
+/// modules (exactly `ups` when `exact`), with their lines.
+fn named_after_supers(code: &str, ups: usize, exact: bool) -> Vec<(usize, String)> {
+    let line_of = |at: usize| code[..at].matches('\n').count() + 1;
+    let mut out = Vec::new();
     let mut from = 0;
     while let Some(i) = code[from..].find("super::") {
         let at = from + i;
@@ -90,19 +105,39 @@ fn imports(text: &str, here: &[String]) -> Vec<(usize, String, bool)> {
             continue;
         }
         let mut rest = &code[at..];
-        let mut ups = 0;
+        let mut n = 0;
         while let Some(r) = rest.strip_prefix("super::") {
-            ups += 1;
+            n += 1;
             rest = r;
         }
-        if ups >= here.len() {
+        if n == ups || (!exact && n > ups) {
             let name = ident(rest);
             if !name.is_empty() {
-                out.push((line_of(at), name, true));
+                out.push((line_of(at), name));
             }
         }
-        from = at + ups * "super::".len();
+        from = at + n * "super::".len();
     }
+    out
+}
+
+/// The top-level modules named by the paths in `text` of a file whose
+/// module path is `here` (such as `["plan", "walk"]` for
+/// `plan/walk/pilot.rs`): `crate::m` (also inside grouped, nested and
+/// multi-line `crate::{...}` imports) and `super::` paths that climb to the
+/// crate root (flagged: inside an inline `mod tests` a chain climbs one
+/// module less, so such a name may be a local item). With their lines.
+fn imports(text: &str, here: &[String]) -> Vec<(usize, String, bool)> {
+    let code = code_of(text);
+    let mut out: Vec<_> = named_after(&code, "crate::")
+        .into_iter()
+        .map(|(l, m)| (l, m, false))
+        .collect();
+    out.extend(
+        named_after_supers(&code, here.len().max(1), false)
+            .into_iter()
+            .map(|(l, m)| (l, m, true)),
+    );
     out
 }
 
@@ -147,6 +182,56 @@ fn violations(files: &[(String, String)], order: &[String]) -> Vec<String> {
     found
 }
 
+/// The layer of `output` a file path names: the folder or file under
+/// `output/` (`None` for `output/mod.rs`, the facade, and files outside).
+fn output_layer_of(rel: &str) -> Option<String> {
+    let rest = rel.strip_prefix("output/")?;
+    let first = rest.split('/').next()?;
+    let layer = first.strip_suffix(".rs").unwrap_or(first);
+    (layer != "mod").then(|| layer.to_string())
+}
+
+/// The `output` layers named by the paths in `text` of a file whose
+/// module path is `here`: `crate::output::m` (also grouped
+/// `crate::output::{a, b}`) and `super::` chains that climb to `output` (a
+/// file at depth d, `output/a.rs` 2 and `output/a/b.rs` 3, reaches it with
+/// d - 1 supers).
+fn output_imports(text: &str, here: &[String]) -> Vec<(usize, String)> {
+    let code = code_of(text);
+    let mut out = named_after(&code, "crate::output::");
+    if here.len() >= 2 {
+        out.extend(named_after_supers(&code, here.len() - 1, true));
+    }
+    out
+}
+
+/// Every `file:line: a -> b` inside `output` that imports a layer above
+/// its own, or names something of `output` not in a layer (an item
+/// re-exported by the facade, reached around the layers).
+fn output_violations(files: &[(String, String)], order: &[String]) -> Vec<String> {
+    let rank = |m: &str| order.iter().position(|l| l == m);
+    let mut found = Vec::new();
+    for (rel, text) in files {
+        let Some(layer) = output_layer_of(rel) else {
+            continue;
+        };
+        let Some(mine) = rank(&layer) else {
+            found.push(format!("{rel}: `output::{layer}` is in no layer"));
+            continue;
+        };
+        for (line, target) in output_imports(text, &module_path(Path::new(rel))) {
+            match rank(&target) {
+                Some(r) if r <= mine => {}
+                Some(_) => found.push(format!("{rel}:{line}: {layer} -> {target} (upward)")),
+                None => found.push(format!(
+                    "{rel}:{line}: {layer} -> output::{target} (not a layer: name its layer)"
+                )),
+            }
+        }
+    }
+    found
+}
+
 fn library_files() -> Vec<(String, String)> {
     let src = root().join("src");
     let mut out = Vec::new();
@@ -184,6 +269,71 @@ fn layers_no_module_imports_one_above_it() {
         found.is_empty(),
         "imports against the layers:\n{}",
         found.join("\n")
+    );
+}
+
+#[test]
+fn layers_output_keeps_its_inner_order() {
+    let order = output_layers();
+    assert_eq!(
+        order,
+        [
+            "write", "rows", "figures", "draw", "bundles", "readback", "page", "text", "sweep"
+        ]
+    );
+    let files = library_files();
+    let mut layers_seen: Vec<String> = files
+        .iter()
+        .filter_map(|(rel, _)| output_layer_of(rel))
+        .collect();
+    layers_seen.sort();
+    layers_seen.dedup();
+    let mut stated = order.clone();
+    stated.sort();
+    assert_eq!(
+        layers_seen, stated,
+        "every file of output is in a stated layer"
+    );
+    let found = output_violations(&files, &order);
+    assert!(
+        found.is_empty(),
+        "imports against output's layers:\n{}",
+        found.join("\n")
+    );
+}
+
+#[test]
+fn layers_the_output_check_sees_an_upward_import() {
+    let order: Vec<String> = ["write", "rows", "draw"].map(String::from).into();
+    let files = vec![
+        (
+            "output/rows/plan.rs".to_string(),
+            "use crate::output::draw::plot;\nuse crate::output::write::Outputs;\n".to_string(),
+        ),
+        (
+            "output/draw/mod.rs".to_string(),
+            "use crate::output::{rows::MapRow, Outputs};\n".to_string(),
+        ),
+        (
+            "output/rows/map.rs".to_string(),
+            "use super::super::draw::X;\nuse super::plan::Y;\n".to_string(),
+        ),
+        (
+            "output/mod.rs".to_string(),
+            "pub use self::draw::X;\n".to_string(),
+        ),
+        (
+            "output/write.rs".to_string(),
+            "// crate::output::draw\n".to_string(),
+        ),
+    ];
+    assert_eq!(
+        output_violations(&files, &order),
+        [
+            "output/rows/plan.rs:1: rows -> draw (upward)",
+            "output/draw/mod.rs:1: draw -> output::Outputs (not a layer: name its layer)",
+            "output/rows/map.rs:1: rows -> draw (upward)",
+        ]
     );
 }
 

@@ -315,7 +315,7 @@ fn the_truths_noise_follows_the_seed() {
         q.seed = seed;
         q.physics.noise = noise;
         let r = run_query(&w, &q).unwrap();
-        let rows = gridnav::output::trajectory_rows(&r);
+        let rows = gridnav::output::rows::trajectory_rows(&r);
         (format!("{rows:?}"), r.contacts.unwrap().body)
     };
     let (a, body_a) = traj(1, PhysicsNoise::DEFAULT);
@@ -612,7 +612,7 @@ fn the_kinematic_model_alone_cannot_tell_success() {
     assert_eq!(r.drive.outcome, DriveOutcome::Reached);
     assert_eq!(r.success(), None);
     assert_eq!(
-        gridnav::output::run_summary_row(&w, &r, false).success,
+        gridnav::output::rows::run_summary_row(&w, &r, false).success,
         None
     );
 }

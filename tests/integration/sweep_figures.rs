@@ -274,7 +274,7 @@ fn sweep_figure_text_is_at_least_11_px_as_the_page_shows_it() {
         }
     }
     // The main job's report shows them the same way: linked, natural width.
-    let report = std::fs::read_to_string(root().join("src/output/report.rs")).unwrap();
+    let report = std::fs::read_to_string(root().join("src/report/page.rs")).unwrap();
     assert!(report.contains("href: format!(\"sweep/{}\", f.href)"));
 }
 

@@ -55,7 +55,7 @@ pub struct MainArgs {
     #[arg(long)]
     pub force: bool,
 
-    /// The main job's world with changing obstacles for question 12 (a
+    /// The main job's world with changing obstacles (its replanning study: a
     /// world file with [[events]]); default: the world itself when it has
     /// events, else the embedded ds1-dynamic with the embedded ds1, else
     /// none.

@@ -42,7 +42,7 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
     }
     if let (Some(d), Some(_)) = (&cli.main.dynamic, &cli.command) {
         bail!(
-            "--dynamic {} is read by the main job only (question 12's world with changing obstacles): drop it, or drop the subcommand",
+            "--dynamic {} is read by the main job only (its world with changing obstacles): drop it, or drop the subcommand",
             d.display()
         );
     }
@@ -81,10 +81,13 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
                 .into_iter()
                 .flatten()
                 .collect();
-            output::check_main_folder(dir, cli.main.force, &inputs)?;
+            gridnav::report::check_main_folder(dir, cli.main.force, &inputs)?;
             let world = world()?;
-            let manifest =
-                output::main_manifest(&world.name, cli.main.world.as_deref(), &command_line());
+            let manifest = gridnav::report::main_manifest(
+                &world.name,
+                cli.main.world.as_deref(),
+                &command_line(),
+            );
             main_job(
                 &world,
                 dynamic_world(cli.main.world.as_deref(), cli.main.dynamic.as_deref())?.as_ref(),
@@ -260,7 +263,7 @@ fn plan(world: &World, a: &PlanArgs, timing: bool, text: &mut String) -> Result<
         text.push_str(&output::text::plan_ascii(&report));
     }
     if let Some(dir) = &a.out {
-        let out = output::files::plan_outputs(world, &report, dir, svg, timing)?;
+        let out = output::bundles::plan_outputs(world, &report, dir, svg, timing)?;
         write_outputs(out, a.png)?;
         say!(text, "wrote {}", dir.display());
     }
@@ -362,7 +365,7 @@ fn run_case(world: &World, a: &RunArgs, timing: bool, text: &mut String) -> Resu
     let report = study::run_query(world, &q)?;
     text.push_str(&output::text::describe_run(world, &report, timing));
     if let Some(dir) = &a.out {
-        let out = output::files::run_outputs(world, &report, dir, svg, timing)?;
+        let out = output::bundles::run_outputs(world, &report, dir, svg, timing)?;
         write_outputs(out, a.png)?;
         say!(text, "wrote {}", dir.display());
     }
@@ -396,7 +399,7 @@ fn heuristics(
     let rows = study::compare_heuristics(world, &queries, &hs)?;
     text.push_str(&output::text::heuristic_table(&rows, timing));
     if let Some(dir) = &a.out {
-        let out = output::files::heuristics_outputs(world, &rows, dir, svg, timing)?;
+        let out = output::bundles::heuristics_outputs(world, &rows, dir, svg, timing)?;
         write_outputs(out, a.png)?;
         say!(text, "wrote {}", dir.join("heuristics.csv").display());
     }
@@ -404,7 +407,7 @@ fn heuristics(
 }
 
 fn plot(a: &PlotArgs, text: &mut String) -> Result<ExitCode> {
-    let out = output::files::redraw_folder(&a.dir)?;
+    let out = output::readback::redraw_folder(&a.dir)?;
     let figures = out.paths().count();
     write_outputs(out, a.png)?;
     say!(
@@ -422,7 +425,7 @@ fn scen(a: &ScenArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
     let job = study::scen_job(&a.map, &a.scen, every, a.heuristic)?;
     eprint!("{}", output::text::scen_mismatches(&job, 20));
     if let Some(dir) = &a.out {
-        output::files::scen_outputs(&job, dir, timing)?.write()?;
+        output::bundles::scen_outputs(&job, dir, timing)?.write()?;
     }
     text.push_str(&output::text::scen_summary(&job, timing));
     Ok(if job.mismatched() == 0 {
@@ -438,7 +441,7 @@ fn grid(world: &World, a: &GridArgs, text: &mut String) -> Result<ExitCode> {
     text.push_str(&output::text::describe_grid(world, &name, &params, &g));
     if let Some(dir) = &a.out {
         let mut out = Outputs::new();
-        out.add_csv(dir.join("grid.csv"), &output::grid_rows(&g))?;
+        out.add_csv(dir.join("grid.csv"), &output::rows::grid_rows(&g))?;
         out.write()?;
         say!(text, "wrote {}", dir.join("grid.csv").display());
     }
@@ -498,10 +501,10 @@ fn main_job(
     );
     let job = study::main_job(world, dynamic, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let (main_text, mut out) = output::files::main_job_outputs(world, &job, dir, timing)?;
+    let (main_text, mut out) = gridnav::report::main_job_outputs(world, &job, dir, timing)?;
     text.push_str(&main_text);
     out.add(
-        dir.join(output::MAIN_MANIFEST),
+        dir.join(gridnav::report::MAIN_MANIFEST),
         manifest.as_bytes().to_vec(),
     );
     if png {
@@ -601,7 +604,8 @@ fn sweep(
     timing: bool,
     text: &mut String,
 ) -> Result<ExitCode> {
-    use gridnav::output::sweep::{Manifest, SweepFolder, parse_shard, sweep_row};
+    use gridnav::output::rows::sweep_row;
+    use gridnav::output::sweep::{Manifest, SweepFolder, parse_shard};
     use gridnav::study::sweep::{run_sweep, shard_indices};
     let jobs = a
         .jobs
@@ -736,7 +740,7 @@ fn tune(world: &World, a: &TuneArgs, text: &mut String) -> Result<ExitCode> {
         bail!("--jobs is {jobs}, expected a thread count from 1 to {MAX_JOBS}");
     }
     let scores = gridnav::study::sweep::tune(world, &spec, jobs)?;
-    let rows = gridnav::output::sweep::tune_rows(&scores);
+    let rows = gridnav::output::rows::tune_rows(&scores);
     say!(
         text,
         "tuned {} gain settings over {} runs on the physics body of world {} (best first):",

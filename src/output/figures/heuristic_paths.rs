@@ -10,9 +10,10 @@ use std::collections::HashMap;
 
 use serde::{Deserialize, Serialize};
 
-use super::{MapData, MapRow, heuristics_figure, map_row};
-use crate::output::round_m;
+use super::{MapData, heuristics_figure};
 use crate::output::rows::{GridCellRow, HeuristicRow};
+use crate::output::rows::{MapRow, map_row};
+use crate::output::write::round_m;
 use crate::study::HeuristicComparison;
 use crate::world::World;
 
@@ -88,7 +89,7 @@ pub fn heuristic_path_files(world: &World, rows: &[HeuristicComparison]) -> Heur
             files.grids.push(HeuristicGrid {
                 name: grid.clone(),
                 map: map_row(world, &r.grid),
-                cells: crate::output::grid_rows(&r.grid),
+                cells: crate::output::rows::grid_rows(&r.grid),
             });
         }
         let Some(path) = &r.path else { continue };

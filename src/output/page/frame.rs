@@ -6,6 +6,9 @@
 
 use std::fmt::Write as _;
 
+use crate::output::draw::Figure;
+use crate::output::page::html::escape;
+
 /// One section of a page.
 #[derive(Debug, Clone, Default)]
 pub struct Section {
@@ -18,36 +21,12 @@ pub struct Section {
     pub nav: String,
     /// Paragraphs under the heading.
     pub text: Vec<String>,
-    /// Animated drives (HTML from [`super::anim::player`]).
+    /// Animated drives (HTML from [`crate::output::page::anim::player`]).
     pub players: Vec<String>,
     /// Figures, in a responsive grid.
     pub figures: Vec<Figure>,
     /// Tables.
     pub tables: Vec<Table>,
-}
-
-/// A figure of the page.
-#[derive(Debug, Clone, Default)]
-pub struct Figure {
-    /// What it shows, and what to see in it.
-    pub caption: String,
-    /// The SVG text.
-    pub svg: String,
-    /// The figure's file, relative to the page (empty: none). A linked
-    /// figure spans the row at its natural width, and a click opens the
-    /// file at full size.
-    pub href: String,
-}
-
-impl Figure {
-    /// A figure.
-    pub fn new(caption: impl Into<String>, svg: impl Into<String>) -> Figure {
-        Figure {
-            caption: caption.into(),
-            svg: svg.into(),
-            href: String::new(),
-        }
-    }
 }
 
 /// A table of the page.
@@ -102,24 +81,28 @@ impl Table {
     }
 }
 
-/// A row of the page's summary: a question, its answer in numbers, and the
-/// section that shows it.
+/// A row of the page's summary: what it is about, short, the finding in
+/// numbers, and the section that shows it.
 #[derive(Debug, Clone, Default)]
-pub struct Answer {
-    /// The question, short.
-    pub question: String,
-    /// Its answer in numbers.
+pub struct Finding {
+    /// What the row is about, short.
+    pub topic: String,
+    /// The finding, in numbers.
     pub answer: String,
     /// The section's anchor.
     pub id: String,
 }
 
-/// Escapes text for HTML/XML.
-pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+/// The page's summary table, after the navigation bar: its heading, its
+/// two column labels and its rows.
+#[derive(Debug, Clone, Copy)]
+pub struct Summary<'a> {
+    /// Heading.
+    pub heading: &'a str,
+    /// The labels of the topic and finding columns.
+    pub columns: [&'a str; 2],
+    /// Rows, in order.
+    pub rows: &'a [Finding],
 }
 
 const STYLE: &str = "body{font-family:sans-serif;margin:0;color:#222;line-height:1.4;background:#fafafa}\
@@ -182,7 +165,7 @@ fn anchor(i: usize, sec: &Section) -> String {
 
 /// The page: a header with `intro`, a navigation bar, the summary (when
 /// there is one), then the sections; with players, their script once.
-pub fn html(title: &str, intro: &str, summary: &[Answer], sections: &[Section]) -> String {
+pub fn html(title: &str, intro: &str, summary: Option<Summary>, sections: &[Section]) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "<!DOCTYPE html>");
     let _ = writeln!(s, "<html lang=\"en\">");
@@ -198,8 +181,9 @@ pub fn html(title: &str, intro: &str, summary: &[Answer], sections: &[Section]) 
         escape(title),
         escape(intro)
     );
+    let summary = summary.filter(|m| !m.rows.is_empty());
     let _ = write!(s, "<nav>");
-    if !summary.is_empty() {
+    if summary.is_some() {
         let _ = write!(s, "<a href=\"#summary\">Summary</a>");
     }
     for (i, sec) in sections.iter().enumerate() {
@@ -215,17 +199,20 @@ pub fn html(title: &str, intro: &str, summary: &[Answer], sections: &[Section]) 
         );
     }
     let _ = writeln!(s, "</nav><main>");
-    if !summary.is_empty() {
+    if let Some(summary) = summary {
         let _ = writeln!(
             s,
-            "<section id=\"summary\"><h2>Summary: each question and its answer</h2><div class=\"wide\"><table><tr><th class=\"l\">question</th><th class=\"l\">answer</th></tr>"
+            "<section id=\"summary\"><h2>{}</h2><div class=\"wide\"><table><tr><th class=\"l\">{}</th><th class=\"l\">{}</th></tr>",
+            escape(summary.heading),
+            escape(summary.columns[0]),
+            escape(summary.columns[1])
         );
-        for a in summary {
+        for a in summary.rows {
             let _ = writeln!(
                 s,
                 "<tr><td class=\"l\"><a href=\"#{}\">{}</a></td><td class=\"l\">{}</td></tr>",
                 a.id,
-                escape(&a.question),
+                escape(&a.topic),
                 escape(&a.answer)
             );
         }
@@ -268,7 +255,7 @@ pub fn html(title: &str, intro: &str, summary: &[Answer], sections: &[Section]) 
     }
     let _ = writeln!(s, "</main>");
     if sections.iter().any(|sec| !sec.players.is_empty()) {
-        let _ = writeln!(s, "<script>{}</script>", super::anim::SCRIPT);
+        let _ = writeln!(s, "<script>{}</script>", crate::output::page::anim::SCRIPT);
     }
     let _ = writeln!(s, "</body>");
     let _ = writeln!(s, "</html>");

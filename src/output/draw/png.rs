@@ -14,8 +14,8 @@ use std::sync::Arc;
 
 use resvg::{tiny_skia, usvg};
 
-use super::Outputs;
 use crate::error::{Error, Result};
+use crate::output::write::Outputs;
 
 /// Pixels of a PNG per SVG pixel (user unit).
 pub const PNG_SCALE: f32 = 2.0;

@@ -1,8 +1,8 @@
 //! The columns of the plan and run tables, defined once: the terminal
-//! tables ([`super::text`]) and the report page's tables
-//! ([`super::report`]) both render these, from the CSV row types.
+//! tables ([`crate::output::text`]) and the report page's tables
+//! ([`crate::report::page`]) both render these, from the CSV row types.
 
-use super::{RunSummaryRow, SummaryRow};
+use crate::output::rows::{RunSummaryRow, SummaryRow};
 
 /// One column of a table over rows of type `R`.
 pub struct Column<R> {
@@ -20,9 +20,9 @@ fn dash(v: Option<String>) -> String {
     v.unwrap_or_else(|| "-".into())
 }
 
-/// `v` with `d` decimals ([`super::decimals`]), or a dash.
+/// `v` with `d` decimals ([`crate::output::write::decimals`]), or a dash.
 fn fixed(v: Option<f64>, d: usize) -> String {
-    dash(v.map(|x| super::decimals(x, d)))
+    dash(v.map(|x| crate::output::write::decimals(x, d)))
 }
 
 /// The plan table: one row per plan.
@@ -125,7 +125,7 @@ pub const RUN_COLUMNS: [Column<RunSummaryRow>; 18] = [
         head: "success",
         width: 7,
         left: true,
-        cell: |s| super::text::yes_no(s.success).to_string(),
+        cell: |s| crate::output::text::yes_no(s.success).to_string(),
     },
     Column {
         head: "time_s",
@@ -232,13 +232,22 @@ pub fn render_text<R>(columns: &[Column<R>], rows: &[R], extra: Extra<'_, R>) ->
 }
 
 /// The table as the report page's cells.
-pub fn render_cells<R>(columns: &[Column<R>], rows: &[&R]) -> super::report::Table {
-    super::report::Table {
+pub fn render_cells<R>(columns: &[Column<R>], rows: &[&R]) -> crate::output::page::Table {
+    crate::output::page::Table {
         caption: String::new(),
         head: columns.iter().map(|c| c.head.to_string()).collect(),
         rows: rows
             .iter()
             .map(|r| columns.iter().map(|c| (c.cell)(r)).collect())
             .collect(),
+    }
+}
+
+/// `yes`, `no`, or `-` when unknown.
+pub fn yes_no(v: Option<bool>) -> &'static str {
+    match v {
+        Some(true) => "yes",
+        Some(false) => "no",
+        None => "-",
     }
 }

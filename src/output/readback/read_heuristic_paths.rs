@@ -9,11 +9,11 @@
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
-use super::heuristic_paths::{HeuristicGrid, HeuristicPathFiles, HeuristicPathRow};
 use super::read_map::{Map, read_map};
 use super::read_plan::read_grid;
 use super::table::{Record, Table, shown};
 use crate::error::{Error, Result};
+use crate::output::figures::{HeuristicGrid, HeuristicPathFiles, HeuristicPathRow};
 use crate::plan::Heuristic;
 
 /// The most cells a grid of the paths figure may have (it draws a panel

@@ -5,9 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::round_m;
 use crate::grid::{CellState, OccupancyGrid};
-use crate::plan::ScenarioOutcome;
+use crate::output::write::round_m;
+use crate::plan::{Outcome, PlannerKind, ScenarioOutcome};
 use crate::study::{HeuristicComparison, PlanReport};
 use crate::world::World;
 
@@ -75,6 +75,18 @@ pub struct SummaryRow {
     pub sensor_range_m: Option<f64>,
 }
 
+impl SummaryRow {
+    /// The planner, as a value (`None`: a name gridnav does not know).
+    pub fn planner_kind(&self) -> Option<PlannerKind> {
+        PlannerKind::named(&self.planner)
+    }
+
+    /// How planning ended, as a value.
+    pub fn outcome_kind(&self) -> Option<Outcome> {
+        Outcome::named(&self.outcome)
+    }
+}
+
 /// Builds the summary row of a report; `timing` false leaves `plan_ms` empty.
 pub fn summary_row(world: &World, r: &PlanReport, timing: bool) -> SummaryRow {
     let q = &r.query;
@@ -105,7 +117,7 @@ pub fn summary_row(world: &World, r: &PlanReport, timing: bool) -> SummaryRow {
         blocked_cells: r.blocked_cells(),
         expanded: r.stats.expanded,
         pushes: r.stats.pushes,
-        plan_ms: timing.then_some(super::millis(r.stats.elapsed)),
+        plan_ms: timing.then_some(crate::output::write::millis(r.stats.elapsed)),
         replans: r.plans(),
         path_switches: (!r.replans.is_empty())
             .then(|| r.replans.iter().filter(|p| p.switched).count()),
@@ -341,7 +353,7 @@ pub fn heuristic_row(world: &World, h: &HeuristicComparison, timing: bool) -> He
         optimal_cost: h.optimal_cost,
         optimal: h.optimal,
         same_path_as_dijkstra: h.same_path_as_dijkstra,
-        plan_ms: timing.then_some(super::millis(r.stats.elapsed)),
+        plan_ms: timing.then_some(crate::output::write::millis(r.stats.elapsed)),
     }
 }
 
@@ -389,6 +401,6 @@ pub fn scenario_row(o: &ScenarioOutcome, timing: bool) -> ScenarioRow {
         matched: o.matched,
         expanded: o.stats.expanded,
         pushes: o.stats.pushes,
-        search_us: timing.then_some(super::millis(o.stats.elapsed) * 1e3),
+        search_us: timing.then_some(crate::output::write::millis(o.stats.elapsed) * 1e3),
     }
 }

@@ -9,7 +9,7 @@ use crate::grid::{Cell, CellState, OccupancyGrid};
 /// row per grid row, the northern row first.
 ///
 /// ```
-/// use gridnav::{OccupancyGrid, World, grid::Cell, output::ascii_map};
+/// use gridnav::{OccupancyGrid, World, grid::Cell, output::draw::ascii_map};
 /// let w = World::ds1();
 /// let g = OccupancyGrid::from_world(&w, &w.grid("coarse").unwrap().params).unwrap();
 /// let text = ascii_map(&g, &[], &[], None, None);

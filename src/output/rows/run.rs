@@ -4,9 +4,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::round_m;
-use crate::study::RunReport;
-use crate::world::{TruthGeometry, World};
+use crate::output::write::round_m;
+use crate::plan::PlannerKind;
+use crate::sim::DriveMode;
+use crate::study::{Bodies, RunReport};
+use crate::world::{Localization, TruthGeometry, World};
 
 /// `trajectory.csv`: one row per control period.
 #[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
@@ -272,6 +274,27 @@ impl RunSummaryRow {
     pub fn quiet(&self) -> bool {
         all_zero(&self.noise) && self.physics_noise.as_deref().is_none_or(all_zero)
     }
+
+    /// The planner, as a value (`None`: a name gridnav does not know).
+    pub fn planner_kind(&self) -> Option<PlannerKind> {
+        PlannerKind::named(&self.planner)
+    }
+
+    /// How the plan was driven, as a value.
+    pub fn drive_mode(&self) -> Option<DriveMode> {
+        DriveMode::named(&self.mode)
+    }
+
+    /// Which bodies drove, as a value.
+    pub fn bodies(&self) -> Option<Bodies> {
+        Bodies::named(&self.model)
+    }
+
+    /// Whether the controller's pose came from the body's odometry (only
+    /// with physics).
+    pub fn on_odometry(&self) -> bool {
+        self.localization.as_deref().and_then(Localization::named) == Some(Localization::Odometry)
+    }
 }
 
 /// The summary row of a run; `timing` false leaves `run_ms` empty.
@@ -369,7 +392,7 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
         mismatch_max: r.mismatch.map(|m| round_m(m.max_distance)),
         time_to_goal_diff: r.divergence.and_then(|d| d.time_to_goal_diff.map(round_m)),
         path_length_diff: r.divergence.map(|d| round_m(d.path_length_diff)),
-        run_ms: timing.then_some(super::millis(r.elapsed)),
+        run_ms: timing.then_some(crate::output::write::millis(r.elapsed)),
     }
 }
 

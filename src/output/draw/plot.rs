@@ -1,7 +1,7 @@
 //! SVG figures, drawn with plotters' SVG backend only (text is SVG `<text>`,
 //! so no font library is needed). This is the only file that uses plotters.
 //!
-//! Every figure is drawn from [`super::figures`]' data, which is made of
+//! Every figure is drawn from [`crate::output::figures`]' data, which is made of
 //! the CSV rows a command writes, so `gridnav plot DIR` redraws the same
 //! bytes from the files. Maps have an equal aspect ratio, axes in metres,
 //! a legend, and a title naming the world, case, planner and seed; grid
@@ -15,9 +15,9 @@ use plotters::prelude::*;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
 
-use super::figures::{HeuristicsFigure, MapData, PlanFigure, RunFigure, View};
 use crate::error::{Error, Result};
 use crate::grid::{Cell, merged_runs};
+use crate::output::figures::{HeuristicsFigure, MapData, PlanFigure, RunFigure, View};
 
 type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 
@@ -303,8 +303,8 @@ fn draw_map<'a, 'b>(
 ) -> Result<MapChart<'a, 'b>> {
     let v = map.view;
     let (pw, ph) = map_plot_size(&v);
-    let (xs, xd) = cell_axis(v.x_min, v.x_max, map.x_min, map.resolution, pw);
-    let (ys, yd) = cell_axis(v.y_min, v.y_max, map.y_min, map.resolution, ph);
+    let (xs, xd) = cell_axis(v.x_min, v.x_max, map.row.x_min, map.row.resolution, pw);
+    let (ys, yd) = cell_axis(v.y_min, v.y_max, map.row.y_min, map.row.resolution, ph);
     let mut chart = ChartBuilder::on(area)
         .margin_top(MAP_TOP as u32)
         .margin_right(MAP_RIGHT as u32)
@@ -323,26 +323,26 @@ fn draw_map<'a, 'b>(
         .label_style((FONT, 12))
         .draw()
         .map_err(plot_error)?;
-    let res = map.resolution;
+    let res = map.row.resolution;
     // A run of cells as a rectangle, clipped to the view (None: outside).
     let rect = |a: Cell, b: Cell| {
-        let x0 = (map.x_min + f64::from(a.ix) * res).max(v.x_min);
-        let y0 = (map.y_min + f64::from(a.iy) * res).max(v.y_min);
-        let x1 = (map.x_min + f64::from(b.ix + 1) * res).min(v.x_max);
-        let y1 = (map.y_min + f64::from(b.iy + 1) * res).min(v.y_max);
+        let x0 = (map.row.x_min + f64::from(a.ix) * res).max(v.x_min);
+        let y0 = (map.row.y_min + f64::from(a.iy) * res).max(v.y_min);
+        let x1 = (map.row.x_min + f64::from(b.ix + 1) * res).min(v.x_max);
+        let y1 = (map.row.y_min + f64::from(b.iy + 1) * res).min(v.y_max);
         (x1 > x0 && y1 > y0).then_some([(x0, y0), (x1, y1)])
     };
     let layer = |cells: &[(u32, u32)]| {
-        let mut mask = vec![false; (map.width as usize) * (map.height as usize)];
+        let mut mask = vec![false; (map.row.width as usize) * (map.row.height as usize)];
         for &(ix, iy) in cells {
-            if ix < map.width && iy < map.height {
-                mask[iy as usize * map.width as usize + ix as usize] = true;
+            if ix < map.row.width && iy < map.row.height {
+                mask[iy as usize * map.row.width as usize + ix as usize] = true;
             }
         }
         merged_runs(
-            map.width,
-            map.height,
-            |ix, iy| mask[iy as usize * map.width as usize + ix as usize],
+            map.row.width,
+            map.row.height,
+            |ix, iy| mask[iy as usize * map.row.width as usize + ix as usize],
             usize::MAX,
         )
         .unwrap_or_default()
@@ -470,14 +470,14 @@ fn circle_points(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<(f64, f64)> {
 /// each named on the map, and lists their names in the legend.
 fn draw_truth(chart: &mut MapChart<'_, '_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
     let v = f.map.view;
-    let inside = |t: &&super::figures::TruthRow| {
+    let inside = |t: &&crate::output::rows::TruthRow| {
         t.x_max > v.x_min && t.x_min < v.x_max && t.y_max > v.y_min && t.y_min < v.y_max
     };
-    let shown: Vec<&super::figures::TruthRow> = f.truth.iter().filter(inside).collect();
+    let shown: Vec<&crate::output::rows::TruthRow> = f.truth.iter().filter(inside).collect();
     if shown.is_empty() {
         return Ok(());
     }
-    let clip = |t: &super::figures::TruthRow| {
+    let clip = |t: &crate::output::rows::TruthRow| {
         [
             (t.x_min.max(v.x_min), t.y_min.max(v.y_min)),
             (t.x_max.min(v.x_max), t.y_max.min(v.y_max)),
@@ -698,7 +698,7 @@ pub fn side_by_side_svg(title: &str, figures: &[RunFigure]) -> Result<String> {
             let mut f = f.clone();
             f.map.view = view;
             area.draw(&Text::new(
-                format!("{} m cells", f.map.resolution),
+                format!("{} m cells", f.map.row.resolution),
                 (MAP_LEFT as i32, 2),
                 (FONT, 13).into_font(),
             ))
@@ -813,15 +813,15 @@ fn limit_range(limit: f64, values: &[&[(f64, f64)]]) -> f64 {
 /// Only if plotters fails to draw into a string.
 pub fn series_svg(f: &RunFigure) -> Result<String> {
     let s = &f.series;
-    let line = |g: fn(&super::figures::SeriesPoint) -> f64| -> Vec<(f64, f64)> {
+    let line = |g: fn(&crate::output::figures::SeriesPoint) -> f64| -> Vec<(f64, f64)> {
         s.iter().map(|p| (p.t, g(p))).collect()
     };
-    let top = |g: fn(&super::figures::SeriesPoint) -> f64| {
+    let top = |g: fn(&crate::output::figures::SeriesPoint) -> f64| {
         s.iter().map(g).fold(0.0, f64::max).max(0.01) * 1.1
     };
-    let (v_cap, w_cap) = (f.map.max_speed, f.map.max_omega);
+    let (v_cap, w_cap) = (f.map.row.max_speed, f.map.row.max_omega);
     let a = &f.accel;
-    let (a_lim, w_lim) = (f.map.max_accel, f.map.max_alpha);
+    let (a_lim, w_lim) = (f.map.row.max_accel, f.map.row.max_alpha);
     let a_top = limit_range(a_lim, &[&a.linear, &a.ref_linear]);
     let w_top = limit_range(w_lim, &[&a.angular, &a.ref_angular]);
     let theta = line(|p| p.theta);
@@ -1134,22 +1134,22 @@ fn panel_height(view: &View) -> i32 {
 /// rectangles (m), each with its colour.
 fn view_cells(map: &MapData) -> Vec<([(f64, f64); 2], RGBColor)> {
     let v = map.view;
-    let res = map.resolution;
+    let res = map.row.resolution;
     let mut out = Vec::new();
     for (cells, color) in [(&map.inflated, INFLATED), (&map.occupied, OCCUPIED)] {
         let mask: std::collections::HashSet<(u32, u32)> = cells.iter().copied().collect();
         let runs = merged_runs(
-            map.width,
-            map.height,
+            map.row.width,
+            map.row.height,
             |ix, iy| mask.contains(&(ix, iy)),
             usize::MAX,
         )
         .unwrap_or_default();
         for (a, b) in runs {
-            let x0 = (map.x_min + f64::from(a.ix) * res).max(v.x_min);
-            let y0 = (map.y_min + f64::from(a.iy) * res).max(v.y_min);
-            let x1 = (map.x_min + f64::from(b.ix + 1) * res).min(v.x_max);
-            let y1 = (map.y_min + f64::from(b.iy + 1) * res).min(v.y_max);
+            let x0 = (map.row.x_min + f64::from(a.ix) * res).max(v.x_min);
+            let y0 = (map.row.y_min + f64::from(a.iy) * res).max(v.y_min);
+            let x1 = (map.row.x_min + f64::from(b.ix + 1) * res).min(v.x_max);
+            let y1 = (map.row.y_min + f64::from(b.iy + 1) * res).min(v.y_max);
             if x1 > x0 && y1 > y0 {
                 out.push(([(x0, y0), (x1, y1)], color));
             }
@@ -1162,16 +1162,16 @@ fn view_cells(map: &MapData) -> Vec<([(f64, f64); 2], RGBColor)> {
 /// (dashed when it is not admissible), start and goal.
 fn draw_path_panel(
     area: &Area<'_>,
-    case: &super::figures::PathCase,
+    case: &crate::output::figures::PathCase,
     cells: &[([(f64, f64); 2], RGBColor)],
-    panel: &super::figures::PathPanel,
+    panel: &crate::output::figures::PathPanel,
     (color, admissible, first): (RGBColor, bool, bool),
 ) -> Result<()> {
     let v = case.map.view;
     let ph = f64::from(panel_height(&v));
-    let res = case.map.resolution;
-    let (xs, xd) = cell_axis(v.x_min, v.x_max, case.map.x_min, res, PANEL_W);
-    let (ys, yd) = cell_axis(v.y_min, v.y_max, case.map.y_min, res, ph);
+    let res = case.map.row.resolution;
+    let (xs, xd) = cell_axis(v.x_min, v.x_max, case.map.row.x_min, res, PANEL_W);
+    let (ys, yd) = cell_axis(v.y_min, v.y_max, case.map.row.y_min, res, ph);
     let mut chart = ChartBuilder::on(area)
         .x_label_area_size(PANEL_BOTTOM as u32)
         .y_label_area_size(if first { 44 } else { 0 })
@@ -1267,7 +1267,7 @@ fn panel_caption(
 ///
 /// # Errors
 /// Only if plotters fails to draw into a string.
-pub fn heuristic_paths_svg(f: &super::figures::HeuristicPathsFigure) -> Result<String> {
+pub fn heuristic_paths_svg(f: &crate::output::figures::HeuristicPathsFigure) -> Result<String> {
     let nh = f.heuristics.len().max(1) as i32;
     let col = PANEL_W as i32 + PANEL_GAP;
     let width = (PANEL_LEFT + nh * col + 10).max(600);
@@ -1417,7 +1417,7 @@ fn short_number(v: f64) -> String {
         (2 - v.abs().log10().floor() as i32).clamp(0, 9) as usize,
         v
     );
-    super::trim_zeros(&t).to_string()
+    crate::output::write::trim_zeros(&t).to_string()
 }
 
 /// One panel of a sweep figure (small multiples), px.
@@ -1437,7 +1437,7 @@ const PANEL_TITLE: u32 = 16;
 /// A sweep figure's title.
 const TITLE: u32 = 19;
 
-/// The colours of the outcomes, in [`super::figures::OUTCOME_NAMES`]
+/// The colours of the outcomes, in [`crate::output::figures::OUTCOME_NAMES`]
 /// order.
 const OUTCOME_COLORS: [RGBColor; 5] = [
     RGBColor(44, 160, 44),
@@ -1582,7 +1582,7 @@ fn color_of(labels: &[&str], label: &str) -> RGBColor {
 ///
 /// # Errors
 /// Drawing errors.
-pub fn band_svg(f: &super::figures::BandFigure) -> Result<String> {
+pub fn band_svg(f: &crate::output::figures::BandFigure) -> Result<String> {
     let labels = series_labels(
         f.panels
             .iter()
@@ -1643,7 +1643,7 @@ pub fn band_svg(f: &super::figures::BandFigure) -> Result<String> {
             for (j, s) in panel.series.iter().enumerate() {
                 let color = color_of(&labels, &s.label);
                 let shift = dodge(j, m, gap);
-                let at = |p: &super::figures::BandPoint| p.resolution * shift;
+                let at = |p: &crate::output::figures::BandPoint| p.resolution * shift;
                 chart
                     .draw_series(s.points.iter().map(|p| {
                         PathElement::new(
@@ -1680,8 +1680,8 @@ pub fn band_svg(f: &super::figures::BandFigure) -> Result<String> {
 ///
 /// # Errors
 /// Drawing errors.
-pub fn outcome_svg(f: &super::figures::OutcomeFigure) -> Result<String> {
-    use super::figures::OUTCOME_NAMES;
+pub fn outcome_svg(f: &crate::output::figures::OutcomeFigure) -> Result<String> {
+    use crate::output::figures::OUTCOME_NAMES;
     let labels = series_labels(
         f.panels
             .iter()
@@ -1777,7 +1777,7 @@ pub fn outcome_svg(f: &super::figures::OutcomeFigure) -> Result<String> {
 ///
 /// # Errors
 /// Drawing errors.
-pub fn scatter_svg(f: &super::figures::ScatterFigure) -> Result<String> {
+pub fn scatter_svg(f: &crate::output::figures::ScatterFigure) -> Result<String> {
     let [x0, x1, y0, y1] = extent(f.points.iter().map(|p| (p.x, p.y)), [0.0, 1.0, 0.0, 1.0]);
     let (px, py) = (((x1 - x0) * 0.08).max(1e-6), ((y1 - y0) * 0.08).max(1e-6));
     let labels = series_labels(f.points.iter().map(|p| p.label.as_str()));

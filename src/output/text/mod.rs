@@ -5,17 +5,11 @@
 
 use std::fmt::Write as _;
 
+pub mod columns;
+
+pub use self::columns::yes_no;
 use crate::study::{HeuristicComparison, PlanReport, RunReport};
 use crate::world::World;
-
-/// `yes`, `no`, or `-` when unknown.
-pub fn yes_no(v: Option<bool>) -> &'static str {
-    match v {
-        Some(true) => "yes",
-        Some(false) => "no",
-        None => "-",
-    }
-}
 
 /// A plan in a few lines: the query, the outcome, cost, steps, length,
 /// blocked cells entered, planning effort, and (for a small grid) a map.
@@ -161,7 +155,7 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
                 e.start,
                 e.at.x,
                 e.at.y,
-                super::figures::touched_name(world, e.with),
+                crate::output::rows::touched_name(world, e.with),
                 e.impact_speed
             );
         }
@@ -191,11 +185,13 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
 pub fn plan_table(world: &World, plans: &[PlanReport], timing: bool) -> String {
     let rows: Vec<_> = plans
         .iter()
-        .map(|r| super::summary_row(world, r, timing))
+        .map(|r| crate::output::rows::summary_row(world, r, timing))
         .collect();
-    let ms = |s: &super::SummaryRow| s.plan_ms.map_or_else(String::new, |m| format!("{m:.3}"));
-    super::columns::render_text(
-        &super::columns::PLAN_COLUMNS,
+    let ms = |s: &crate::output::rows::SummaryRow| {
+        s.plan_ms.map_or_else(String::new, |m| format!("{m:.3}"))
+    };
+    crate::output::text::columns::render_text(
+        &crate::output::text::columns::PLAN_COLUMNS,
         &rows,
         timing.then_some(("ms", ms)),
     )
@@ -207,11 +203,13 @@ pub fn plan_table(world: &World, plans: &[PlanReport], timing: bool) -> String {
 pub fn run_table(world: &World, runs: &[RunReport], timing: bool) -> String {
     let rows: Vec<_> = runs
         .iter()
-        .map(|r| super::run_summary_row(world, r, timing))
+        .map(|r| crate::output::rows::run_summary_row(world, r, timing))
         .collect();
-    let ms = |s: &super::RunSummaryRow| s.run_ms.map_or_else(String::new, |m| format!("{m:.3}"));
-    super::columns::render_text(
-        &super::columns::RUN_COLUMNS,
+    let ms = |s: &crate::output::rows::RunSummaryRow| {
+        s.run_ms.map_or_else(String::new, |m| format!("{m:.3}"))
+    };
+    crate::output::text::columns::render_text(
+        &crate::output::text::columns::RUN_COLUMNS,
         &rows,
         timing.then_some(("ms", ms)),
     )
@@ -301,7 +299,7 @@ pub fn heuristic_summary(rows: &[HeuristicComparison]) -> String {
 pub fn plan_ascii(r: &PlanReport) -> String {
     let path = r.path.as_ref().map_or(&[][..], |p| &p.cells[..]);
     let expanded: Vec<_> = r.expanded.iter().map(|e| e.cell).collect();
-    super::ascii_map(&r.grid, path, &expanded, Some(r.start), Some(r.goal))
+    crate::output::draw::ascii_map(&r.grid, path, &expanded, Some(r.start), Some(r.goal))
 }
 
 /// The warning for a heuristic that over-estimates under `model`
@@ -343,7 +341,7 @@ pub fn describe_grid(
         params.inflation_shape
     );
     if g.width() <= 200 {
-        s.push_str(&super::ascii_map(g, &[], &[], None, None));
+        s.push_str(&crate::output::draw::ascii_map(g, &[], &[], None, None));
     }
     s
 }

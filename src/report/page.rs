@@ -1,16 +1,19 @@
 //! The main job's report page: a summary of every question's answer in
 //! numbers, then one section per question of the assignment with its
 //! prose (from the world and the measured numbers), its figures, its
-//! animated drives and its tables. The frame is [`super::report_page`].
+//! animated drives and its tables. The frame is [`crate::output::page`].
 
 use std::fmt::Write as _;
 
-use super::anim::{self, Drive};
-use super::figures::{PlanFiles, RunFiles};
-pub use super::report_page::{Answer, Figure, Section, Table, escape, html};
-use super::spread::{Estimate, SeedGroup};
-use super::{HeuristicRow, RunSummaryRow, SummaryRow};
 use crate::error::Result;
+use crate::output::bundles::{PlanFiles, RunFiles};
+use crate::output::draw::Figure;
+use crate::output::page::anim::{self, Drive};
+use crate::output::page::spread::{Estimate, SeedGroup};
+use crate::output::page::{Finding, Section, Summary, Table, html};
+use crate::output::rows::{HeuristicRow, RunSummaryRow, SummaryRow};
+use crate::plan::{CostModel, PlannerKind};
+use crate::sim::DriveMode;
 use crate::world::World;
 
 /// The coarse-vs-fine figures: each case driven by the online A*
@@ -32,7 +35,9 @@ pub fn resolution_figures(runs: &[RunFiles]) -> Result<Vec<(String, String)>> {
             .iter()
             .filter(|r| {
                 let s = &r.summary;
-                s.case == case && s.mode == "plan-while-drive" && s.planner == "online"
+                s.case == case
+                    && s.drive_mode() == Some(DriveMode::PlanWhileDrive)
+                    && s.planner_kind() == Some(PlannerKind::Online)
             })
             .collect();
         if of.len() < 2 {
@@ -48,19 +53,22 @@ pub fn resolution_figures(runs: &[RunFiles]) -> Result<Vec<(String, String)>> {
                 .collect::<Vec<_>>()
                 .join(" and ")
         );
-        out.push((case.to_string(), super::side_by_side_svg(&title, &figs)?));
+        out.push((
+            case.to_string(),
+            crate::output::draw::side_by_side_svg(&title, &figs)?,
+        ));
     }
     Ok(out)
 }
 
 fn plan_table(plans: &[&PlanFiles]) -> Table {
     let rows: Vec<&SummaryRow> = plans.iter().map(|p| &p.summary).collect();
-    super::columns::render_cells(&super::columns::PLAN_COLUMNS, &rows)
+    crate::output::text::columns::render_cells(&crate::output::text::columns::PLAN_COLUMNS, &rows)
 }
 
 fn run_table(runs: &[&RunFiles]) -> Table {
     let rows: Vec<&RunSummaryRow> = runs.iter().map(|r| &r.summary).collect();
-    super::columns::render_cells(&super::columns::RUN_COLUMNS, &rows)
+    crate::output::text::columns::render_cells(&crate::output::text::columns::RUN_COLUMNS, &rows)
 }
 
 /// The lessons' part of the page: the trap's drives and the
@@ -140,7 +148,7 @@ fn mean_of(v: impl Iterator<Item = f64>) -> Option<f64> {
 fn metres(v: Option<f64>) -> String {
     v.map_or_else(
         || "-".to_string(),
-        |x| format!("{} m", super::decimals(x, 3)),
+        |x| format!("{} m", crate::output::write::decimals(x, 3)),
     )
 }
 
@@ -265,7 +273,7 @@ fn online_against_offline(online: &[&PlanFiles], offline: &[&PlanFiles]) -> Stri
 /// What to see in a plan's figure.
 fn plan_caption(p: &PlanFiles) -> String {
     let s = &p.summary;
-    let what = if s.planner == "offline" {
+    let what = if s.planner_kind() == Some(PlannerKind::Offline) {
         format!("the path and the {} cells A* expanded", s.expanded)
     } else {
         "the cells visited (the path) and the 8 cells sensed around each".into()
@@ -369,7 +377,7 @@ impl<'p, 'a> Pick<'p, 'a> {
     }
 
     /// The plans of `planner` on the cases' own grids, coarse or fine.
-    fn plans(&self, coarse: bool, planner: &str) -> Vec<&'p PlanFiles> {
+    fn plans(&self, coarse: bool, planner: PlannerKind) -> Vec<&'p PlanFiles> {
         let finest = self.page.world.finest_resolution().unwrap_or(f64::INFINITY);
         self.page
             .plans
@@ -378,19 +386,21 @@ impl<'p, 'a> Pick<'p, 'a> {
                 let s = &p.summary;
                 self.own(&s.case, &s.grid)
                     && (s.resolution > finest) == coarse
-                    && s.planner == planner
+                    && s.planner_kind() == Some(planner)
             })
             .collect()
     }
 
     /// The drives of `planner` in `mode`, on the cases' own grids or not.
-    fn drives(&self, planner: &str, mode: &str, on_own: bool) -> Vec<Drive<'a>> {
+    fn drives(&self, planner: PlannerKind, mode: DriveMode, on_own: bool) -> Vec<Drive<'a>> {
         self.page
             .runs
             .iter()
             .filter(|d| {
                 let s = &d.files.summary;
-                s.planner == planner && s.mode == mode && self.own(&s.case, &s.grid) == on_own
+                s.planner_kind() == Some(planner)
+                    && s.drive_mode() == Some(mode)
+                    && self.own(&s.case, &s.grid) == on_own
             })
             .copied()
             .collect()
@@ -438,7 +448,7 @@ fn heuristics_table(rows: &[HeuristicRow]) -> Table {
         rows: heuristics
             .iter()
             .map(|(h, adm)| {
-                [h.to_string(), super::text::yes_no(Some(*adm)).to_string()]
+                [h.to_string(), crate::output::text::yes_no(Some(*adm)).to_string()]
                     .into_iter()
                     .chain(cases.iter().map(|c| cell(h, c)))
                     .collect()
@@ -478,9 +488,12 @@ fn trap_section(page: &MainPage) -> Result<Section> {
         });
     };
     let rs = files(&l.trap);
-    let said = |planner: &str, model: &str| {
+    let said = |planner: PlannerKind, model: CostModel| {
         rs.iter()
-            .find(|r| r.summary.planner == planner && r.summary.cost_model == model)
+            .find(|r| {
+                r.summary.planner_kind() == Some(planner)
+                    && CostModel::named(&r.summary.cost_model) == Some(model)
+            })
             .map_or_else(
                 || "-".to_string(),
                 |r| {
@@ -504,13 +517,13 @@ fn trap_section(page: &MainPage) -> Result<Section> {
             w.name,
             w.source,
             crate::study::TRAP_CASE,
-            said("online", "octile"),
-            said("online-revisit", "octile"),
-            said("dstar-lite", "octile"),
+            said(PlannerKind::Online, CostModel::Octile),
+            said(PlannerKind::OnlineRevisit, CostModel::Octile),
+            said(PlannerKind::DStarLite, CostModel::Octile),
         ),
         format!(
             "Why the course model does not show the trap: under it an obstacle cell is not a wall but a cell of cost 1000, so the online A* at the dead end's last cell still has unvisited neighbours (the wall's cells) and takes one rather than stopping. It plans through the wall; the body cannot pass it: {}. The planner never reports the trap, and only the physics shows that its plan was not drivable.",
-            said("online", "course")
+            said(PlannerKind::Online, CostModel::Course)
         ),
     ];
     Ok(Section {
@@ -533,7 +546,10 @@ fn trap_section(page: &MainPage) -> Result<Section> {
 /// The trap's table: the run columns with the cost model after the
 /// planner (two of its drives differ only in that).
 pub fn trap_table(rows: &[&RunSummaryRow]) -> Table {
-    let mut t = super::columns::render_cells(&super::columns::RUN_COLUMNS, rows);
+    let mut t = crate::output::text::columns::render_cells(
+        &crate::output::text::columns::RUN_COLUMNS,
+        rows,
+    );
     let at = t
         .head
         .iter()
@@ -547,7 +563,7 @@ pub fn trap_table(rows: &[&RunSummaryRow]) -> Table {
 }
 
 /// Question 2: the heuristic comparison.
-fn heuristics_section(page: &MainPage) -> (Section, Answer) {
+fn heuristics_section(page: &MainPage) -> (Section, Finding) {
     let rows = page.heuristics;
     let mut names: Vec<(&str, bool)> = Vec::new();
     for r in rows {
@@ -634,8 +650,8 @@ fn heuristics_section(page: &MainPage) -> (Section, Answer) {
     };
     (
         section,
-        Answer {
-            question: "2. Admissible heuristic; heuristics compared".into(),
+        Finding {
+            topic: "2. Admissible heuristic; heuristics compared".into(),
             answer,
             id: "q2".into(),
         },
@@ -789,7 +805,7 @@ fn seed_rows<'a>(
 
 /// Whether a run steered by its true pose.
 fn on_truth(r: &RunSummaryRow) -> bool {
-    r.localization.as_deref() != Some("odometry")
+    !r.on_odometry()
 }
 
 /// "on" or "off": whether a run had noise (on the reference or the truth).
@@ -878,11 +894,11 @@ fn controllers_text(rows: &[RunSummaryRow]) -> String {
 }
 
 /// Questions 8 and 9: the controller driving the planned paths.
-fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Answer; 2])> {
+fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Finding; 2])> {
     let w = page.world;
     let lim = &w.robot.limits;
-    let offline = pick.drives("offline", "plan-then-drive", true);
-    let online = pick.drives("online", "plan-then-drive", true);
+    let offline = pick.drives(PlannerKind::Offline, DriveMode::PlanThenDrive, true);
+    let online = pick.drives(PlannerKind::Online, DriveMode::PlanThenDrive, true);
     let all: Vec<Drive> = offline.iter().chain(&online).copied().collect();
     let rs = files(&all);
     let peak = |g: fn(&RunSummaryRow) -> f64| max_of(rs.iter().map(|r| g(&r.summary)));
@@ -947,7 +963,7 @@ fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Answer; 2])>
             run_table(&rs),
             seeds_table(
                 &seed_rows(page, |r, own| {
-                    own && on_truth(r) && r.mode == "plan-then-drive"
+                    own && on_truth(r) && r.drive_mode() == Some(DriveMode::PlanThenDrive)
                 }),
                 "The drives above over seeds.",
                 false,
@@ -959,13 +975,13 @@ fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Answer; 2])>
     Ok((
         section,
         [
-            Answer {
-                question: "8. A controller to a target under the acceleration limits".into(),
+            Finding {
+                topic: "8. A controller to a target under the acceleration limits".into(),
                 answer: format!("{ctrl}; {executed}"),
                 id: "q9".into(),
             },
-            Answer {
-                question: "9. The planned paths driven, with motion noise".into(),
+            Finding {
+                topic: "9. The planned paths driven, with motion noise".into(),
                 answer: format!("{q9} Table 1: {table1}"),
                 id: "q9".into(),
             },
@@ -1001,8 +1017,8 @@ fn off_cell_text(d: &Drive) -> String {
 }
 
 /// Question 10: planning while driving.
-fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Answer)> {
-    let ds = pick.drives("online", "plan-while-drive", true);
+fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Finding)> {
+    let ds = pick.drives(PlannerKind::Online, DriveMode::PlanWhileDrive, true);
     let rs = files(&ds);
     let off: usize = rs.iter().map(|r| r.summary.off_cell).sum();
     let (example, tried) = &page.off_cell;
@@ -1011,7 +1027,7 @@ fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Answer)> {
         || format!("None of the {tried} runs of the search (the online A* planning while driving on the finest grid's cases, seeds {}..={}, the truth's wheel-speed noise {wind} m/s and slip {slip} a period) landed in another cell.", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end()),
         |d| format!("To show that branch, the main job searched (the cases on the finest grid, seeds {}..={}, the truth's wheel-speed noise raised to {wind} m/s and its slip to {slip} a period) and took the first of its {tried} runs whose robot landed elsewhere: {}", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end(), off_cell_text(d)),
     );
-    let replanning = pick.drives("offline", "plan-while-drive", true);
+    let replanning = pick.drives(PlannerKind::Offline, DriveMode::PlanWhileDrive, true);
     let replanned = files(&replanning);
     let main = format!(
         "The online A* decides one cell at a time; the robot drives to it and the planner decides again from the cell the robot ended in. With the default noise: {}, {} decisions in all, and {off} landings in a cell other than the one decided. Offline A* planning while driving (a plan with full knowledge, followed leg by leg, planned again from wherever a leg ends elsewhere): {}, {} plans in all, {} landings elsewhere; each leg runs to the plan's next corner, so a leg that ends short of its cell is common.",
@@ -1055,7 +1071,7 @@ fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Answer)> {
             run_table(&all.iter().map(|d| d.files).collect::<Vec<_>>()),
             seeds_table(
                 &seed_rows(page, |r, own| {
-                    own && on_truth(r) && r.mode == "plan-while-drive"
+                    own && on_truth(r) && r.drive_mode() == Some(DriveMode::PlanWhileDrive)
                 }),
                 "The drives planned while driving over seeds.",
                 false,
@@ -1065,8 +1081,8 @@ fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Answer)> {
     };
     Ok((
         section,
-        Answer {
-            question: "10. Plan while driving; replan from where the robot lands".into(),
+        Finding {
+            topic: "10. Plan while driving; replan from where the robot lands".into(),
             answer: format!("{main} {example_text}"),
             id: "q10".into(),
         },
@@ -1074,21 +1090,23 @@ fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Answer)> {
 }
 
 /// Question 11: the cases driven on more than one grid.
-fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Answer) {
+fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Finding) {
     let on_more = |d: &Drive| {
         page.runs
             .iter()
             .filter(|o| {
                 let (a, b) = (&o.files.summary, &d.files.summary);
-                a.case == b.case && a.planner == "online" && a.mode == "plan-while-drive"
+                a.case == b.case
+                    && a.planner_kind() == Some(PlannerKind::Online)
+                    && a.drive_mode() == Some(DriveMode::PlanWhileDrive)
             })
             .count()
             > 1
     };
     let ds: Vec<Drive> = pick
-        .drives("online", "plan-while-drive", true)
+        .drives(PlannerKind::Online, DriveMode::PlanWhileDrive, true)
         .into_iter()
-        .chain(pick.drives("online", "plan-while-drive", false))
+        .chain(pick.drives(PlannerKind::Online, DriveMode::PlanWhileDrive, false))
         .filter(on_more)
         .collect();
     let rs = files(&ds);
@@ -1142,8 +1160,8 @@ fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Answer) {
     };
     (
         section,
-        Answer {
-            question: "11. The coarse cases driven while planning on the fine and the coarse grid"
+        Finding {
+            topic: "11. The coarse cases driven while planning on the fine and the coarse grid"
                 .into(),
             answer: text,
             id: "q11".into(),
@@ -1186,7 +1204,7 @@ fn across_grids_text(
         let times: Vec<f64> = over.iter().filter_map(|r| r.time_to_goal).collect();
         let caps: Vec<f64> = over.iter().map(|r| r.max_v_cmd).collect();
         let stop = crate::control::braking_speed(res, 0.0, limits.max_accel, period);
-        if let Some(m) = super::spread::mean(&times) {
+        if let Some(m) = crate::output::page::spread::mean(&times) {
             summary.push((res, stop.min(limits.max_speed), m.value));
         }
         let _ = write!(
@@ -1195,7 +1213,7 @@ fn across_grids_text(
             outcomes(&on),
             metres(min_of(on.iter().filter_map(|r| r.summary.min_clearance))),
             seconds(mean_of(on.iter().filter_map(|r| r.summary.time_to_goal))),
-            Estimate::show(super::spread::mean(&times), 1),
+            Estimate::show(crate::output::page::spread::mean(&times), 1),
             max_of(on.iter().map(|r| r.summary.max_v_cmd))
                 .map_or_else(|| "-".into(), |v| format!("{v:.3}")),
             min_of(caps.iter().copied()).map_or_else(|| "-".into(), |v| format!("{v:.3}")),
@@ -1246,7 +1264,7 @@ fn divergence_text(runs: &[&RunFiles]) -> String {
 /// Question 12's paragraph on model mismatch with the truth's noise on and
 /// off.
 fn mismatch_text(rows: &[RunSummaryRow]) -> String {
-    let on_truth = |r: &&RunSummaryRow| r.localization.as_deref() != Some("odometry");
+    let on_truth = |r: &&RunSummaryRow| !r.on_odometry();
     let by = |none: bool| -> Vec<&RunSummaryRow> {
         rows.iter()
             .filter(on_truth)
@@ -1311,7 +1329,7 @@ fn mismatch_table(rows: &[RunSummaryRow]) -> Table {
                 s.case.clone(),
                 s.physics_noise.clone().unwrap_or_else(|| "-".into()),
                 s.localization.clone().unwrap_or_else(|| "-".into()),
-                super::text::yes_no(s.success).to_string(),
+                crate::output::text::yes_no(s.success).to_string(),
                 f(s.time_to_goal, 1),
                 f(s.ref_time_to_goal, 1),
                 f(s.divergence_spatial_mean, 4),
@@ -1331,7 +1349,7 @@ fn mismatch_table(rows: &[RunSummaryRow]) -> Table {
 }
 
 /// Question 12's changing obstacles.
-fn dynamic_section(page: &MainPage) -> Result<Option<(Section, Answer)>> {
+fn dynamic_section(page: &MainPage) -> Result<Option<(Section, Finding)>> {
     let Some((world, ds)) = page.dynamic else {
         return Ok(None);
     };
@@ -1405,8 +1423,8 @@ fn dynamic_section(page: &MainPage) -> Result<Option<(Section, Answer)>> {
     };
     Ok(Some((
         section,
-        Answer {
-            question: "12. Changing obstacles: offline, online A*, D* Lite".into(),
+        Finding {
+            topic: "12. Changing obstacles: offline, online A*, D* Lite".into(),
             answer,
             id: "q12d".into(),
         },
@@ -1414,12 +1432,12 @@ fn dynamic_section(page: &MainPage) -> Result<Option<(Section, Answer)>> {
 }
 
 /// Questions 1 to 7: the grids and the plans, with their answers.
-fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Answer>)> {
+fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Finding>)> {
     let prose = Prose::of(page.world);
-    let coarse_off = pick.plans(true, "offline");
-    let coarse_on = pick.plans(true, "online");
-    let fine_off = pick.plans(false, "offline");
-    let fine_on = pick.plans(false, "online");
+    let coarse_off = pick.plans(true, PlannerKind::Offline);
+    let coarse_on = pick.plans(true, PlannerKind::Online);
+    let fine_off = pick.plans(false, PlannerKind::Offline);
+    let fine_on = pick.plans(false, PlannerKind::Online);
     let q1 = format!("{}: {}", prose.coarse, grid_numbers(coarse_off.first()));
     let q3 = plan_numbers(&coarse_off);
     let q5 = online_against_offline(&coarse_on, &coarse_off);
@@ -1475,8 +1493,8 @@ fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Answ
         .into_iter()
         .filter(|sec| shown.contains(&sec.id))
         .collect();
-    let answer = |q: &str, a: String, id: &str| Answer {
-        question: q.into(),
+    let answer = |q: &str, a: String, id: &str| Finding {
+        topic: q.into(),
         answer: a,
         id: if shown.iter().any(|s| s == id) {
             id.into()
@@ -1495,7 +1513,7 @@ fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Answ
 }
 
 /// Question 12's collisions and model-mismatch sections, and its answer.
-fn collision_sections(page: &MainPage) -> (Vec<Section>, Answer) {
+fn collision_sections(page: &MainPage) -> (Vec<Section>, Finding) {
     let mut sections = Vec::new();
     let every: Vec<&RunFiles> = page.runs.iter().map(|d| d.files).collect();
     let divergence = divergence_text(&every);
@@ -1530,7 +1548,7 @@ fn collision_sections(page: &MainPage) -> (Vec<Section>, Answer) {
             mismatch_table(page.mismatch),
             seeds_table(
                 &seed_rows(page, |r, own| {
-                    own && r.planner == "offline" && r.mode == "plan-then-drive"
+                    own && r.planner_kind() == Some(PlannerKind::Offline) && r.drive_mode() == Some(DriveMode::PlanThenDrive)
                 }),
                 "The mismatch with the truth's noise on, steered by the true pose and by odometry, over seeds.",
                 true,
@@ -1539,8 +1557,8 @@ fn collision_sections(page: &MainPage) -> (Vec<Section>, Answer) {
     });
     (
         sections,
-        Answer {
-            question: "12. Collisions, noise and model mismatch".into(),
+        Finding {
+            topic: "12. Collisions, noise and model mismatch".into(),
             answer: divergence,
             id: "q12".into(),
         },
@@ -1597,8 +1615,8 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
             .collect(),
         ..Section::default()
     });
-    answers.push(Answer {
-        question: "What resolution buys".into(),
+    answers.push(Finding {
+        topic: "What resolution buys".into(),
         answer: page.sweep_answer.clone(),
         id: "res".into(),
     });
@@ -1612,7 +1630,11 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
             w.description,
             env!("CARGO_PKG_VERSION")
         ),
-        &answers,
+        Some(Summary {
+            heading: "Summary: each question and its answer",
+            columns: ["question", "answer"],
+            rows: &answers,
+        }),
         &sections,
     ))
 }

@@ -1,156 +1,22 @@
-//! The files each job writes, assembled into one [`Outputs`] set (written
-//! all or nothing by [`Outputs::write`]): a plan's, a run's, the heuristic
-//! comparison's and the main job's whole tree; and the redrawing of a
-//! folder's figures (`gridnav plot`).
+//! The assignment's study: the main job's files and page.
 
+use crate::error::Result;
+use crate::grid::OccupancyGrid;
+use crate::output::draw::{self, Figure};
+use crate::output::page::anim::Drive;
+use crate::output::rows::{self, HeuristicRow};
+use crate::output::write::Outputs;
+use crate::output::{bundles, figures, text};
+use crate::plan::PlannerKind;
+use crate::study::{CONTROLLER_SEEDS, MainJob, RunReport};
+use crate::world::World;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use super::anim::Drive;
-use super::text;
-use super::{Outputs, figures};
-use crate::error::{Error, Result};
-use crate::grid::OccupancyGrid;
-use crate::plan::PlannerKind;
-use crate::study::{CONTROLLER_SEEDS, MainJob, PlanReport, RunReport};
-use crate::world::World;
+pub use self::folder::{MAIN_MANIFEST, check_main_folder, main_manifest};
 
-/// Adds a plan's `path.csv` and `expanded.csv` (and `replans.csv` for a
-/// replanning planner) under `dir`.
-///
-/// # Errors
-/// As the rows' serialization.
-pub fn add_plan_files(out: &mut Outputs, r: &PlanReport, dir: &Path) -> Result<()> {
-    out.add_csv(dir.join("path.csv"), &super::path_rows(r))?;
-    out.add_csv(dir.join("expanded.csv"), &super::expanded_rows(r))?;
-    if matches!(
-        r.query.planner,
-        PlannerKind::DStarLite | PlannerKind::ReplanAStar
-    ) {
-        out.add_csv(dir.join("replans.csv"), &super::replan_rows(r))?;
-    }
-    Ok(())
-}
-
-/// A plan's files under `dir`: `summary.csv`, `path.csv`, `expanded.csv`
-/// (and `replans.csv` for a replanning planner); with `svg` the figure and
-/// the CSV files it is drawn from.
-///
-/// # Errors
-/// As the rows' and figures' serialization.
-pub fn plan_outputs(
-    world: &World,
-    r: &PlanReport,
-    dir: &Path,
-    svg: bool,
-    timing: bool,
-) -> Result<Outputs> {
-    let mut out = Outputs::new();
-    if svg {
-        figures::plan_files(world, r, timing).add_to(&mut out, dir)?;
-    } else {
-        add_plan_files(&mut out, r, dir)?;
-        out.add_csv(
-            dir.join("summary.csv"),
-            &[super::summary_row(world, r, timing)],
-        )?;
-    }
-    Ok(out)
-}
-
-/// A run's files under `dir`: `summary.csv`, `trajectory.csv`,
-/// `waypoints.csv` and the plan's; with `svg` the figures and the CSV
-/// files they are drawn from.
-///
-/// # Errors
-/// As the rows' and figures' serialization.
-pub fn run_outputs(
-    world: &World,
-    r: &RunReport,
-    dir: &Path,
-    svg: bool,
-    timing: bool,
-) -> Result<Outputs> {
-    let mut out = Outputs::new();
-    if svg {
-        figures::run_files(world, r, timing).add_to(&mut out, dir)?;
-        if let Some(plan) = &r.plan {
-            add_plan_files(&mut out, plan, dir)?;
-        }
-    } else {
-        add_run_files(&mut out, r, dir)?;
-        out.add_csv(
-            dir.join("summary.csv"),
-            &[super::run_summary_row(world, r, timing)],
-        )?;
-        if r.contacts.is_some() {
-            out.add_csv(
-                dir.join("collisions.csv"),
-                &figures::collision_rows(world, r),
-            )?;
-        }
-    }
-    Ok(out)
-}
-
-/// Adds a run's `trajectory.csv` and `waypoints.csv` (and its plan's files
-/// for plan-then-drive) under `dir`.
-///
-/// # Errors
-/// As the rows' serialization.
-pub fn add_run_files(out: &mut Outputs, r: &RunReport, dir: &Path) -> Result<()> {
-    out.add_csv(dir.join("trajectory.csv"), &super::trajectory_rows(r))?;
-    out.add_csv(dir.join("waypoints.csv"), &super::waypoint_rows(r))?;
-    if let Some(plan) = &r.plan {
-        add_plan_files(out, plan, dir)?;
-    }
-    Ok(())
-}
-
-/// The figures of `dir` and every folder below it, redrawn from their CSV
-/// files (`gridnav plot`). Symbolic links to folders below `dir` are
-/// skipped, not followed (a link to a parent would loop); `dir` itself may
-/// be one.
-///
-/// # Errors
-/// [`Error::Io`] for a folder that cannot be read; [`Error::Argument`] when
-/// there is no figure data at all; the figures' own errors (every row read
-/// is checked, see [`figures::redraw_dir`]).
-pub fn redraw_folder(dir: &Path) -> Result<Outputs> {
-    let mut dirs = vec![dir.to_path_buf()];
-    let mut i = 0;
-    while i < dirs.len() {
-        let io = |source| Error::Io {
-            path: dirs[i].clone(),
-            source,
-        };
-        let mut subs = Vec::new();
-        for entry in std::fs::read_dir(&dirs[i]).map_err(io)? {
-            let entry = entry.map_err(io)?;
-            // The entry's own type: a symbolic link is not a folder here.
-            if entry.file_type().map_err(io)?.is_dir() {
-                subs.push(entry.path());
-            }
-        }
-        subs.sort();
-        dirs.extend(subs);
-        i += 1;
-    }
-    let mut out = Outputs::new();
-    for d in &dirs {
-        for (path, svg) in figures::redraw_dir(d)? {
-            out.add(path, svg.into_bytes());
-        }
-    }
-    if out.paths().count() == 0 {
-        return Err(Error::argument(
-            "folder",
-            dir.display(),
-            "a folder with figure data: summary.csv with map.csv (from plan --svg, run --svg or the main job), heuristics.csv, or a sweep's aggregate.csv",
-        ));
-    }
-    Ok(out)
-}
+mod folder;
+pub mod page;
 
 /// The main job's text and whole file tree under `dir` (see docs/cli.md):
 /// the tables it prints, every plan's and run's files and figures, the
@@ -171,13 +37,13 @@ pub fn main_job_outputs(
     let summary: Vec<_> = job
         .plans
         .iter()
-        .map(|r| super::summary_row(world, r, timing))
+        .map(|r| rows::summary_row(world, r, timing))
         .collect();
     out.add_csv(dir.join("summary.csv"), &summary)?;
     let mut plan_files = Vec::new();
     for r in &job.plans {
         let sub: PathBuf = dir.join("plans").join(r.query.label(world));
-        let files = figures::plan_files(world, r, timing);
+        let files = bundles::plan_files(world, r, timing);
         files.add_to(&mut out, &sub)?;
         plan_files.push(files);
     }
@@ -185,35 +51,24 @@ pub fn main_job_outputs(
         let g = OccupancyGrid::from_world(world, &preset.params)?;
         out.add_csv(
             dir.join("grids").join(format!("{}.csv", preset.name)),
-            &super::grid_rows(&g),
+            &rows::grid_rows(&g),
         )?;
     }
     let run_rows: Vec<_> = job
         .runs
         .iter()
-        .map(|r| super::run_summary_row(world, r, timing))
+        .map(|r| rows::run_summary_row(world, r, timing))
         .collect();
     out.add_csv(dir.join("runs.csv"), &run_rows)?;
     let mismatch_rows: Vec<_> = job
         .mismatch_runs(world)
-        .map(|r| super::run_summary_row(world, r, timing))
+        .map(|r| rows::run_summary_row(world, r, timing))
         .collect();
     out.add_csv(dir.join("mismatch.csv"), &mismatch_rows)?;
     out.add_csv(dir.join("seeds.csv"), &seed_rows)?;
     let run_files = add_runs(world, &job.runs, &dir.join("runs"), timing, &mut out)?;
-    let hrows: Vec<_> = job
-        .heuristics
-        .iter()
-        .map(|h| super::heuristic_row(world, h, timing))
-        .collect();
-    out.add_csv(dir.join("heuristics.csv"), &hrows)?;
-    let heuristics_svg = super::heuristics_svg(&figures::heuristics_figure(&hrows))?;
-    out.add(
-        dir.join("heuristics.svg"),
-        heuristics_svg.clone().into_bytes(),
-    );
-    let paths_svg = add_heuristic_paths(world, &job.heuristics, &hrows, dir, true, &mut out)?;
-    let resolution = super::report::resolution_figures(&run_files)?;
+    let (hrows, heuristic_figures) = add_heuristics(world, job, dir, timing, &mut out)?;
+    let resolution = page::resolution_figures(&run_files)?;
     for (case, svg) in &resolution {
         out.add(
             dir.join(format!("resolution-{case}.svg")),
@@ -226,22 +81,12 @@ pub fn main_job_outputs(
     let lessons = add_lessons(job, dir, timing, &mut out, text)?;
     let mismatch_figure = mismatch_figure(&mismatch_rows, dir, &mut out)?;
     let d = drives(world, job, &run_files, &q);
-    let page = super::report::main_job_page(&super::report::MainPage {
+    let page = page::main_job_page(&page::MainPage {
         world,
         plans: &plan_files,
         runs: &d.runs,
         heuristics: &hrows,
-        heuristic_figures: std::iter::once(super::report::Figure::new(
-            "Per case and heuristic: the cost above the optimum (top) and the cells expanded on a log axis (bottom); inadmissible heuristics' bars outlined.",
-            heuristics_svg,
-        ))
-        .chain(paths_svg.map(|svg| {
-            super::report::Figure::new(
-                "Each heuristic's path per case (the write-up's table): an inadmissible heuristic's panel outlined and its path dashed, its cost against the optimum in the caption.",
-                svg,
-            )
-        }))
-        .collect(),
+        heuristic_figures,
         resolution: &resolution,
         mismatch: &mismatch_rows,
         mismatch_figure,
@@ -263,22 +108,57 @@ pub fn main_job_outputs(
     Ok((std::mem::take(text), out))
 }
 
+/// The heuristic comparison's `heuristics.csv`, its figure and the paths'
+/// figure: the rows and the page's figures.
+fn add_heuristics(
+    world: &World,
+    job: &MainJob,
+    dir: &Path,
+    timing: bool,
+    out: &mut Outputs,
+) -> Result<(Vec<HeuristicRow>, Vec<Figure>)> {
+    let hrows: Vec<_> = job
+        .heuristics
+        .iter()
+        .map(|h| rows::heuristic_row(world, h, timing))
+        .collect();
+    out.add_csv(dir.join("heuristics.csv"), &hrows)?;
+    let heuristics_svg = draw::heuristics_svg(&figures::heuristics_figure(&hrows))?;
+    out.add(
+        dir.join("heuristics.svg"),
+        heuristics_svg.clone().into_bytes(),
+    );
+    let paths_svg = bundles::add_heuristic_paths(world, &job.heuristics, &hrows, dir, true, out)?;
+    let figures = std::iter::once(Figure::new(
+        "Per case and heuristic: the cost above the optimum (top) and the cells expanded on a log axis (bottom); inadmissible heuristics' bars outlined.",
+        heuristics_svg,
+    ))
+    .chain(paths_svg.map(|svg| {
+        Figure::new(
+            "Each heuristic's path per case (the write-up's table): an inadmissible heuristic's panel outlined and its path dashed, its cost against the optimum in the caption.",
+            svg,
+        )
+    }))
+    .collect();
+    Ok((hrows, figures))
+}
+
 /// `seeds.csv`'s rows: each headline drive (the main runs, then the
 /// odometry drives) at its first seed, then at every other seed.
-fn seed_rows(world: &World, job: &MainJob, timing: bool) -> Vec<super::RunSummaryRow> {
+fn seed_rows(world: &World, job: &MainJob, timing: bool) -> Vec<rows::RunSummaryRow> {
     let more = (CONTROLLER_SEEDS.end() - CONTROLLER_SEEDS.start()) as usize;
     job.runs
         .iter()
         .chain(&job.odometry)
         .zip(job.seeded.chunks(more.max(1)))
         .flat_map(|(first, rest)| std::iter::once(first).chain(rest))
-        .map(|r| super::run_summary_row(world, r, timing))
+        .map(|r| rows::run_summary_row(world, r, timing))
         .collect()
 }
 
 /// The main job's printed text before its sweep and questions: the plans,
 /// the drives and the heuristics.
-fn main_text(world: &World, job: &MainJob, seeds: &[super::RunSummaryRow], timing: bool) -> String {
+fn main_text(world: &World, job: &MainJob, seeds: &[rows::RunSummaryRow], timing: bool) -> String {
     let mut text = String::new();
     let text = &mut text;
     say!(
@@ -306,7 +186,7 @@ fn main_text(world: &World, job: &MainJob, seeds: &[super::RunSummaryRow], timin
         CONTROLLER_SEEDS.start(),
         CONTROLLER_SEEDS.end()
     );
-    text.push_str(&super::report::seeds_table(&seeds.iter().collect::<Vec<_>>(), "", true).text());
+    text.push_str(&page::seeds_table(&seeds.iter().collect::<Vec<_>>(), "", true).text());
     text.push('\n');
     say!(
         text,
@@ -319,10 +199,10 @@ fn main_text(world: &World, job: &MainJob, seeds: &[super::RunSummaryRow], timin
 
 /// Question 12's model-mismatch figure, `mismatch.svg`.
 fn mismatch_figure(
-    mismatch_rows: &[super::RunSummaryRow],
+    mismatch_rows: &[rows::RunSummaryRow],
     dir: &Path,
     out: &mut Outputs,
-) -> Result<super::report::Figure> {
+) -> Result<draw::Figure> {
     let mismatch_figure = scatter_figure(
         mismatch_rows,
         "model mismatch: the reference's mean distance from the body's path against the replayed commands' final gap",
@@ -332,7 +212,7 @@ fn mismatch_figure(
             Some((
                 r.divergence_spatial_mean?,
                 r.mismatch_final?,
-                if r.localization.as_deref() == Some("odometry") {
+                if r.on_odometry() {
                     "steered by odometry, truth noise on".to_string()
                 } else {
                     format!("truth noise {}", if r.truth_quiet() { "off" } else { "on" })
@@ -352,10 +232,10 @@ fn mismatch_figure(
 fn drives<'a>(
     world: &World,
     job: &MainJob,
-    run_files: &'a [figures::RunFiles],
+    run_files: &'a [bundles::RunFiles],
     q: &'a Questions,
 ) -> PageDrives<'a> {
-    let of = |fs: &'a [figures::RunFiles], rs: &[RunReport]| -> Vec<Drive<'a>> {
+    let of = |fs: &'a [bundles::RunFiles], rs: &[RunReport]| -> Vec<Drive<'a>> {
         fs.iter()
             .zip(rs)
             .map(|(f, r)| drive_of(world, f, r))
@@ -417,7 +297,7 @@ struct PageDrives<'a> {
 /// A run's drive for the page's players: its robot's radius, and the
 /// square its planner senses at each decision (the 8 neighbours for the
 /// online A*s, the sensor range for the replanners).
-fn drive_of<'a>(world: &World, files: &'a figures::RunFiles, r: &RunReport) -> Drive<'a> {
+fn drive_of<'a>(world: &World, files: &'a bundles::RunFiles, r: &RunReport) -> Drive<'a> {
     let res = r.grid.resolution();
     let sensed = match r.query.plan.planner {
         PlannerKind::Offline => 0,
@@ -441,7 +321,7 @@ fn drive_of<'a>(world: &World, files: &'a figures::RunFiles, r: &RunReport) -> D
 ///
 /// # Errors
 /// As [`OccupancyGrid::from_world`].
-fn static_cells(world: &World, r: &RunReport) -> Result<Option<Vec<super::GridCellRow>>> {
+fn static_cells(world: &World, r: &RunReport) -> Result<Option<Vec<rows::GridCellRow>>> {
     if world.events.is_empty() {
         return Ok(None);
     }
@@ -456,7 +336,7 @@ fn static_cells(world: &World, r: &RunReport) -> Result<Option<Vec<super::GridCe
         .collect();
     fixed.events.clear();
     let g = OccupancyGrid::from_world(&fixed, &r.query.plan.params)?;
-    Ok(Some(super::grid_rows(&g)))
+    Ok(Some(rows::grid_rows(&g)))
 }
 
 /// Each run's files (CSVs and figures) under `dir`, a folder per run.
@@ -466,7 +346,7 @@ fn add_runs(
     dir: &Path,
     timing: bool,
     out: &mut Outputs,
-) -> Result<Vec<figures::RunFiles>> {
+) -> Result<Vec<bundles::RunFiles>> {
     add_runs_named(world, runs, dir, timing, out, |r| r.query.label(world))
 }
 
@@ -478,10 +358,10 @@ fn add_runs_named(
     timing: bool,
     out: &mut Outputs,
     name: impl Fn(&RunReport) -> String,
-) -> Result<Vec<figures::RunFiles>> {
+) -> Result<Vec<bundles::RunFiles>> {
     let mut run_files = Vec::new();
     for r in runs {
-        let files = figures::run_files(world, r, timing);
+        let files = bundles::run_files(world, r, timing);
         files.add_to(out, &dir.join(name(r)))?;
         run_files.push(files);
     }
@@ -496,7 +376,7 @@ fn scatter_figure<R>(
     x_label: &str,
     y_label: &str,
     point: impl Fn(&R) -> Option<(f64, f64, String)>,
-) -> Result<super::report::Figure> {
+) -> Result<draw::Figure> {
     let f = figures::ScatterFigure {
         title: title.into(),
         x_label: x_label.into(),
@@ -506,36 +386,36 @@ fn scatter_figure<R>(
             .filter_map(|r| point(r).map(|(x, y, label)| figures::ScatterPoint { label, x, y }))
             .collect(),
     };
-    Ok(super::report::Figure::new(
+    Ok(draw::Figure::new(
         format!("{title}: a point per case."),
-        super::scatter_svg(&f)?,
+        draw::scatter_svg(&f)?,
     ))
 }
 
 /// The files of questions 9, 10 and 12 beyond the main runs.
 struct Questions {
     /// `controllers.csv`'s rows.
-    controllers: Vec<super::RunSummaryRow>,
+    controllers: Vec<rows::RunSummaryRow>,
     /// `controllers.svg`.
-    controllers_figure: super::report::Figure,
+    controllers_figure: draw::Figure,
     /// The off-cell example's files.
-    off_cell: Option<figures::RunFiles>,
+    off_cell: Option<bundles::RunFiles>,
     /// The dynamic world's runs' files.
-    dynamic: Option<Vec<figures::RunFiles>>,
+    dynamic: Option<Vec<bundles::RunFiles>>,
     /// The dynamic world's runs' unchanging cells (see [`static_cells`]).
-    static_cells: Vec<Option<Vec<super::GridCellRow>>>,
+    static_cells: Vec<Option<Vec<rows::GridCellRow>>>,
     /// The main runs' unchanging cells, when the world's obstacles change.
-    main_static_cells: Vec<Option<Vec<super::GridCellRow>>>,
+    main_static_cells: Vec<Option<Vec<rows::GridCellRow>>>,
     /// Question 9's table's runs' files, for the page's players only.
-    controller_files: Vec<figures::RunFiles>,
+    controller_files: Vec<bundles::RunFiles>,
     /// The drives with the truth's noise off, likewise.
-    noise_off_files: Vec<figures::RunFiles>,
+    noise_off_files: Vec<bundles::RunFiles>,
 }
 
 /// The files of `runs`, kept in memory.
-fn files_of(world: &World, runs: &[RunReport], timing: bool) -> Vec<figures::RunFiles> {
+fn files_of(world: &World, runs: &[RunReport], timing: bool) -> Vec<bundles::RunFiles> {
     runs.iter()
-        .map(|r| figures::run_files(world, r, timing))
+        .map(|r| bundles::run_files(world, r, timing))
         .collect()
 }
 
@@ -543,9 +423,9 @@ fn files_of(world: &World, runs: &[RunReport], timing: bool) -> Vec<figures::Run
 fn lesson_page<'a>(
     job: &'a MainJob,
     files: Option<&'a LessonFiles>,
-) -> Option<super::report::LessonPage<'a>> {
+) -> Option<page::LessonPage<'a>> {
     let (l, f) = job.lessons.as_ref().zip(files)?;
-    Some(super::report::LessonPage {
+    Some(page::LessonPage {
         trap_world: &l.trap_world,
         trap: f
             .trap
@@ -563,11 +443,11 @@ fn lesson_page<'a>(
 /// ds1-heuristics comparison.
 struct LessonFiles {
     /// The trap's runs' files.
-    trap: Vec<figures::RunFiles>,
+    trap: Vec<bundles::RunFiles>,
     /// ds1-heuristics' rows.
-    heuristics: Vec<super::HeuristicRow>,
+    heuristics: Vec<rows::HeuristicRow>,
     /// Its figures: the bars and the paths.
-    figures: Vec<super::report::Figure>,
+    figures: Vec<draw::Figure>,
 }
 
 /// The lessons' `trap.csv` and `trap/` (a folder a drive, named by its
@@ -587,7 +467,7 @@ fn add_lessons(
     let rows: Vec<_> = l
         .trap
         .iter()
-        .map(|r| super::run_summary_row(w, r, timing))
+        .map(|r| rows::run_summary_row(w, r, timing))
         .collect();
     out.add_csv(dir.join("trap.csv"), &rows)?;
     // Two of its drives differ only in the cost model: it names them too.
@@ -601,10 +481,10 @@ fn add_lessons(
         w.name,
         crate::study::TRAP_CASE
     );
-    text.push_str(&super::report::trap_table(&rows.iter().collect::<Vec<_>>()).text());
+    text.push_str(&page::trap_table(&rows.iter().collect::<Vec<_>>()).text());
     let hw = &l.heuristics_world;
     let hdir = dir.join(&hw.name);
-    let h = heuristics_outputs(hw, &l.heuristics, &hdir, true, timing)?;
+    let h = bundles::heuristics_outputs(hw, &l.heuristics, &hdir, true, timing)?;
     let svg = |name: &str| {
         h.bytes(&hdir.join(name))
             .map(|b| String::from_utf8_lossy(b).into_owned())
@@ -614,13 +494,13 @@ fn add_lessons(
         ("heuristic-paths.svg", "On ds1-heuristics: each heuristic's path per case, an inadmissible heuristic's panel outlined and its path dashed."),
     ]
     .iter()
-    .filter_map(|(name, caption)| svg(name).map(|s| super::report::Figure::new(*caption, s)))
+    .filter_map(|(name, caption)| svg(name).map(|s| draw::Figure::new(*caption, s)))
     .collect();
     out.extend(h);
     let heuristics: Vec<_> = l
         .heuristics
         .iter()
-        .map(|r| super::heuristic_row(hw, r, timing))
+        .map(|r| rows::heuristic_row(hw, r, timing))
         .collect();
     text.push('\n');
     say!(
@@ -645,11 +525,11 @@ fn add_controllers(
     timing: bool,
     out: &mut Outputs,
     text: &mut String,
-) -> Result<(Vec<super::RunSummaryRow>, super::report::Figure)> {
+) -> Result<(Vec<rows::RunSummaryRow>, draw::Figure)> {
     let controllers: Vec<_> = job
         .controllers
         .iter()
-        .map(|r| super::run_summary_row(world, r, timing))
+        .map(|r| rows::run_summary_row(world, r, timing))
         .collect();
     out.add_csv(dir.join("controllers.csv"), &controllers)?;
     let controllers_figure = scatter_figure(
@@ -680,7 +560,7 @@ fn add_controllers(
         CONTROLLER_SEEDS.start(),
         CONTROLLER_SEEDS.end()
     );
-    text.push_str(&super::report::controllers_table(&controllers).text());
+    text.push_str(&page::controllers_table(&controllers).text());
     Ok((controllers, controllers_figure))
 }
 
@@ -697,7 +577,7 @@ fn add_questions(
     let (controllers, controllers_figure) = add_controllers(world, job, dir, timing, out, text)?;
     let off_cell = match &job.off_cell.run {
         Some(r) => {
-            let f = figures::run_files(world, r, timing);
+            let f = bundles::run_files(world, r, timing);
             f.add_to(out, &dir.join("off-cell").join(r.query.label(world)))?;
             say!(
                 text,
@@ -715,7 +595,7 @@ fn add_questions(
             let rows: Vec<_> = d
                 .runs
                 .iter()
-                .map(|r| super::run_summary_row(&d.world, r, timing))
+                .map(|r| rows::run_summary_row(&d.world, r, timing))
                 .collect();
             out.add_csv(dir.join("dynamic.csv"), &rows)?;
             text.push('\n');
@@ -758,107 +638,10 @@ fn add_questions(
             .controllers
             .iter()
             .filter(|r| MainJob::played(r))
-            .map(|r| figures::run_files(world, r, timing))
+            .map(|r| bundles::run_files(world, r, timing))
             .collect(),
         noise_off_files: files_of(world, &job.noise_off, timing),
     })
-}
-
-/// The heuristic comparison's files under `dir`: `heuristics.csv`, and with
-/// `svg` `heuristics.svg`.
-///
-/// # Errors
-/// As the rows' and figures' serialization.
-pub fn heuristics_outputs(
-    world: &World,
-    rows: &[crate::study::HeuristicComparison],
-    dir: &Path,
-    svg: bool,
-    timing: bool,
-) -> Result<Outputs> {
-    let mut out = Outputs::new();
-    let csv: Vec<_> = rows
-        .iter()
-        .map(|h| super::heuristic_row(world, h, timing))
-        .collect();
-    if svg {
-        let svg = super::heuristics_svg(&figures::heuristics_figure(&csv))?;
-        out.add(dir.join("heuristics.svg"), svg.into_bytes());
-    }
-    out.add_csv(dir.join("heuristics.csv"), &csv)?;
-    add_heuristic_paths(world, rows, &csv, dir, svg, &mut out)?;
-    Ok(out)
-}
-
-/// Adds the heuristic comparison's paths under `dir`:
-/// `heuristic-paths.csv`, each grid's `heuristic-map-GRID.csv` and
-/// `heuristic-grid-GRID.csv` and, with `svg`, `heuristic-paths.svg` (see
-/// [`heuristic_paths_svg_of`]); returns the figure's SVG.
-///
-/// # Errors
-/// As the rows' and figures' serialization.
-fn add_heuristic_paths(
-    world: &World,
-    rows: &[crate::study::HeuristicComparison],
-    csv: &[super::HeuristicRow],
-    dir: &Path,
-    svg: bool,
-    out: &mut Outputs,
-) -> Result<Option<String>> {
-    let files = figures::heuristic_path_files(world, rows);
-    let mut drawn = None;
-    if svg {
-        let figure = super::heuristic_paths_svg(&figures::heuristic_paths_figure(csv, &files))?;
-        out.add(dir.join("heuristic-paths.svg"), figure.clone().into_bytes());
-        drawn = Some(figure);
-    }
-    out.add_csv(dir.join("heuristic-paths.csv"), &files.paths)?;
-    for g in &files.grids {
-        out.add_csv(
-            dir.join(figures::HeuristicGrid::map_file(&g.name)),
-            std::slice::from_ref(&g.map),
-        )?;
-        out.add_csv(
-            dir.join(figures::HeuristicGrid::cells_file(&g.name)),
-            &g.cells,
-        )?;
-    }
-    Ok(drawn)
-}
-
-/// The paths figure of a heuristic comparison (`heuristic-paths.svg`, as
-/// the main job writes it beside `heuristics.svg`): a panel per case and
-/// heuristic, each case's panels cropped to its paths, inadmissible
-/// heuristics' panels outlined and their paths dashed, each panel's cost
-/// and its excess over the optimum in its caption.
-///
-/// # Errors
-/// Only if plotters fails to draw into a string.
-pub fn heuristic_paths_svg_of(
-    world: &World,
-    rows: &[crate::study::HeuristicComparison],
-) -> Result<String> {
-    let csv: Vec<_> = rows
-        .iter()
-        .map(|h| super::heuristic_row(world, h, false))
-        .collect();
-    let files = figures::heuristic_path_files(world, rows);
-    super::heuristic_paths_svg(&figures::heuristic_paths_figure(&csv, &files))
-}
-
-/// A scenario check's `scen.csv` under `dir`.
-///
-/// # Errors
-/// As the rows' serialization.
-pub fn scen_outputs(job: &crate::study::ScenJob, dir: &Path, timing: bool) -> Result<Outputs> {
-    let mut out = Outputs::new();
-    let rows: Vec<_> = job
-        .outcomes
-        .iter()
-        .map(|o| super::scenario_row(o, timing))
-        .collect();
-    out.add_csv(dir.join("scen.csv"), &rows)?;
-    Ok(out)
 }
 
 /// The main job's resolution sweep: its files under `dir/sweep/`, its table
@@ -870,28 +653,31 @@ fn add_resolution_sweep(
     timing: bool,
     out: &mut Outputs,
     text: &mut String,
-) -> Result<(Vec<super::report::Figure>, String)> {
+) -> Result<(Vec<draw::Figure>, String)> {
     // What resolution buys: the sweep's files and figures.
     let sweep = &job.resolution_sweep;
     let sweep_rows: Vec<_> = sweep
         .runs
         .iter()
-        .map(|r| super::sweep::sweep_row(world, &sweep.spec, None, r, timing))
+        .map(|r| rows::sweep_row(world, &sweep.spec, None, r, timing))
         .collect();
     out.add_csv(dir.join("sweep").join("runs.csv"), &sweep_rows)?;
     let answer = resolution_findings(&sweep.spec, &sweep_rows);
-    let agg = super::sweep::aggregate(sweep_rows.into_iter().map(Ok), &sweep.spec)?;
+    let agg = crate::output::sweep::aggregate(sweep_rows.into_iter().map(Ok), &sweep.spec)?;
     out.add(
         dir.join("sweep").join("aggregate.csv"),
-        super::sweep::aggregate_csv(&agg)?,
+        crate::output::sweep::aggregate_csv(&agg)?,
     );
-    let sweep_figures = super::sweep_page::sweep_figures(&agg)?;
+    let sweep_figures = bundles::sweep_figures(&agg)?;
     text.push('\n');
     say!(
         text,
         "What resolution buys: {answer} (see sweep/aggregate.csv):"
     );
-    text.push_str(&super::sweep::aggregate_table(&agg, world.robot.radius));
+    text.push_str(&crate::output::sweep::aggregate_table(
+        &agg,
+        world.robot.radius,
+    ));
     for f in &sweep_figures {
         out.add(dir.join("sweep").join(&f.href), f.svg.clone().into_bytes());
     }
@@ -905,10 +691,7 @@ fn add_resolution_sweep(
 /// in time to goal and clearance (medians at the coarsest and finest
 /// resolutions), and the failures by cause.
 #[allow(clippy::too_many_lines)] // one sentence a drive, built in order
-fn resolution_findings(
-    spec: &crate::study::sweep::SweepSpec,
-    rows: &[super::sweep::SweepRow],
-) -> String {
+fn resolution_findings(spec: &crate::study::sweep::SweepSpec, rows: &[rows::SweepRow]) -> String {
     let median = |mut v: Vec<f64>| -> Option<f64> {
         v.retain(|x| x.is_finite());
         v.sort_by(f64::total_cmp);
@@ -981,7 +764,7 @@ fn resolution_findings(
             .map(|(_, &r)| r);
         // Each halving: the median ratio of the medians of neighbouring
         // resolutions.
-        let factor = |get: &dyn Fn(&super::sweep::SweepRow) -> Option<f64>| {
+        let factor = |get: &dyn Fn(&rows::SweepRow) -> Option<f64>| {
             let meds: Vec<Option<f64>> = resolutions
                 .iter()
                 .map(|&res| median(of(res).filter_map(get).collect()))
@@ -998,11 +781,15 @@ fn resolution_findings(
         let memory = factor(&|r| r.search_bytes.map(|b| b as f64));
         // The medians at the coarsest and the finest resolution, to `d`
         // decimals.
-        let ends = |get: &dyn Fn(&super::sweep::SweepRow) -> Option<f64>, d: usize| {
+        let ends = |get: &dyn Fn(&rows::SweepRow) -> Option<f64>, d: usize| {
             let at = |r: Option<&f64>| r.and_then(|&r| median(of(r).filter_map(get).collect()));
             match (at(resolutions.first()), at(resolutions.last())) {
                 (Some(c), Some(f)) => {
-                    format!("{} -> {}", super::decimals(c, d), super::decimals(f, d))
+                    format!(
+                        "{} -> {}",
+                        crate::output::write::decimals(c, d),
+                        crate::output::write::decimals(f, d)
+                    )
                 }
                 _ => "-".into(),
             }
@@ -1021,8 +808,11 @@ fn resolution_findings(
                 None => causes.push((cause, 1)),
             }
         }
-        let times =
-            |x: Option<f64>| x.map_or("-".into(), |x| format!("x{}", super::decimals(x, 2)));
+        let times = |x: Option<f64>| {
+            x.map_or("-".into(), |x| {
+                format!("x{}", crate::output::write::decimals(x, 2))
+            })
+        };
         parts.push(format!(
             "{planner} {mode}: success {}; it stops rising at {}; each halving of the cell side multiplies the cells expanded by {} and the search memory by {}, and takes the median time to goal from {} s and the body's median clearance from {} m (coarsest -> finest); failures: {}",
             rates.join(", "),

@@ -7,7 +7,8 @@
 
 use std::fmt::Write as _;
 
-use super::figures::RunFiles;
+use crate::output::bundles::RunFiles;
+use crate::sim::DriveMode;
 
 /// One drive of the page's players.
 #[derive(Debug, Clone, Copy)]
@@ -24,7 +25,7 @@ pub struct Drive<'a> {
     /// grid at the start): in a world whose obstacles change, the cells of
     /// the obstacles that never do, the others drawn where they are at each
     /// time from `files.obstacles`.
-    pub cells: Option<&'a [super::GridCellRow]>,
+    pub cells: Option<&'a [crate::output::rows::GridCellRow]>,
 }
 
 /// The cell of `(x, y)` on `files`' map, if inside.
@@ -63,7 +64,7 @@ impl Decision {
 /// point).
 pub fn decisions(files: &RunFiles) -> Vec<Decision> {
     let truth = &files.trajectory[..files.summary.steps.min(files.trajectory.len())];
-    let cell = |r: &super::TrajectoryRow| match (r.ix, r.iy) {
+    let cell = |r: &crate::output::rows::TrajectoryRow| match (r.ix, r.iy) {
         (Some(ix), Some(iy)) => Some((i64::from(ix), i64::from(iy))),
         _ => cell_of(files, r.x, r.y),
     };
@@ -108,7 +109,9 @@ fn json_str(v: &str) -> String {
 
 /// Appends `v` rounded to `decimals`, without trailing zeros.
 fn num(s: &mut String, v: f64, decimals: usize) {
-    s.push_str(super::trim_zeros(&super::decimals(v, decimals)));
+    s.push_str(crate::output::write::trim_zeros(
+        &crate::output::write::decimals(v, decimals),
+    ));
 }
 
 /// Appends `"key":[v,v,...]`.
@@ -184,7 +187,7 @@ fn drive_json(d: &Drive) -> String {
     array(&mut s, "rx", reference.iter().map(|r| r.0), 4);
     array(&mut s, "ry", reference.iter().map(|r| r.1), 4);
     array(&mut s, "rth", reference.iter().map(|r| r.2), 3);
-    let planning = sm.mode == "plan-while-drive";
+    let planning = sm.drive_mode() == Some(DriveMode::PlanWhileDrive);
     let decided = if planning { decisions(f) } else { Vec::new() };
     array(
         &mut s,
@@ -218,7 +221,7 @@ fn drive_json(d: &Drive) -> String {
     let _ = write!(
         s,
         "\"radius\":{},\"sensed\":{}}}",
-        super::round_m(d.radius),
+        crate::output::write::round_m(d.radius),
         if planning { d.sensed } else { 0 }
     );
     s
@@ -226,7 +229,7 @@ fn drive_json(d: &Drive) -> String {
 
 /// The physical obstacles' pieces as the player draws them: shape (0 a
 /// box of cells or a rectangle, 1 a circle) and box, five numbers a piece.
-fn phys_array(s: &mut String, f: &super::figures::RunFiles) {
+fn phys_array(s: &mut String, f: &crate::output::bundles::RunFiles) {
     array(
         s,
         "phys",
@@ -256,7 +259,7 @@ pub fn player(id: &str, caption: &str, drives: &[Drive]) -> String {
         let _ = write!(
             s,
             "<option value=\"{i}\">{}</option>",
-            super::report::escape(&format!(
+            crate::output::page::escape(&format!(
                 "{} on {} · {} ({}), {} · {}, noise {}, seed {} · {}",
                 sm.case,
                 sm.grid,
@@ -280,7 +283,7 @@ pub fn player(id: &str, caption: &str, drives: &[Drive]) -> String {
     let _ = write!(
         s,
         "<figcaption>{}</figcaption><script type=\"application/json\">[",
-        super::report::escape(caption)
+        crate::output::page::escape(caption)
     );
     for (i, d) in drives.iter().enumerate() {
         if i > 0 {
@@ -320,7 +323,7 @@ mod tests {
             q.seed = seed;
             (q.physics.noise.wheel_speed, q.physics.noise.slip) = OFF_CELL_NOISE;
             let r = run_query(&w, &q).unwrap();
-            let f = super::super::figures::run_files(&w, &r, false);
+            let f = crate::output::bundles::run_files(&w, &r, false);
             let d = decisions(&f);
             assert_eq!(
                 d.len(),

@@ -11,9 +11,10 @@ use std::path::Path;
 use super::read_map::{Map, name, same_as_map, shown_m};
 use super::read_plan::{Rising, read_grid};
 use super::table::{Record, Table};
-use super::{CollisionRow, ObstacleRow, RunFiles, TruthRow};
 use crate::error::{Error, Result};
-use crate::output::run_rows::{RunSummaryRow, TrajectoryRow, WaypointRow};
+use crate::output::bundles::RunFiles;
+use crate::output::rows::{CollisionRow, ObstacleRow, TruthRow};
+use crate::output::rows::{RunSummaryRow, TrajectoryRow, WaypointRow};
 use crate::plan::PlannerKind;
 use crate::sim::{DriveMode, DriveOutcome, StuckCause};
 use crate::study::{Bodies, CollisionPolicy, MAX_OBSTACLE_ROWS, MAX_PERIODS};
@@ -337,13 +338,13 @@ fn collision_row(r: &Record<'_>, map: &Map, bounds: &Bounds) -> Result<Collision
 /// A `truth.csv` row (the `n`th): a named piece of a fixed obstacle, its
 /// box near the map and not inverted.
 fn truth_row(r: &Record<'_>, map: &Map, n: usize) -> Result<TruthRow> {
-    if n > super::MAX_TRUTH_ROWS {
+    if n > crate::output::rows::MAX_TRUTH_ROWS {
         return Err(Error::Line {
             file: r.file().to_string(),
             line: r.line(),
             message: format!(
                 "row {n}, expected at most {} rows (a row of cells a piece)",
-                super::MAX_TRUTH_ROWS
+                crate::output::rows::MAX_TRUTH_ROWS
             ),
         });
     }

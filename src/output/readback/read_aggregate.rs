@@ -6,9 +6,9 @@
 
 use std::path::Path;
 
-use super::super::sweep::{AggregateRow, OUTCOME_COLUMNS, aggregate_columns};
 use super::table::{Record, Table};
 use crate::error::{Error, Result};
+use crate::output::rows::{AggregateRow, OUTCOME_COLUMNS, aggregate_columns};
 
 /// Most groups a sweep figure draws from a file: each is a point of a
 /// panel, and a panel is 330 x 280 px.

@@ -8,11 +8,11 @@
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 
-use super::PlanFiles;
 use super::read_map::{Map, name, same_as_map};
 use super::table::{Record, Table, shown};
 use crate::error::{Error, Result};
 use crate::grid::CellState;
+use crate::output::bundles::PlanFiles;
 use crate::output::rows::{ExpandedRow, GridCellRow, HeuristicRow, PathRow, ReplanRow, SummaryRow};
 use crate::plan::{CostModel, Heuristic, Outcome, PlannerKind};
 use crate::world::{InflationShape, WORLD_NAME_RULE, is_valid_world_name};

@@ -7,10 +7,10 @@
 
 use std::path::Path;
 
-use super::MapRow;
 use super::table::{Record, Table, parse_plain, shown};
 use crate::error::{Error, Result, derived};
 use crate::grid::{HARD_MAX_CELLS, snap};
+use crate::output::rows::MapRow;
 use crate::world::{LIMIT_CAPS, NAME_RULE, WORLD_NAME_RULE, is_valid_name, is_valid_world_name};
 
 /// The largest robot radius a map row may give, m (a world's longest side).
@@ -207,7 +207,7 @@ fn written_slack(v: f64, resolution: f64) -> f64 {
 /// the files are written to (never `0.30000000000000004`).
 pub fn shown_m(v: f64) -> String {
     crate::error::shown(if v.abs() < 1e6 {
-        crate::output::round_m(v)
+        crate::output::write::round_m(v)
     } else {
         v
     })

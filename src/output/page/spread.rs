@@ -2,7 +2,7 @@
 //! their distribution-free 95 % interval (order statistics), and the
 //! grouping of a headline table's seeded runs.
 
-use super::RunSummaryRow;
+use crate::output::rows::RunSummaryRow;
 
 /// Student's t 0.975 quantile for 1 to 30 degrees of freedom.
 const T975: [f64; 30] = [

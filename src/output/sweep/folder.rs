@@ -1,0 +1,503 @@
+//! A sweep's folder: streamed `runs.csv`, resume, the aggregate and page
+//! written when the runs end, and the merge of shards.
+
+use super::aggregate::{aggregate, aggregate_csv, aggregate_table};
+use super::manifest::{Manifest, shard_len};
+use crate::error::{Error, Result};
+use crate::output::rows::SweepRow;
+use crate::output::write::write_atomic;
+use crate::study::sweep::SweepSpec;
+use crate::world::World;
+use std::fs::OpenOptions;
+use std::io::{Seek, SeekFrom, Write as _};
+use std::path::{Path, PathBuf};
+
+/// A sweep folder being written: its `runs.csv` open for appending.
+///
+/// A sweep that starts a folder (a new one, or with `--force` over another
+/// sweep's) is all or nothing: the other sweep's files are moved aside,
+/// and unless [`SweepFolder::finish`] succeeds, dropping the folder (an
+/// error on the way) removes the new files, puts the old ones back and
+/// removes the folders it made. A killed sweep keeps its rows (`--resume`
+/// finishes it; the files it replaced stay beside them as `NAME.replaced`
+/// until then).
+pub struct SweepFolder {
+    dir: PathBuf,
+    manifest: Manifest,
+    writer: csv::Writer<std::fs::File>,
+    /// Rows in `runs.csv`.
+    pub done: u64,
+    /// What dropping the folder undoes (`None` once finished, or for a
+    /// resumed folder, whose rows are the same sweep's).
+    undo: Option<Undo>,
+}
+
+/// The files of a sweep folder.
+const FOLDER_FILES: [&str; 4] = ["runs.csv", "aggregate.csv", "sweep.html", "sweep.toml"];
+
+/// What a sweep that started a folder undoes when it fails.
+#[derive(Default)]
+struct Undo {
+    /// The folders it made, deepest first.
+    made: Vec<PathBuf>,
+    /// The other sweep's files it moved aside: (file, where it is now).
+    aside: Vec<(PathBuf, PathBuf)>,
+}
+
+impl Undo {
+    /// Moves the files of a sweep in `dir` aside and makes `dir` (and the
+    /// folders above it that are missing). On an error, what was done is
+    /// undone.
+    fn start(dir: &Path) -> Result<Undo> {
+        let io = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| Error::Io { path, source }
+        };
+        // No target may be a folder: refused before anything changes.
+        for f in FOLDER_FILES {
+            let path = dir.join(f);
+            if path.is_dir() {
+                return Err(Error::Io {
+                    path,
+                    source: std::io::Error::other("is a folder, expected a file to write"),
+                });
+            }
+        }
+        let mut undo = Undo {
+            made: dir
+                .ancestors()
+                .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
+                .map(Path::to_path_buf)
+                .collect(),
+            aside: Vec::new(),
+        };
+        let moved = (|| {
+            for f in FOLDER_FILES {
+                let path = dir.join(f);
+                if path.exists() {
+                    let old = crate::output::write::side_path(&path, "replaced");
+                    std::fs::rename(&path, &old).map_err(io(&path))?;
+                    undo.aside.push((path, old));
+                }
+            }
+            std::fs::create_dir_all(dir).map_err(io(dir))
+        })();
+        match moved {
+            Ok(()) => Ok(undo),
+            Err(e) => {
+                undo.rollback(dir);
+                Err(e)
+            }
+        }
+    }
+
+    /// Removes the new files, puts the old ones back, removes the folders
+    /// made.
+    fn rollback(&self, dir: &Path) {
+        for f in FOLDER_FILES {
+            let _ = std::fs::remove_file(dir.join(f));
+        }
+        for (path, old) in &self.aside {
+            let _ = std::fs::rename(old, path);
+        }
+        for d in &self.made {
+            let _ = std::fs::remove_dir(d);
+        }
+    }
+
+    /// Deletes the files moved aside: the new sweep replaced them.
+    fn commit(&self) {
+        for (_, old) in &self.aside {
+            let _ = std::fs::remove_file(old);
+        }
+    }
+}
+
+impl Drop for SweepFolder {
+    fn drop(&mut self) {
+        if let Some(undo) = self.undo.take() {
+            undo.rollback(&self.dir);
+        }
+    }
+}
+
+/// How many rows a sweep folder's `runs.csv` of shard `(i, n)` holds and
+/// the byte length of its complete lines; every row must be the next run
+/// of the shard, in order, and parse.
+fn complete_rows(path: &Path, (i, n): (u64, u64)) -> Result<(u64, u64)> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let end = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |k| k + 1);
+    let mut r = csv::Reader::from_reader(&bytes[..end]);
+    let mut k = 0u64;
+    for row in r.deserialize::<SweepRow>() {
+        let line = k + 2;
+        let row = row.map_err(|e| Error::Syntax {
+            file: format!("{}:{line}", path.display()),
+            message: e.to_string(),
+        })?;
+        let want = (i - 1) + k * n;
+        if row.run != want {
+            return Err(Error::argument(
+                format!("{}:{line}: run", path.display()),
+                row.run,
+                format!(
+                    "run {want} (the rows of shard {i}/{n} in order, none missing or repeated): the file was edited; rerun the sweep with --force"
+                ),
+            ));
+        }
+        if crate::plan::PlannerKind::ALL
+            .iter()
+            .all(|p| p.as_str() != row.planner)
+            || crate::sim::DriveOutcome::ALL
+                .iter()
+                .all(|o| o.as_str() != row.outcome)
+        {
+            return Err(Error::argument(
+                format!("{}:{line}", path.display()),
+                format!("{} / {}", row.planner, row.outcome),
+                "a row gridnav wrote (a known planner and outcome)",
+            ));
+        }
+        k += 1;
+    }
+    Ok((k, end as u64))
+}
+
+/// The header line of `runs.csv`, written when the folder is made, so a
+/// shard with no runs still has a CSV with its columns.
+fn runs_header() -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Serializing a row writes the header first; keep that line only.
+    w.serialize(SweepRow::default())
+        .expect("a row serializes to memory");
+    let bytes = w.into_inner().expect("an in-memory writer flushes");
+    let end = bytes
+        .iter()
+        .position(|&b| b == b'\n')
+        .map_or(bytes.len(), |i| i + 1);
+    bytes[..end].to_vec()
+}
+
+impl SweepFolder {
+    /// Starts `dir` for `manifest`: a new folder (or, with `force`, one
+    /// emptied of another sweep's files), or the same sweep's folder to
+    /// resume (`resume`: its finished rows are kept, a torn last line is
+    /// cut).
+    ///
+    /// # Errors
+    /// [`Error::Argument`] for a folder of another sweep (without `force`),
+    /// a non-empty folder that is no sweep's, or a resume of a folder with
+    /// no manifest; I/O errors.
+    pub fn open(dir: &Path, manifest: &Manifest, force: bool, resume: bool) -> Result<SweepFolder> {
+        let io = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| Error::Io { path, source }
+        };
+        let runs = dir.join("runs.csv");
+        let existing = Manifest::read(dir).ok();
+        match existing {
+            Some(m) if m == *manifest && (resume || !force) && runs.exists() => {
+                let (done, end) = complete_rows(&runs, manifest.shard()?)?;
+                let mut file = OpenOptions::new()
+                    .append(false)
+                    .write(true)
+                    .open(&runs)
+                    .map_err(io(&runs))?;
+                file.set_len(end).map_err(io(&runs))?;
+                file.seek(SeekFrom::End(0)).map_err(io(&runs))?;
+                if end == 0 {
+                    file.write_all(&runs_header()).map_err(io(&runs))?;
+                }
+                let _ = std::fs::remove_file(dir.join("aggregate.csv"));
+                let _ = std::fs::remove_file(dir.join("sweep.html"));
+                for f in figure_files(dir) {
+                    let _ = std::fs::remove_file(f);
+                }
+                // A killed --force sweep's replaced files: resuming it
+                // keeps the new sweep.
+                for f in FOLDER_FILES {
+                    let _ = std::fs::remove_file(crate::output::write::side_path(
+                        &dir.join(f),
+                        "replaced",
+                    ));
+                }
+                let writer = csv::WriterBuilder::new()
+                    .has_headers(false)
+                    .from_writer(file);
+                return Ok(SweepFolder {
+                    dir: dir.to_path_buf(),
+                    manifest: manifest.clone(),
+                    writer,
+                    done,
+                    undo: None,
+                });
+            }
+            Some(_) if !force => {
+                return Err(Error::argument(
+                    "output folder",
+                    dir.display(),
+                    "a folder of this sweep (or --force to replace another sweep's)",
+                ));
+            }
+            None if resume => {
+                return Err(Error::argument(
+                    "--resume",
+                    dir.display(),
+                    "a sweep folder (with sweep.toml)",
+                ));
+            }
+            None if dir.exists()
+                && std::fs::read_dir(dir).map_err(io(dir))?.next().is_some()
+                && !force =>
+            {
+                return Err(Error::argument(
+                    "output folder",
+                    dir.display(),
+                    "a new or empty folder (or --force)",
+                ));
+            }
+            _ => {}
+        }
+        let text = manifest.text()?;
+        let undo = Undo::start(dir)?;
+        let started = write_atomic(&dir.join("sweep.toml"), text.as_bytes()).and_then(|()| {
+            let mut file = std::fs::File::create(&runs).map_err(io(&runs))?;
+            file.write_all(&runs_header()).map_err(io(&runs))?;
+            Ok(file)
+        });
+        match started {
+            Ok(file) => Ok(SweepFolder {
+                dir: dir.to_path_buf(),
+                manifest: manifest.clone(),
+                writer: csv::WriterBuilder::new()
+                    .has_headers(false)
+                    .from_writer(file),
+                done: 0,
+                undo: Some(undo),
+            }),
+            Err(e) => {
+                undo.rollback(dir);
+                Err(e)
+            }
+        }
+    }
+
+    /// Appends one row and flushes it to the file.
+    ///
+    /// # Errors
+    /// I/O errors.
+    pub fn push(&mut self, row: &SweepRow) -> Result<()> {
+        let path = self.dir.join("runs.csv");
+        self.writer.serialize(row).map_err(|e| Error::Io {
+            path: path.clone(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
+        self.writer
+            .flush()
+            .map_err(|source| Error::Io { path, source })?;
+        self.done += 1;
+        Ok(())
+    }
+
+    /// Writes `aggregate.csv`, `sweep.html` and its figures (with `png`, a
+    /// PNG beside each) from `runs.csv` and returns the printed table; a
+    /// sweep that started its folder is then kept (see [`SweepFolder`]).
+    ///
+    /// # Errors
+    /// I/O and CSV errors (the folder is then put back as it was).
+    pub fn finish(mut self, spec: &SweepSpec, world: &World, png: bool) -> Result<String> {
+        let path = self.dir.join("runs.csv");
+        self.writer.flush().map_err(|source| Error::Io {
+            path: path.clone(),
+            source,
+        })?;
+        let info = crate::output::sweep::page::SweepInfo {
+            world,
+            manifest: &self.manifest,
+            spec,
+            dir: &self.dir,
+        };
+        let table = write_aggregate(&info, png)?;
+        // Done: the files replaced go, and dropping undoes nothing.
+        if let Some(undo) = self.undo.take() {
+            undo.commit();
+        }
+        Ok(table)
+    }
+}
+
+/// The figure files of a sweep folder: `figure-N.svg` and `figure-N.png`.
+fn figure_files(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return Vec::new();
+    };
+    let mut out: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .and_then(|n| n.strip_prefix("figure-"))
+                .and_then(|n| n.strip_suffix(".svg").or_else(|| n.strip_suffix(".png")))
+                .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// Writes `aggregate.csv`, `sweep.html` and its figures (`figure-N.svg`,
+/// with `png` a `figure-N.png` beside each) in `info.dir` from its
+/// `runs.csv`, all or nothing; figure files of an earlier sweep there that
+/// these do not replace are removed. Returns the table to print.
+///
+/// # Errors
+/// I/O and CSV errors.
+pub fn write_aggregate(
+    info: &crate::output::sweep::page::SweepInfo<'_>,
+    png: bool,
+) -> Result<String> {
+    let dir = info.dir;
+    let path = dir.join("runs.csv");
+    let reader = csv::Reader::from_path(&path).map_err(|e| Error::Syntax {
+        file: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let rows = reader.into_deserialize::<SweepRow>().map(|row| {
+        row.map_err(|e| Error::Syntax {
+            file: path.display().to_string(),
+            message: e.to_string(),
+        })
+    });
+    let agg = aggregate(rows, info.spec)?;
+    let mut out = crate::output::write::Outputs::new();
+    out.add(dir.join("aggregate.csv"), aggregate_csv(&agg)?);
+    crate::output::sweep::page::add_page(&mut out, info, &agg)?;
+    if png {
+        out.add_pngs()?;
+    }
+    let stale: Vec<PathBuf> = figure_files(dir)
+        .into_iter()
+        .filter(|f| out.paths().all(|p| p != f))
+        .collect();
+    out.write()?;
+    for f in stale {
+        let _ = std::fs::remove_file(f);
+    }
+    Ok(aggregate_table(&agg, info.world.robot.radius))
+}
+
+/// Merges shard folders `dirs` of one sweep into `out`: exactly the files
+/// the unsharded sweep writes (with `png`, its figures' PNGs too). Returns
+/// the printed aggregate.
+///
+/// # Errors
+/// [`Error::Argument`] for folders of different sweeps, missing,
+/// duplicate or unfinished shards; I/O and CSV errors.
+pub fn merge(
+    out: &Path,
+    dirs: &[PathBuf],
+    world: &World,
+    force: bool,
+    png: bool,
+) -> Result<String> {
+    let manifests = dirs
+        .iter()
+        .map(|d| Manifest::read(d))
+        .collect::<Result<Vec<_>>>()?;
+    let Some(first) = manifests.first() else {
+        return Err(Error::argument(
+            "merge",
+            "no folder",
+            "one shard folder or more",
+        ));
+    };
+    let (_, n) = first.shard()?;
+    let mut seen = vec![None; usize::try_from(n).unwrap_or(usize::MAX).min(1 << 20)];
+    for (m, d) in manifests.iter().zip(dirs) {
+        if m.fingerprint != first.fingerprint
+            || m.runs != first.runs
+            || m.no_timing != first.no_timing
+        {
+            return Err(Error::argument(
+                "shard folder",
+                d.display(),
+                format!("a shard of the same sweep as {}", dirs[0].display()),
+            ));
+        }
+        let (i, ni) = m.shard()?;
+        if ni != n {
+            return Err(Error::argument(
+                "shard folder",
+                d.display(),
+                format!("a shard of {n}"),
+            ));
+        }
+        let slot = &mut seen[(i - 1) as usize];
+        if let Some(other) = slot.replace(d.clone()) {
+            return Err(Error::argument(
+                "shard folder",
+                d.display(),
+                format!(
+                    "a slice not given twice (shard {i}/{n} is also {})",
+                    other.display()
+                ),
+            ));
+        }
+    }
+    if let Some(i) = seen.iter().position(Option::is_none) {
+        return Err(Error::argument(
+            "merge",
+            format!("shard {}/{n}", i + 1),
+            "every shard's folder",
+        ));
+    }
+    let spec = first.spec.resolve(world)?;
+    let mut files: Vec<(
+        PathBuf,
+        csv::DeserializeRecordsIntoIter<std::fs::File, SweepRow>,
+    )> = Vec::new();
+    for (i, d) in seen.iter().flatten().enumerate() {
+        let path = d.join("runs.csv");
+        let (rows, _) = complete_rows(&path, (i as u64 + 1, n))?;
+        let want = shard_len(first.runs, (i as u64 + 1, n));
+        if rows != want {
+            return Err(Error::argument(
+                "shard folder",
+                d.display(),
+                format!("a finished shard ({want} runs; it has {rows}: resume it first)"),
+            ));
+        }
+        let r = csv::Reader::from_path(&path).map_err(|e| Error::Syntax {
+            file: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        files.push((path, r.into_deserialize()));
+    }
+    let manifest = Manifest {
+        shard: "1/1".into(),
+        ..first.clone()
+    };
+    let mut folder = SweepFolder::open(out, &manifest, force, false)?;
+    for index in 0..first.runs {
+        let (path, rows) = &mut files[(index % n) as usize];
+        let row = rows
+            .next()
+            .ok_or_else(|| Error::argument("shard", path.display(), "a finished shard"))?
+            .map_err(|e| Error::Syntax {
+                file: path.display().to_string(),
+                message: e.to_string(),
+            })?;
+        if row.run != index {
+            return Err(Error::argument(
+                format!("{}: run", path.display()),
+                row.run,
+                format!("run {index} next (a shard's rows in order)"),
+            ));
+        }
+        folder.push(&row)?;
+    }
+    folder.finish(&spec, world, png)
+}

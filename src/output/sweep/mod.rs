@@ -1,0 +1,17 @@
+//! A sweep's folder: `sweep.toml` (what the sweep is: its axes, the world's
+//! fingerprint, the shard), `runs.csv` (one row per run, streamed in run
+//! order and flushed, so a killed sweep keeps every finished row) and
+//! `aggregate.csv` (per resolution and per other axis with more than one
+//! value: success rate with a 95 % Wilson interval, median, p10 and p90 of
+//! each metric) and `sweep.html` (its figures), written at the end from
+//! `runs.csv`.
+
+mod aggregate;
+mod folder;
+mod manifest;
+mod page;
+
+pub use self::aggregate::{aggregate, aggregate_csv, aggregate_table, tune_table, wilson};
+pub use self::folder::{SweepFolder, merge, write_aggregate};
+pub use self::manifest::{Manifest, parse_shard, shard_len};
+pub use self::page::{SweepInfo, add_page, sweep_page};
