@@ -10,10 +10,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gridnav::World;
-use gridnav::control::{Pose, Twist};
-use gridnav::sim::{Body, DriveMode, Noise, Physics, PhysicsParams, TruthGeometry};
+use gridnav::geometry::{Pose, Twist};
+use gridnav::sim::{Body, DriveMode, Physics, PhysicsSetup};
 use gridnav::study::{Bodies, RunQuery, run_query};
-use gridnav::world::Scene;
+use gridnav::world::{Noise, PhysicsParams, Scene, TruthGeometry};
 
 /// Counts live heap bytes and their peak, for the memory figure.
 struct Counting;
@@ -133,7 +133,15 @@ fn bench(c: &mut Criterion) {
     // One physics step among the ds1 fine colliders, driving in the open.
     let scene = Scene::new(&w);
     let start = Pose::new(2.45, -3.55, 0.0);
-    let mut p = Physics::new(&w, &scene, &w.physics, 0.02, start, 1).unwrap();
+    let mut p = Physics::new(&PhysicsSetup {
+        world: &w,
+        scene: &scene,
+        params: &w.physics,
+        period: 0.02,
+        start,
+        seed: 1,
+    })
+    .unwrap();
     c.bench_function("one physics step, ds1 fine colliders", |b| {
         b.iter(|| {
             // Turn in a small circle so the robot stays in free space.
@@ -154,7 +162,15 @@ fn bench(c: &mut Criterion) {
         let big_scene = Scene::new(&big);
         let before = LIVE.load(Ordering::Relaxed);
         PEAK.store(before, Ordering::Relaxed);
-        let built = Physics::new(&big, &big_scene, &params, 0.1, origin, 1).unwrap();
+        let setup = PhysicsSetup {
+            world: &big,
+            scene: &big_scene,
+            params: &params,
+            period: 0.1,
+            start: origin,
+            seed: 1,
+        };
+        let built = Physics::new(&setup).unwrap();
         println!(
             "1000 x 1000 grid, 20 % occupied as {name}: {} colliders, peak {:.1} MB of heap during the build, {:.1} MB kept",
             built.report().colliders,
@@ -163,7 +179,7 @@ fn bench(c: &mut Criterion) {
         );
         drop(built);
         group.bench_function(format!("build 1000 x 1000, 20 % occupied as {name}"), |b| {
-            b.iter(|| black_box(Physics::new(&big, &big_scene, &params, 0.1, origin, 1).unwrap()));
+            b.iter(|| black_box(Physics::new(&setup).unwrap()));
         });
     }
     group.finish();
@@ -179,7 +195,15 @@ fn bench(c: &mut Criterion) {
     )
     .unwrap();
     let scene = Scene::new(&door);
-    let mut p = Physics::new(&door, &scene, &door.physics, 0.1, start, 1).unwrap();
+    let mut p = Physics::new(&PhysicsSetup {
+        world: &door,
+        scene: &scene,
+        params: &door.physics,
+        period: 0.1,
+        start,
+        seed: 1,
+    })
+    .unwrap();
     let mut on = Scene::new(&door);
     on.advance(1.0, start.point());
     c.bench_function(

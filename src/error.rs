@@ -26,6 +26,16 @@ pub enum Error {
         source: std::io::Error,
     },
 
+    /// An output could not be rendered or encoded (rows as CSV, a figure
+    /// as SVG or PNG): not a failure of the file system.
+    #[error("{what}: {message}")]
+    Render {
+        /// What was being rendered: `<csv>`, `<svg>`, or the figure's file.
+        what: String,
+        /// What went wrong.
+        message: String,
+    },
+
     /// A file is not valid TOML, or does not fit the world schema (unknown
     /// field, wrong type, missing field). The message carries the line and
     /// column.

@@ -21,7 +21,12 @@
 //! - [`metrics`]: what a drive measured: time, tracking error, executed
 //!   accelerations, spatial and temporal divergence;
 //! - [`study`]: the jobs: a plan, a run, the comparisons, the main job;
-//! - [`output`]: CSV rows, SVG figures, the report page, the text printed.
+//! - [`output`]: CSV rows, SVG figures, pages, the text printed;
+//! - [`report`]: the course assignment's study: the main job's tree and
+//!   page.
+//!
+//! [`prelude`] re-exports the types most programs need, in one place (and
+//! at the root: `gridnav::World`).
 //!
 //! Units are SI (m, s, rad) throughout; the grid frame has its origin at
 //! the world's lower-left corner with `iy` growing with `y`.
@@ -43,11 +48,10 @@ mod named;
 #[macro_use]
 pub mod output;
 pub mod plan;
+pub mod prelude;
 pub mod report;
 pub mod sim;
 pub mod study;
 pub mod world;
 
-pub use self::error::{Error, Result};
-pub use self::grid::OccupancyGrid;
-pub use self::world::{Point2, World};
+pub use self::prelude::*;

@@ -1,7 +1,8 @@
 //! Pure functions of a drive: what happened, in numbers.
 
+use crate::geometry::Point2;
 use crate::sim::Drive;
-use crate::world::{NOISE_PERIOD, Point2};
+use crate::world::NOISE_PERIOD;
 
 /// What a drive measured.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -37,11 +37,11 @@
 
 pub mod route;
 
+use crate::geometry::{Pose, Twist, wrap_angle};
 use crate::world::RobotLimits;
+use crate::world::{ControlParams, ControllerKind};
 
 pub use self::route::{Follower, Route, Target, route_points};
-pub use crate::geometry::{Pose, Twist, wrap_angle};
-pub use crate::world::{ControlParams, ControllerKind};
 
 /// The largest speed from which braking at `a` (one period `dt` late) stops
 /// within `d` at `v_end`: `v²/(2a) + v·dt/2 = d + v_end²/(2a)`.

@@ -9,9 +9,10 @@
 //! profiles use.
 
 use super::ControlParams;
-pub use crate::geometry::{segment_distance, turn_angle};
+use crate::geometry::Point2;
+use crate::geometry::{segment_distance, turn_angle};
 use crate::grid::{Cell, CellState, OccupancyGrid};
-use crate::world::{Point2, RobotLimits};
+use crate::world::RobotLimits;
 
 /// Where the controller steers, with what the braking profiles need.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -4,8 +4,7 @@
 //! free space here: they count only through the inflation rule).
 
 use super::{Cell, CellState, OccupancyGrid};
-use crate::geometry::segment_rect_distance;
-use crate::world::Point2;
+use crate::geometry::{Point2, segment_rect_distance};
 
 impl OccupancyGrid {
     /// The square of `cell`: its lower-left and upper-right corners, m.

@@ -20,13 +20,14 @@ mod truth;
 use std::fmt;
 
 use crate::error::{Error, Result};
-use crate::world::{Bounds, Point2, Scene, Shape, World};
+use crate::geometry::Point2;
+use crate::world::{
+    BYTES_PER_CELL, DEFAULT_MAX_CELLS, GridParams, HARD_MAX_CELLS, InflationShape, MEMORY_CAP,
+};
+use crate::world::{Bounds, Scene, Shape, World};
 
 pub use self::movingai::{MovingAiMap, parse_movingai_map};
 pub use self::truth::{DYNAMIC_BYTES_PER_CELL, MAX_REINFLATION_VISITS, Truth, reinflation_visits};
-pub use crate::world::{
-    BYTES_PER_CELL, DEFAULT_MAX_CELLS, GridParams, HARD_MAX_CELLS, InflationShape, MEMORY_CAP,
-};
 
 /// The 8 moves between cells as (dx, dy): E, W, N, S, then NE, NW, SE, SW.
 /// Every planner iterates them in this order (determinism); the diagonals

@@ -12,7 +12,7 @@ use std::path::Path;
 
 use super::{Cell, CellState, OccupancyGrid};
 use crate::error::{Error, Result};
-use crate::world::Point2;
+use crate::geometry::Point2;
 
 /// A MovingAI map: the grid and its size as the file states it.
 #[derive(Debug, Clone)]

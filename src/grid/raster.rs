@@ -200,7 +200,7 @@ pub(super) fn inflate(grid: &mut OccupancyGrid, radius_cells: f64, shape: Inflat
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::Point2;
+    use crate::geometry::Point2;
 
     fn grid(n: u32) -> OccupancyGrid {
         OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, n, n, 1 << 20).unwrap()

@@ -40,11 +40,12 @@ pub fn millis(d: std::time::Duration) -> f64 {
 /// there are no rows).
 ///
 /// # Errors
-/// [`Error::Io`] only if serialization fails, which it does not for gridnav's rows.
+/// [`Error::Render`] only if serialization fails, which it does not for
+/// gridnav's rows.
 pub fn to_csv<T: Serialize + Default>(rows: &[T]) -> Result<Vec<u8>> {
-    let fail = |e: csv::Error| Error::Io {
-        path: PathBuf::from("<csv>"),
-        source: std::io::Error::other(e),
+    let fail = |e: csv::Error| Error::Render {
+        what: "<csv>".into(),
+        message: e.to_string(),
     };
     let mut w = csv::WriterBuilder::new()
         .has_headers(true)

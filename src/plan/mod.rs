@@ -30,7 +30,6 @@ pub use self::walk::{
     Decision, MAX_WALK_STEPS, Navigation, OnlineVariant, Pilot, ReplanEvent, Replanner, RunLimits,
     Walk, default_max_steps, follow_path, navigate, online_astar, visible_cells, walk_pilot,
 };
-pub use crate::grid::Truth;
 
 /// The cost of entering an occupied or inflated cell under `course`.
 pub const COURSE_OCCUPIED_COST: f64 = 1000.0;

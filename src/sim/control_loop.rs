@@ -4,9 +4,9 @@
 
 use super::{Body, DriveConfig, DriveOutcome, STUCK_DISTANCE, STUCK_TIME, Sample, StuckCause};
 use crate::control::{Controller, Target};
+use crate::geometry::Point2;
+use crate::grid::Truth;
 use crate::grid::{Cell, OccupancyGrid};
-use crate::plan::Truth;
-use crate::world::Point2;
 
 /// The loop's state shared by both modes.
 pub(super) struct ControlLoop<'a, B: Body + ?Sized> {

@@ -19,22 +19,20 @@ mod plan_then_drive;
 mod plan_while_drive;
 mod sensing;
 
-use crate::control::{ControlParams, Pose, Twist};
-use crate::grid::{Cell, GridParams};
+use crate::geometry::{Point2, Pose, Twist};
+use crate::grid::Cell;
 use crate::named::named_enum;
 use crate::plan::{CostModel, Outcome};
-use crate::world::{Point2, RobotLimits, Scene};
+use crate::world::{ControlParams, GridParams};
+use crate::world::{RobotLimits, Scene};
 
 pub use self::kinematic::Kinematic;
 pub use self::physics::{
     BodyDraw, Colliders, ContactReport, Episode, MAX_RECTANGLES, MAX_SUBSTEPS, MAX_TRAVEL, Physics,
-    Touched, merged_rectangles,
+    PhysicsSetup, Touched, merged_rectangles,
 };
 pub use self::plan_then_drive::plan_then_drive;
 pub use self::plan_while_drive::plan_while_drive;
-pub use crate::world::{
-    ContactParams, DriveTrain, Noise, PhysicsNoise, PhysicsParams, TruthGeometry,
-};
 
 /// A robot the loop can drive: the kinematic reference or the physics body.
 pub trait Body {

@@ -74,11 +74,13 @@ use rapier2d::prelude::{
 
 use super::Body;
 use crate::error::{Error, Result};
+use crate::geometry::Point2;
 use crate::geometry::{Pose, Twist};
-use crate::grid::{Cell, GridParams, OccupancyGrid};
+use crate::grid::{Cell, OccupancyGrid};
+use crate::world::GridParams;
 use crate::world::{
     ContactParams, DriveTrain, EventAction, GRAVITY, Localization, MAX_MOVER_SPEED, PhysicsNoise,
-    PhysicsParams, Point2, RobotLimits, Scene, Shape, TruthGeometry, World,
+    PhysicsParams, RobotLimits, Scene, Shape, TruthGeometry, World,
 };
 
 /// Above this many merged rectangles, a static world uses a voxels collider.
@@ -378,6 +380,43 @@ fn rolling_resistance(m: f64, c: f64, v: f64, h: f64) -> f64 {
     }
 }
 
+/// What a physics body is built from: the world and its scene now, the
+/// truth's parameters, the control period, the start and the noise's seed.
+#[derive(Debug, Clone, Copy)]
+pub struct PhysicsSetup<'a> {
+    /// The world (bounds, robot, obstacles).
+    pub world: &'a World,
+    /// Its obstacles as events have left them.
+    pub scene: &'a Scene,
+    /// The truth's parameters (step, geometry, contact, noise).
+    pub params: &'a PhysicsParams,
+    /// The control period, s.
+    pub period: f64,
+    /// Where the robot starts, at rest.
+    pub start: Pose,
+    /// The seed of the truth's noise.
+    pub seed: u64,
+}
+
+impl ContactReport {
+    /// Nothing touched yet, on a body drawn as `body` among `colliders`.
+    fn empty(colliders: Colliders, body: BodyDraw) -> ContactReport {
+        ContactReport {
+            episodes: Vec::new(),
+            contact_time: 0.0,
+            max_penetration: 0.0,
+            min_clearance: f64::INFINITY,
+            colliders,
+            max_dv_dt: 0.0,
+            max_domega_dt: 0.0,
+            max_speed: 0.0,
+            max_turn_rate: 0.0,
+            impact_steps: 0,
+            body,
+        }
+    }
+}
+
 /// A standard normal draw clipped at ±3.
 fn clipped_normal(rng: &mut StdRng) -> f64 {
     let z: f64 = StandardNormal.sample(rng);
@@ -391,22 +430,22 @@ fn physics_rng(seed: u64) -> StdRng {
 }
 
 impl Physics {
-    /// Builds the physical world of `world` as `scene` is now, with the
-    /// robot at rest at `start`; `period` is the control period and `seed`
-    /// draws the truth's noise.
+    /// Builds the physical world of `setup.world` as `setup.scene` is now,
+    /// with the robot at rest at `setup.start` (see [`PhysicsSetup`]).
     ///
     /// # Errors
     /// [`Error::Argument`] for bad [`PhysicsParams`] or drive train, or a
     /// start pose whose disk overlaps an obstacle collider or a wall; grid
     /// errors as [`OccupancyGrid::from_shapes`].
-    pub fn new(
-        world: &World,
-        scene: &Scene,
-        params: &PhysicsParams,
-        period: f64,
-        start: Pose,
-        seed: u64,
-    ) -> Result<Physics> {
+    pub fn new(setup: &PhysicsSetup) -> Result<Physics> {
+        let &PhysicsSetup {
+            world,
+            scene,
+            params,
+            period,
+            start,
+            seed,
+        } = setup;
         check_inputs(world, params, period)?;
         let dt = params.dt;
         let b = &world.bounds;
@@ -494,19 +533,7 @@ impl Physics {
             travel: 0.0,
             clear_bound: f64::NEG_INFINITY,
             measure_now: true,
-            report: ContactReport {
-                episodes: Vec::new(),
-                contact_time: 0.0,
-                max_penetration: 0.0,
-                min_clearance: f64::INFINITY,
-                colliders,
-                max_dv_dt: 0.0,
-                max_domega_dt: 0.0,
-                max_speed: 0.0,
-                max_turn_rate: 0.0,
-                impact_steps: 0,
-                body: drawn,
-            },
+            report: ContactReport::empty(colliders, drawn),
             in_contact: false,
             clearance: f64::INFINITY,
         })

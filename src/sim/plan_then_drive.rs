@@ -4,8 +4,8 @@
 use super::control_loop::{ControlLoop, Tick};
 use super::{Body, Drive, DriveConfig, DriveOutcome, Trip};
 use crate::control::{Follower, Route};
-use crate::grid::Cell;
-use crate::plan::{Outcome, Truth};
+use crate::grid::{Cell, Truth};
+use crate::plan::Outcome;
 
 /// Drives `cells` (planned beforehand, 8-adjacent) from `start` to `goal`
 /// on `body`, with the world following `truth`'s events. `end` is the

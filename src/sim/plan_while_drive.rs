@@ -8,11 +8,14 @@ use super::sensing::sense_by_rays;
 use super::{Body, Drive, DriveConfig, DriveOutcome, Sensing, Trip};
 use crate::control::{
     Target, braking_speed,
-    route::{bend, leg_done, segment_distance, turn_angle},
+    route::{bend, leg_done},
 };
-use crate::grid::{Cell, GridParams, OccupancyGrid};
-use crate::plan::{Decision, Pilot, Truth};
-use crate::world::Point2;
+use crate::geometry::Point2;
+use crate::geometry::{segment_distance, turn_angle};
+use crate::grid::Truth;
+use crate::grid::{Cell, OccupancyGrid};
+use crate::plan::{Decision, Pilot};
+use crate::world::GridParams;
 
 /// Drives `pilot`'s decisions from `start` to `goal` on `body`: after each
 /// decision the robot drives to the chosen cell's centre (the goal point

@@ -2,8 +2,8 @@
 //! sensing planners.
 
 use super::Body;
+use crate::geometry::Point2;
 use crate::grid::{Cell, CellState, OccupancyGrid};
-use crate::world::Point2;
 
 /// Updates `seen` (occupied or free cells, uninflated) with what `body`
 /// senses from where it is: every cell within `range` cell sides of `here`

@@ -3,13 +3,14 @@
 //! sensing-limited navigation), and its report.
 
 use crate::error::{Error, Result};
-use crate::grid::CellState;
-use crate::grid::{Cell, GridParams, OccupancyGrid};
+use crate::geometry::Point2;
+use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{CellState, Truth};
 use crate::plan::{
     AStar, CostModel, Heuristic, OnlineVariant, Outcome, Path, PlannerKind, ReplanEvent, Replanner,
-    RunLimits, SearchStats, Truth, Walk, follow_path, navigate, online_astar,
+    RunLimits, SearchStats, Walk, follow_path, navigate, online_astar,
 };
-use crate::world::{Point2, World};
+use crate::world::{GridParams, World};
 
 /// A cell a search expanded (or a walk visited), with its cost from the
 /// start then.
@@ -273,7 +274,7 @@ pub fn plan_query(world: &World, query: &PlanQuery) -> Result<PlanReport> {
 /// # Errors
 /// [`Error::Argument`] naming the planner, the cells and the memory.
 pub(super) fn check_memory(world: &World, query: &PlanQuery) -> Result<()> {
-    use crate::grid::MEMORY_CAP;
+    use crate::world::MEMORY_CAP;
     if !(query.params.resolution.is_finite() && query.params.resolution > 0.0) {
         return Ok(()); // refused with its own error when the grid is built
     }

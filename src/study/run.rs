@@ -4,17 +4,18 @@
 use std::time::{Duration, Instant};
 
 use super::{PlanQuery, PlanReport, endpoint, in_case, plan_on, sensing_of};
-use crate::control::ControlParams;
 use crate::error::{Error, Result};
 use crate::geometry::Pose;
+use crate::grid::Truth;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::metrics::{Divergence, DriveMetrics, divergence, drive_metrics};
 use crate::named::named_enum;
-use crate::plan::{AStar, OnlineVariant, Pilot, PlannerKind, Truth};
+use crate::plan::{AStar, OnlineVariant, Pilot, PlannerKind};
 use crate::sim::{
-    Body, ContactReport, Drive, DriveConfig, DriveMode, DriveOutcome, Kinematic, Noise, Physics,
-    PhysicsParams, Sensing, Trip, plan_then_drive, plan_while_drive,
+    Body, ContactReport, Drive, DriveConfig, DriveMode, DriveOutcome, Kinematic, Physics,
+    PhysicsSetup, Sensing, Trip, plan_then_drive, plan_while_drive,
 };
+use crate::world::{ControlParams, Noise, PhysicsParams};
 use crate::world::{Scene, World};
 
 /// A run's time limit when none is given, s.
@@ -264,14 +265,14 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     let run = |body: &mut dyn Body| drive_on(&setup, body);
     let physics = match query.model {
         Bodies::Physics | Bodies::Both => Some(
-            Physics::new(
+            Physics::new(&PhysicsSetup {
                 world,
-                &Scene::new(world),
-                &query.physics,
-                query.control.period,
-                pose,
-                query.seed,
-            )
+                scene: &Scene::new(world),
+                params: &query.physics,
+                period: query.control.period,
+                start: pose,
+                seed: query.seed,
+            })
             .map_err(|e| in_case(world, &q.case, e))?,
         ),
         Bodies::Kinematic => None,

@@ -15,6 +15,7 @@ use std::fmt;
 use std::path::Path;
 
 use crate::error::{Error, Result};
+use crate::geometry::Point2;
 
 pub use self::file::{
     MAX_EVENTS, MAX_MOVE_WAYPOINTS, MAX_NAME, MAX_WAYPOINTS, NAME_RULE, WORLD_NAME_RULE,
@@ -30,7 +31,6 @@ pub use self::physics::{
     TruthGeometry, TruthKind, step_dividing,
 };
 pub use self::scene::Scene;
-pub use crate::geometry::Point2;
 
 /// The reference world of the course's A* assignment, embedded in the binary.
 pub const DS1_TOML: &str = include_str!("../../worlds/ds1.toml");

@@ -296,7 +296,8 @@ fn astar_exact_and_f64_costs_agree_and_expand_alike_on_movingai_maps() {
 
 #[test]
 fn online_astar_reaches_every_ds1_goal_along_a_connected_walk() {
-    use gridnav::plan::{OnlineVariant, Outcome, RunLimits, Truth, online_astar};
+    use gridnav::grid::Truth;
+    use gridnav::plan::{OnlineVariant, Outcome, RunLimits, online_astar};
     let limits = RunLimits {
         max_steps: 100_000,
         speed: 0.5,

@@ -3,10 +3,11 @@
 //! within the limits, the final approach ends on the goal point, seeds make
 //! runs reproducible, and dynamic worlds are driven through their events.
 
-use gridnav::plan::{Outcome, PlannerKind, Truth};
-use gridnav::sim::DriveOutcome;
-use gridnav::sim::{DriveMode, Noise};
+use gridnav::grid::Truth;
+use gridnav::plan::{Outcome, PlannerKind};
+use gridnav::sim::{DriveMode, DriveOutcome};
 use gridnav::study::{Bodies, RunQuery, RunReport, run_query};
+use gridnav::world::Noise;
 use gridnav::{Point2, World};
 
 fn run(world: &World, case: &str, grid: Option<&str>, mode: DriveMode, noise: Noise) -> RunReport {
@@ -105,7 +106,7 @@ fn p_controller_reaches_the_goals_too() {
     let world = World::ds1();
     for case in ["coarse-B", "fine-C"] {
         let mut q = RunQuery::for_case(&world, case, None).unwrap();
-        q.control.kind = gridnav::control::ControllerKind::P;
+        q.control.kind = gridnav::world::ControllerKind::P;
         let r = run_query(&world, &q).unwrap();
         assert_eq!(r.drive.outcome, DriveOutcome::Reached, "{case}");
         assert_within_limits(&world, &r);
@@ -232,19 +233,19 @@ struct Exploding {
 }
 
 impl gridnav::sim::Body for Exploding {
-    fn pose(&self) -> gridnav::control::Pose {
+    fn pose(&self) -> gridnav::geometry::Pose {
         if self.steps > 5 {
-            gridnav::control::Pose::new(f64::NAN, f64::NAN, f64::NAN)
+            gridnav::geometry::Pose::new(f64::NAN, f64::NAN, f64::NAN)
         } else {
             self.inner.pose()
         }
     }
-    fn velocity(&self) -> gridnav::control::Twist {
+    fn velocity(&self) -> gridnav::geometry::Twist {
         self.inner.velocity()
     }
     fn step(
         &mut self,
-        command: gridnav::control::Twist,
+        command: gridnav::geometry::Twist,
         dt: f64,
         scene: Option<&gridnav::world::Scene>,
     ) {
@@ -268,7 +269,7 @@ fn a_body_whose_state_turns_nan_ends_the_run_with_an_outcome() {
     let (path, _) = astar.plan(s, g, gridnav::plan::CostModel::Course.default_heuristic());
     let mut body = Exploding {
         inner: gridnav::sim::Kinematic::new(
-            gridnav::control::Pose::new(case.start.x, case.start.y, 0.0),
+            gridnav::geometry::Pose::new(case.start.x, case.start.y, 0.0),
             Noise::NONE,
             1,
             1,
@@ -285,7 +286,7 @@ fn a_body_whose_state_turns_nan_ends_the_run_with_an_outcome() {
         grid: preset.params,
         radius: world.robot.radius,
     };
-    let mut truth = gridnav::plan::Truth::fixed(grid);
+    let mut truth = gridnav::grid::Truth::fixed(grid);
     let trip = gridnav::sim::Trip {
         model: gridnav::plan::CostModel::Course,
         start: case.start,

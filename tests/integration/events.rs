@@ -1,9 +1,10 @@
 //! Timed and triggered world events: the world file's checks, the scene
 //! over time, and runs on the dynamic worlds.
 
-use gridnav::grid::{CellState, GridParams};
+use gridnav::grid::CellState;
 use gridnav::plan::{CostModel, Outcome, PlannerKind};
 use gridnav::study::{self, PlanQuery};
+use gridnav::world::GridParams;
 use gridnav::world::{Scene, Shape};
 use gridnav::{OccupancyGrid, Point2, World};
 

@@ -308,7 +308,7 @@ fn folders() -> Vec<Folder> {
     .unwrap();
     let mut q = RunQuery::for_case(&world, "coarse-A", None).unwrap();
     q.plan.time_limit = Some(20.0);
-    q.physics.truth = gridnav::sim::TruthGeometry::Cells { resolution: 0.5 };
+    q.physics.truth = gridnav::world::TruthGeometry::Cells { resolution: 0.5 };
     let r = run_query(&world, &q).unwrap();
     run_outputs(&world, &r, &base.join("run"), true, false)
         .unwrap()

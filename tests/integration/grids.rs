@@ -1,7 +1,8 @@
 //! Rasterizing the ds1 world: the assignment's coarse and fine grids, the
 //! floating-point edges, other resolutions, and the cell cap.
 
-use gridnav::grid::{Cell, CellState, GridParams, InflationShape};
+use gridnav::grid::{Cell, CellState};
+use gridnav::world::{GridParams, InflationShape};
 use gridnav::{OccupancyGrid, World};
 
 use crate::support::data;

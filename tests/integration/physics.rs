@@ -8,16 +8,13 @@
 //! world far from the origin drives as its translated copy; and the
 //! kinematic reference agrees with the noise-free body in free space.
 
-use gridnav::control::{Pose, Twist};
+use gridnav::geometry::{Pose, Twist};
 use gridnav::grid::{Cell, CellState};
 use gridnav::plan::PlannerKind;
 use gridnav::sim::DriveOutcome;
-use gridnav::sim::{
-    Body, Colliders, DriveMode, Noise, Physics, PhysicsNoise, PhysicsParams, Sensing,
-    TruthGeometry, merged_rectangles,
-};
+use gridnav::sim::{Body, Colliders, DriveMode, Physics, PhysicsSetup, Sensing, merged_rectangles};
 use gridnav::study::{Bodies, RunQuery, run_query};
-use gridnav::world::Scene;
+use gridnav::world::{Noise, PhysicsNoise, PhysicsParams, Scene, TruthGeometry};
 use gridnav::{OccupancyGrid, Point2, World};
 
 use crate::support::random_grid;
@@ -49,7 +46,15 @@ fn pressed_into_the_wall(mu: f64) -> (f64, f64, Physics) {
     let w = world_with(&format!("friction = {mu}"), "");
     let scene = Scene::new(&w);
     let theta = 30f64.to_radians();
-    let mut p = Physics::new(&w, &scene, &quiet(&w), 0.1, Pose::new(3.3, 1.0, theta), 1).unwrap();
+    let mut p = Physics::new(&PhysicsSetup {
+        world: &w,
+        scene: &scene,
+        params: &quiet(&w),
+        period: 0.1,
+        start: Pose::new(3.3, 1.0, theta),
+        seed: 1,
+    })
+    .unwrap();
     let mut ys = Vec::new();
     let mut max_x = 0.0f64;
     for _ in 0..100 {
@@ -88,14 +93,14 @@ fn at_the_highest_speed_a_world_allows_the_body_never_passes_a_thin_wall() {
     // world file's speed cap (20 m/s: 0.4 m a physics step) before it.
     let text = "name = \"fast\"\n[bounds]\nx_min = 0.0\nx_max = 40.0\ny_min = 0.0\ny_max = 4.0\n[robot]\nradius = 0.1\nmax_speed = 20.0\nmax_accel = 40.0\n[physics]\ntruth = \"shapes\"\n[[obstacles]]\nkind = \"rect\"\nmin = [30.0, 0.0]\nmax = [30.02, 4.0]\n";
     let w = World::from_toml_str(text, "fast.toml").unwrap();
-    let mut p = Physics::new(
-        &w,
-        &Scene::new(&w),
-        &quiet(&w),
-        0.1,
-        Pose::new(1.0, 2.0, 0.0),
-        1,
-    )
+    let mut p = Physics::new(&PhysicsSetup {
+        world: &w,
+        scene: &Scene::new(&w),
+        params: &quiet(&w),
+        period: 0.1,
+        start: Pose::new(1.0, 2.0, 0.0),
+        seed: 1,
+    })
     .unwrap();
     let mut top = 0.0f64;
     for _ in 0..40 {
@@ -129,7 +134,15 @@ fn every_planning_grid_drives_in_the_same_physical_world() {
         let q = RunQuery::for_case(&w, case, None).unwrap();
         let c = w.case(case).unwrap();
         let pose = Pose::new(c.start.x, c.start.y, w.robot.start_heading);
-        let p = Physics::new(&w, &Scene::new(&w), &q.physics, 0.1, pose, 1).unwrap();
+        let p = Physics::new(&PhysicsSetup {
+            world: &w,
+            scene: &Scene::new(&w),
+            params: &q.physics,
+            period: 0.1,
+            start: pose,
+            seed: 1,
+        })
+        .unwrap();
         built.push((
             p.report().colliders,
             p.truth_cells().unwrap().states().to_vec(),
@@ -147,7 +160,15 @@ fn every_planning_grid_drives_in_the_same_physical_world() {
     // The exact shapes: a post per landmark.
     let mut p = w.physics;
     p.truth = TruthGeometry::Shapes { post_radius: 0.05 };
-    let body = Physics::new(&w, &Scene::new(&w), &p, 0.1, Pose::new(2.45, -3.55, 0.0), 1).unwrap();
+    let body = Physics::new(&PhysicsSetup {
+        world: &w,
+        scene: &Scene::new(&w),
+        params: &p,
+        period: 0.1,
+        start: Pose::new(2.45, -3.55, 0.0),
+        seed: 1,
+    })
+    .unwrap();
     assert_eq!(body.report().colliders, Colliders::Shapes(15));
     assert!(body.truth_cells().is_none());
 }
@@ -253,7 +274,15 @@ fn a_mover_that_hits_a_robot_standing_still_is_counted() {
     );
     let mut scene = Scene::new(&w);
     let start = Pose::new(2.0, 2.0, 0.0);
-    let mut p = Physics::new(&w, &scene, &quiet(&w), 0.1, start, 1).unwrap();
+    let mut p = Physics::new(&PhysicsSetup {
+        world: &w,
+        scene: &scene,
+        params: &quiet(&w),
+        period: 0.1,
+        start,
+        seed: 1,
+    })
+    .unwrap();
     for k in 0..100 {
         let t = f64::from(k) * 0.1;
         scene.advance(t, p.pose().point());
@@ -408,7 +437,15 @@ fn voxels_follow_appearing_and_vanishing_obstacles() {
         "[[obstacles]]\nkind = \"rect\"\nid = \"door\"\nmin = [1.0, 1.0]\nmax = [1.5, 1.2]\npresent = false\n[[events]]\nobstacle = \"door\"\naction = \"appear\"\nat = 1.0\n[[events]]\nobstacle = \"door\"\naction = \"vanish\"\nat = 2.0\n",
     );
     let mut scene = Scene::new(&w);
-    let mut p = Physics::new(&w, &scene, &quiet(&w), 0.1, Pose::new(0.5, 0.5, 0.0), 1).unwrap();
+    let mut p = Physics::new(&PhysicsSetup {
+        world: &w,
+        scene: &scene,
+        params: &quiet(&w),
+        period: 0.1,
+        start: Pose::new(0.5, 0.5, 0.0),
+        seed: 1,
+    })
+    .unwrap();
     assert_eq!(p.report().colliders, Colliders::Voxels(0));
     scene.advance(1.0, Point2::new(0.5, 0.5));
     assert_eq!(p.sync(&scene), 10, "5 x 2 cells appear");

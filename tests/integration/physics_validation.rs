@@ -13,10 +13,11 @@
 //! - an impact at restitution e rebounds at e times its speed.
 
 use gridnav::World;
-use gridnav::control::{Pose, Twist};
-use gridnav::sim::{Body, DriveOutcome, Physics, PhysicsNoise, PhysicsParams, Touched};
+use gridnav::geometry::{Pose, Twist};
+use gridnav::sim::{Body, DriveOutcome, Physics, PhysicsSetup, Touched};
 use gridnav::study::{Bodies, CollisionPolicy, RunQuery, run_query};
 use gridnav::world::{GRAVITY, Scene};
+use gridnav::world::{PhysicsNoise, PhysicsParams};
 
 fn quiet(w: &World) -> PhysicsParams {
     PhysicsParams {
@@ -35,7 +36,15 @@ fn strip(robot: &str, physics: &str, extra: &str) -> World {
 }
 
 fn body(w: &World, at: Pose) -> Physics {
-    Physics::new(w, &Scene::new(w), &quiet(w), 0.1, at, 1).unwrap()
+    Physics::new(&PhysicsSetup {
+        world: w,
+        scene: &Scene::new(w),
+        params: &quiet(w),
+        period: 0.1,
+        start: at,
+        seed: 1,
+    })
+    .unwrap()
 }
 
 #[test]
@@ -49,7 +58,7 @@ fn the_default_step_is_converged_on_ds1s_six_drives() {
         let drive = |dt: Option<f64>| {
             let mut q = RunQuery::for_case(&w, case, None).unwrap();
             q.model = Bodies::Physics;
-            q.noise = gridnav::sim::Noise::NONE;
+            q.noise = gridnav::world::Noise::NONE;
             q.physics.noise = PhysicsNoise::NONE;
             if let Some(dt) = dt {
                 q.physics.dt = dt;
@@ -91,7 +100,15 @@ fn sink(speed: f64, truth: &str, theta: f64, mu: f64, events: bool) -> f64 {
         theta,
     );
     let mut scene = Scene::new(&w);
-    let mut p = Physics::new(&w, &scene, &quiet(&w), 0.1, start, 1).unwrap();
+    let mut p = Physics::new(&PhysicsSetup {
+        world: &w,
+        scene: &scene,
+        params: &quiet(&w),
+        period: 0.1,
+        start,
+        seed: 1,
+    })
+    .unwrap();
     for k in 0..(30 + (90.0 / speed) as u32) {
         scene.advance(f64::from(k) * 0.1, p.pose().point());
         let s = (!scene.is_static()).then_some(&scene);
@@ -187,7 +204,7 @@ fn crossing(speed: f64, policy: CollisionPolicy) -> gridnav::study::RunReport {
     q.model = Bodies::Physics;
     q.collision = policy;
     q.physics.noise = PhysicsNoise::NONE;
-    q.noise = gridnav::sim::Noise::NONE;
+    q.noise = gridnav::world::Noise::NONE;
     run_query(&w, &q).unwrap()
 }
 
@@ -285,7 +302,7 @@ fn physics_run(
     q.model = Bodies::Physics;
     q.seed = seed;
     if let Some(n) = noise {
-        q.noise = gridnav::sim::Noise::NONE;
+        q.noise = gridnav::world::Noise::NONE;
         q.physics.noise = n;
     }
     run_query(&w, &q).unwrap()

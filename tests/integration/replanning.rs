@@ -1,8 +1,9 @@
 //! Sensing-limited replanning: D* Lite against a fresh A* after random
 //! changes, and navigation runs on the shipped worlds.
 
+use gridnav::grid::Truth;
 use gridnav::grid::{Cell, CellState};
-use gridnav::plan::{AStar, CostModel, DStarLite, Outcome, Replanner, RunLimits, Truth, navigate};
+use gridnav::plan::{AStar, CostModel, DStarLite, Outcome, Replanner, RunLimits, navigate};
 
 const LIMITS: RunLimits = RunLimits {
     max_steps: 100_000,

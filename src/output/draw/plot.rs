@@ -41,9 +41,9 @@ const FONT: &str = "sans-serif";
     reason = "taken by value: it is map_err's argument"
 )]
 fn plot_error<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> Error {
-    Error::Io {
-        path: "<svg>".into(),
-        source: std::io::Error::other(e.to_string()),
+    Error::Render {
+        what: "<svg>".into(),
+        message: e.to_string(),
     }
 }
 

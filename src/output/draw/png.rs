@@ -55,7 +55,7 @@ fn options() -> usvg::Options<'static> {
 /// Renders an SVG document to PNG bytes at [`PNG_SCALE`] times its size.
 ///
 /// # Errors
-/// [`Error::Io`] naming `path` (the SVG's file, for the message) when the
+/// [`Error::Render`] naming `path` (the SVG's file, for the message) when the
 /// text is not SVG, the image would be empty or too large, or the PNG
 /// cannot be encoded.
 pub fn svg_to_png(svg: &[u8], path: &Path) -> Result<Vec<u8>> {
@@ -63,9 +63,9 @@ pub fn svg_to_png(svg: &[u8], path: &Path) -> Result<Vec<u8>> {
 }
 
 fn render(svg: &[u8], path: &Path, options: &usvg::Options) -> Result<Vec<u8>> {
-    let fail = |what: String| Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(format!("cannot render it as PNG: {what}")),
+    let fail = |what: String| Error::Render {
+        what: path.display().to_string(),
+        message: format!("cannot render it as PNG: {what}"),
     };
     let tree = usvg::Tree::from_data(svg, options).map_err(|e| fail(e.to_string()))?;
     let size = (tree.size().to_int_size().scale_by(PNG_SCALE))

@@ -9,8 +9,9 @@ use std::path::Path;
 
 use super::table::{Record, Table, parse_plain, shown};
 use crate::error::{Error, Result, derived};
-use crate::grid::{HARD_MAX_CELLS, snap};
+use crate::grid::snap;
 use crate::output::rows::MapRow;
+use crate::world::HARD_MAX_CELLS;
 use crate::world::{LIMIT_CAPS, NAME_RULE, WORLD_NAME_RULE, is_valid_name, is_valid_world_name};
 
 /// The largest robot radius a map row may give, m (a world's longest side).

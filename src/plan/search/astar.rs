@@ -1006,7 +1006,7 @@ impl AStar {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::Point2;
+    use crate::geometry::Point2;
 
     fn open_grid(w: u32, h: u32) -> OccupancyGrid {
         OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, w, h, 1 << 20).unwrap()

@@ -9,8 +9,7 @@
 //! cost-to-go after every replan is the same; their effort is not.
 
 use super::{Pilot, RunLimits, Walk, walk_pilot};
-use crate::grid::Cell;
-use crate::grid::Truth;
+use crate::grid::{Cell, Truth};
 use crate::plan::{CostModel, Outcome};
 
 /// Which replanner drives the robot.
@@ -74,7 +73,8 @@ impl Navigation {
 ///
 /// ```
 /// use gridnav::{OccupancyGrid, Point2, grid::{Cell, CellState}};
-/// use gridnav::plan::{navigate, CostModel, Outcome, Replanner, RunLimits, Truth};
+/// use gridnav::plan::{navigate, CostModel, Outcome, Replanner, RunLimits};
+/// use gridnav::grid::Truth;
 /// let mut truth = OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, 10, 5, 1 << 10).unwrap();
 /// for y in 0..4 { truth.set(Cell::new(5, y), CellState::Occupied); }
 /// let limits = RunLimits { max_steps: 1000, speed: 1.0, time_limit: None };

@@ -108,7 +108,8 @@ impl Walk {
 ///
 /// ```
 /// use gridnav::{OccupancyGrid, World};
-/// use gridnav::plan::{online_astar, CostModel, OnlineVariant, Outcome, RunLimits, Truth};
+/// use gridnav::plan::{online_astar, CostModel, OnlineVariant, Outcome, RunLimits};
+/// use gridnav::grid::Truth;
 /// let world = World::ds1();
 /// let grid = OccupancyGrid::from_world(&world, &world.grid("coarse").unwrap().params).unwrap();
 /// let case = world.case("coarse-A").unwrap();
@@ -137,8 +138,8 @@ pub fn online_astar(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::Point2;
     use crate::grid::OccupancyGrid;
-    use crate::world::Point2;
 
     const LIMITS: RunLimits = RunLimits {
         max_steps: 500,

@@ -83,7 +83,7 @@ fn line_of_sight(grid: &OccupancyGrid, a: Cell, b: Cell) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::world::Point2;
+    use crate::geometry::Point2;
 
     #[test]
     fn visible_cells_are_blocked_by_occupied_cells_not_inflated_ones() {

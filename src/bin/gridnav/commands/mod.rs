@@ -1,0 +1,296 @@
+//! What each subcommand does: build the query from flags, call the library,
+//! print a table, write the files.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::process::ExitCode;
+
+use anyhow::{Result, bail};
+use gridnav::output::{self, Outputs};
+use gridnav::plan::CostModel;
+use gridnav::study::{self, PlanQuery};
+use gridnav::{OccupancyGrid, World};
+
+use crate::cli::{Cli, Command, GridArgs, HeuristicsArgs, PlotArgs, ScenArgs};
+
+/// Appends a line to a command's text.
+macro_rules! say {
+    ($text:expr, $($arg:tt)*) => {{
+        let _ = writeln!($text, $($arg)*);
+    }};
+}
+
+mod query;
+mod sweep;
+
+use self::query::{grid_params, plan, run_case, warn_if_inadmissible};
+use self::sweep::{merge, sweep, tune};
+
+/// Runs the parsed command line; returns the exit status and the text to print.
+pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
+    let timing = !cli.main.no_timing;
+    // Only the subcommands that use a world load one.
+    let world = || load_world(cli.main.world.as_deref());
+    let mut text = String::new();
+    let text_ref = &mut text;
+    if let (Some(out), Some(_)) = (&cli.main.out, &cli.command) {
+        bail!(
+            "--out {} comes before the subcommand, where it names the main job's folder: put it after the subcommand's name",
+            out.display()
+        );
+    }
+    if let (Some(d), Some(_)) = (&cli.main.dynamic, &cli.command) {
+        bail!(
+            "--dynamic {} is read by the main job only (its world with changing obstacles): drop it, or drop the subcommand",
+            d.display()
+        );
+    }
+    if let (true, Some(c)) = (cli.main.png, &cli.command) {
+        match c {
+            Command::Plan(_)
+            | Command::Run(_)
+            | Command::Heuristics(_)
+            | Command::Plot(_)
+            | Command::Sweep(_)
+            | Command::Merge(_) => {
+                bail!(
+                    "--png comes before the subcommand, where it asks for the main job's PNG figures: put it after the subcommand's name"
+                )
+            }
+            _ => bail!(
+                "--png renders SVG figures, which only plan, run, heuristics, sweep, merge, plot and the main job write (scen, grid and tune write none): drop it"
+            ),
+        }
+    }
+    if let (Some(w), Some(Command::Scen(_) | Command::Plot(_))) = (&cli.main.world, &cli.command) {
+        bail!(
+            "--world {} is not read by this subcommand (scen reads MovingAI files, plot the CSV files of a folder): drop it",
+            w.display()
+        );
+    }
+    if cli.main.force && cli.command.is_some() {
+        bail!(
+            "--force lets the main job replace a folder that is not an earlier main job's; subcommands write only their own files: drop it"
+        );
+    }
+    let code = match &cli.command {
+        None => {
+            let dir = cli.main.out.as_deref().unwrap_or(Path::new("out"));
+            let inputs: Vec<&Path> = [cli.main.world.as_deref(), cli.main.dynamic.as_deref()]
+                .into_iter()
+                .flatten()
+                .collect();
+            gridnav::report::check_main_folder(dir, cli.main.force, &inputs)?;
+            let world = world()?;
+            let manifest = gridnav::report::main_manifest(
+                &world.name,
+                cli.main.world.as_deref(),
+                &command_line(),
+            );
+            main_job(
+                &world,
+                dynamic_world(cli.main.world.as_deref(), cli.main.dynamic.as_deref())?.as_ref(),
+                (dir, &manifest),
+                timing,
+                cli.main.png,
+                text_ref,
+            )
+        }
+        Some(Command::Plan(a)) => plan(&world()?, a, timing, text_ref),
+        Some(Command::Run(a)) => run_case(&world()?, a, timing, text_ref),
+        Some(Command::Heuristics(a)) => heuristics(&world()?, a, timing, text_ref),
+        Some(Command::Scen(a)) => scen(a, timing, text_ref),
+        Some(Command::Grid(a)) => grid(&world()?, a, text_ref),
+        Some(Command::Plot(a)) => plot(a, text_ref),
+        Some(Command::Sweep(a)) => sweep(cli.main.world.as_deref(), &world()?, a, timing, text_ref),
+        Some(Command::Merge(a)) => merge(&world()?, a, text_ref),
+        Some(Command::Tune(a)) => tune(&world()?, a, text_ref),
+    }?;
+    Ok((code, text))
+}
+
+/// The figures asked for: `--png` implies `--svg`; either needs `--out`.
+fn figures_wanted(out: Option<&Path>, svg: bool, png: bool) -> Result<bool> {
+    if out.is_none() && (svg || png) {
+        bail!(
+            "--{} writes the figures beside the CSV files: give --out DIR too",
+            if png { "png" } else { "svg" }
+        );
+    }
+    Ok(svg || png)
+}
+
+/// Writes `out`, with a PNG beside each SVG when `png`.
+fn write_outputs(mut out: Outputs, png: bool) -> Result<Outputs> {
+    if png {
+        out.add_pngs()?;
+    }
+    out.write()?;
+    Ok(out)
+}
+
+fn load_world(path: Option<&Path>) -> Result<World> {
+    Ok(match path {
+        Some(p) => loaded_world(p)?,
+        None => World::ds1(),
+    })
+}
+
+/// The world file at `p`, its warnings printed on stderr (once: a world is
+/// loaded once a command).
+fn loaded_world(p: &Path) -> Result<World> {
+    let world = World::load(p)?;
+    for w in &world.warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(world)
+}
+
+fn heuristics(
+    world: &World,
+    a: &HeuristicsArgs,
+    timing: bool,
+    text: &mut String,
+) -> Result<ExitCode> {
+    let names: Vec<String> = if a.cases.is_empty() {
+        world.cases.iter().map(|c| c.name.clone()).collect()
+    } else {
+        a.cases.clone()
+    };
+    if names.is_empty() {
+        bail!("world {} has no cases to compare", world.name);
+    }
+    let queries = names
+        .iter()
+        .map(|n| PlanQuery::for_case(world, n, a.grid.as_deref(), a.cost_model))
+        .collect::<Result<Vec<_>, _>>()?;
+    let hs = if a.heuristics.is_empty() {
+        study::default_heuristics()
+    } else {
+        a.heuristics.clone()
+    };
+    let svg = figures_wanted(a.out.as_deref(), a.svg, a.png)?;
+    let rows = study::compare_heuristics(world, &queries, &hs)?;
+    text.push_str(&output::text::heuristic_table(&rows, timing));
+    if let Some(dir) = &a.out {
+        let out = output::bundles::heuristics_outputs(world, &rows, dir, svg, timing)?;
+        write_outputs(out, a.png)?;
+        say!(text, "wrote {}", dir.join("heuristics.csv").display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn plot(a: &PlotArgs, text: &mut String) -> Result<ExitCode> {
+    let out = output::readback::redraw_folder(&a.dir)?;
+    let figures = out.paths().count();
+    write_outputs(out, a.png)?;
+    say!(
+        text,
+        "redrew {figures} figures{} under {}",
+        if a.png { " and their PNG copies" } else { "" },
+        a.dir.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn scen(a: &ScenArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
+    warn_if_inadmissible(a.heuristic, CostModel::Octile);
+    let every = usize::try_from(a.every).unwrap_or(usize::MAX);
+    let job = study::scen_job(&a.map, &a.scen, every, a.heuristic)?;
+    eprint!("{}", output::text::scen_mismatches(&job, 20));
+    if let Some(dir) = &a.out {
+        output::bundles::scen_outputs(&job, dir, timing)?.write()?;
+    }
+    text.push_str(&output::text::scen_summary(&job, timing));
+    Ok(if job.mismatched() == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn grid(world: &World, a: &GridArgs, text: &mut String) -> Result<ExitCode> {
+    let (name, params) = grid_params(world, &a.grid, None)?;
+    let g = OccupancyGrid::from_world(world, &params)?;
+    text.push_str(&output::text::describe_grid(world, &name, &params, &g));
+    if let Some(dir) = &a.out {
+        let mut out = Outputs::new();
+        out.add_csv(dir.join("grid.csv"), &output::rows::grid_rows(&g))?;
+        out.write()?;
+        say!(text, "wrote {}", dir.join("grid.csv").display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The main job's world with changing obstacles: `--dynamic`, else the
+/// embedded ds1-dynamic beside the embedded ds1, else none (the world's own
+/// events, if any).
+fn dynamic_world(world: Option<&Path>, dynamic: Option<&Path>) -> Result<Option<World>> {
+    Ok(match (world, dynamic) {
+        (_, Some(p)) => Some(loaded_world(p)?),
+        (None, None) => Some(World::ds1_dynamic()),
+        (Some(_), None) => None,
+    })
+}
+
+/// The command line as typed, each word quoted where the shell would need
+/// it.
+fn command_line() -> String {
+    let word = |a: String| {
+        if !a.is_empty()
+            && a.chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_./=,:+@%".contains(c))
+        {
+            a
+        } else {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        }
+    };
+    let mut args = std::env::args();
+    let _ = args.next();
+    std::iter::once("gridnav".to_string())
+        .chain(args.map(word))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// The main job into `dir` (replaced whole, with `manifest` as its
+/// main.toml).
+fn main_job(
+    world: &World,
+    dynamic: Option<&World>,
+    (dir, manifest): (&Path, &str),
+    timing: bool,
+    png: bool,
+    text: &mut String,
+) -> Result<ExitCode> {
+    // The resolution sweep is most of the job's time: its runs on a bar
+    // (drawn only on a terminal).
+    let bar = indicatif::ProgressBar::new(study::sweep_runs(world));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "resolution sweep: {pos}/{len} runs, {eta} left {wide_bar}",
+        )
+        .map_err(|e| anyhow::anyhow!("progress bar: {e}"))?,
+    );
+    let job = study::main_job(world, dynamic, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let (main_text, mut out) = gridnav::report::main_job_outputs(world, &job, dir, timing)?;
+    text.push_str(&main_text);
+    out.add(
+        dir.join(gridnav::report::MAIN_MANIFEST),
+        manifest.as_bytes().to_vec(),
+    );
+    if png {
+        out.add_pngs()?;
+    }
+    out.replace_folder(dir)?;
+    text.push('\n');
+    say!(
+        text,
+        "wrote {} files under {}",
+        out.paths().count(),
+        dir.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
