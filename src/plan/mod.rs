@@ -160,6 +160,36 @@ impl PlannerKind {
             PlannerKind::DStarLite => 128,
         }
     }
+
+    /// How the planner goes: the one place a planner's name becomes its
+    /// algorithm (a run's pilot, a plan's walk, what it reports).
+    pub fn strategy(self) -> Strategy {
+        match self {
+            PlannerKind::Offline => Strategy::Offline,
+            PlannerKind::Online => Strategy::Online(OnlineVariant::NoRevisit),
+            PlannerKind::OnlineRevisit => Strategy::Online(OnlineVariant::Revisit),
+            PlannerKind::DStarLite => Strategy::Sensing(Replanner::DStarLite),
+            PlannerKind::ReplanAStar => Strategy::Sensing(Replanner::ReplanAStar),
+        }
+    }
+
+    /// Whether the planner senses the obstacles around the robot (and so
+    /// takes a sensor range and replans).
+    pub fn senses(self) -> bool {
+        matches!(self.strategy(), Strategy::Sensing(_))
+    }
+}
+
+/// How a planner goes from start to goal: what it knows, how it moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Strategy {
+    /// A* once, with full knowledge of the grid; the path is then driven.
+    Offline,
+    /// The course's online A*: one step at a time from where the robot is.
+    Online(OnlineVariant),
+    /// Sensing-limited navigation: moves on what it has sensed and
+    /// replans when that changes.
+    Sensing(Replanner),
 }
 
 /// A path of cells from start to goal, each 8-adjacent to the next.

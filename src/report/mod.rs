@@ -7,7 +7,7 @@ use crate::output::page::anim::Drive;
 use crate::output::rows::{self, HeuristicRow};
 use crate::output::write::Outputs;
 use crate::output::{bundles, figures, text};
-use crate::plan::PlannerKind;
+use crate::plan::Strategy;
 use crate::study::{CONTROLLER_SEEDS, MainJob, RunReport};
 use crate::world::World;
 use std::fmt::Write as _;
@@ -299,10 +299,10 @@ struct PageDrives<'a> {
 /// online A*s, the sensor range for the replanners).
 fn drive_of<'a>(world: &World, files: &'a bundles::RunFiles, r: &RunReport) -> Drive<'a> {
     let res = r.grid.resolution();
-    let sensed = match r.query.plan.planner {
-        PlannerKind::Offline => 0,
-        PlannerKind::Online | PlannerKind::OnlineRevisit => 1,
-        PlannerKind::DStarLite | PlannerKind::ReplanAStar => {
+    let sensed = match r.query.plan.planner.strategy() {
+        Strategy::Offline => 0,
+        Strategy::Online(_) => 1,
+        Strategy::Sensing(_) => {
             let range = r.query.plan.sensor_range.unwrap_or(res);
             ((range / res).ceil() as u32).max(1)
         }

@@ -5,8 +5,7 @@
 use super::{Body, DriveConfig, DriveOutcome, STUCK_DISTANCE, STUCK_TIME, Sample, StuckCause};
 use crate::control::{Controller, Target};
 use crate::geometry::Point2;
-use crate::grid::Truth;
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, OccupancyGrid, Truth};
 
 /// The loop's state shared by both modes.
 pub(super) struct ControlLoop<'a, B: Body + ?Sized> {

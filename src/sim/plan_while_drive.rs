@@ -12,8 +12,7 @@ use crate::control::{
 };
 use crate::geometry::Point2;
 use crate::geometry::{segment_distance, turn_angle};
-use crate::grid::Truth;
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, OccupancyGrid, Truth};
 use crate::plan::{Decision, Pilot};
 use crate::world::GridParams;
 

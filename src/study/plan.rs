@@ -8,7 +8,7 @@ use crate::grid::{Cell, OccupancyGrid};
 use crate::grid::{CellState, Truth};
 use crate::plan::{
     AStar, CostModel, Heuristic, OnlineVariant, Outcome, Path, PlannerKind, ReplanEvent, Replanner,
-    RunLimits, SearchStats, Walk, follow_path, navigate, online_astar,
+    RunLimits, SearchStats, Strategy, Walk, follow_path, navigate, online_astar,
 };
 use crate::world::{GridParams, World};
 
@@ -70,9 +70,7 @@ impl PlanQuery {
     pub fn set_planner(&mut self, planner: PlannerKind) -> Option<Heuristic> {
         self.planner = planner;
         let tight = self.model.default_heuristic();
-        if matches!(planner, PlannerKind::DStarLite | PlannerKind::ReplanAStar)
-            && self.heuristic != tight
-        {
+        if planner.senses() && self.heuristic != tight {
             return Some(std::mem::replace(&mut self.heuristic, tight));
         }
         None
@@ -146,10 +144,7 @@ impl PlanQuery {
                     ),
                 ));
             }
-            if !matches!(
-                self.planner,
-                PlannerKind::DStarLite | PlannerKind::ReplanAStar
-            ) {
+            if !self.planner.senses() {
                 return Err(Error::argument(
                     "sensor range",
                     format!("{r} m with the {} planner", self.planner),
@@ -226,10 +221,10 @@ impl PlanReport {
     /// Plans made: 1 offline; for the online A* one a step (each decision
     /// is a one-step search); the replans of a replanning planner.
     pub fn plans(&self) -> usize {
-        match self.query.planner {
-            PlannerKind::Offline => 1,
-            PlannerKind::Online | PlannerKind::OnlineRevisit => self.stats.expanded as usize,
-            PlannerKind::DStarLite | PlannerKind::ReplanAStar => self.replans.len(),
+        match self.query.planner.strategy() {
+            Strategy::Offline => 1,
+            Strategy::Online(_) => self.stats.expanded as usize,
+            Strategy::Sensing(_) => self.replans.len(),
         }
     }
 
@@ -357,13 +352,13 @@ pub(super) fn plan_on(
         speed: world.robot.limits.max_speed,
         time_limit: query.time_limit,
     };
-    match query.planner {
-        PlannerKind::Offline => {}
-        PlannerKind::Online | PlannerKind::OnlineRevisit => {
-            return walk_online(world, grid, query, start, goal, &limits);
+    match query.planner.strategy() {
+        Strategy::Offline => {}
+        Strategy::Online(variant) => {
+            return walk_online(world, grid, query, (start, goal), variant, &limits);
         }
-        PlannerKind::DStarLite | PlannerKind::ReplanAStar => {
-            return replanning(world, grid, query, start, goal, &limits);
+        Strategy::Sensing(replanner) => {
+            return replanning(world, grid, query, (start, goal), replanner, &limits);
         }
     }
     astar.set_record_expanded(query.record_expanded);
@@ -418,22 +413,17 @@ fn record_walk(report: &mut PlanReport, walk: Walk) {
     report.step_costs = walk.step_costs;
 }
 
-/// The sensor range (m; default one cell side) and the replanner of a
-/// replanning query on a grid of `res` m cells.
+/// The sensor range of a sensing query on a grid of `res` m cells, m
+/// (default one cell side).
 ///
 /// # Errors
 /// [`Error::Argument`] for a range that is not > 0.
-pub(super) fn sensing_of(query: &PlanQuery, res: f64) -> Result<(f64, Replanner)> {
+pub(super) fn sensor_range_of(query: &PlanQuery, res: f64) -> Result<f64> {
     let range = query.sensor_range.unwrap_or(res);
     if !(range.is_finite() && range > 0.0) {
         return Err(Error::argument("sensor range", range, "a range > 0 m"));
     }
-    let replanner = if query.planner == PlannerKind::DStarLite {
-        Replanner::DStarLite
-    } else {
-        Replanner::ReplanAStar
-    };
-    Ok((range, replanner))
+    Ok(range)
 }
 
 /// Runs a replanning planner with its sensor.
@@ -441,12 +431,12 @@ fn replanning(
     world: &World,
     grid: &OccupancyGrid,
     query: &PlanQuery,
-    start: Cell,
-    goal: Cell,
+    (start, goal): (Cell, Cell),
+    replanner: Replanner,
     limits: &RunLimits,
 ) -> Result<PlanReport> {
     let res = grid.resolution();
-    let (range, replanner) = sensing_of(query, res)?;
+    let range = sensor_range_of(query, res)?;
     let mut truth = Truth::of_world(world, &query.params)?;
     let t0 = std::time::Instant::now();
     let run = navigate(
@@ -512,15 +502,10 @@ fn walk_online(
     world: &World,
     grid: &OccupancyGrid,
     query: &PlanQuery,
-    start: Cell,
-    goal: Cell,
+    (start, goal): (Cell, Cell),
+    variant: OnlineVariant,
     limits: &RunLimits,
 ) -> Result<PlanReport> {
-    let variant = if query.planner == PlannerKind::Online {
-        OnlineVariant::NoRevisit
-    } else {
-        OnlineVariant::Revisit
-    };
     let mut truth = Truth::of_world(world, &query.params)?;
     let t0 = std::time::Instant::now();
     let walk = online_astar(

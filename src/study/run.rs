@@ -3,14 +3,13 @@
 
 use std::time::{Duration, Instant};
 
-use super::{PlanQuery, PlanReport, endpoint, in_case, plan_on, sensing_of};
+use super::{PlanQuery, PlanReport, endpoint, in_case, plan_on, sensor_range_of};
 use crate::error::{Error, Result};
 use crate::geometry::Pose;
-use crate::grid::Truth;
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, OccupancyGrid, Truth};
 use crate::metrics::{Divergence, DriveMetrics, divergence, drive_metrics};
 use crate::named::named_enum;
-use crate::plan::{AStar, OnlineVariant, Pilot, PlannerKind};
+use crate::plan::{AStar, Pilot, Strategy};
 use crate::sim::{
     Body, ContactReport, Drive, DriveConfig, DriveMode, DriveOutcome, Kinematic, Physics,
     PhysicsSetup, Sensing, Trip, plan_then_drive, plan_while_drive,
@@ -509,16 +508,11 @@ fn drive_on(setup: &Setup, body: &mut dyn Body) -> Result<ClosedLoop> {
 /// The pilot of `q`'s planner.
 fn pilot(grid: &OccupancyGrid, q: &PlanQuery, start: Cell, goal: Cell) -> Result<Pilot> {
     let res = grid.resolution();
-    Ok(match q.planner {
-        PlannerKind::Offline => Pilot::offline(grid, q.model, q.heuristic, goal),
-        PlannerKind::Online => {
-            Pilot::online(grid, q.model, q.heuristic, goal, OnlineVariant::NoRevisit)
-        }
-        PlannerKind::OnlineRevisit => {
-            Pilot::online(grid, q.model, q.heuristic, goal, OnlineVariant::Revisit)
-        }
-        PlannerKind::DStarLite | PlannerKind::ReplanAStar => {
-            let (range, replanner) = sensing_of(q, res)?;
+    Ok(match q.planner.strategy() {
+        Strategy::Offline => Pilot::offline(grid, q.model, q.heuristic, goal),
+        Strategy::Online(variant) => Pilot::online(grid, q.model, q.heuristic, goal, variant),
+        Strategy::Sensing(replanner) => {
+            let range = sensor_range_of(q, res)?;
             Pilot::sensing(grid, q.model, replanner, start, goal, range / res)
         }
     })

@@ -11,7 +11,7 @@ use crate::output::rows::{
     SummaryRow, TrajectoryRow, TruthRow, WaypointRow, collision_rows, map_row, obstacle_rows,
     truth_rows,
 };
-use crate::plan::{Outcome, PlannerKind};
+use crate::plan::{Outcome, PlannerKind, Strategy};
 use crate::study::{Bodies, RunReport};
 use crate::world::World;
 use std::path::Path;
@@ -40,8 +40,8 @@ impl PlanFiles {
         let s = &self.summary;
         let mut map = MapData::new(&self.map, &self.cells);
         let online = matches!(
-            s.planner_kind(),
-            Some(PlannerKind::Online | PlannerKind::OnlineRevisit)
+            s.planner_kind().map(PlannerKind::strategy),
+            Some(Strategy::Online(_))
         );
         let walk: Vec<(u32, u32)> = self.path.iter().map(|p| (p.ix, p.iy)).collect();
         let (sensed, sensed_label) = match s.sensor_range_m {

@@ -7,7 +7,6 @@ use crate::error::Result;
 use crate::output::figures::{self};
 use crate::output::rows::collision_rows;
 use crate::output::write::Outputs;
-use crate::plan::PlannerKind;
 use crate::study::{PlanReport, RunReport};
 use crate::world::World;
 use std::path::Path;
@@ -29,10 +28,7 @@ pub fn add_plan_files(out: &mut Outputs, r: &PlanReport, dir: &Path) -> Result<(
         dir.join("expanded.csv"),
         &crate::output::rows::expanded_rows(r),
     )?;
-    if matches!(
-        r.query.planner,
-        PlannerKind::DStarLite | PlannerKind::ReplanAStar
-    ) {
+    if r.query.planner.senses() {
         out.add_csv(
             dir.join("replans.csv"),
             &crate::output::rows::replan_rows(r),

@@ -7,13 +7,15 @@
 mod navigate;
 mod online;
 mod pilot;
+mod record;
 mod sensing;
 
 use crate::grid::{Cell, OccupancyGrid};
 
-pub use self::navigate::{Navigation, ReplanEvent, Replanner, follow_path, navigate};
-pub use self::online::{OnlineVariant, Walk, online_astar};
+pub use self::navigate::{Navigation, follow_path, navigate};
+pub use self::online::online_astar;
 pub use self::pilot::{Decision, Pilot, walk_pilot};
+pub use self::record::{OnlineVariant, ReplanEvent, Replanner, Walk};
 pub use self::sensing::visible_cells;
 
 /// The most moves a walk records, whatever the grid: 10 million (about

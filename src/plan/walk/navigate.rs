@@ -8,37 +8,9 @@
 //! map changes. Both follow the cheapest path on the known map, so their
 //! cost-to-go after every replan is the same; their effort is not.
 
-use super::{Pilot, RunLimits, Walk, walk_pilot};
+use super::{Pilot, ReplanEvent, Replanner, RunLimits, Walk, walk_pilot};
 use crate::grid::{Cell, Truth};
 use crate::plan::{CostModel, Outcome};
-
-/// Which replanner drives the robot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Replanner {
-    /// D* Lite: incremental repairs.
-    DStarLite,
-    /// A* from scratch after every change of the known map.
-    ReplanAStar,
-}
-
-/// One replan.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ReplanEvent {
-    /// Moves made before it (0: the first plan, at the start).
-    pub step: usize,
-    /// Where the robot was.
-    pub at: Cell,
-    /// Known cells that changed since the last plan.
-    pub changed: usize,
-    /// Cells expanded by this replan.
-    pub expanded: u64,
-    /// Open-list insertions by this replan.
-    pub pushes: u64,
-    /// Planned cost from `at` to the goal (`None`: no path known).
-    pub cost_to_go: Option<f64>,
-    /// Whether the next cell differs from the one the previous plan had.
-    pub switched: bool,
-}
 
 /// A navigation run.
 #[derive(Debug, Clone, PartialEq)]

@@ -13,95 +13,9 @@
 //! goal on a finite grid; a step limit (the loop guard) ends a run that does
 //! not, with the outcome `stuck`.
 
-use super::{Pilot, RunLimits, walk_pilot};
-use crate::grid::Truth;
-use crate::grid::{Cell, CellState};
-use crate::plan::{CostModel, Heuristic, Outcome};
-
-/// Which online A* to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum OnlineVariant {
-    /// Never enter a visited cell (the assignment's).
-    NoRevisit,
-    /// May revisit, learning the heuristic of the cells it leaves (LRTA*).
-    Revisit,
-}
-
-/// The cells an online planner walked.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Walk {
-    /// Cells visited, start first (a cell appears again when revisited).
-    pub cells: Vec<Cell>,
-    /// When the robot arrived on each cell, s (0 at the start).
-    pub times: Vec<f64>,
-    /// The true state of each cell when the robot arrived on it.
-    pub states: Vec<CellState>,
-    /// The cost of the move onto each cell (0 for the start).
-    pub step_costs: Vec<f64>,
-    /// Cost of the walk under the cost model.
-    pub cost: f64,
-    /// `Reached`, `Stuck` (trapped, blocked, or the loop guard), `Timeout`
-    /// (the time limit), or `NoPath` (an end is impassable at the start).
-    pub outcome: Outcome,
-    /// Neighbours evaluated over the walk (the planning effort).
-    pub evaluated: u64,
-}
-
-impl Walk {
-    /// Each cell with the cost walked to it.
-    pub fn cumulative(&self) -> Vec<(Cell, f64)> {
-        let mut g = 0.0;
-        self.cells
-            .iter()
-            .zip(&self.step_costs)
-            .map(|(&c, &s)| {
-                g += s;
-                (c, g)
-            })
-            .collect()
-    }
-
-    /// A walk standing on `start` at time 0 on `truth`.
-    pub(super) fn begin(truth: &mut Truth, start: Cell) -> Walk {
-        truth.advance(0.0, start);
-        Walk {
-            cells: vec![start],
-            times: vec![0.0],
-            states: vec![truth.grid().state(start)],
-            step_costs: vec![0.0],
-            cost: 0.0,
-            outcome: Outcome::Reached,
-            evaluated: 0,
-        }
-    }
-
-    /// Moves to `next` at a cost of `step`: the clock advances by the
-    /// move's time and the world with it. Returns `false` (outcome
-    /// `Timeout`, the move not made) when it would end past the time
-    /// limit: a walk stops at or before its limit.
-    pub(super) fn step(
-        &mut self,
-        truth: &mut Truth,
-        limits: &RunLimits,
-        next: Cell,
-        step: f64,
-    ) -> bool {
-        let here = *self.cells.last().unwrap_or(&next);
-        let t =
-            self.times.last().copied().unwrap_or(0.0) + limits.step_time(truth.grid(), here, next);
-        if limits.time_limit.is_some_and(|limit| t > limit) {
-            self.outcome = Outcome::Timeout;
-            return false;
-        }
-        truth.advance(t, next);
-        self.cost += step;
-        self.step_costs.push(step);
-        self.cells.push(next);
-        self.times.push(t);
-        self.states.push(truth.grid().state(next));
-        true
-    }
-}
+use super::{OnlineVariant, Pilot, RunLimits, Walk, walk_pilot};
+use crate::grid::{Cell, Truth};
+use crate::plan::{CostModel, Heuristic};
 
 /// Runs the course's online A* on `truth` from `start` to `goal`, within
 /// `limits`.
@@ -139,7 +53,8 @@ pub fn online_astar(
 mod tests {
     use super::*;
     use crate::geometry::Point2;
-    use crate::grid::OccupancyGrid;
+    use crate::grid::{CellState, OccupancyGrid};
+    use crate::plan::Outcome;
 
     const LIMITS: RunLimits = RunLimits {
         max_steps: 500,

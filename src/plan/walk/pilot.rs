@@ -12,8 +12,7 @@
 //!   A* (see [`navigate`](super::navigate)).
 
 use super::{OnlineVariant, ReplanEvent, Replanner, RunLimits, Walk, visible_cells};
-use crate::grid::Truth;
-use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::grid::{Cell, CellState, OccupancyGrid, Truth};
 use crate::plan::{AStar, CostModel, DStarLite, Heuristic, Outcome, SearchStats};
 
 /// Whether `c` is a cell of `grid` that `model` lets a path enter.
