@@ -80,18 +80,6 @@ pub fn is_valid_name(n: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.')
 }
 
-/// The 1-based line of the first top-level `key = ...` in `text` (0 when
-/// none is found).
-fn line_of_key(text: &str, key: &str) -> usize {
-    text.lines()
-        .position(|l| {
-            l.trim_start()
-                .strip_prefix(key)
-                .is_some_and(|r| r.trim_start().starts_with('='))
-        })
-        .map_or(0, |i| i + 1)
-}
-
 /// `s` cut to 40 characters for a message.
 fn shorten(s: &str) -> String {
     match s.char_indices().nth(40) {
@@ -300,21 +288,132 @@ struct RawCase {
     grid: Spanned<String>,
 }
 
+/// The world file's sections of plain parameters, whose structs check
+/// themselves.
+const PARAM_SECTIONS: [&str; 5] = ["robot", "control", "noise", "physics", "physics_noise"];
+
+/// A value as written, or `default` when the field is absent (the
+/// parameter struct's own check judges it).
+fn given(s: Option<&Spanned<f64>>, default: f64) -> f64 {
+    s.map_or(default, |s| *s.get_ref())
+}
+
 /// Turns byte spans into 1-based line numbers and builds field errors.
 struct Ctx<'a> {
     text: &'a str,
     file: &'a str,
+    /// The document with every key's place: where a field is written,
+    /// whatever its section (the one map from fields to lines).
+    spans: Option<toml::Spanned<toml::de::DeTable<'a>>>,
 }
 
-impl Ctx<'_> {
-    fn line<T>(&self, s: &Spanned<T>) -> usize {
-        let at = s.span().start.min(self.text.len());
+impl<'a> Ctx<'a> {
+    fn new(text: &'a str, file: &'a str) -> Ctx<'a> {
+        Ctx {
+            text,
+            file,
+            spans: toml::de::DeTable::parse(text).ok(),
+        }
+    }
+
+    /// The line of a byte offset, from 1.
+    fn line_at(&self, at: usize) -> usize {
+        let at = at.min(self.text.len());
         self.text
             .get(..at)
             .unwrap_or(self.text)
             .matches('\n')
             .count()
             + 1
+    }
+
+    /// The line where the key at `path` (`["control", "kp_v"]`,
+    /// `["grids", "0", "resolution"]`) is written (0: not written, a
+    /// default).
+    fn line_of(&self, path: &[&str]) -> usize {
+        fn find<'t, 'i>(
+            t: &'t toml::de::DeTable<'i>,
+            key: &str,
+        ) -> Option<(usize, &'t toml::Spanned<toml::de::DeValue<'i>>)> {
+            t.iter()
+                .find(|(k, _)| k.get_ref() == key)
+                .map(|(k, v)| (k.span().start, v))
+        }
+        let Some((first, rest)) = path.split_first() else {
+            return 0;
+        };
+        let Some(mut at) = self.spans.as_ref().and_then(|d| find(d.get_ref(), first)) else {
+            return 0;
+        };
+        for key in rest {
+            let next = match at.1.get_ref() {
+                toml::de::DeValue::Table(t) => find(t, key),
+                toml::de::DeValue::Array(a) => key
+                    .parse::<usize>()
+                    .ok()
+                    .and_then(|k| a.get(k))
+                    .map(|v| (v.span().start, v)),
+                _ => None,
+            };
+            match next {
+                Some(next) => at = next,
+                None => return 0,
+            }
+        }
+        self.line_at(at.0)
+    }
+
+    /// The line where `section.name` is written (0: not written, a
+    /// default).
+    fn line_of_field(&self, section: &str, name: &str) -> usize {
+        self.line_of(&[section, name])
+    }
+
+    /// A parameter struct's problem with its field `p.name` of `section`,
+    /// as the error of that field's line.
+    fn field_problem(&self, section: &str, p: super::FieldProblem) -> Error {
+        Error::Field {
+            file: self.file.to_string(),
+            line: self.line_of_field(section, p.name),
+            field: format!("{section}.{}", p.name),
+            value: crate::error::value_text(p.value),
+            expected: p.expected,
+        }
+    }
+
+    /// `e`, an error of a parameter struct's own checks naming a field of
+    /// a section (`SECTION.NAME` or `SECTION NAME`: `control kp_v`), as
+    /// the error of that field's line; any other error as it is.
+    fn at_field(&self, e: Error) -> Error {
+        let Error::Argument {
+            name,
+            value,
+            expected,
+        } = e
+        else {
+            return e;
+        };
+        let split = name
+            .split_once(['.', ' '])
+            .filter(|(section, _)| PARAM_SECTIONS.contains(section));
+        match split {
+            Some((section, field)) => Error::Field {
+                file: self.file.to_string(),
+                line: self.line_of_field(section, field),
+                field: format!("{section}.{field}"),
+                value,
+                expected,
+            },
+            None => Error::Argument {
+                name,
+                value,
+                expected,
+            },
+        }
+    }
+
+    fn line<T>(&self, s: &Spanned<T>) -> usize {
+        self.line_at(s.span().start)
     }
 
     fn err<T>(
@@ -446,7 +545,7 @@ fn check_texts(ctx: &Ctx, raw: &RawWorld) -> Result<()> {
     if let Some(c) = hidden_char(&raw.description, &['\t', '\n', '\r']) {
         return Err(Error::Field {
             file: ctx.file.to_string(),
-            line: line_of_key(ctx.text, "description"),
+            line: ctx.line_of(&["description"]),
             field: "description".into(),
             value: format!("{:?}", shorten(&raw.description)),
             expected: format!("visible text: it holds {c}"),
@@ -462,7 +561,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
             message: e.to_string().trim_end().to_string(),
         })
     })?;
-    let ctx = Ctx { text, file };
+    let ctx = Ctx::new(text, file);
     let bounds = bounds(&ctx, &raw.bounds)?;
     let robot = robot(&ctx, &raw.robot, &bounds)?;
     let mut ids = HashSet::new();
@@ -553,73 +652,18 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
 
 fn control(ctx: &Ctx, r: &RawControl, bounds: &Bounds) -> Result<ControlParams> {
     let params = control_fields(ctx, r)?;
-    // The checks that weigh fields together or against the world, named
-    // at the line of the field they refuse.
+    // The struct's own checks, and those against the world, named at the
+    // line of the field they refuse.
     let side = bounds.width().min(bounds.height());
     params
         .validate()
         .and_then(|()| params.check_tolerances(side))
-        .map_err(|e| at_control_line(ctx, r, e))?;
+        .map_err(|e| ctx.at_field(e))?;
     Ok(params)
-}
-
-/// `e`, an error of [`ControlParams`]'s checks naming `control NAME`, as
-/// the error of the line of `control.NAME` in the file.
-fn at_control_line(ctx: &Ctx, r: &RawControl, e: Error) -> Error {
-    let Error::Argument {
-        name,
-        value,
-        expected,
-    } = e
-    else {
-        return e;
-    };
-    let field = name.strip_prefix("control ").unwrap_or(&name);
-    let span = match field {
-        "kp_v" => &r.kp_v,
-        "ki_v" => &r.ki_v,
-        "kp_omega" => &r.kp_omega,
-        "ki_omega" => &r.ki_omega,
-        "integral_limit_v" => &r.integral_limit_v,
-        "integral_limit_omega" => &r.integral_limit_omega,
-        "period" => &r.period,
-        "waypoint_tolerance" => &r.waypoint_tolerance,
-        "goal_tolerance" => &r.goal_tolerance,
-        "turn_in_place" => &r.turn_in_place,
-        "corner_speed" => &r.corner_speed,
-        _ => &None,
-    };
-    match span {
-        Some(s) => Error::Field {
-            file: ctx.file.to_string(),
-            line: ctx.line(s),
-            field: format!("control.{field}"),
-            value,
-            expected,
-        },
-        None => Error::Argument {
-            name,
-            value,
-            expected,
-        },
-    }
 }
 
 fn control_fields(ctx: &Ctx, r: &RawControl) -> Result<ControlParams> {
     let d = ControlParams::default();
-    let value = |s: &Option<Spanned<f64>>, name: &str, default: f64, strict: bool| match s {
-        Some(s) => ctx.number(
-            s,
-            &format!("control.{name}"),
-            if strict {
-                "a finite number > 0"
-            } else {
-                "a finite number >= 0"
-            },
-            |v| if strict { v > 0.0 } else { v >= 0.0 },
-        ),
-        None => Ok(default),
-    };
     let kind = match &r.controller {
         Some(s) => s.get_ref().parse::<ControllerKind>().map_err(|_| {
             ctx.err(
@@ -631,58 +675,32 @@ fn control_fields(ctx: &Ctx, r: &RawControl) -> Result<ControlParams> {
         })?,
         None => d.kind,
     };
-    let kp_v = match &r.kp_v {
-        Some(s) => ctx.number(s, "control.kp_v", "a finite number > 0, 1/s", |v| v > 0.0)?,
-        None => d.kp_v,
-    };
     Ok(ControlParams {
         kind,
-        kp_v,
-        ki_v: value(&r.ki_v, "ki_v", d.ki_v, false)?,
-        kp_omega: value(&r.kp_omega, "kp_omega", d.kp_omega, false)?,
-        ki_omega: value(&r.ki_omega, "ki_omega", d.ki_omega, false)?,
-        integral_limit_v: value(
-            &r.integral_limit_v,
-            "integral_limit_v",
-            d.integral_limit_v,
-            false,
-        )?,
-        integral_limit_omega: value(
-            &r.integral_limit_omega,
-            "integral_limit_omega",
-            d.integral_limit_omega,
-            false,
-        )?,
-        period: value(&r.period, "period", d.period, true)?,
-        waypoint_tolerance: value(
-            &r.waypoint_tolerance,
-            "waypoint_tolerance",
-            d.waypoint_tolerance,
-            true,
-        )?,
-        goal_tolerance: value(&r.goal_tolerance, "goal_tolerance", d.goal_tolerance, true)?,
-        turn_in_place: value(&r.turn_in_place, "turn_in_place", d.turn_in_place, true)?,
-        corner_speed: value(&r.corner_speed, "corner_speed", d.corner_speed, false)?,
+        kp_v: given(r.kp_v.as_ref(), d.kp_v),
+        ki_v: given(r.ki_v.as_ref(), d.ki_v),
+        kp_omega: given(r.kp_omega.as_ref(), d.kp_omega),
+        ki_omega: given(r.ki_omega.as_ref(), d.ki_omega),
+        integral_limit_v: given(r.integral_limit_v.as_ref(), d.integral_limit_v),
+        integral_limit_omega: given(r.integral_limit_omega.as_ref(), d.integral_limit_omega),
+        period: given(r.period.as_ref(), d.period),
+        waypoint_tolerance: given(r.waypoint_tolerance.as_ref(), d.waypoint_tolerance),
+        goal_tolerance: given(r.goal_tolerance.as_ref(), d.goal_tolerance),
+        turn_in_place: given(r.turn_in_place.as_ref(), d.turn_in_place),
+        corner_speed: given(r.corner_speed.as_ref(), d.corner_speed),
     })
 }
 
 fn noise(ctx: &Ctx, r: &RawNoise) -> Result<Noise> {
     let d = Noise::DEFAULT;
-    let sigma = |s: &Option<Spanned<f64>>, name: &str, default: f64, cap: f64, unit: &str| match s {
-        Some(s) => ctx.number(
-            s,
-            &format!("noise.{name}"),
-            &format!("a sigma from 0 to {cap} {unit}"),
-            |v| (0.0..=cap).contains(&v),
-        ),
-        None => Ok(default),
+    let noise = Noise {
+        xy: given(r.xy.as_ref(), d.xy),
+        theta: given(r.theta.as_ref(), d.theta),
+        v: given(r.v.as_ref(), d.v),
+        omega: given(r.omega.as_ref(), d.omega),
     };
-    Ok(Noise {
-        xy: sigma(&r.xy, "xy", d.xy, 1.0, "m")?,
-        theta: sigma(&r.theta, "theta", d.theta, std::f64::consts::PI, "rad")?,
-        v: sigma(&r.v, "v", d.v, 20.0, "m/s")?,
-        omega: sigma(&r.omega, "omega", d.omega, 100.0, "rad/s")?,
-    })
+    noise.validate().map_err(|e| ctx.at_field(e))?;
+    Ok(noise)
 }
 
 fn physics(
@@ -694,10 +712,6 @@ fn physics(
     bounds: &Bounds,
 ) -> Result<PhysicsParams> {
     let d = PhysicsParams::default();
-    let positive = |s: &Option<Spanned<f64>>, field: &str, default: f64| match s {
-        Some(s) => ctx.number(s, field, "a finite number > 0", |v| v > 0.0),
-        None => Ok(default),
-    };
     let finest = grids
         .iter()
         .map(|g| g.params.resolution)
@@ -714,7 +728,7 @@ fn physics(
                 ));
             }
             TruthGeometry::Cells {
-                resolution: positive(&r.truth_resolution, "physics.truth_resolution", default_res)?,
+                resolution: given(r.truth_resolution.as_ref(), default_res),
             }
         }
         Some((_, "shapes")) => {
@@ -727,11 +741,7 @@ fn physics(
                 ));
             }
             TruthGeometry::Shapes {
-                post_radius: positive(
-                    &r.post_radius,
-                    "physics.post_radius",
-                    super::DEFAULT_POST_RADIUS,
-                )?,
+                post_radius: given(r.post_radius.as_ref(), super::DEFAULT_POST_RADIUS),
             }
         }
         Some((s, other)) => {
@@ -743,121 +753,40 @@ fn physics(
             ));
         }
     };
-    // Without a `dt`, the largest step up to the default that divides the
-    // control period.
-    let dt = positive(
-        &r.dt,
-        "physics.dt",
-        super::step_dividing(control.period, d.dt),
-    )?;
-    let noise = physics_noise(ctx, n)?;
-    let contact = contact_params(ctx, r)?;
+    let dc = super::ContactParams::DEFAULT;
+    let dn = PhysicsNoise::DEFAULT;
     let p = PhysicsParams {
-        dt,
+        // Without a `dt`, the largest step up to the default that divides
+        // the control period.
+        dt: given(r.dt.as_ref(), super::step_dividing(control.period, d.dt)),
         truth,
-        noise,
-        contact,
+        noise: PhysicsNoise {
+            wheel_speed: given(n.wheel_speed.as_ref(), dn.wheel_speed),
+            slip: given(n.slip.as_ref(), dn.slip),
+            wheel_radius: given(n.wheel_radius.as_ref(), dn.wheel_radius),
+            track_width: given(n.track_width.as_ref(), dn.track_width),
+            mass: given(n.mass.as_ref(), dn.mass),
+            encoder: given(n.encoder.as_ref(), dn.encoder),
+        },
+        contact: super::ContactParams {
+            friction: given(r.obstacle_friction.as_ref(), dc.friction),
+            restitution: given(r.obstacle_restitution.as_ref(), dc.restitution),
+            episode_gap: given(r.episode_gap.as_ref(), dc.episode_gap),
+            episode_gap_distance: given(r.episode_gap_distance.as_ref(), dc.episode_gap_distance),
+        },
         localization: super::Localization::Truth,
     };
-    if let (Err(e), Some(raw)) = (p.check_truth_cells(bounds), &r.truth_resolution) {
-        return Err(Error::Field {
-            file: ctx.file.to_string(),
-            line: ctx.line(raw),
-            field: "physics.truth_resolution".into(),
-            value: crate::error::value_text(raw.get_ref()),
-            expected: match e {
-                Error::Argument { expected, .. } => expected,
-                other => other.to_string(),
-            },
-        });
-    }
-    if p.validate(control.period).is_err() {
-        let at = r.dt.as_ref().map_or(0, |s| ctx.line(s));
-        return Err(Error::Field {
-            file: ctx.file.to_string(),
-            line: at,
-            field: "physics.dt".into(),
-            value: crate::error::value_text(dt),
-            expected: format!(
-                "a step > 0 s that divides control.period ({} s) into at most {} steps",
-                control.period,
-                crate::world::MAX_SUBSTEPS_PER_PERIOD
-            ),
-        });
-    }
+    // The struct's own checks (the step against the period, the geometry,
+    // the contact, the noise), then a truth resolution written in the file
+    // against the world (a default one too fine is the grid's to refuse);
+    // each error at the line of its field.
+    p.validate(control.period)
+        .and_then(|()| match r.truth_resolution {
+            Some(_) => p.check_truth_cells(bounds),
+            None => Ok(()),
+        })
+        .map_err(|e| ctx.at_field(e))?;
     Ok(p)
-}
-
-/// `[physics_noise]`: each sigma within its bound.
-fn physics_noise(ctx: &Ctx, n: &RawPhysicsNoise) -> Result<PhysicsNoise> {
-    let dn = PhysicsNoise::DEFAULT;
-    let sigma = |s: &Option<Spanned<f64>>, name: &str, default: f64, limit: f64| match s {
-        Some(s) => ctx.number(
-            s,
-            &format!("physics_noise.{name}"),
-            &format!("a finite sigma >= 0 and < {limit}"),
-            |v| v >= 0.0 && v < limit,
-        ),
-        None => Ok(default),
-    };
-    Ok(PhysicsNoise {
-        wheel_speed: sigma(&n.wheel_speed, "wheel_speed", dn.wheel_speed, 10.0)?,
-        slip: sigma(&n.slip, "slip", dn.slip, 0.3)?,
-        wheel_radius: sigma(&n.wheel_radius, "wheel_radius", dn.wheel_radius, 0.3)?,
-        track_width: sigma(&n.track_width, "track_width", dn.track_width, 0.3)?,
-        mass: sigma(&n.mass, "mass", dn.mass, 0.3)?,
-        encoder: sigma(&n.encoder, "encoder", dn.encoder, 0.3)?,
-    })
-}
-
-/// `[physics]`'s contact material and episode gaps: each value as written
-/// (finite), then [`super::ContactParams::check`], the error on the line
-/// of the field it is about.
-fn contact_params(ctx: &Ctx, r: &RawPhysics) -> Result<super::ContactParams> {
-    let dc = super::ContactParams::DEFAULT;
-    let fields = [
-        ("obstacle_friction", &r.obstacle_friction, dc.friction),
-        (
-            "obstacle_restitution",
-            &r.obstacle_restitution,
-            dc.restitution,
-        ),
-        ("episode_gap", &r.episode_gap, dc.episode_gap),
-        (
-            "episode_gap_distance",
-            &r.episode_gap_distance,
-            dc.episode_gap_distance,
-        ),
-    ];
-    let mut v = [0.0; 4];
-    for (slot, (name, raw, default)) in v.iter_mut().zip(&fields) {
-        *slot = match raw {
-            Some(s) => ctx.number(s, &format!("physics.{name}"), "a finite number", |_| true)?,
-            None => *default,
-        };
-    }
-    let c = super::ContactParams {
-        friction: v[0],
-        restitution: v[1],
-        episode_gap: v[2],
-        episode_gap_distance: v[3],
-    };
-    match c.check() {
-        None => Ok(c),
-        Some(p) => {
-            let raw = fields
-                .iter()
-                .find(|f| f.0 == p.name)
-                .and_then(|f| f.1.as_ref());
-            Err(Error::Field {
-                file: ctx.file.to_string(),
-                line: raw.map_or(0, |s| ctx.line(s)),
-                field: format!("physics.{}", p.name),
-                value: crate::error::value_text(p.value),
-                expected: p.expected,
-            })
-        }
-    }
 }
 
 fn bounds(ctx: &Ctx, b: &RawBounds) -> Result<Bounds> {
@@ -903,76 +832,30 @@ fn robot(ctx: &Ctx, r: &RawRobot, bounds: &Bounds) -> Result<Robot> {
         )?,
         None => d.start_heading,
     };
-    // Each value as written (finite), then each struct's own check; an
-    // error names the line of the field it is about.
-    let finite = |s: &Option<Spanned<f64>>, field: &str, default: f64| match s {
-        Some(s) => ctx.number(s, field, "a finite number", |_| true),
-        None => Ok(default),
-    };
-    let field_error = |raw: &Option<Spanned<f64>>, name: &str, v: f64, expected: String| {
-        let line = raw.as_ref().map_or(0, |s| ctx.line(s));
-        Error::Field {
-            file: ctx.file.to_string(),
-            line,
-            field: format!("robot.{name}"),
-            value: crate::error::value_text(v),
-            expected,
-        }
-    };
+    // Each value as written, then each struct's own check; an error names
+    // the line of the field it is about.
     let dl = RobotLimits::default();
     let limits = RobotLimits {
-        max_speed: finite(&r.max_speed, "robot.max_speed", dl.max_speed)?,
-        max_omega: finite(&r.max_omega, "robot.max_omega", dl.max_omega)?,
-        max_accel: finite(&r.max_accel, "robot.max_accel", dl.max_accel)?,
-        max_alpha: finite(&r.max_alpha, "robot.max_alpha", dl.max_alpha)?,
+        max_speed: given(r.max_speed.as_ref(), dl.max_speed),
+        max_omega: given(r.max_omega.as_ref(), dl.max_omega),
+        max_accel: given(r.max_accel.as_ref(), dl.max_accel),
+        max_alpha: given(r.max_alpha.as_ref(), dl.max_alpha),
     };
-    if let Some(super::FieldProblem {
-        name,
-        value: v,
-        expected,
-    }) = limits.check()
-    {
-        let raw = match name {
-            "max_speed" => &r.max_speed,
-            "max_omega" => &r.max_omega,
-            "max_accel" => &r.max_accel,
-            _ => &r.max_alpha,
-        };
-        return Err(field_error(raw, name, v, expected));
+    if let Some(p) = limits.check() {
+        return Err(ctx.field_problem("robot", p));
     }
     let dd = DriveTrain::for_radius(radius);
-    let mass = finite(&r.mass, "robot.mass", dd.mass)?;
+    let mass = given(r.mass.as_ref(), dd.mass);
     let drive = DriveTrain {
         mass,
-        inertia: finite(&r.inertia, "robot.inertia", dd.inertia * mass / dd.mass)?,
-        track_width: finite(&r.track_width, "robot.track_width", dd.track_width)?,
-        friction: finite(&r.friction, "robot.friction", dd.friction)?,
-        rolling_resistance: finite(
-            &r.rolling_resistance,
-            "robot.rolling_resistance",
-            dd.rolling_resistance,
-        )?,
-        motor_time_constant: finite(
-            &r.motor_time_constant,
-            "robot.motor_time_constant",
-            dd.motor_time_constant,
-        )?,
+        inertia: given(r.inertia.as_ref(), dd.inertia * mass / dd.mass),
+        track_width: given(r.track_width.as_ref(), dd.track_width),
+        friction: given(r.friction.as_ref(), dd.friction),
+        rolling_resistance: given(r.rolling_resistance.as_ref(), dd.rolling_resistance),
+        motor_time_constant: given(r.motor_time_constant.as_ref(), dd.motor_time_constant),
     };
-    if let Some(super::FieldProblem {
-        name,
-        value: v,
-        expected,
-    }) = drive.check(radius)
-    {
-        let raw = match name {
-            "mass" => &r.mass,
-            "inertia" => &r.inertia,
-            "track_width" => &r.track_width,
-            "friction" => &r.friction,
-            "rolling_resistance" => &r.rolling_resistance,
-            _ => &r.motor_time_constant,
-        };
-        return Err(field_error(raw, name, v, expected));
+    if let Some(p) = drive.check(radius) {
+        return Err(ctx.field_problem("robot", p));
     }
     Ok(Robot {
         radius,
@@ -1347,16 +1230,6 @@ fn grid(
     let field = |f: &str| format!("grids[{i}].{f}");
     let d = GridParams::default();
     let name = ctx.name(&g.name, &field("name"), names)?;
-    let resolution = ctx.number(
-        &g.resolution,
-        &field("resolution"),
-        "a cell size > 0 m",
-        |v| v > 0.0,
-    )?;
-    let inflation = match &g.inflation {
-        Some(s) => ctx.number(s, &field("inflation"), "a radius >= 0 m", |v| v >= 0.0)?,
-        None => 0.0,
-    };
     let max_cells = match &g.max_cells {
         Some(s) if *s.get_ref() == 0 || *s.get_ref() > super::HARD_MAX_CELLS => {
             return Err(ctx.err(
@@ -1383,6 +1256,29 @@ fn grid(
         })?,
         None => d.inflation_shape,
     };
+    let params = GridParams {
+        resolution: *g.resolution.get_ref(),
+        inflation: given(g.inflation.as_ref(), 0.0),
+        inflation_shape,
+        max_cells,
+        inflate_bounds: g.inflate_bounds.as_ref().is_some_and(|s| *s.get_ref()),
+    };
+    // The struct's own checks, at the line of the field they refuse.
+    params.validate().map_err(|e| match e {
+        Error::Argument {
+            name,
+            value,
+            expected,
+        } => Error::Field {
+            file: ctx.file.to_string(),
+            line: ctx.line_of(&["grids", &i.to_string(), &name]),
+            field: field(&name),
+            value,
+            expected,
+        },
+        other => other,
+    })?;
+    let (resolution, inflation) = (params.resolution, params.inflation);
     // Every preset, used by a case or not, fits the memory cap.
     let (w, h) = bounds.grid_size(resolution);
     if w * h > super::HARD_MAX_CELLS as f64 {
@@ -1398,18 +1294,8 @@ fn grid(
             ),
         ));
     }
-    let inflate_bounds = g.inflate_bounds.as_ref().is_some_and(|s| *s.get_ref());
     grid_warnings(ctx, (i, g), inflation, warnings);
-    Ok(GridPreset {
-        name,
-        params: GridParams {
-            resolution,
-            inflation,
-            inflation_shape,
-            max_cells,
-            inflate_bounds,
-        },
-    })
+    Ok(GridPreset { name, params })
 }
 
 /// The warnings of a grid preset whose fields mean nothing: an inflation
@@ -1433,5 +1319,31 @@ fn grid_warnings(ctx: &Ctx, (i, g): (usize, &RawGrid), inflation: f64, warnings:
                 "is true with no inflation: it has no effect".into(),
             ));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_field_is_found_at_its_line_in_tables_arrays_and_dotted_keys() {
+        let text = "name = \"w\"\n\n[control]\nperiod = 0.1\nkp_v = 1.0\n\n[[grids]]\nname = \"a\"\n\n[[grids]]\nname = \"b\"\nresolution = 0.5\n\n[physics]\nnoise.slip = 0.1\n";
+        let ctx = Ctx::new(text, "w.toml");
+        assert_eq!(ctx.line_of(&["name"]), 1);
+        assert_eq!(ctx.line_of_field("control", "kp_v"), 5);
+        assert_eq!(ctx.line_of(&["grids", "1", "resolution"]), 12);
+        assert_eq!(ctx.line_of(&["physics", "noise", "slip"]), 15);
+        // Not written: a default, line 0.
+        assert_eq!(ctx.line_of_field("control", "ki_v"), 0);
+        assert_eq!(ctx.line_of(&["grids", "5", "resolution"]), 0);
+        let e = ctx.at_field(Error::argument("control kp_v", -1, "a finite number > 0"));
+        assert_eq!(
+            e.to_string(),
+            "w.toml:5: field `control.kp_v` is -1, expected a finite number > 0"
+        );
+        // An error of no section stays as it is.
+        let e = ctx.at_field(Error::argument("speed", 3, "at most 2"));
+        assert_eq!(e.to_string(), "speed is 3, expected at most 2");
     }
 }

@@ -185,10 +185,23 @@ impl ControlParams {
     /// # Errors
     /// [`Error::Argument`] naming the field, its value and what was expected.
     pub fn validate(&self) -> Result<()> {
+        // A proportional gain of 0 first, with what it would mean.
+        for (name, v, zero) in [
+            ("kp_v", self.kp_v, "the robot never moves"),
+            ("kp_omega", self.kp_omega, "the robot never turns"),
+        ] {
+            if v == 0.0 {
+                return Err(Error::argument(
+                    format!("control {name}"),
+                    "0",
+                    format!("a number > 0 (with {name} = 0 {zero})"),
+                ));
+            }
+        }
         let fields = [
-            ("kp_v", self.kp_v, false),
+            ("kp_v", self.kp_v, true),
             ("ki_v", self.ki_v, false),
-            ("kp_omega", self.kp_omega, false),
+            ("kp_omega", self.kp_omega, true),
             ("ki_omega", self.ki_omega, false),
             ("integral_limit_v", self.integral_limit_v, false),
             ("integral_limit_omega", self.integral_limit_omega, false),
@@ -209,18 +222,6 @@ impl ControlParams {
                     } else {
                         "a finite number >= 0"
                     },
-                ));
-            }
-        }
-        for (name, v, zero) in [
-            ("kp_v", self.kp_v, "the robot never moves"),
-            ("kp_omega", self.kp_omega, "the robot never turns"),
-        ] {
-            if v == 0.0 {
-                return Err(Error::argument(
-                    format!("control {name}"),
-                    "0",
-                    format!("a number > 0 (with {name} = 0 {zero})"),
                 ));
             }
         }

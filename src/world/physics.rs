@@ -453,7 +453,7 @@ impl PhysicsParams {
         match (o.truth, o.truth_resolution) {
             (Some(TruthKind::Shapes), Some(r)) => {
                 return Err(Error::argument(
-                    "truth resolution",
+                    "physics truth_resolution",
                     r,
                     "none with truth shapes: the shapes have no resolution",
                 ));
@@ -503,7 +503,7 @@ impl PhysicsParams {
         }
         let smallest = (bounds.width() * bounds.height() / cap).sqrt();
         Err(Error::argument(
-            "truth resolution",
+            "physics truth_resolution",
             resolution,
             format!(
                 "a cell side of at least about {smallest:.3e} m: at most {cap} cells over the world's {} x {} m",
@@ -538,7 +538,7 @@ impl PhysicsParams {
                 if !(resolution.is_finite() && resolution > 0.0) =>
             {
                 Err(Error::argument(
-                    "truth resolution",
+                    "physics truth_resolution",
                     resolution,
                     "a cell size > 0 m",
                 ))

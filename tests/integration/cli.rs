@@ -1030,8 +1030,8 @@ fn cli_run_physics_bad_input_exits_two() {
     };
     bad(&["--physics-dt", "0.03"], "physics dt");
     bad(&["--physics-dt", "0"], "physics dt");
-    bad(&["--truth-resolution", "0"], "truth resolution");
-    bad(&["--truth-resolution", "NaN"], "truth resolution");
+    bad(&["--truth-resolution", "0"], "truth_resolution");
+    bad(&["--truth-resolution", "NaN"], "truth_resolution");
     bad(&["--model", "quantum"], "physics, kinematic or both");
     bad(&["--collisions", "ignore"], "record or stop");
     // A start whose disk overlaps a landmark's collider (the course cost
