@@ -385,30 +385,40 @@ impl<'a> Ctx<'a> {
     /// a section (`SECTION.NAME` or `SECTION NAME`: `control kp_v`), as
     /// the error of that field's line; any other error as it is.
     fn at_field(&self, e: Error) -> Error {
-        let Error::Argument {
-            name,
-            value,
-            expected,
-        } = e
-        else {
-            return e;
-        };
-        let split = name
-            .split_once(['.', ' '])
-            .filter(|(section, _)| PARAM_SECTIONS.contains(section));
-        match split {
-            Some((section, field)) => Error::Field {
-                file: self.file.to_string(),
-                line: self.line_of_field(section, field),
-                field: format!("{section}.{field}"),
-                value,
-                expected,
-            },
-            None => Error::Argument {
+        self.at_path(e, |name| {
+            let (section, field) = name
+                .split_once(['.', ' '])
+                .filter(|(section, _)| PARAM_SECTIONS.contains(section))?;
+            Some((
+                format!("{section}.{field}"),
+                self.line_of_field(section, field),
+            ))
+        })
+    }
+
+    /// `e`, an [`Error::Argument`] whose name `place` turns into a field
+    /// and its line, as that field's error; any other error as it is.
+    fn at_path(&self, e: Error, place: impl Fn(&str) -> Option<(String, usize)>) -> Error {
+        match e {
+            Error::Argument {
                 name,
                 value,
                 expected,
+            } => match place(&name) {
+                Some((field, line)) => Error::Field {
+                    file: self.file.to_string(),
+                    line,
+                    field,
+                    value,
+                    expected,
+                },
+                None => Error::Argument {
+                    name,
+                    value,
+                    expected,
+                },
             },
+            other => other,
         }
     }
 
@@ -1264,19 +1274,10 @@ fn grid(
         inflate_bounds: g.inflate_bounds.as_ref().is_some_and(|s| *s.get_ref()),
     };
     // The struct's own checks, at the line of the field they refuse.
-    params.validate().map_err(|e| match e {
-        Error::Argument {
-            name,
-            value,
-            expected,
-        } => Error::Field {
-            file: ctx.file.to_string(),
-            line: ctx.line_of(&["grids", &i.to_string(), &name]),
-            field: field(&name),
-            value,
-            expected,
-        },
-        other => other,
+    params.validate().map_err(|e| {
+        ctx.at_path(e, |name| {
+            Some((field(name), ctx.line_of(&["grids", &i.to_string(), name])))
+        })
     })?;
     let (resolution, inflation) = (params.resolution, params.inflation);
     // Every preset, used by a case or not, fits the memory cap.
