@@ -37,7 +37,9 @@ impl Fnv {
     }
 }
 
-/// Every regular file under `dir` (links not followed), relative, sorted.
+/// Every regular file under `dir` (links not followed), relative, sorted;
+/// a sweep folder's lock file (its writer's host, pid and command) is no
+/// part of the output.
 fn files_under(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     let mut stack = vec![PathBuf::new()];
@@ -48,7 +50,7 @@ fn files_under(dir: &Path) -> Vec<PathBuf> {
             let name = rel.join(entry.file_name());
             if ty.is_dir() {
                 stack.push(name);
-            } else if ty.is_file() {
+            } else if ty.is_file() && entry.file_name() != "sweep.lock" {
                 out.push(name);
             }
         }

@@ -143,6 +143,20 @@ fn three_shards_merged_are_the_unsharded_sweep() {
     // Given in any order.
     ok(&["merge", "merged", "part3", "part1", "part2"], &dir);
     assert_eq!(files(&dir.join("all")), files(&dir.join("merged")));
+    // A scheduler's retry: the same merge again is a no-op that passes, and
+    // a merge killed half way, merged again, ends the same; never appended.
+    ok(&["merge", "merged", "part1", "part2", "part3"], &dir);
+    assert_eq!(files(&dir.join("all")), files(&dir.join("merged")));
+    let runs = dir.join("merged/runs.csv");
+    let text = std::fs::read_to_string(&runs).unwrap();
+    let half = text.lines().take(4).collect::<Vec<_>>().join("\n") + "\n";
+    std::fs::write(&runs, half).unwrap();
+    std::fs::remove_file(dir.join("merged/aggregate.csv")).unwrap();
+    ok(&["merge", "merged", "part1", "part2", "part3"], &dir);
+    assert_eq!(files(&dir.join("all")), files(&dir.join("merged")));
+    // Into the unsharded sweep's own folder: the same files.
+    ok(&["merge", "all", "part1", "part2", "part3"], &dir);
+    assert_eq!(files(&dir.join("all")), files(&dir.join("merged")));
     // A missing, a duplicate, or another sweep's shard is refused.
     for bad in [
         vec!["merge", "m2", "part1", "part2"],
@@ -166,6 +180,75 @@ fn three_shards_merged_are_the_unsharded_sweep() {
     let o = gridnav(&["merge", "m4", "part1", "part2", "other"], &dir);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("same sweep"));
+    // A folder of a different sweep is refused without --force, replaced
+    // with it.
+    let o = gridnav(&["merge", "empty9", "part1", "part2", "part3"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--force"));
+    ok(
+        &["merge", "empty9", "part1", "part2", "part3", "--force"],
+        &dir,
+    );
+    assert_eq!(files(&dir.join("all")), files(&dir.join("empty9")));
+}
+
+#[test]
+fn one_writer_at_a_time_the_second_is_refused_naming_the_holder() {
+    let dir = scratch("sweep-lock");
+    let mut args = vec!["sweep", "--out", "solo"];
+    args.extend(SMALL);
+    ok(&args, &dir);
+    // Another process (this test) holds the lock of folder `busy`, as a
+    // running sweep does.
+    std::fs::create_dir_all(dir.join("busy")).unwrap();
+    let mut lock = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(true)
+        .write(true)
+        .open(dir.join("busy/sweep.lock"))
+        .unwrap();
+    lock.try_lock().unwrap();
+    std::io::Write::write_all(
+        &mut lock,
+        b"host testhost, pid 4242, command: gridnav sweep\n",
+    )
+    .unwrap();
+    let mut busy = vec!["sweep", "--out", "busy"];
+    busy.extend(SMALL);
+    for attempt in [busy.clone(), vec!["merge", "busy", "solo"]] {
+        let o = gridnav(&attempt, &dir);
+        assert_eq!(o.status.code(), Some(2), "{attempt:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            err.contains("held by host testhost, pid 4242, command: gridnav sweep"),
+            "{attempt:?}: {err}"
+        );
+        // Refused at once: nothing written beside the lock.
+        let names: Vec<_> = std::fs::read_dir(dir.join("busy"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["sweep.lock"], "{attempt:?}");
+    }
+    // Released (its process ended): the sweep runs, and its files are the
+    // solo sweep's; the lock file records the last writer.
+    drop(lock);
+    ok(&busy, &dir);
+    assert_eq!(files(&dir.join("solo")), files(&dir.join("busy")));
+    let holder = std::fs::read_to_string(dir.join("busy/sweep.lock")).unwrap();
+    assert!(
+        holder.starts_with("host ")
+            && holder.contains("pid ")
+            && holder.contains("sweep --out busy")
+    );
+    // A sweep refused for another reason leaves no lock file behind in a
+    // folder that had none.
+    std::fs::create_dir_all(dir.join("notes")).unwrap();
+    std::fs::write(dir.join("notes/readme.txt"), "mine").unwrap();
+    let mut into_notes = vec!["sweep", "--out", "notes"];
+    into_notes.extend(SMALL);
+    assert_eq!(gridnav(&into_notes, &dir).status.code(), Some(2));
+    assert!(!dir.join("notes/sweep.lock").exists());
 }
 
 #[test]
@@ -445,8 +528,10 @@ pub const LATE_FAILING_SWEEP: [&str; 10] = [
 
 /// Every entry of `dir` with its bytes (a folder as none), by name.
 fn everything(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
+    // The lock file records its last writer: no part of the comparison.
     let mut out: Vec<_> = std::fs::read_dir(dir)
         .unwrap()
+        .filter(|e| e.as_ref().map_or(true, |e| e.file_name() != "sweep.lock"))
         .map(|e| {
             let p = e.unwrap().path();
             let name = p.file_name().unwrap().to_string_lossy().into_owned();

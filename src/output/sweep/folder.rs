@@ -12,6 +12,18 @@ use std::fs::OpenOptions;
 use std::io::{Seek, SeekFrom, Write as _};
 use std::path::{Path, PathBuf};
 
+/// How [`SweepFolder::open`] treats a folder that holds the same sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Start {
+    /// A sweep: the same sweep's folder is continued (its rows kept).
+    Sweep,
+    /// `--resume`: the folder must be a sweep's; its rows are kept.
+    Resume,
+    /// A merge: the same sweep's folder is written again from its first
+    /// row.
+    Rewrite,
+}
+
 /// A sweep folder being written: its `runs.csv` open for appending.
 ///
 /// A sweep that starts a folder (a new one, or with `--force` over another
@@ -30,10 +42,79 @@ pub struct SweepFolder {
     /// What dropping the folder undoes (`None` once finished, or for a
     /// resumed folder, whose rows are the same sweep's).
     undo: Option<Undo>,
+    /// The folder's lock, held until the folder is dropped.
+    _lock: FolderLock,
 }
 
 /// The files of a sweep folder.
 const FOLDER_FILES: [&str; 4] = ["runs.csv", "aggregate.csv", "sweep.html", "sweep.toml"];
+
+/// The lock file of a sweep folder: whoever writes the folder (a sweep, a
+/// resume, a merge) holds an advisory lock on it, and it records who that
+/// is. It is no part of the sweep's files.
+pub const LOCK_FILE: &str = "sweep.lock";
+
+/// The lock on a sweep folder, held while it is written (the kernel
+/// releases it when its process ends, however it ends).
+struct FolderLock {
+    _file: std::fs::File,
+}
+
+impl FolderLock {
+    /// Takes the lock of `dir` (a folder that exists), at once or not at
+    /// all.
+    ///
+    /// # Errors
+    /// [`Error::Argument`] naming the holder (host, pid, command) when
+    /// another process writes the folder; I/O errors.
+    fn take(dir: &Path) -> Result<FolderLock> {
+        let path = dir.join(LOCK_FILE);
+        let io = |source| Error::Io {
+            path: path.clone(),
+            source,
+        };
+        let mut file = OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&path)
+            .map_err(io)?;
+        match file.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                let holder = std::fs::read_to_string(&path).unwrap_or_default();
+                let holder = holder.trim();
+                return Err(Error::argument(
+                    "output folder",
+                    dir.display(),
+                    format!(
+                        "a folder no other gridnav is writing; it is held by {} (wait for it to end, or stop it)",
+                        if holder.is_empty() {
+                            "another process"
+                        } else {
+                            holder
+                        }
+                    ),
+                ));
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io(e)),
+        }
+        let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+            .or_else(|_| std::fs::read_to_string("/etc/hostname"))
+            .map_or_else(|_| "an unknown host".to_string(), |h| h.trim().to_string());
+        let command: Vec<String> = std::env::args().collect();
+        file.set_len(0).map_err(io)?;
+        writeln!(
+            file,
+            "host {host}, pid {}, command: {}",
+            std::process::id(),
+            command.join(" ")
+        )
+        .map_err(io)?;
+        Ok(FolderLock { _file: file })
+    }
+}
 
 /// What a sweep that started a folder undoes when it fails.
 #[derive(Default)]
@@ -45,10 +126,10 @@ struct Undo {
 }
 
 impl Undo {
-    /// Moves the files of a sweep in `dir` aside and makes `dir` (and the
-    /// folders above it that are missing). On an error, what was done is
-    /// undone.
-    fn start(dir: &Path) -> Result<Undo> {
+    /// Moves the files of a sweep in `dir` aside; `made` are the folders
+    /// made for it (deepest first), removed again on a rollback. On an
+    /// error, what was done is undone.
+    fn start(dir: &Path, made: Vec<PathBuf>) -> Result<Undo> {
         let io = |path: &Path| {
             let path = path.to_path_buf();
             move |source| Error::Io { path, source }
@@ -64,11 +145,7 @@ impl Undo {
             }
         }
         let mut undo = Undo {
-            made: dir
-                .ancestors()
-                .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
-                .map(Path::to_path_buf)
-                .collect(),
+            made,
             aside: Vec::new(),
         };
         let moved = (|| {
@@ -80,7 +157,7 @@ impl Undo {
                     undo.aside.push((path, old));
                 }
             }
-            std::fs::create_dir_all(dir).map_err(io(dir))
+            Ok(())
         })();
         match moved {
             Ok(()) => Ok(undo),
@@ -100,9 +177,7 @@ impl Undo {
         for (path, old) in &self.aside {
             let _ = std::fs::rename(old, path);
         }
-        for d in &self.made {
-            let _ = std::fs::remove_dir(d);
-        }
+        remove_made(dir, &self.made);
     }
 
     /// Deletes the files moved aside: the new sweep replaced them.
@@ -110,6 +185,17 @@ impl Undo {
         for (_, old) in &self.aside {
             let _ = std::fs::remove_file(old);
         }
+    }
+}
+
+/// Removes the folders made for a sweep that did not start (deepest
+/// first), with the lock file in the first.
+fn remove_made(dir: &Path, made: &[PathBuf]) {
+    if !made.is_empty() {
+        let _ = std::fs::remove_file(dir.join(LOCK_FILE));
+    }
+    for d in made {
+        let _ = std::fs::remove_dir(d);
     }
 }
 
@@ -185,13 +271,65 @@ impl SweepFolder {
     /// Starts `dir` for `manifest`: a new folder (or, with `force`, one
     /// emptied of another sweep's files), or the same sweep's folder to
     /// resume (`resume`: its finished rows are kept, a torn last line is
-    /// cut).
+    /// cut). With `rewrite` (a merge), the same sweep's folder keeps none
+    /// of its rows: every row is written again, so a merge repeated, or
+    /// one killed and run again, ends with the same files and never
+    /// appends.
     ///
     /// # Errors
     /// [`Error::Argument`] for a folder of another sweep (without `force`),
     /// a non-empty folder that is no sweep's, or a resume of a folder with
     /// no manifest; I/O errors.
-    pub fn open(dir: &Path, manifest: &Manifest, force: bool, resume: bool) -> Result<SweepFolder> {
+    pub fn open(dir: &Path, manifest: &Manifest, force: bool, start: Start) -> Result<SweepFolder> {
+        let made: Vec<PathBuf> = dir
+            .ancestors()
+            .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
+            .map(Path::to_path_buf)
+            .collect();
+        if start == Start::Resume && !made.is_empty() {
+            return Err(Error::argument(
+                "--resume",
+                dir.display(),
+                "a sweep folder (with sweep.toml)",
+            ));
+        }
+        // The folder exists before anything else, so that its lock can be
+        // taken before it is read: one writer at a time.
+        let had_lock = dir.join(LOCK_FILE).exists();
+        let lock = std::fs::create_dir_all(dir)
+            .map_err(|source| Error::Io {
+                path: dir.to_path_buf(),
+                source,
+            })
+            .and_then(|()| FolderLock::take(dir));
+        let lock = match lock {
+            Ok(lock) => lock,
+            Err(e) => {
+                remove_made(dir, &made);
+                return Err(e);
+            }
+        };
+        let opened = Self::open_locked(dir, manifest, (force, start), lock, made.clone());
+        if opened.is_err() {
+            // Refused or failed: a folder that had no lock file is left
+            // without one.
+            if !had_lock {
+                let _ = std::fs::remove_file(dir.join(LOCK_FILE));
+            }
+            remove_made(dir, &made);
+        }
+        opened
+    }
+
+    /// [`SweepFolder::open`] once the folder's lock is held.
+    fn open_locked(
+        dir: &Path,
+        manifest: &Manifest,
+        (force, start): (bool, Start),
+        lock: FolderLock,
+        made: Vec<PathBuf>,
+    ) -> Result<SweepFolder> {
+        let resume = start == Start::Resume;
         let io = |path: &Path| {
             let path = path.to_path_buf();
             move |source| Error::Io { path, source }
@@ -200,7 +338,11 @@ impl SweepFolder {
         let existing = Manifest::read(dir).ok();
         match existing {
             Some(m) if m == *manifest && (resume || !force) && runs.exists() => {
-                let (done, end) = complete_rows(&runs, manifest.shard()?)?;
+                let (done, end) = if start == Start::Rewrite {
+                    (0, 0)
+                } else {
+                    complete_rows(&runs, manifest.shard()?)?
+                };
                 let mut file = OpenOptions::new()
                     .append(false)
                     .write(true)
@@ -233,6 +375,7 @@ impl SweepFolder {
                     writer,
                     done,
                     undo: None,
+                    _lock: lock,
                 });
             }
             Some(_) if !force => {
@@ -249,8 +392,9 @@ impl SweepFolder {
                     "a sweep folder (with sweep.toml)",
                 ));
             }
-            None if dir.exists()
-                && std::fs::read_dir(dir).map_err(io(dir))?.next().is_some()
+            None if std::fs::read_dir(dir)
+                .map_err(io(dir))?
+                .any(|e| e.is_ok_and(|e| e.file_name() != LOCK_FILE))
                 && !force =>
             {
                 return Err(Error::argument(
@@ -262,7 +406,7 @@ impl SweepFolder {
             _ => {}
         }
         let text = manifest.text()?;
-        let undo = Undo::start(dir)?;
+        let undo = Undo::start(dir, made)?;
         let started = write_atomic(&dir.join("sweep.toml"), text.as_bytes()).and_then(|()| {
             let mut file = std::fs::File::create(&runs).map_err(io(&runs))?;
             file.write_all(&runs_header()).map_err(io(&runs))?;
@@ -277,6 +421,7 @@ impl SweepFolder {
                     .from_writer(file),
                 done: 0,
                 undo: Some(undo),
+                _lock: lock,
             }),
             Err(e) => {
                 undo.rollback(dir);
@@ -480,7 +625,7 @@ pub fn merge(
         shard: "1/1".into(),
         ..first.clone()
     };
-    let mut folder = SweepFolder::open(out, &manifest, force, false)?;
+    let mut folder = SweepFolder::open(out, &manifest, force, Start::Rewrite)?;
     for index in 0..first.runs {
         let (path, rows) = &mut files[(index % n) as usize];
         let row = rows

@@ -12,6 +12,6 @@ mod manifest;
 mod page;
 
 pub use self::aggregate::{aggregate, aggregate_csv, aggregate_table, tune_table, wilson};
-pub use self::folder::{SweepFolder, merge, write_aggregate};
+pub use self::folder::{Start, SweepFolder, merge, write_aggregate};
 pub use self::manifest::{Manifest, parse_shard, shard_len};
 pub use self::page::{SweepInfo, add_page, sweep_page};

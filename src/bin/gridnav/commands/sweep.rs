@@ -87,6 +87,32 @@ pub(super) fn progress_bar(todo: u64, already: u64) -> Result<indicatif::Progres
 /// Most threads a sweep or tuning runs on.
 pub(super) const MAX_JOBS: usize = 256;
 
+/// Refuses to resume `dir`'s sweep (its `manifest`) on a world other than
+/// the one it was run on.
+fn same_world(
+    world: &World,
+    spec: &gridnav::study::sweep::SweepSpec,
+    manifest: &gridnav::output::sweep::Manifest,
+    world_arg: Option<&str>,
+    dir: &Path,
+) -> Result<()> {
+    let here = gridnav::output::sweep::Manifest::new(
+        world,
+        spec,
+        &manifest.spec,
+        manifest.shard()?,
+        !manifest.no_timing,
+        world_arg,
+    );
+    if here.fingerprint != manifest.fingerprint {
+        bail!(
+            "{} is a sweep of another world (or another version of it): give the --world it was run on",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
 pub(super) fn sweep(
     world_path: Option<&Path>,
     world: &World,
@@ -95,7 +121,7 @@ pub(super) fn sweep(
     text: &mut String,
 ) -> Result<ExitCode> {
     use gridnav::output::rows::sweep_row;
-    use gridnav::output::sweep::{Manifest, SweepFolder, parse_shard};
+    use gridnav::output::sweep::{Manifest, Start, SweepFolder, parse_shard};
     use gridnav::study::sweep::{run_sweep, shard_indices};
     let jobs = a
         .jobs
@@ -132,20 +158,7 @@ pub(super) fn sweep(
     };
     let spec = manifest.spec.resolve(world)?;
     if a.resume.is_some() {
-        let here = Manifest::new(
-            world,
-            &spec,
-            &manifest.spec,
-            manifest.shard()?,
-            !manifest.no_timing,
-            world_arg.as_deref(),
-        );
-        if here.fingerprint != manifest.fingerprint {
-            bail!(
-                "{} is a sweep of another world (or another version of it): give the --world it was run on",
-                dir.display()
-            );
-        }
+        same_world(world, &spec, &manifest, world_arg.as_deref(), &dir)?;
     }
     for w in spec.margin_warnings(world) {
         eprintln!("{w}");
@@ -153,7 +166,12 @@ pub(super) fn sweep(
     let timing = !manifest.no_timing;
     let (i, n) = manifest.shard()?;
     let world_arg = (!manifest.world_arg.is_empty()).then_some(manifest.world_arg.as_str());
-    let mut folder = SweepFolder::open(&dir, &manifest, a.force, a.resume.is_some())?;
+    let start = if a.resume.is_some() {
+        Start::Resume
+    } else {
+        Start::Sweep
+    };
+    let mut folder = SweepFolder::open(&dir, &manifest, a.force, start)?;
     let already = folder.done;
     let todo = gridnav::output::sweep::shard_len(spec.len(), (i, n));
     let bar = progress_bar(todo, already)?;
