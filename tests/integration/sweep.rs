@@ -543,6 +543,44 @@ fn everything(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
 }
 
 #[test]
+fn a_force_after_a_killed_force_leaves_no_replaced_files() {
+    let dir = scratch("sweep-replaced");
+    let mut solo = vec!["sweep", "--out", "solo"];
+    solo.extend(SMALL);
+    ok(&solo, &dir);
+    let mut first = vec![
+        "sweep", "--out", "t", "--cases", "fine-A", "--seeds", "1..2",
+    ];
+    first.push("--no-timing");
+    ok(&first, &dir);
+    // As a --force sweep killed early leaves the folder: the first sweep's
+    // files moved aside as NAME.replaced, a partial runs.csv of its own.
+    for f in ["aggregate.csv", "sweep.html"] {
+        std::fs::rename(
+            dir.join("t").join(f),
+            dir.join("t").join(format!("{f}.replaced")),
+        )
+        .unwrap();
+    }
+    let left = everything(&dir.join("t"));
+    // A --force that fails puts every file back, the leftovers too.
+    let mut failing = LATE_FAILING_SWEEP.to_vec();
+    failing.extend(["--out", "t", "--force"]);
+    assert_eq!(gridnav(&failing, &dir).status.code(), Some(2));
+    assert_eq!(everything(&dir.join("t")), left);
+    // One that succeeds leaves the new sweep's files and no *.replaced.
+    let mut again = vec!["sweep", "--out", "t", "--force"];
+    again.extend(SMALL);
+    ok(&again, &dir);
+    let names: Vec<String> = everything(&dir.join("t"))
+        .into_iter()
+        .map(|(n, _)| n)
+        .collect();
+    assert!(names.iter().all(|n| !n.contains(".replaced")), "{names:?}");
+    assert_eq!(files(&dir.join("solo")), files(&dir.join("t")));
+}
+
+#[test]
 fn a_sweep_or_merge_that_fails_late_leaves_the_folder_as_it_was() {
     let dir = scratch("sweep-late");
     let one = [

@@ -123,6 +123,10 @@ struct Undo {
     made: Vec<PathBuf>,
     /// The other sweep's files it moved aside: (file, where it is now).
     aside: Vec<(PathBuf, PathBuf)>,
+    /// The `NAME.replaced` files a killed `--force` sweep left, moved
+    /// aside too: (file, where it is now). Gone once this sweep is done,
+    /// back if it fails.
+    stale: Vec<(PathBuf, PathBuf)>,
 }
 
 impl Undo {
@@ -147,8 +151,17 @@ impl Undo {
         let mut undo = Undo {
             made,
             aside: Vec::new(),
+            stale: Vec::new(),
         };
         let moved = (|| {
+            for f in FOLDER_FILES {
+                let left = crate::output::write::side_path(&dir.join(f), "replaced");
+                if left.exists() {
+                    let stale = crate::output::write::side_path(&left, "stale");
+                    std::fs::rename(&left, &stale).map_err(io(&left))?;
+                    undo.stale.push((left, stale));
+                }
+            }
             for f in FOLDER_FILES {
                 let path = dir.join(f);
                 if path.exists() {
@@ -174,7 +187,7 @@ impl Undo {
         for f in FOLDER_FILES {
             let _ = std::fs::remove_file(dir.join(f));
         }
-        for (path, old) in &self.aside {
+        for (path, old) in self.aside.iter().chain(&self.stale) {
             let _ = std::fs::rename(old, path);
         }
         remove_made(dir, &self.made);
@@ -182,7 +195,7 @@ impl Undo {
 
     /// Deletes the files moved aside: the new sweep replaced them.
     fn commit(&self) {
-        for (_, old) in &self.aside {
+        for (_, old) in self.aside.iter().chain(&self.stale) {
             let _ = std::fs::remove_file(old);
         }
     }

@@ -184,12 +184,13 @@ pub(super) fn sweep(
         jobs,
         |run| sweep_row(world, &spec, world_arg, &run, timing),
         |row| {
+            folder.push(&row)?;
+            // The run counted done before its failure: failed <= done.
+            bar.inc(1);
             if row.success != Some(true) {
                 failed += 1;
                 bar.set_message(failed.to_string());
             }
-            folder.push(&row)?;
-            bar.inc(1);
             Ok(())
         },
     )?;
