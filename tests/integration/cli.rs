@@ -228,6 +228,38 @@ fn cli_plan_inadmissible_heuristic_warns() {
 }
 
 #[test]
+fn cli_quiet_prints_no_table_but_keeps_warnings_errors_and_files() {
+    let dir = scratch("quiet");
+    let args = [
+        "plan",
+        "--case",
+        "coarse-A",
+        "--heuristic",
+        "manhattan",
+        "--no-timing",
+    ];
+    let mut loud: Vec<&str> = args.to_vec();
+    loud.extend(["--out", "loud"]);
+    let mut quiet: Vec<&str> = args.to_vec();
+    quiet.extend(["--out", "quiet", "--quiet"]);
+    let (l, q) = (gridnav(&loud, &dir), gridnav(&quiet, &dir));
+    assert!(l.status.success() && q.status.success());
+    assert!(!stdout(&l).is_empty());
+    assert_eq!(stdout(&q), "");
+    assert_eq!(stderr(&q), stderr(&l), "the warning stays");
+    for f in ["summary.csv", "path.csv", "expanded.csv"] {
+        assert_eq!(
+            std::fs::read(dir.join("loud").join(f)).unwrap(),
+            std::fs::read(dir.join("quiet").join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let o = gridnav(&["-q", "plan", "--case", "nope"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unknown case `nope`"));
+}
+
+#[test]
 fn cli_heuristics_table_and_csv() {
     let dir = scratch("heuristics");
     let o = gridnav(

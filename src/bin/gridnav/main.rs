@@ -17,7 +17,9 @@ fn main() -> ExitCode {
     match commands::run(&cli) {
         Ok((code, text)) => {
             // A closed pipe (`gridnav | head`) is not an error of ours.
-            let _ = std::io::stdout().lock().write_all(text.as_bytes());
+            if !cli.main.quiet {
+                let _ = std::io::stdout().lock().write_all(text.as_bytes());
+            }
             code
         }
         Err(e) => {

@@ -32,6 +32,10 @@ pub struct Cli {
 
 /// Options of the main job.
 #[derive(Debug, Args)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "command-line switches, each its own flag"
+)]
 pub struct MainArgs {
     /// World file (TOML); default: the embedded ds1 world.
     #[arg(long, global = true, value_name = "FILE")]
@@ -60,6 +64,11 @@ pub struct MainArgs {
     /// from run to run.
     #[arg(long, global = true)]
     pub no_timing: bool,
+
+    /// Print no progress bars and no tables (warnings and errors still go
+    /// to standard error; the files are written as without it).
+    #[arg(long, short = 'q', global = true)]
+    pub quiet: bool,
 
     /// Also write a PNG beside each of the main job's SVG figures
     /// (`plan.svg` -> `plan.png`), rendered at twice the SVG's size with

@@ -26,8 +26,27 @@ mod sweep;
 use self::query::{grid_params, plan, run_case, warn_if_inadmissible};
 use self::sweep::{merge, sweep, tune};
 
+/// Whether `--quiet` was given: no progress bars.
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// A progress bar of `len` steps drawn with `template` on standard error
+/// (only on a terminal, and never with `--quiet`).
+pub(super) fn progress(len: u64, template: &str) -> Result<indicatif::ProgressBar> {
+    let bar = if QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(len)
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(template)
+            .map_err(|e| anyhow::anyhow!("progress bar: {e}"))?,
+    );
+    Ok(bar)
+}
+
 /// Runs the parsed command line; returns the exit status and the text to print.
 pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
+    QUIET.store(cli.main.quiet, std::sync::atomic::Ordering::Relaxed);
     let timing = !cli.main.no_timing;
     // Only the subcommands that use a world load one.
     let world = || load_world(cli.main.world.as_deref());
@@ -266,13 +285,10 @@ fn main_job(
 ) -> Result<ExitCode> {
     // The resolution sweep is most of the job's time: its runs on a bar
     // (drawn only on a terminal).
-    let bar = indicatif::ProgressBar::new(study::sweep_runs(world));
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "resolution sweep: {pos}/{len} runs, {eta} left {wide_bar}",
-        )
-        .map_err(|e| anyhow::anyhow!("progress bar: {e}"))?,
-    );
+    let bar = progress(
+        study::sweep_runs(world),
+        "resolution sweep: {pos}/{len} runs, {eta} left {wide_bar}",
+    )?;
     let job = study::main_job(world, dynamic, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let (main_text, mut out) = gridnav::report::main_job_outputs(world, &job, dir, timing)?;

@@ -72,13 +72,10 @@ pub(super) fn axis_flags_given(a: &SweepArgs) -> bool {
 /// A sweep's progress on standard error (drawn only on a terminal): runs
 /// done, failures so far, rate, time left.
 pub(super) fn progress_bar(todo: u64, already: u64) -> Result<indicatif::ProgressBar> {
-    let bar = indicatif::ProgressBar::new(todo);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{pos}/{len} runs, {msg} failed, {per_sec}, {eta} left {wide_bar}",
-        )
-        .map_err(|e| anyhow::anyhow!("progress bar: {e}"))?,
-    );
+    let bar = super::progress(
+        todo,
+        "{pos}/{len} runs, {msg} failed, {per_sec}, {eta} left {wide_bar}",
+    )?;
     bar.set_position(already);
     bar.set_message("0");
     Ok(bar)
