@@ -157,6 +157,12 @@ fn three_shards_merged_are_the_unsharded_sweep() {
     // Into the unsharded sweep's own folder: the same files.
     ok(&["merge", "all", "part1", "part2", "part3"], &dir);
     assert_eq!(files(&dir.join("all")), files(&dir.join("merged")));
+    // Into one of its own shards: refused, the shard intact.
+    let part1 = everything(&dir.join("part1"));
+    let o = gridnav(&["merge", "part1", "part1", "part2", "part3"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("other than the shard folders"));
+    assert_eq!(everything(&dir.join("part1")), part1);
     // A missing, a duplicate, or another sweep's shard is refused.
     for bad in [
         vec!["merge", "m2", "part1", "part2"],
@@ -608,6 +614,12 @@ fn a_sweep_or_merge_that_fails_late_leaves_the_folder_as_it_was() {
     }
     assert_eq!(everything(&dir.join("s")), before);
     assert!(!dir.join("new").exists());
+    // Into a folder of the user's, empty: left empty, no lock file.
+    std::fs::create_dir_all(dir.join("mine")).unwrap();
+    let mut args = LATE_FAILING_SWEEP.to_vec();
+    args.extend(["--out", "mine"]);
+    assert_eq!(gridnav(&args, &dir).status.code(), Some(2));
+    assert!(everything(&dir.join("mine")).is_empty() && !dir.join("mine/sweep.lock").exists());
     // merge --force into a sweep folder it cannot finish: refused before
     // anything changed.
     let mut p1 = vec!["sweep", "--out", "p1", "--shard", "1/1"];

@@ -43,7 +43,7 @@ pub struct SweepFolder {
     /// resumed folder, whose rows are the same sweep's).
     undo: Option<Undo>,
     /// The folder's lock, held until the folder is dropped.
-    _lock: FolderLock,
+    lock: FolderLock,
 }
 
 /// The files of a sweep folder.
@@ -57,7 +57,22 @@ pub const LOCK_FILE: &str = "sweep.lock";
 /// The lock on a sweep folder, held while it is written (the kernel
 /// releases it when its process ends, however it ends).
 struct FolderLock {
-    _file: std::fs::File,
+    file: std::fs::File,
+    path: PathBuf,
+    /// Whether the lock file goes when the lock is dropped: it was not
+    /// there before this writer, and the writer did not finish. Removed
+    /// while still held, so no other writer can have taken it.
+    remove: bool,
+}
+
+impl Drop for FolderLock {
+    fn drop(&mut self) {
+        if self.remove {
+            let _ = std::fs::remove_file(&self.path);
+        }
+        // The lock goes with `file`, after this.
+        let _ = &self.file;
+    }
 }
 
 impl FolderLock {
@@ -73,6 +88,7 @@ impl FolderLock {
             path: path.clone(),
             source,
         };
+        let had_lock = path.exists();
         let mut file = OpenOptions::new()
             .read(true)
             .write(true)
@@ -80,7 +96,21 @@ impl FolderLock {
             .truncate(false)
             .open(&path)
             .map_err(io)?;
-        match file.try_lock() {
+        // A lock on a file another writer has just removed (it had taken
+        // it and let it go) locks nothing: the path must still be it.
+        let same_file = |file: &std::fs::File| {
+            use std::os::unix::fs::MetadataExt as _;
+            match (file.metadata(), std::fs::metadata(&path)) {
+                (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
+                _ => false,
+            }
+        };
+        let locked = file.try_lock();
+        let locked = match locked {
+            Ok(()) if !same_file(&file) => Err(std::fs::TryLockError::WouldBlock),
+            other => other,
+        };
+        match locked {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
                 let holder = std::fs::read_to_string(&path).unwrap_or_default();
@@ -112,7 +142,11 @@ impl FolderLock {
             command.join(" ")
         )
         .map_err(io)?;
-        Ok(FolderLock { _file: file })
+        Ok(FolderLock {
+            file,
+            path,
+            remove: !had_lock,
+        })
     }
 }
 
@@ -175,22 +209,33 @@ impl Undo {
         match moved {
             Ok(()) => Ok(undo),
             Err(e) => {
-                undo.rollback(dir);
+                // Only the moves made: the files not yet moved are the
+                // other sweep's, kept.
+                undo.put_back(dir);
                 Err(e)
             }
         }
     }
 
     /// Removes the new files, puts the old ones back, removes the folders
-    /// made.
+    /// made (the lock file in the first: this writer holds it).
     fn rollback(&self, dir: &Path) {
         for f in FOLDER_FILES {
             let _ = std::fs::remove_file(dir.join(f));
         }
+        self.put_back(dir);
+    }
+
+    /// Puts back what was moved aside (only that) and removes the folders
+    /// made.
+    fn put_back(&self, dir: &Path) {
         for (path, old) in self.aside.iter().chain(&self.stale) {
             let _ = std::fs::rename(old, path);
         }
-        remove_made(dir, &self.made);
+        if !self.made.is_empty() {
+            let _ = std::fs::remove_file(dir.join(LOCK_FILE));
+        }
+        remove_made(&self.made);
     }
 
     /// Deletes the files moved aside: the new sweep replaced them.
@@ -202,11 +247,8 @@ impl Undo {
 }
 
 /// Removes the folders made for a sweep that did not start (deepest
-/// first), with the lock file in the first.
-fn remove_made(dir: &Path, made: &[PathBuf]) {
-    if !made.is_empty() {
-        let _ = std::fs::remove_file(dir.join(LOCK_FILE));
-    }
+/// first), each only if empty.
+fn remove_made(made: &[PathBuf]) {
     for d in made {
         let _ = std::fs::remove_dir(d);
     }
@@ -284,10 +326,11 @@ impl SweepFolder {
     /// Starts `dir` for `manifest`: a new folder (or, with `force`, one
     /// emptied of another sweep's files), or the same sweep's folder to
     /// resume (`resume`: its finished rows are kept, a torn last line is
-    /// cut). With `rewrite` (a merge), the same sweep's folder keeps none
-    /// of its rows: every row is written again, so a merge repeated, or
-    /// one killed and run again, ends with the same files and never
-    /// appends.
+    /// cut). With [`Start::Rewrite`] (a merge), the same sweep's folder
+    /// is written again from its first row, its old files kept aside until
+    /// the new ones are done: a merge repeated, or one killed and run
+    /// again, ends with the same files and never appends, and one that
+    /// fails leaves the folder as it was.
     ///
     /// # Errors
     /// [`Error::Argument`] for a folder of another sweep (without `force`),
@@ -307,29 +350,18 @@ impl SweepFolder {
             ));
         }
         // The folder exists before anything else, so that its lock can be
-        // taken before it is read: one writer at a time.
-        let had_lock = dir.join(LOCK_FILE).exists();
-        let lock = std::fs::create_dir_all(dir)
-            .map_err(|source| Error::Io {
-                path: dir.to_path_buf(),
-                source,
-            })
-            .and_then(|()| FolderLock::take(dir));
-        let lock = match lock {
-            Ok(lock) => lock,
-            Err(e) => {
-                remove_made(dir, &made);
-                return Err(e);
-            }
-        };
+        // taken before it is read: one writer at a time. A writer refused
+        // the lock touches nothing (the folder is the holder's).
+        std::fs::create_dir_all(dir).map_err(|source| Error::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        let lock = FolderLock::take(dir)?;
+        // Refused or failed, the lock (and the lock file, if this writer
+        // made it) goes first, then the folders made, if empty.
         let opened = Self::open_locked(dir, manifest, (force, start), lock, made.clone());
         if opened.is_err() {
-            // Refused or failed: a folder that had no lock file is left
-            // without one.
-            if !had_lock {
-                let _ = std::fs::remove_file(dir.join(LOCK_FILE));
-            }
-            remove_made(dir, &made);
+            remove_made(&made);
         }
         opened
     }
@@ -350,12 +382,11 @@ impl SweepFolder {
         let runs = dir.join("runs.csv");
         let existing = Manifest::read(dir).ok();
         match existing {
+            // A merge into the same sweep's folder writes it again, its old
+            // files kept aside until it is done (put back if it fails).
+            Some(m) if m == *manifest && start == Start::Rewrite => {}
             Some(m) if m == *manifest && (resume || !force) && runs.exists() => {
-                let (done, end) = if start == Start::Rewrite {
-                    (0, 0)
-                } else {
-                    complete_rows(&runs, manifest.shard()?)?
-                };
+                let (done, end) = complete_rows(&runs, manifest.shard()?)?;
                 let mut file = OpenOptions::new()
                     .append(false)
                     .write(true)
@@ -374,10 +405,9 @@ impl SweepFolder {
                 // A killed --force sweep's replaced files: resuming it
                 // keeps the new sweep.
                 for f in FOLDER_FILES {
-                    let _ = std::fs::remove_file(crate::output::write::side_path(
-                        &dir.join(f),
-                        "replaced",
-                    ));
+                    let left = crate::output::write::side_path(&dir.join(f), "replaced");
+                    let _ = std::fs::remove_file(crate::output::write::side_path(&left, "stale"));
+                    let _ = std::fs::remove_file(left);
                 }
                 let writer = csv::WriterBuilder::new()
                     .has_headers(false)
@@ -388,7 +418,7 @@ impl SweepFolder {
                     writer,
                     done,
                     undo: None,
-                    _lock: lock,
+                    lock,
                 });
             }
             Some(_) if !force => {
@@ -434,7 +464,7 @@ impl SweepFolder {
                     .from_writer(file),
                 done: 0,
                 undo: Some(undo),
-                _lock: lock,
+                lock,
             }),
             Err(e) => {
                 undo.rollback(dir);
@@ -479,10 +509,12 @@ impl SweepFolder {
             dir: &self.dir,
         };
         let table = write_aggregate(&info, png)?;
-        // Done: the files replaced go, and dropping undoes nothing.
+        // Done: the files replaced go, and dropping undoes nothing; the
+        // lock file stays, naming the last writer.
         if let Some(undo) = self.undo.take() {
             undo.commit();
         }
+        self.lock.remove = false;
         Ok(table)
     }
 }
@@ -547,31 +579,17 @@ pub fn write_aggregate(
     Ok(aggregate_table(&agg, info.world.robot.radius))
 }
 
-/// Merges shard folders `dirs` of one sweep into `out`: exactly the files
-/// the unsharded sweep writes (with `png`, its figures' PNGs too). Returns
-/// the printed aggregate.
+/// The shard folders `dirs` (their `manifests`) in shard order: every
+/// slice of `first`'s sweep once.
 ///
 /// # Errors
-/// [`Error::Argument`] for folders of different sweeps, missing,
-/// duplicate or unfinished shards; I/O and CSV errors.
-pub fn merge(
-    out: &Path,
+/// [`Error::Argument`] for a folder of another sweep or another shard
+/// count, a slice given twice or missing.
+fn shards_in_order(
     dirs: &[PathBuf],
-    world: &World,
-    force: bool,
-    png: bool,
-) -> Result<String> {
-    let manifests = dirs
-        .iter()
-        .map(|d| Manifest::read(d))
-        .collect::<Result<Vec<_>>>()?;
-    let Some(first) = manifests.first() else {
-        return Err(Error::argument(
-            "merge",
-            "no folder",
-            "one shard folder or more",
-        ));
-    };
+    manifests: &[Manifest],
+    first: &Manifest,
+) -> Result<Vec<PathBuf>> {
     let (_, n) = first.shard()?;
     let mut seen = vec![None; usize::try_from(n).unwrap_or(usize::MAX).min(1 << 20)];
     for (m, d) in manifests.iter().zip(dirs) {
@@ -612,12 +630,42 @@ pub fn merge(
             "every shard's folder",
         ));
     }
+    Ok(seen.into_iter().flatten().collect())
+}
+
+/// Merges shard folders `dirs` of one sweep into `out`: exactly the files
+/// the unsharded sweep writes (with `png`, its figures' PNGs too). Returns
+/// the printed aggregate.
+///
+/// # Errors
+/// [`Error::Argument`] for folders of different sweeps, missing,
+/// duplicate or unfinished shards; I/O and CSV errors.
+pub fn merge(
+    out: &Path,
+    dirs: &[PathBuf],
+    world: &World,
+    force: bool,
+    png: bool,
+) -> Result<String> {
+    let manifests = dirs
+        .iter()
+        .map(|d| Manifest::read(d))
+        .collect::<Result<Vec<_>>>()?;
+    let Some(first) = manifests.first() else {
+        return Err(Error::argument(
+            "merge",
+            "no folder",
+            "one shard folder or more",
+        ));
+    };
+    let (_, n) = first.shard()?;
+    let seen = shards_in_order(dirs, &manifests, first)?;
     let spec = first.spec.resolve(world)?;
     let mut files: Vec<(
         PathBuf,
         csv::DeserializeRecordsIntoIter<std::fs::File, SweepRow>,
     )> = Vec::new();
-    for (i, d) in seen.iter().flatten().enumerate() {
+    for (i, d) in seen.iter().enumerate() {
         let path = d.join("runs.csv");
         let (rows, _) = complete_rows(&path, (i as u64 + 1, n))?;
         let want = shard_len(first.runs, (i as u64 + 1, n));
@@ -633,6 +681,22 @@ pub fn merge(
             message: e.to_string(),
         })?;
         files.push((path, r.into_deserialize()));
+    }
+    // The merged folder is none of its shards (it would be emptied before
+    // it is read).
+    if let Ok(target) = out.canonicalize()
+        && let Some(d) = dirs
+            .iter()
+            .find(|d| d.canonicalize().is_ok_and(|d| d == target))
+    {
+        return Err(Error::argument(
+            "merge",
+            out.display(),
+            format!(
+                "an output folder other than the shard folders ({} is one)",
+                d.display()
+            ),
+        ));
     }
     let manifest = Manifest {
         shard: "1/1".into(),
