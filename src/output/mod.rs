@@ -3,7 +3,7 @@
 //! to top (each file imports only its own layer and those below it;
 //! `tests/integration/layers.rs` checks the order `ARCHITECTURE.md` states):
 //!
-//! - [`write`]: all-or-nothing writes ([`Outputs`]) and number formatting;
+//! - [`write`](mod@write): all-or-nothing writes ([`Outputs`]) and number formatting;
 //! - [`rows`]: every CSV schema row;
 //! - [`figures`]: figure data built from rows;
 //! - [`draw`]: the SVG and PNG doors (plotters, resvg) and text maps;

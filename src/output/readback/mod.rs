@@ -86,7 +86,7 @@ pub fn redraw_dir(dir: &Path) -> Result<Vec<(PathBuf, String)>> {
 /// # Errors
 /// [`Error::Io`] for a folder that cannot be read; [`Error::Argument`] when
 /// there is no figure data at all; the figures' own errors (every row read
-/// is checked, see [`figures::redraw_dir`]).
+/// is checked, see [`redraw_dir`]).
 pub fn redraw_folder(dir: &Path) -> Result<Outputs> {
     let mut dirs = vec![dir.to_path_buf()];
     let mut i = 0;
