@@ -434,6 +434,46 @@ fn tune_ranks_gains_by_success_then_time_then_tracking() {
     }
     // A slow distance gain is not the best.
     assert_ne!(rows[0]["kp_v"], "0.3", "{:?}", rows[0]);
+    // At any setting: resolutions, planners and modes as lists, every
+    // gain setting scored over all of them.
+    let text = ok(
+        &[
+            "tune",
+            "--cases",
+            "fine-A",
+            "--seeds",
+            "1",
+            "--resolutions",
+            "0.5,0.25",
+            "--planners",
+            "offline,dstar-lite",
+            "--modes",
+            "plan-then-drive,plan-while-drive",
+            "--kp-v",
+            "1,1.5",
+            "--ki-v",
+            "0",
+            "--kp-omega",
+            "4",
+            "--ki-omega",
+            "0",
+            "--out",
+            "t2",
+        ],
+        &dir,
+    );
+    assert!(
+        text.contains("tuned 2 gain settings over 16 runs"),
+        "{text}"
+    );
+    let rows = csv_rows(&dir.join("t2/tune.csv"));
+    assert!(
+        rows.len() == 2 && rows.iter().all(|r| r["runs"] == "8"),
+        "{rows:?}"
+    );
+    let o = gridnav(&["tune", "--planners", "teleport"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("teleport"));
 }
 
 #[test]

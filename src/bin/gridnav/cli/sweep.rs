@@ -115,6 +115,18 @@ pub struct TuneArgs {
     /// Seeds: `A..B` or a comma list.
     #[arg(long, value_name = "A..B", default_value = "1..5")]
     pub seeds: String,
+    /// Planning resolutions, m, the gains tuned over all of them (default:
+    /// each case's own grid).
+    #[arg(value_parser = number,
+        long,
+        value_name = "M,M",
+        value_delimiter = ',',
+        allow_negative_numbers = true
+    )]
+    pub resolutions: Option<Vec<f64>>,
+    /// Planners, the gains tuned over all of them (default: offline).
+    #[arg(long, value_name = "P,P", value_delimiter = ',')]
+    pub planners: Option<Vec<String>>,
     /// Drive modes.
     #[arg(
         long,

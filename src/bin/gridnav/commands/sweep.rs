@@ -228,6 +228,8 @@ pub(super) fn tune(world: &World, a: &TuneArgs, text: &mut String) -> Result<Exi
     let seeds = Seeds::parse(&a.seeds)?;
     let file = SweepFile {
         cases: a.cases.clone(),
+        resolutions: a.resolutions.clone(),
+        planners: a.planners.clone(),
         modes: Some(a.modes.clone()),
         controllers: Some(a.controllers.clone()),
         kp_v: Some(a.gains.kp_v.clone()),
