@@ -60,9 +60,7 @@ macro_rules! named_enum {
         impl std::str::FromStr for $name {
             type Err = crate::error::Error;
             fn from_str(s: &str) -> crate::error::Result<Self> {
-                Self::ALL
-                    .into_iter()
-                    .find(|v| v.as_str() == s)
+                Self::named(s)
                     .ok_or_else(|| crate::error::Error::argument($what, s, Self::names()))
             }
         }

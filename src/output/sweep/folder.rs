@@ -57,32 +57,41 @@ pub const LOCK_FILE: &str = "sweep.lock";
 /// The lock on a sweep folder, held while it is written (the kernel
 /// releases it when its process ends, however it ends).
 struct FolderLock {
-    file: std::fs::File,
+    /// The lock file, held; the lock goes with it, after `drop`.
+    _file: std::fs::File,
     path: PathBuf,
-    /// Whether the lock file goes when the lock is dropped: it was not
-    /// there before this writer, and the writer did not finish. Removed
-    /// while still held, so no other writer can have taken it.
-    remove: bool,
+    /// Whether the lock file was there before this writer.
+    had_lock: bool,
+    /// The folders made for this writer (deepest first).
+    made: Vec<PathBuf>,
+    /// Whether the writer finished. Unless it did, dropping the lock
+    /// removes what the writer made: the lock file (when it was not there
+    /// before; removed while still held, so no other writer can have
+    /// taken it) and the folders made, if empty.
+    finished: bool,
 }
 
 impl Drop for FolderLock {
     fn drop(&mut self) {
-        if self.remove {
-            let _ = std::fs::remove_file(&self.path);
+        if !self.finished {
+            if !self.had_lock {
+                let _ = std::fs::remove_file(&self.path);
+            }
+            for d in &self.made {
+                let _ = std::fs::remove_dir(d);
+            }
         }
-        // The lock goes with `file`, after this.
-        let _ = &self.file;
     }
 }
 
 impl FolderLock {
-    /// Takes the lock of `dir` (a folder that exists), at once or not at
-    /// all.
+    /// Takes the lock of `dir` (a folder that exists, the folders `made`
+    /// for it deepest first), at once or not at all.
     ///
     /// # Errors
     /// [`Error::Argument`] naming the holder (host, pid, command) when
     /// another process writes the folder; I/O errors.
-    fn take(dir: &Path) -> Result<FolderLock> {
+    fn take(dir: &Path, made: Vec<PathBuf>) -> Result<FolderLock> {
         let path = dir.join(LOCK_FILE);
         let io = |source| Error::Io {
             path: path.clone(),
@@ -143,9 +152,11 @@ impl FolderLock {
         )
         .map_err(io)?;
         Ok(FolderLock {
-            file,
+            _file: file,
             path,
-            remove: !had_lock,
+            had_lock,
+            made,
+            finished: false,
         })
     }
 }
@@ -153,8 +164,6 @@ impl FolderLock {
 /// What a sweep that started a folder undoes when it fails.
 #[derive(Default)]
 struct Undo {
-    /// The folders it made, deepest first.
-    made: Vec<PathBuf>,
     /// The other sweep's files it moved aside: (file, where it is now).
     aside: Vec<(PathBuf, PathBuf)>,
     /// The `NAME.replaced` files a killed `--force` sweep left, moved
@@ -164,10 +173,9 @@ struct Undo {
 }
 
 impl Undo {
-    /// Moves the files of a sweep in `dir` aside; `made` are the folders
-    /// made for it (deepest first), removed again on a rollback. On an
-    /// error, what was done is undone.
-    fn start(dir: &Path, made: Vec<PathBuf>) -> Result<Undo> {
+    /// Moves the files of a sweep in `dir` aside (the folders made for it
+    /// are the lock's to remove). On an error, what was done is undone.
+    fn start(dir: &Path) -> Result<Undo> {
         let io = |path: &Path| {
             let path = path.to_path_buf();
             move |source| Error::Io { path, source }
@@ -182,11 +190,7 @@ impl Undo {
                 });
             }
         }
-        let mut undo = Undo {
-            made,
-            aside: Vec::new(),
-            stale: Vec::new(),
-        };
+        let mut undo = Undo::default();
         let moved = (|| {
             for f in FOLDER_FILES {
                 let left = crate::output::write::side_path(&dir.join(f), "replaced");
@@ -211,31 +215,25 @@ impl Undo {
             Err(e) => {
                 // Only the moves made: the files not yet moved are the
                 // other sweep's, kept.
-                undo.put_back(dir);
+                undo.put_back();
                 Err(e)
             }
         }
     }
 
-    /// Removes the new files, puts the old ones back, removes the folders
-    /// made (the lock file in the first: this writer holds it).
+    /// Removes the new files and puts the old ones back.
     fn rollback(&self, dir: &Path) {
         for f in FOLDER_FILES {
             let _ = std::fs::remove_file(dir.join(f));
         }
-        self.put_back(dir);
+        self.put_back();
     }
 
-    /// Puts back what was moved aside (only that) and removes the folders
-    /// made.
-    fn put_back(&self, dir: &Path) {
+    /// Puts back what was moved aside (only that).
+    fn put_back(&self) {
         for (path, old) in self.aside.iter().chain(&self.stale) {
             let _ = std::fs::rename(old, path);
         }
-        if !self.made.is_empty() {
-            let _ = std::fs::remove_file(dir.join(LOCK_FILE));
-        }
-        remove_made(&self.made);
     }
 
     /// Deletes the files moved aside: the new sweep replaced them.
@@ -243,14 +241,6 @@ impl Undo {
         for (_, old) in self.aside.iter().chain(&self.stale) {
             let _ = std::fs::remove_file(old);
         }
-    }
-}
-
-/// Removes the folders made for a sweep that did not start (deepest
-/// first), each only if empty.
-fn remove_made(made: &[PathBuf]) {
-    for d in made {
-        let _ = std::fs::remove_dir(d);
     }
 }
 
@@ -356,14 +346,10 @@ impl SweepFolder {
             path: dir.to_path_buf(),
             source,
         })?;
-        let lock = FolderLock::take(dir)?;
-        // Refused or failed, the lock (and the lock file, if this writer
-        // made it) goes first, then the folders made, if empty.
-        let opened = Self::open_locked(dir, manifest, (force, start), lock, made.clone());
-        if opened.is_err() {
-            remove_made(&made);
-        }
-        opened
+        // Refused or failed, dropping the lock removes what this writer
+        // made (see FolderLock).
+        let lock = FolderLock::take(dir, made)?;
+        Self::open_locked(dir, manifest, (force, start), lock)
     }
 
     /// [`SweepFolder::open`] once the folder's lock is held.
@@ -372,7 +358,6 @@ impl SweepFolder {
         manifest: &Manifest,
         (force, start): (bool, Start),
         lock: FolderLock,
-        made: Vec<PathBuf>,
     ) -> Result<SweepFolder> {
         let resume = start == Start::Resume;
         let io = |path: &Path| {
@@ -449,7 +434,7 @@ impl SweepFolder {
             _ => {}
         }
         let text = manifest.text()?;
-        let undo = Undo::start(dir, made)?;
+        let undo = Undo::start(dir)?;
         let started = write_atomic(&dir.join("sweep.toml"), text.as_bytes()).and_then(|()| {
             let mut file = std::fs::File::create(&runs).map_err(io(&runs))?;
             file.write_all(&runs_header()).map_err(io(&runs))?;
@@ -514,7 +499,7 @@ impl SweepFolder {
         if let Some(undo) = self.undo.take() {
             undo.commit();
         }
-        self.lock.remove = false;
+        self.lock.finished = true;
         Ok(table)
     }
 }
