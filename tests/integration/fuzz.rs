@@ -1626,7 +1626,7 @@ fn exercise_spec(world: &World, file: &SweepFile, rng: &mut StdRng, log: &mut St
         let Some(mut q) = log.step(&format!("query ({i})"), || spec.query(world, &p)) else {
             continue;
         };
-        let _ = spec.command(Some("fuzz.toml"), &q, &p);
+        let _ = spec.command(Some("fuzz.toml"), &q);
         if k == last {
             q.plan.time_limit = Some(SHORT_RUN);
             q.model = *pick(rng, &[Bodies::Kinematic, Bodies::Physics]);

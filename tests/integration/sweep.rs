@@ -375,6 +375,38 @@ fn a_rows_command_reproduces_the_row() {
 }
 
 #[test]
+fn the_pages_command_reproduces_the_sweep() {
+    // Every key given, the settings included: the command on the page
+    // (made from the table of keys) must give the same runs.
+    let dir = scratch("sweep-reproduce");
+    let spec = "cases = [\"fine-A\"]\nresolutions = [0.5]\ninflations = [0.25]\n\
+        inflation_shape = \"disk\"\nplanners = [\"offline\"]\nheuristics = [\"euclidean\"]\n\
+        modes = [\"plan-then-drive\"]\ncontrollers = [\"pi\"]\nkp_v = [1.5]\nki_v = [0.1]\n\
+        kp_omega = [4.0]\nki_omega = [0.0]\nnoise = [\"none\"]\nphysics_noise = [\"none\"]\n\
+        seeds = [2]\nmodel = \"physics\"\ncost_model = \"octile\"\n";
+    std::fs::write(dir.join("spec.toml"), spec).unwrap();
+    ok(
+        &["--no-timing", "sweep", "--spec", "spec.toml", "--out", "a"],
+        &dir,
+    );
+    let page = std::fs::read_to_string(dir.join("a/sweep.html")).unwrap();
+    let from = page.find("with: gridnav ").unwrap() + "with: gridnav ".len();
+    let command = &page[from..from + page[from..].find(" --out DIR").unwrap()];
+    for key in [
+        "--inflation-shape disk",
+        "--cost-model octile",
+        "--ki-v 0.1",
+    ] {
+        assert!(command.contains(key), "{key} in {command}");
+    }
+    let mut words: Vec<&str> = command.split_whitespace().collect();
+    words.extend(["--out", "b"]);
+    ok(&words, &dir);
+    let runs = |d: &str| std::fs::read(dir.join(d).join("runs.csv")).unwrap();
+    assert_eq!(runs("a"), runs("b"));
+}
+
+#[test]
 fn the_readme_sweep_spec_parses() {
     let text = std::fs::read_to_string(root().join("docs/cli.md")).unwrap();
     let start = text

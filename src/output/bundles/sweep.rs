@@ -7,36 +7,27 @@ use crate::output::figures::{
     BandFigure, BandPanel, BandPoint, BandSeries, OutcomeFigure, OutcomePanel, OutcomePoint,
     OutcomeSeries, ScatterFigure, ScatterPoint,
 };
-use crate::output::rows::AggregateRow;
+use crate::output::rows::{AggregateRow, group_columns};
+use crate::study::sweep::axes;
 
 /// A group's axis values other than the resolution, those that vary:
 /// (axis, value).
 fn parts(a: &AggregateRow) -> Vec<(&'static str, &str)> {
-    [
-        ("case", &a.case),
-        ("inflation", &a.inflation),
-        ("planner", &a.planner),
-        ("heuristic", &a.heuristic),
-        ("mode", &a.mode),
-        ("controller", &a.controller),
-        ("noise", &a.noise),
-        ("physics_noise", &a.physics_noise),
-    ]
-    .into_iter()
-    .map(|(k, v)| (k, v.as_str()))
-    .filter(|(_, v)| *v != "all")
-    .collect()
+    group_columns()
+        .iter()
+        .zip(&a.groups)
+        .map(|(k, v)| (*k, v.as_str()))
+        .filter(|(_, v)| *v != "all")
+        .collect()
 }
 
-/// An axis value as a label shows it: the numbers and noises with their
-/// axis's name (`inflation 0.3 m`), the names as they are.
+/// An axis value as a label shows it: with the words its axis puts
+/// around it (`inflation 0.3 m`), the names as they are.
 fn shown(axis: &str, value: &str) -> String {
-    match axis {
-        "inflation" => format!("inflation {value} m"),
-        "noise" => format!("noise {value}"),
-        "physics_noise" => format!("physics noise {value}"),
-        _ => value.to_string(),
-    }
+    axes().find(|a| a.column == axis).map_or_else(
+        || value.to_string(),
+        |a| format!("{}{value}{}", a.label.0, a.label.1),
+    )
 }
 
 /// `parts` as a label.

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use super::table::{Record, Table};
 use crate::error::{Error, Result};
-use crate::output::rows::{AggregateRow, OUTCOME_COLUMNS, aggregate_columns};
+use crate::output::rows::{AggregateRow, OUTCOME_COLUMNS, aggregate_columns, group_columns};
 
 /// Most groups a sweep figure draws from a file: each is a point of a
 /// panel, and a panel is 330 x 280 px.
@@ -29,14 +29,10 @@ fn row(r: &Record<'_>, stats: &[String]) -> Result<AggregateRow> {
     let rate = |c: &str| r.number_where(c, |v| (0.0..=1.0).contains(&v), "a rate from 0 to 1");
     let mut a = AggregateRow {
         resolution: r.positive("resolution")?,
-        case: r.text("case")?,
-        inflation: r.text("inflation")?,
-        planner: r.text("planner")?,
-        heuristic: r.text("heuristic")?,
-        mode: r.text("mode")?,
-        controller: r.text("controller")?,
-        noise: r.text("noise")?,
-        physics_noise: r.text("physics_noise")?,
+        groups: group_columns()
+            .iter()
+            .map(|c| r.text(c))
+            .collect::<Result<_>>()?,
         runs: r.whole("runs")?,
         successes: r.whole("successes")?,
         success_rate: rate("success_rate")?,
@@ -45,7 +41,7 @@ fn row(r: &Record<'_>, stats: &[String]) -> Result<AggregateRow> {
         ..AggregateRow::default()
     };
     // Not drawn; a group's inflation when it is one number.
-    a.inflation_min = a.inflation.parse().unwrap_or(f64::NAN);
+    a.inflation_min = a.group("inflation").parse().unwrap_or(f64::NAN);
     let counts = OUTCOME_COLUMNS
         .iter()
         .map(|(c, _)| r.whole::<usize>(c))

@@ -19,5 +19,5 @@ pub use self::run::{
 };
 pub use self::sweep::{
     AggregateRow, METRICS, Metric, OUTCOME_COLUMNS, SweepRow, TuneRow, aggregate_columns,
-    sweep_row, tune_rows,
+    group_columns, sweep_row, tune_rows,
 };

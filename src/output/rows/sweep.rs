@@ -4,7 +4,7 @@
 use crate::output::rows::run_summary_row;
 use crate::output::write::round_m;
 use crate::sim::DriveOutcome;
-use crate::study::sweep::{SweepRun, SweepSpec};
+use crate::study::sweep::{Group, SweepRun, SweepSpec, axes};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 
@@ -96,6 +96,30 @@ pub struct SweepRow {
     pub command: String,
 }
 
+impl SweepRow {
+    /// The value of the axis whose column is `column` as the aggregate
+    /// groups by it (`None`: no such axis column).
+    pub fn axis(&self, column: &str) -> Option<String> {
+        Some(match column {
+            "case" => self.case.clone(),
+            "resolution" => self.resolution.to_string(),
+            "inflation" => self.inflation.to_string(),
+            "planner" => self.planner.clone(),
+            "heuristic" => self.heuristic.clone(),
+            "mode" => self.mode.clone(),
+            "controller" => self.controller.clone(),
+            "kp_v" => self.kp_v.to_string(),
+            "ki_v" => self.ki_v.to_string(),
+            "kp_omega" => self.kp_omega.to_string(),
+            "ki_omega" => self.ki_omega.to_string(),
+            "noise" => self.noise.clone(),
+            "physics_noise" => self.physics_noise.clone(),
+            "seed" => self.seed.to_string(),
+            _ => return None,
+        })
+    }
+}
+
 /// The row of a finished run; `world_arg` is the `--world` argument as the
 /// user gave it.
 pub fn sweep_row(
@@ -153,32 +177,18 @@ pub fn sweep_row(
         divergence_lag_mean: s.divergence_lag_mean,
         time_to_goal_diff: s.time_to_goal_diff,
         run_ms: s.run_ms,
-        command: spec.command(world_arg, q, &run.point),
+        command: spec.command(world_arg, q),
     }
 }
 
 /// `aggregate.csv`: one row per group.
-#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct AggregateRow {
-    /// The group's axis values: `resolution`, then each other axis that
-    /// varies (`all` where it does not).
+    /// The group's planning resolution, m.
     pub resolution: f64,
-    /// Case (or `all`).
-    pub case: String,
-    /// Inflation (or `all`).
-    pub inflation: String,
-    /// Planner (or `all`).
-    pub planner: String,
-    /// Heuristic (or `all`).
-    pub heuristic: String,
-    /// Mode (or `all`).
-    pub mode: String,
-    /// Controller and gains (or `all`).
-    pub controller: String,
-    /// The reference's noise (or `all`).
-    pub noise: String,
-    /// The truth's noise (or `all`).
-    pub physics_noise: String,
+    /// The group's value of each of [`group_columns`] (`all` where the
+    /// axis does not vary).
+    pub groups: Vec<String>,
     /// Runs in the group.
     pub runs: usize,
     /// Successes (reached, no collision).
@@ -195,7 +205,6 @@ pub struct AggregateRow {
     pub no_path: usize,
     /// The smallest inflation of the group's runs, m (not a column: the
     /// page marks a group planned with a margin below the robot's radius).
-    #[serde(skip)]
     pub inflation_min: f64,
     /// Success rate.
     pub success_rate: f64,
@@ -205,7 +214,6 @@ pub struct AggregateRow {
     pub success_high: f64,
     /// Median, p10 and p90 of each metric, as `metric_median`, ... (in
     /// the order of the CSV columns).
-    #[serde(skip)]
     pub stats: Vec<(String, Option<f64>)>,
 }
 
@@ -244,6 +252,16 @@ impl AggregateRow {
         *n += 1;
     }
 
+    /// The group's value of the axis whose column is `column` (`all`
+    /// where it does not vary or is no group column).
+    pub fn group(&self, column: &str) -> &str {
+        group_columns()
+            .iter()
+            .position(|c| *c == column)
+            .and_then(|k| self.groups.get(k))
+            .map_or("all", String::as_str)
+    }
+
     /// A metric's statistic by column name.
     pub fn stat(&self, name: &str) -> Option<f64> {
         self.stats
@@ -253,23 +271,24 @@ impl AggregateRow {
     }
 }
 
+/// The axes `aggregate.csv` groups by in columns of their own, after
+/// `resolution` (which leads): the sweep's axes of [`Group::Own`], in
+/// order.
+pub fn group_columns() -> &'static [&'static str] {
+    static COLUMNS: std::sync::OnceLock<Vec<&'static str>> = std::sync::OnceLock::new();
+    COLUMNS.get_or_init(|| {
+        axes()
+            .filter(|a| a.group == Group::Own)
+            .map(|a| a.column)
+            .collect()
+    })
+}
+
 /// The columns of `aggregate.csv`, in order.
 pub fn aggregate_columns() -> Vec<String> {
-    let mut head: Vec<String> = [
-        "resolution",
-        "case",
-        "inflation",
-        "planner",
-        "heuristic",
-        "mode",
-        "controller",
-        "noise",
-        "physics_noise",
-        "runs",
-        "successes",
-    ]
-    .map(String::from)
-    .into();
+    let mut head: Vec<String> = vec!["resolution".into()];
+    head.extend(group_columns().iter().map(ToString::to_string));
+    head.extend(["runs", "successes"].map(String::from));
     head.extend(OUTCOME_COLUMNS.map(|(c, _)| c.to_string()));
     head.extend(["success_rate", "success_low", "success_high"].map(String::from));
     for (name, _) in METRICS {

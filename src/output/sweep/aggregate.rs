@@ -2,10 +2,13 @@
 //! quantiles, and its terminal table.
 
 use crate::error::{Error, Result};
-use crate::output::rows::{AggregateRow, METRICS, SweepRow, TuneRow, aggregate_columns};
+use crate::output::rows::{
+    AggregateRow, METRICS, SweepRow, TuneRow, aggregate_columns, group_columns,
+};
 use crate::output::write::round_m;
 use crate::sim::DriveOutcome;
 use crate::study::sweep::SweepSpec;
+use crate::study::sweep::axes;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -41,53 +44,45 @@ pub fn aggregate(
     rows: impl Iterator<Item = Result<SweepRow>>,
     spec: &SweepSpec,
 ) -> Result<Vec<AggregateRow>> {
-    struct Group {
+    struct Acc {
         head: AggregateRow,
         values: Vec<Vec<f64>>,
     }
-    let pick = |axis: &str, v: &str| {
-        if spec.varies(axis) {
-            v.to_string()
-        } else {
-            "all".into()
-        }
-    };
-    let gains_vary = crate::study::sweep::GAIN_NAMES
+    use crate::study::sweep::Group;
+    // Each group column with the axes joined to it, and whether any of
+    // them varies (else the column is `all`).
+    let columns: Vec<(Vec<&str>, bool)> = group_columns()
         .iter()
-        .any(|g| spec.varies(g));
-    let mut groups: BTreeMap<(String, Vec<String>), Group> = BTreeMap::new();
+        .map(|&c| {
+            let mut parts = vec![c];
+            parts.extend(
+                axes()
+                    .filter(|a| a.group == Group::Joins(c))
+                    .map(|a| a.column),
+            );
+            let varies = parts.iter().any(|p| spec.varies(p));
+            (parts, varies)
+        })
+        .collect();
+    let mut groups: BTreeMap<(String, Vec<String>), Acc> = BTreeMap::new();
     for r in rows {
         let r = r?;
-        let controller = if gains_vary || spec.varies("controller") {
-            format!(
-                "{} {} {} {} {}",
-                r.controller, r.kp_v, r.ki_v, r.kp_omega, r.ki_omega
-            )
-        } else {
-            "all".into()
-        };
+        let key: Vec<String> = columns
+            .iter()
+            .map(|(parts, varies)| {
+                if *varies {
+                    let v: Vec<String> = parts.iter().filter_map(|p| r.axis(p)).collect();
+                    v.join(" ")
+                } else {
+                    "all".into()
+                }
+            })
+            .collect();
         let head = AggregateRow {
             resolution: r.resolution,
-            case: pick("case", &r.case),
-            inflation: pick("inflation", &r.inflation.to_string()),
-            planner: pick("planner", &r.planner),
-            heuristic: pick("heuristic", &r.heuristic),
-            mode: pick("mode", &r.mode),
-            controller,
-            noise: pick("noise", &r.noise),
-            physics_noise: pick("physics_noise", &r.physics_noise),
+            groups: key.clone(),
             ..AggregateRow::default()
         };
-        let key = vec![
-            head.case.clone(),
-            head.inflation.clone(),
-            head.planner.clone(),
-            head.heuristic.clone(),
-            head.mode.clone(),
-            head.controller.clone(),
-            head.noise.clone(),
-            head.physics_noise.clone(),
-        ];
         // Resolutions sort as numbers: a fixed-width key.
         let res = format!("{:020.9}", r.resolution);
         let outcome: DriveOutcome = r.outcome.parse().map_err(|_| {
@@ -97,7 +92,7 @@ pub fn aggregate(
                 "reached, collided, stuck, timeout or no-path",
             )
         })?;
-        let g = groups.entry((res, key)).or_insert_with(|| Group {
+        let g = groups.entry((res, key)).or_insert_with(|| Acc {
             head: AggregateRow {
                 inflation_min: f64::INFINITY,
                 ..head
@@ -152,19 +147,9 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
     let head = aggregate_columns();
     w.write_record(&head).map_err(csv_err)?;
     for a in agg {
-        let mut rec = vec![
-            a.resolution.to_string(),
-            a.case.clone(),
-            a.inflation.clone(),
-            a.planner.clone(),
-            a.heuristic.clone(),
-            a.mode.clone(),
-            a.controller.clone(),
-            a.noise.clone(),
-            a.physics_noise.clone(),
-            a.runs.to_string(),
-            a.successes.to_string(),
-        ];
+        let mut rec = vec![a.resolution.to_string()];
+        rec.extend(a.groups.iter().cloned());
+        rec.extend([a.runs.to_string(), a.successes.to_string()]);
         rec.extend(a.outcomes().map(|n| n.to_string()));
         rec.extend([
             a.success_rate.to_string(),
@@ -193,8 +178,8 @@ pub fn aggregate_table(agg: &[AggregateRow], robot_radius: f64) -> String {
     // gains too).
     let ctrl_width = agg
         .iter()
-        .filter(|a| a.controller != "all")
-        .map(|a| a.controller.len().max("controller".len()))
+        .filter(|a| a.group("controller") != "all")
+        .map(|a| a.group("controller").len().max("controller".len()))
         .max();
     let ctrl = |name: &str| ctrl_width.map_or_else(String::new, |w| format!("{name:<w$} "));
     let mut s = ctrl("controller");
@@ -222,15 +207,15 @@ pub fn aggregate_table(agg: &[AggregateRow], robot_radius: f64) -> String {
     for a in agg {
         let mark = a.inflation_min < robot_radius;
         marked |= mark;
-        s += &ctrl(&a.controller);
+        s += &ctrl(a.group("controller"));
         let _ = writeln!(
             s,
             "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>5.1}% [{:>4.1}, {:>5.1}] {:>14} {:>9} {:>9} {:>10}",
             format!("{}{}", a.resolution, if mark { "*" } else { " " }),
-            a.case,
-            a.inflation,
-            a.planner,
-            a.mode,
+            a.group("case"),
+            a.group("inflation"),
+            a.group("planner"),
+            a.group("mode"),
             a.runs,
             100.0 * a.success_rate,
             100.0 * a.success_low,

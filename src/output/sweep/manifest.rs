@@ -94,47 +94,19 @@ impl Manifest {
     /// run from the folder the sweep ran in, without its `--out` (which
     /// names the folder, whatever the sweep is).
     pub fn command(&self) -> String {
-        use crate::study::sweep::{Seeds, shell_word};
+        use crate::study::sweep::{KEYS, shell_word};
         let mut s = String::from("gridnav");
         if !self.world_arg.is_empty() {
             let _ = write!(s, " --world {}", shell_word(&self.world_arg));
         }
         s.push_str(" sweep");
-        let f = &self.spec;
-        let mut flag = |name: &str, v: Option<String>| {
-            if let Some(v) = v {
-                let _ = write!(s, " --{name} {}", shell_word(&v));
+        for k in &KEYS {
+            if let Some(v) = (k.get)(&self.spec) {
+                let _ = write!(s, " --{} {}", k.flag(), shell_word(&v.flag_text(k.form)));
             }
-        };
-        let list = |v: &Option<Vec<String>>, sep: &str| v.as_ref().map(|v| v.join(sep));
-        let numbers = |v: &Option<Vec<f64>>| {
-            v.as_ref()
-                .map(|v| v.iter().map(f64::to_string).collect::<Vec<_>>().join(","))
-        };
-        flag("cases", list(&f.cases, ","));
-        flag("resolutions", numbers(&f.resolutions));
-        flag("inflations", numbers(&f.inflations));
-        flag("planners", list(&f.planners, ","));
-        flag("heuristics", list(&f.heuristics, ","));
-        flag("modes", list(&f.modes, ","));
-        flag("controllers", list(&f.controllers, ","));
-        flag("kp-v", numbers(&f.kp_v));
-        flag("ki-v", numbers(&f.ki_v));
-        flag("kp-omega", numbers(&f.kp_omega));
-        flag("ki-omega", numbers(&f.ki_omega));
-        flag("noise", list(&f.noise, ";"));
-        flag("physics-noise", list(&f.physics_noise, ";"));
-        flag(
-            "seeds",
-            f.seeds.as_ref().map(|seeds| match seeds {
-                Seeds::Range(r) => r.clone(),
-                Seeds::List(v) => v.iter().map(u64::to_string).collect::<Vec<_>>().join(","),
-            }),
-        );
-        flag("model", f.model.clone());
-        flag("cost-model", f.cost_model.clone());
+        }
         if self.shard != "1/1" {
-            flag("shard", Some(self.shard.clone()));
+            let _ = write!(s, " --shard {}", self.shard);
         }
         if self.no_timing {
             s.push_str(" --no-timing");

@@ -10,7 +10,7 @@ use crate::output::draw::Figure;
 use crate::output::page::{Section, Table, html};
 use crate::output::rows::AggregateRow;
 use crate::output::write::Outputs;
-use crate::study::sweep::SweepSpec;
+use crate::study::sweep::{KEYS, SweepSpec, seeds_text};
 use crate::world::World;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -30,73 +30,14 @@ pub struct SweepInfo<'a> {
     pub dir: &'a Path,
 }
 
-/// Seeds as a reader reads them: `1 to 20` when consecutive, else a list.
-fn seeds_text(seeds: &[u64]) -> String {
-    match (seeds.first(), seeds.last()) {
-        (Some(a), Some(b)) if seeds.len() > 2 && seeds.windows(2).all(|w| w[1] == w[0] + 1) => {
-            format!("{a} to {b} ({} seeds)", seeds.len())
-        }
-        _ => seeds
-            .iter()
-            .map(u64::to_string)
-            .collect::<Vec<_>>()
-            .join(", "),
-    }
-}
-
-/// `values` joined, or `fallback` when the axis keeps the world's value.
-fn values<T: std::fmt::Display>(v: &[Option<T>], unit: &str, fallback: &str) -> String {
-    if v.iter().all(Option::is_none) {
-        return fallback.into();
-    }
-    v.iter()
-        .map(|x| {
-            x.as_ref()
-                .map_or_else(|| fallback.to_string(), |x| format!("{x}{unit}"))
-        })
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 /// The sweep's axes and their values, as a table.
 fn axes_table(info: &SweepInfo<'_>) -> Table {
     let s = info.spec;
-    let names = |v: Vec<String>| v.join(", ");
-    let mut rows: Vec<(&str, String)> = vec![
-        ("cases", names(s.cases.clone())),
-        (
-            "resolutions",
-            values(&s.resolutions, " m", "each case's grid preset"),
-        ),
-        (
-            "inflations",
-            values(&s.inflations, " m", "each case's grid preset's"),
-        ),
-        (
-            "planners",
-            names(s.planners.iter().map(ToString::to_string).collect()),
-        ),
-        (
-            "heuristics",
-            values(&s.heuristics, "", "the cost model's tight one"),
-        ),
-        (
-            "modes",
-            names(s.modes.iter().map(ToString::to_string).collect()),
-        ),
-        ("controllers", values(&s.controllers, "", "the world's")),
-    ];
-    for (name, g) in crate::study::sweep::GAIN_NAMES.iter().zip(&s.gains) {
-        rows.push((name, values(g, "", "the world's")));
-    }
-    rows.extend([
-        ("noise", values(&s.noise, "", "the world's")),
-        ("physics noise", values(&s.physics_noise, "", "the world's")),
-        ("seeds", seeds_text(&s.seeds)),
-        ("model", s.model.to_string()),
-        ("cost model", s.cost_model.to_string()),
-        ("robot radius", format!("{} m", info.world.robot.radius)),
-    ]);
+    let mut rows: Vec<(&str, String)> = KEYS
+        .iter()
+        .filter_map(|k| k.page.map(|(label, text)| (label, text(s))))
+        .collect();
+    rows.push(("robot radius", format!("{} m", info.world.robot.radius)));
     if info.manifest.shard != "1/1" {
         rows.push(("shard", info.manifest.shard.clone()));
     }

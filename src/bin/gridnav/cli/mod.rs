@@ -201,12 +201,6 @@ gain_flags! {
 }
 
 gain_flags! {
-    /// `gridnav sweep`'s gains: the values to sweep.
-    SweepGains: Option<Vec<f64>>, value_name = "K,K",
-    help = ": the values to sweep (default: the world's)", delimiter = ','
-}
-
-gain_flags! {
     /// `gridnav tune`'s gains: the values to try.
     TuneGains: Vec<f64>, value_name = "K,K", help = ": the values to try", delimiter = ',',
     defaults = ["1,1.5,2", "0,0.2", "2,4,6", "0,0.2"]

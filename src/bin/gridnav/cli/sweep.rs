@@ -3,7 +3,8 @@
 use clap::Args;
 use std::path::PathBuf;
 
-use super::{SweepGains, TuneGains, number, whole};
+use super::{TuneGains, number, whole};
+use gridnav::study::sweep::{Form, KEYS, Seeds, SweepFile};
 
 /// `gridnav sweep`.
 #[derive(Debug, Args)]
@@ -12,71 +13,8 @@ pub struct SweepArgs {
     /// docs/cli.md); flags given as well override its keys.
     #[arg(long, value_name = "FILE")]
     pub spec: Option<PathBuf>,
-    /// Cases: `all` (default) or names, comma separated.
-    #[arg(long, value_name = "A,B", value_delimiter = ',')]
-    pub cases: Option<Vec<String>>,
-    /// Planning resolutions, m (default: each case's own grid).
-    #[arg(value_parser = number,
-        long,
-        value_name = "M,M",
-        value_delimiter = ',',
-        allow_negative_numbers = true
-    )]
-    pub resolutions: Option<Vec<f64>>,
-    /// Inflation radii, m, each held for every case and resolution
-    /// (default: the world's largest preset inflation; ds1: 0.3).
-    #[arg(value_parser = number,
-        long,
-        value_name = "M,M",
-        value_delimiter = ',',
-        allow_negative_numbers = true
-    )]
-    pub inflations: Option<Vec<f64>>,
-    /// The inflation shape held with them, `square` or `disk` (default:
-    /// that preset's).
-    #[arg(long, value_name = "SHAPE")]
-    pub inflation_shape: Option<String>,
-    /// Planners (default: offline).
-    #[arg(long, value_name = "P,P", value_delimiter = ',')]
-    pub planners: Option<Vec<String>>,
-    /// Heuristics (default: the cost model's tight one).
-    #[arg(long, value_name = "H,H", value_delimiter = ',')]
-    pub heuristics: Option<Vec<String>>,
-    /// Drive modes (default: plan-then-drive).
-    #[arg(long, value_name = "M,M", value_delimiter = ',')]
-    pub modes: Option<Vec<String>>,
-    /// Controllers: p, pi and/or course-pi (default: the world's).
-    #[arg(long, value_name = "C,C", value_delimiter = ',')]
-    pub controllers: Option<Vec<String>>,
     #[command(flatten)]
-    pub gains: SweepGains,
-    /// The reference's noise values, `;` separated (each as `run --noise`
-    /// takes it; default: the world's).
-    #[arg(
-        long,
-        value_name = "N;N",
-        value_delimiter = ';',
-        allow_hyphen_values = true
-    )]
-    pub noise: Option<Vec<String>>,
-    /// The truth's noise values, `;` separated (each as `run
-    /// --physics-noise` takes it; default: the world's).
-    #[arg(
-        long,
-        value_name = "N;N",
-        value_delimiter = ';',
-        allow_hyphen_values = true
-    )]
-    pub physics_noise: Option<Vec<String>>,
-    /// Seeds: `A..B` (both included) or a comma list (default: 1).
-    #[arg(long, value_name = "A..B")]
-    pub seeds: Option<String>,
-    /// Bodies: physics, kinematic or both (default: both).
-    #[arg(long, value_name = "MODEL")]
-    pub model: Option<String>,
-    /// Cost model: course (default) or octile.
-    #[arg(long, value_name = "MODEL")]
-    pub cost_model: Option<String>,
+    pub axes: AxisFlags,
     /// Threads (default: all cores); the files do not depend on it.
     #[arg(value_parser = whole::<usize>, long, value_name = "N")]
     pub jobs: Option<usize>,
@@ -181,4 +119,102 @@ pub struct PlotArgs {
     /// DejaVu Sans.
     #[arg(long)]
     pub png: bool,
+}
+
+/// The sweep's axis and setting flags, one per key of the library's table
+/// ([`KEYS`]): its flag, value name, help and how its values are split.
+#[derive(Debug, Clone, Default)]
+pub struct AxisFlags {
+    /// Each key given, by its index in [`KEYS`], with its values.
+    given: Vec<(usize, Given)>,
+}
+
+/// A key's values as the command line gives them.
+#[derive(Debug, Clone)]
+enum Given {
+    Names(Vec<String>),
+    Numbers(Vec<f64>),
+    Text(String),
+}
+
+impl AxisFlags {
+    /// Whether any key is given.
+    pub fn any(&self) -> bool {
+        !self.given.is_empty()
+    }
+
+    /// The keys given, as a spec file holds them.
+    ///
+    /// # Errors
+    /// A malformed list of seeds.
+    pub fn file(&self) -> gridnav::Result<SweepFile> {
+        use gridnav::study::sweep::Written;
+        let mut file = SweepFile::default();
+        for (k, given) in &self.given {
+            let key = &KEYS[*k];
+            let w = match (given, key.form) {
+                (Given::Text(t), Form::Seeds) => Written::Seeds(Seeds::parse(t)?),
+                (Given::Text(t), _) => Written::One(t.clone()),
+                (Given::Names(v), _) => Written::Names(v.clone()),
+                (Given::Numbers(v), _) => Written::Numbers(v.clone()),
+            };
+            (key.put)(&mut file, w);
+        }
+        Ok(file)
+    }
+}
+
+impl clap::FromArgMatches for AxisFlags {
+    fn from_arg_matches(m: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let mut flags = AxisFlags::default();
+        flags.update_from_arg_matches(m)?;
+        Ok(flags)
+    }
+
+    fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+        for (i, k) in KEYS.iter().enumerate() {
+            let given = match k.form {
+                Form::Numbers => m
+                    .get_many::<f64>(k.key)
+                    .map(|v| Given::Numbers(v.copied().collect())),
+                Form::Names(_) => m
+                    .get_many::<String>(k.key)
+                    .map(|v| Given::Names(v.cloned().collect())),
+                Form::Seeds | Form::One => m.get_one::<String>(k.key).cloned().map(Given::Text),
+            };
+            if let Some(g) = given {
+                self.given.retain(|(j, _)| *j != i);
+                self.given.push((i, g));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl clap::Args for AxisFlags {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        use clap::{Arg, ArgAction};
+        KEYS.iter().fold(cmd, |cmd, k| {
+            let arg = Arg::new(k.key)
+                .long(k.flag())
+                .value_name(k.value_name)
+                .help(k.help);
+            cmd.arg(match k.form {
+                Form::Numbers => arg
+                    .value_parser(number)
+                    .value_delimiter(',')
+                    .allow_negative_numbers(true)
+                    .action(ArgAction::Append),
+                Form::Names(sep) => arg
+                    .value_delimiter(sep)
+                    .allow_hyphen_values(sep == ';')
+                    .action(ArgAction::Append),
+                Form::Seeds | Form::One => arg.action(ArgAction::Set),
+            })
+        })
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
 }

@@ -14,7 +14,7 @@ use super::loaded_world;
 /// The sweep `--spec` and the axis flags describe (flags override the
 /// spec's keys).
 pub(super) fn sweep_file(a: &SweepArgs) -> Result<gridnav::study::sweep::SweepFile> {
-    use gridnav::study::sweep::{Seeds, SweepFile};
+    use gridnav::study::sweep::SweepFile;
     let from_spec = match &a.spec {
         Some(p) => {
             let label = p.display().to_string();
@@ -23,50 +23,14 @@ pub(super) fn sweep_file(a: &SweepArgs) -> Result<gridnav::study::sweep::SweepFi
         }
         None => SweepFile::default(),
     };
-    let flags = SweepFile {
-        cases: a.cases.clone(),
-        resolutions: a.resolutions.clone(),
-        inflations: a.inflations.clone(),
-        inflation_shape: a.inflation_shape.clone(),
-        planners: a.planners.clone(),
-        heuristics: a.heuristics.clone(),
-        modes: a.modes.clone(),
-        controllers: a.controllers.clone(),
-        kp_v: a.gains.kp_v.clone(),
-        ki_v: a.gains.ki_v.clone(),
-        kp_omega: a.gains.kp_omega.clone(),
-        ki_omega: a.gains.ki_omega.clone(),
-        noise: a.noise.clone(),
-        physics_noise: a.physics_noise.clone(),
-        seeds: a.seeds.as_deref().map(Seeds::parse).transpose()?,
-        model: a.model.clone(),
-        cost_model: a.cost_model.clone(),
-    };
+    let flags = a.axes.file()?;
     Ok(from_spec.overridden_by(&flags))
 }
 
 /// Whether any flag that describes a sweep (rather than how to run it) is
 /// given.
 pub(super) fn axis_flags_given(a: &SweepArgs) -> bool {
-    a.spec.is_some()
-        || a.cases.is_some()
-        || a.resolutions.is_some()
-        || a.inflations.is_some()
-        || a.inflation_shape.is_some()
-        || a.planners.is_some()
-        || a.heuristics.is_some()
-        || a.modes.is_some()
-        || a.controllers.is_some()
-        || a.gains.kp_v.is_some()
-        || a.gains.ki_v.is_some()
-        || a.gains.kp_omega.is_some()
-        || a.gains.ki_omega.is_some()
-        || a.noise.is_some()
-        || a.physics_noise.is_some()
-        || a.seeds.is_some()
-        || a.model.is_some()
-        || a.cost_model.is_some()
-        || a.shard.is_some()
+    a.spec.is_some() || a.axes.any() || a.shard.is_some()
 }
 
 /// A sweep's progress on standard error (drawn only on a terminal): runs
