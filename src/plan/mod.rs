@@ -24,6 +24,7 @@ use crate::named::named_enum;
 
 pub use self::scenario::{
     Scenario, ScenarioOutcome, length_matches, parse_scenarios, solve_scenarios,
+    solve_scenarios_with,
 };
 pub use self::search::{AStar, DStarLite, Heuristic, HeuristicKind};
 pub use self::walk::{

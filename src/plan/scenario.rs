@@ -169,6 +169,22 @@ pub fn solve_scenarios(
     heuristic: Heuristic,
     file: &str,
 ) -> Result<Vec<ScenarioOutcome>> {
+    solve_scenarios_with(map, scenarios, (every, heuristic), file, &|_, _| ())
+}
+
+/// [`solve_scenarios`], calling `tick(done, total)` after each query
+/// solved (a progress bar's door).
+///
+/// # Errors
+/// As [`solve_scenarios`].
+pub fn solve_scenarios_with(
+    map: &MovingAiMap,
+    scenarios: &[Scenario],
+    (every, heuristic): (usize, Heuristic),
+    file: &str,
+    tick: &dyn Fn(u64, u64),
+) -> Result<Vec<ScenarioOutcome>> {
+    let total = scenarios.len().div_ceil(every.max(1)) as u64;
     let err = |line: usize, message: String| Error::Line {
         file: file.to_string(),
         line,
@@ -213,6 +229,7 @@ pub fn solve_scenarios(
             cost,
             stats,
         });
+        tick(out.len() as u64, total);
     }
     Ok(out)
 }

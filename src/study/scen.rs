@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use crate::error::{Error, Result};
 use crate::grid::MovingAiMap;
-use crate::plan::{Heuristic, ScenarioOutcome, parse_scenarios, solve_scenarios};
+use crate::plan::{Heuristic, ScenarioOutcome, parse_scenarios, solve_scenarios_with};
 
 /// What a scenario check found.
 #[derive(Debug, Clone)]
@@ -26,12 +26,18 @@ impl ScenJob {
     }
 }
 
-/// Solves every `every`-th query of `scen` on `map` with `heuristic`.
+/// Solves every `every`-th query of `scen` on `map` with `heuristic`,
+/// calling `tick(done, total)` after each query.
 ///
 /// # Errors
 /// [`Error::Io`] for files that cannot be read; the map's and the scenario
 /// file's own errors (line and field).
-pub fn scen_job(map: &Path, scen: &Path, every: usize, heuristic: Heuristic) -> Result<ScenJob> {
+pub fn scen_job(
+    (map, scen): (&Path, &Path),
+    every: usize,
+    heuristic: Heuristic,
+    tick: &dyn Fn(u64, u64),
+) -> Result<ScenJob> {
     let grid = MovingAiMap::load(map)?;
     let label = scen.display().to_string();
     let text = std::fs::read_to_string(scen).map_err(|source| Error::Io {
@@ -40,7 +46,7 @@ pub fn scen_job(map: &Path, scen: &Path, every: usize, heuristic: Heuristic) -> 
     })?;
     let scenarios = parse_scenarios(&text, &label)?;
     let t0 = Instant::now();
-    let outcomes = solve_scenarios(&grid, &scenarios, every, heuristic, &label)?;
+    let outcomes = solve_scenarios_with(&grid, &scenarios, (every, heuristic), &label, tick)?;
     Ok(ScenJob {
         label,
         outcomes,

@@ -8,7 +8,7 @@ use std::process::{Command, Output};
 
 use crate::support::{csv_rows, root, scratch};
 
-fn gridnav(args: &[&str], dir: &Path) -> Output {
+pub(crate) fn gridnav(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gridnav"))
         .args(args)
         .current_dir(dir)
@@ -16,7 +16,7 @@ fn gridnav(args: &[&str], dir: &Path) -> Output {
         .unwrap()
 }
 
-fn ok(args: &[&str], dir: &Path) -> String {
+pub(crate) fn ok(args: &[&str], dir: &Path) -> String {
     let o = gridnav(args, dir);
     assert!(
         o.status.success(),
@@ -28,11 +28,17 @@ fn ok(args: &[&str], dir: &Path) -> String {
 }
 
 /// A sweep folder's files (its figures too) with their bytes, by name.
-fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut out: Vec<(String, Vec<u8>)> = ["sweep.toml", "runs.csv", "aggregate.csv", "sweep.html"]
-        .iter()
-        .map(|f| (f.to_string(), std::fs::read(dir.join(f)).unwrap()))
-        .collect();
+pub(crate) fn files(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out: Vec<(String, Vec<u8>)> = [
+        "sweep.toml",
+        "world.toml",
+        "runs.csv",
+        "aggregate.csv",
+        "sweep.html",
+    ]
+    .iter()
+    .map(|f| (f.to_string(), std::fs::read(dir.join(f)).unwrap()))
+    .collect();
     let mut figures: Vec<_> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

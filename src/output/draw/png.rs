@@ -98,6 +98,15 @@ impl Outputs {
     /// # Errors
     /// As [`svg_to_png`].
     pub fn add_pngs(&mut self) -> Result<usize> {
+        self.add_pngs_with(&|_, _| ())
+    }
+
+    /// [`Outputs::add_pngs`], calling `tick(done, total)` as each PNG is
+    /// rendered (from the rendering threads: a progress bar's door).
+    ///
+    /// # Errors
+    /// As [`svg_to_png`].
+    pub fn add_pngs_with(&mut self, tick: &(dyn Fn(u64, u64) + Sync)) -> Result<usize> {
         let options = options();
         let svgs: Vec<&(PathBuf, Vec<u8>)> = self
             .files
@@ -106,8 +115,13 @@ impl Outputs {
             .collect();
         // On every core; the PNGs come back in the SVGs' order, so the set
         // is the same whatever the number of threads.
+        let total = svgs.len() as u64;
+        let done = std::sync::atomic::AtomicU64::new(0);
         let pngs = crate::study::sweep::par_map(&svgs, |(path, bytes)| {
-            render(bytes, path, &options).map(|png| (png_path(path), png))
+            let png = render(bytes, path, &options).map(|png| (png_path(path), png));
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            tick(n, total);
+            png
         })
         .into_iter()
         .collect::<Result<Vec<_>>>()?;

@@ -18,6 +18,6 @@ pub use self::run::{
     RunSummaryRow, TrajectoryRow, WaypointRow, run_summary_row, trajectory_rows, waypoint_rows,
 };
 pub use self::sweep::{
-    AggregateRow, METRICS, Metric, OUTCOME_COLUMNS, SweepRow, TuneRow, aggregate_columns,
-    group_columns, sweep_row, tune_rows,
+    AggregateRow, METRICS, Metric, OUTCOME_COLUMNS, SweepRow, TuneRow, aggregate_columns, fnv,
+    group_columns, row_check, sweep_row, tune_rows,
 };

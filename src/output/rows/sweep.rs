@@ -94,6 +94,61 @@ pub struct SweepRow {
     pub run_ms: Option<f64>,
     /// The `gridnav run` command that reproduces this row.
     pub command: String,
+    /// [`row_check`] of the row's other fields and the sweep's identity.
+    pub row_check: String,
+}
+
+/// FNV-1a (64 bits) of `bytes`, as 16 hex digits: the checks of a sweep
+/// folder (they find edits and damage, not an attacker).
+pub fn fnv(bytes: impl IntoIterator<Item = u8>) -> String {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    for b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// The check of a `runs.csv` row: [`fnv`] of
+/// the sweep's hash (its identity: world, axes, settings; not its shard)
+/// and of `fields`, the row's fields as written but its last
+/// (`row_check` itself).
+pub fn row_check<'a>(sweep_hash: &str, fields: impl Iterator<Item = &'a [u8]>) -> String {
+    let mut bytes = sweep_hash.as_bytes().to_vec();
+    for f in fields {
+        bytes.push(0x1f);
+        bytes.extend_from_slice(f);
+    }
+    fnv(bytes)
+}
+
+impl SweepRow {
+    /// The row with its `row_check` for the sweep of hash `sweep_hash`.
+    ///
+    /// # Errors
+    /// [`Error::Render`](crate::error::Error) should a row not serialize
+    /// (it always does).
+    pub fn checked(mut self, sweep_hash: &str) -> crate::error::Result<SweepRow> {
+        self.row_check.clear();
+        let mut w = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(Vec::new());
+        let render = |e: String| crate::error::Error::Render {
+            what: "runs.csv".into(),
+            message: e,
+        };
+        w.serialize(&self).map_err(|e| render(e.to_string()))?;
+        let bytes = w.into_inner().map_err(|e| render(e.to_string()))?;
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(&bytes[..]);
+        let mut record = csv::ByteRecord::new();
+        r.read_byte_record(&mut record)
+            .map_err(|e| render(e.to_string()))?;
+        let n = record.len().saturating_sub(1);
+        self.row_check = row_check(sweep_hash, record.iter().take(n));
+        Ok(self)
+    }
 }
 
 impl SweepRow {
@@ -178,6 +233,8 @@ pub fn sweep_row(
         time_to_goal_diff: s.time_to_goal_diff,
         run_ms: s.run_ms,
         command: spec.command(world_arg, q),
+        // A sweep folder's writer checks the row (SweepRow::checked).
+        row_check: String::new(),
     }
 }
 

@@ -2,9 +2,9 @@
 //! written when the runs end, and the merge of shards.
 
 use super::aggregate::{aggregate, aggregate_csv, aggregate_table};
-use super::manifest::{Manifest, shard_len};
+use super::manifest::{Manifest, WORLD_FILE, shard_len};
 use crate::error::{Error, Result};
-use crate::output::rows::SweepRow;
+use crate::output::rows::{SweepRow, row_check};
 use crate::output::write::write_atomic;
 use crate::study::sweep::SweepSpec;
 use crate::world::World;
@@ -47,7 +47,13 @@ pub struct SweepFolder {
 }
 
 /// The files of a sweep folder.
-const FOLDER_FILES: [&str; 4] = ["runs.csv", "aggregate.csv", "sweep.html", "sweep.toml"];
+const FOLDER_FILES: [&str; 5] = [
+    "runs.csv",
+    "aggregate.csv",
+    "sweep.html",
+    "sweep.toml",
+    WORLD_FILE,
+];
 
 /// The lock file of a sweep folder: whoever writes the folder (a sweep, a
 /// resume, a merge) holds an advisory lock on it, and it records who that
@@ -252,23 +258,56 @@ impl Drop for SweepFolder {
     }
 }
 
-/// How many rows a sweep folder's `runs.csv` of shard `(i, n)` holds and
-/// the byte length of its complete lines; every row must be the next run
-/// of the shard, in order, and parse.
-fn complete_rows(path: &Path, (i, n): (u64, u64)) -> Result<(u64, u64)> {
+/// How many rows a sweep folder's `runs.csv` of shard `(i, n)` of the
+/// sweep of hash `sweep_hash` holds and the byte length of its complete
+/// lines; the header must be gridnav's and every row the next run of the
+/// shard, in order, with its `row_check`.
+fn complete_rows(path: &Path, sweep_hash: &str, (i, n): (u64, u64)) -> Result<(u64, u64)> {
     let bytes = std::fs::read(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
     })?;
     let end = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |k| k + 1);
+    if end == 0 {
+        return Ok((0, 0));
+    }
+    let header = runs_header();
+    if !bytes.starts_with(&header) {
+        return Err(Error::argument(
+            format!("{}:1", path.display()),
+            "a changed header",
+            "the columns gridnav writes (the file was edited; rerun the sweep with --force)",
+        ));
+    }
     let mut r = csv::Reader::from_reader(&bytes[..end]);
+    let headers = r
+        .byte_headers()
+        .map_err(|e| Error::Syntax {
+            file: path.display().to_string(),
+            message: e.to_string(),
+        })?
+        .clone();
+    let mut record = csv::ByteRecord::new();
     let mut k = 0u64;
-    for row in r.deserialize::<SweepRow>() {
+    loop {
         let line = k + 2;
-        let row = row.map_err(|e| Error::Syntax {
+        let syntax = |e: csv::Error| Error::Syntax {
             file: format!("{}:{line}", path.display()),
             message: e.to_string(),
-        })?;
+        };
+        if !r.read_byte_record(&mut record).map_err(syntax)? {
+            break;
+        }
+        let fields = record.len().saturating_sub(1);
+        let check = String::from_utf8_lossy(record.get(fields).unwrap_or_default());
+        if check != row_check(sweep_hash, record.iter().take(fields)) {
+            return Err(Error::argument(
+                format!("{}:{line}: row_check", path.display()),
+                check,
+                "the check of the row's fields and the sweep (the row was edited or damaged; rerun the sweep with --force)",
+            ));
+        }
+        let row: SweepRow = record.deserialize(Some(&headers)).map_err(syntax)?;
         let want = (i - 1) + k * n;
         if row.run != want {
             return Err(Error::argument(
@@ -277,19 +316,6 @@ fn complete_rows(path: &Path, (i, n): (u64, u64)) -> Result<(u64, u64)> {
                 format!(
                     "run {want} (the rows of shard {i}/{n} in order, none missing or repeated): the file was edited; rerun the sweep with --force"
                 ),
-            ));
-        }
-        if crate::plan::PlannerKind::ALL
-            .iter()
-            .all(|p| p.as_str() != row.planner)
-            || crate::sim::DriveOutcome::ALL
-                .iter()
-                .all(|o| o.as_str() != row.outcome)
-        {
-            return Err(Error::argument(
-                format!("{}:{line}", path.display()),
-                format!("{} / {}", row.planner, row.outcome),
-                "a row gridnav wrote (a known planner and outcome)",
             ));
         }
         k += 1;
@@ -326,7 +352,12 @@ impl SweepFolder {
     /// [`Error::Argument`] for a folder of another sweep (without `force`),
     /// a non-empty folder that is no sweep's, or a resume of a folder with
     /// no manifest; I/O errors.
-    pub fn open(dir: &Path, manifest: &Manifest, force: bool, start: Start) -> Result<SweepFolder> {
+    pub fn open(
+        dir: &Path,
+        (manifest, world_bytes): (&Manifest, &[u8]),
+        force: bool,
+        start: Start,
+    ) -> Result<SweepFolder> {
         let made: Vec<PathBuf> = dir
             .ancestors()
             .take_while(|d| !d.as_os_str().is_empty() && !d.exists())
@@ -349,13 +380,13 @@ impl SweepFolder {
         // Refused or failed, dropping the lock removes what this writer
         // made (see FolderLock).
         let lock = FolderLock::take(dir, made)?;
-        Self::open_locked(dir, manifest, (force, start), lock)
+        Self::open_locked(dir, (manifest, world_bytes), (force, start), lock)
     }
 
     /// [`SweepFolder::open`] once the folder's lock is held.
     fn open_locked(
         dir: &Path,
-        manifest: &Manifest,
+        (manifest, world_bytes): (&Manifest, &[u8]),
         (force, start): (bool, Start),
         lock: FolderLock,
     ) -> Result<SweepFolder> {
@@ -371,7 +402,7 @@ impl SweepFolder {
             // files kept aside until it is done (put back if it fails).
             Some(m) if m == *manifest && start == Start::Rewrite => {}
             Some(m) if m == *manifest && (resume || !force) && runs.exists() => {
-                let (done, end) = complete_rows(&runs, manifest.shard()?)?;
+                let (done, end) = complete_rows(&runs, &manifest.sweep_hash, manifest.shard()?)?;
                 let mut file = OpenOptions::new()
                     .append(false)
                     .write(true)
@@ -435,11 +466,13 @@ impl SweepFolder {
         }
         let text = manifest.text()?;
         let undo = Undo::start(dir)?;
-        let started = write_atomic(&dir.join("sweep.toml"), text.as_bytes()).and_then(|()| {
-            let mut file = std::fs::File::create(&runs).map_err(io(&runs))?;
-            file.write_all(&runs_header()).map_err(io(&runs))?;
-            Ok(file)
-        });
+        let started = write_atomic(&dir.join(WORLD_FILE), world_bytes)
+            .and_then(|()| write_atomic(&dir.join("sweep.toml"), text.as_bytes()))
+            .and_then(|()| {
+                let mut file = std::fs::File::create(&runs).map_err(io(&runs))?;
+                file.write_all(&runs_header()).map_err(io(&runs))?;
+                Ok(file)
+            });
         match started {
             Ok(file) => Ok(SweepFolder {
                 dir: dir.to_path_buf(),
@@ -578,10 +611,7 @@ fn shards_in_order(
     let (_, n) = first.shard()?;
     let mut seen = vec![None; usize::try_from(n).unwrap_or(usize::MAX).min(1 << 20)];
     for (m, d) in manifests.iter().zip(dirs) {
-        if m.fingerprint != first.fingerprint
-            || m.runs != first.runs
-            || m.no_timing != first.no_timing
-        {
+        if m.sweep_hash != first.sweep_hash {
             return Err(Error::argument(
                 "shard folder",
                 d.display(),
@@ -619,16 +649,18 @@ fn shards_in_order(
 }
 
 /// Merges shard folders `dirs` of one sweep into `out`: exactly the files
-/// the unsharded sweep writes (with `png`, its figures' PNGs too). Returns
-/// the printed aggregate.
+/// the unsharded sweep writes (with `png`, its figures' PNGs too), on the
+/// world the shards carry (`given`, a world and its file's bytes, when the
+/// same). Returns the printed aggregate.
 ///
 /// # Errors
 /// [`Error::Argument`] for folders of different sweeps, missing,
-/// duplicate or unfinished shards; I/O and CSV errors.
+/// duplicate or unfinished shards, a row or a manifest changed since its
+/// sweep wrote it, a given world of other bytes; I/O and CSV errors.
 pub fn merge(
     out: &Path,
     dirs: &[PathBuf],
-    world: &World,
+    given: Option<(&World, &[u8])>,
     force: bool,
     png: bool,
 ) -> Result<String> {
@@ -645,14 +677,15 @@ pub fn merge(
     };
     let (_, n) = first.shard()?;
     let seen = shards_in_order(dirs, &manifests, first)?;
-    let spec = first.spec.resolve(world)?;
+    let (world, world_bytes) = first.world_of(&seen[0], given)?;
+    let spec = first.spec.resolve(&world)?;
     let mut files: Vec<(
         PathBuf,
         csv::DeserializeRecordsIntoIter<std::fs::File, SweepRow>,
     )> = Vec::new();
     for (i, d) in seen.iter().enumerate() {
         let path = d.join("runs.csv");
-        let (rows, _) = complete_rows(&path, (i as u64 + 1, n))?;
+        let (rows, _) = complete_rows(&path, &first.sweep_hash, (i as u64 + 1, n))?;
         let want = shard_len(first.runs, (i as u64 + 1, n));
         if rows != want {
             return Err(Error::argument(
@@ -687,7 +720,7 @@ pub fn merge(
         shard: "1/1".into(),
         ..first.clone()
     };
-    let mut folder = SweepFolder::open(out, &manifest, force, Start::Rewrite)?;
+    let mut folder = SweepFolder::open(out, (&manifest, &world_bytes), force, Start::Rewrite)?;
     for index in 0..first.runs {
         let (path, rows) = &mut files[(index % n) as usize];
         let row = rows
@@ -706,5 +739,5 @@ pub fn merge(
         }
         folder.push(&row)?;
     }
-    folder.finish(&spec, world, png)
+    folder.finish(&spec, &world, png)
 }

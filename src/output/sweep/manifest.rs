@@ -1,21 +1,35 @@
 //! A sweep folder's `sweep.toml`, and shards.
 
 use crate::error::{Error, Result};
+use crate::output::rows::fnv;
 use crate::study::sweep::{SweepFile, SweepSpec};
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
 
+/// The format of the sweep folders this gridnav writes: 2 (the world
+/// copied into the folder, every row checked). Format 1 (before) carried
+/// neither.
+pub const FORMAT: u32 = 2;
+
+/// The copy of the world a sweep folder carries, beside `sweep.toml`.
+pub const WORLD_FILE: &str = "world.toml";
+
 /// What a sweep folder is: `sweep.toml`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Manifest {
+    /// The folder's format, [`FORMAT`].
+    pub format: u32,
     /// The world's name.
     pub world: String,
-    /// A fingerprint of the world (its every value) and the axes: folders
-    /// of different sweeps never mix.
-    pub fingerprint: String,
+    /// [`fnv`] of the world file's bytes (the folder's copy,
+    /// [`WORLD_FILE`]).
+    pub world_hash: String,
+    /// The sweep's identity: [`fnv`] of its `checks`. Every row's
+    /// `row_check` includes it; the shards of one sweep share it.
+    pub sweep_hash: String,
     /// Runs of the whole sweep.
     pub runs: u64,
     /// This folder's slice, `I/N` (`1/1`: the whole sweep).
@@ -24,46 +38,142 @@ pub struct Manifest {
     pub no_timing: bool,
     /// The `--world` argument as given (empty: the embedded ds1).
     pub world_arg: String,
+    /// [`fnv`] of each field of the sweep's identity as it began
+    /// (`world_hash`, `runs`, `no_timing` and every key of `spec`), so
+    /// that a field changed since is named.
+    pub checks: std::collections::BTreeMap<String, String>,
     /// The axes, as a spec file writes them.
     pub spec: SweepFile,
 }
 
 impl Manifest {
-    /// The manifest of `spec` on `world` (`file`: the axes as resolved).
+    /// The manifest of `spec` (`file`: the axes as written) on the world
+    /// whose file's bytes are `world_bytes`.
     pub fn new(
         world: &World,
-        spec: &SweepSpec,
-        file: &SweepFile,
+        world_bytes: &[u8],
+        (spec, file): (&SweepSpec, &SweepFile),
         shard: (u64, u64),
         timing: bool,
         world_arg: Option<&str>,
     ) -> Manifest {
-        let mut h = 0xcbf2_9ce4_8422_2325u64;
-        // The world's every value but where it was read from and its
-        // warnings (which the values make): printed as before the world
-        // carried warnings, so older sweep folders still resume.
-        let world = World {
-            source: String::new(),
-            warnings: Vec::new(),
-            ..world.clone()
-        };
-        let values = format!("{world:?}");
-        let values = values
-            .strip_suffix(", warnings: [] }")
-            .map_or(values.clone(), |v| format!("{v} }}"));
-        for b in format!("{values}|{spec:?}").bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-        Manifest {
+        let mut m = Manifest {
+            format: FORMAT,
             world: world.name.clone(),
-            fingerprint: format!("{h:016x}"),
+            world_hash: fnv(world_bytes.iter().copied()),
+            sweep_hash: String::new(),
             runs: spec.len(),
             shard: format!("{}/{}", shard.0, shard.1),
             no_timing: !timing,
             world_arg: world_arg.unwrap_or_default().to_string(),
+            checks: std::collections::BTreeMap::new(),
             spec: file.clone(),
+        };
+        m.checks = m.identity();
+        m.sweep_hash = Manifest::hash_of(&m.checks);
+        m
+    }
+
+    /// The fields of the sweep's identity, each with its [`fnv`].
+    fn identity(&self) -> std::collections::BTreeMap<String, String> {
+        let mut fields = vec![
+            ("world_hash".to_string(), self.world_hash.clone()),
+            ("runs".to_string(), self.runs.to_string()),
+            ("no_timing".to_string(), self.no_timing.to_string()),
+        ];
+        for k in &crate::study::sweep::KEYS {
+            let v = (k.get)(&self.spec).map_or_else(|| "\0absent".into(), |w| format!("{w:?}"));
+            fields.push((k.key.to_string(), v));
         }
+        fields
+            .into_iter()
+            .map(|(k, v)| (k, fnv(v.into_bytes())))
+            .collect()
+    }
+
+    /// The sweep hash of `checks`.
+    fn hash_of(checks: &std::collections::BTreeMap<String, String>) -> String {
+        fnv(checks
+            .iter()
+            .flat_map(|(k, v)| [k.as_bytes(), b"=", v.as_bytes(), b";"])
+            .flatten()
+            .copied())
+    }
+
+    /// Checks that the manifest read from `dir` is what its sweep wrote:
+    /// each field of its identity as it began, and its sweep hash.
+    ///
+    /// # Errors
+    /// [`Error::Argument`] naming the field that changed.
+    fn check(&self, dir: &Path) -> Result<()> {
+        let path = dir.join("sweep.toml");
+        let now = self.identity();
+        for (field, check) in &now {
+            if self.checks.get(field) != Some(check) {
+                let shown = if field == "world_hash" || field == "runs" || field == "no_timing" {
+                    field.clone()
+                } else {
+                    format!("spec.{field}")
+                };
+                return Err(Error::argument(
+                    format!("{}: {shown}", path.display()),
+                    "changed since the sweep began",
+                    "the value the sweep began with (its check in [checks] differs): put it back, or run the sweep again with --force",
+                ));
+            }
+        }
+        if self.checks.len() != now.len() || Manifest::hash_of(&self.checks) != self.sweep_hash {
+            return Err(Error::argument(
+                format!("{}: sweep_hash", path.display()),
+                &self.sweep_hash,
+                "the hash of its [checks] (sweep.toml was edited): run the sweep again with --force",
+            ));
+        }
+        Ok(())
+    }
+
+    /// The world the folder `dir` carries ([`WORLD_FILE`]), or `given`
+    /// (a world and its file's bytes) when its bytes are the same; with
+    /// those bytes.
+    ///
+    /// # Errors
+    /// [`Error::Argument`] for a copy changed since the sweep began, or a
+    /// given world of other bytes; the world file's own errors.
+    pub fn world_of(&self, dir: &Path, given: Option<(&World, &[u8])>) -> Result<(World, Vec<u8>)> {
+        let path = dir.join(WORLD_FILE);
+        if let Some((world, bytes)) = given {
+            if fnv(bytes.iter().copied()) != self.world_hash {
+                return Err(Error::argument(
+                    "--world",
+                    &world.source,
+                    format!(
+                        "the world the sweep in {} ran on (world_hash {}; this file's bytes differ): give no --world, the folder carries its world in {}",
+                        dir.display(),
+                        self.world_hash,
+                        path.display()
+                    ),
+                ));
+            }
+            return Ok((world.clone(), bytes.to_vec()));
+        }
+        let bytes = std::fs::read(&path).map_err(|source| Error::Io {
+            path: path.clone(),
+            source,
+        })?;
+        if fnv(bytes.iter().copied()) != self.world_hash {
+            return Err(Error::argument(
+                path.display().to_string(),
+                "changed since the sweep began",
+                format!(
+                    "the world the sweep ran on (world_hash {})",
+                    self.world_hash
+                ),
+            ));
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        // The copy's hash is the sweep's: its bytes are the world file's.
+        let world = World::from_toml_str(&text, &path.display().to_string())?;
+        Ok((world, bytes))
     }
 
     /// The shard as `(I, N)`.
@@ -74,20 +184,37 @@ impl Manifest {
         parse_shard(&self.shard)
     }
 
-    /// Reads `dir/sweep.toml`.
+    /// Reads `dir/sweep.toml` and checks it (see [`FORMAT`]): each field
+    /// of the sweep's identity as the sweep began.
     ///
     /// # Errors
-    /// [`Error::Io`], or [`Error::Syntax`] for a file that is no manifest.
+    /// [`Error::Io`], [`Error::Syntax`] for a file that is no manifest,
+    /// [`Error::Argument`] for a folder of an earlier format (saying how to
+    /// go on) or a field changed since the sweep began (naming it).
     pub fn read(dir: &Path) -> Result<Manifest> {
         let path = dir.join("sweep.toml");
         let text = std::fs::read_to_string(&path).map_err(|source| Error::Io {
             path: path.clone(),
             source,
         })?;
-        toml::from_str(&text).map_err(|e| Error::Syntax {
+        let syntax = |e: toml::de::Error| Error::Syntax {
             file: path.display().to_string(),
             message: e.to_string().trim_end().to_string(),
-        })
+        };
+        let table: toml::Table = toml::from_str(&text).map_err(syntax)?;
+        let format = table.get("format").and_then(toml::Value::as_integer);
+        if format != Some(i64::from(FORMAT)) {
+            return Err(Error::argument(
+                format!("{}: format", path.display()),
+                format.map_or_else(|| "none (format 1)".to_string(), |f| f.to_string()),
+                format!(
+                    "format {FORMAT}, which carries its world and checks its rows: this folder was written by an earlier gridnav; finish or merge it with that gridnav, or run the sweep again with this one into a new folder (or over this one with --force)"
+                ),
+            ));
+        }
+        let m: Manifest = toml::from_str(&text).map_err(syntax)?;
+        m.check(dir)?;
+        Ok(m)
     }
 
     /// The `gridnav sweep` command line that runs this sweep (this shard),

@@ -1,6 +1,8 @@
-//! A sweep's folder: `sweep.toml` (what the sweep is: its axes, the world's
-//! fingerprint, the shard), `runs.csv` (one row per run, streamed in run
-//! order and flushed, so a killed sweep keeps every finished row) and
+//! A sweep's folder: `sweep.toml` (what the sweep is: its axes, the
+//! world's hash, the sweep's hash and checks, the shard), `world.toml` (the
+//! world it runs on), `runs.csv` (one row per run, each with its check,
+//! streamed in run order and flushed, so a killed sweep keeps every
+//! finished row) and
 //! `aggregate.csv` (per resolution and per other axis with more than one
 //! value: success rate with a 95 % Wilson interval, median, p10 and p90 of
 //! each metric) and `sweep.html` (its figures), written at the end from
@@ -13,5 +15,5 @@ mod page;
 
 pub use self::aggregate::{aggregate, aggregate_csv, aggregate_table, tune_table, wilson};
 pub use self::folder::{Start, SweepFolder, merge, write_aggregate};
-pub use self::manifest::{Manifest, parse_shard, shard_len};
+pub use self::manifest::{FORMAT, Manifest, WORLD_FILE, parse_shard, shard_len};
 pub use self::page::{SweepInfo, add_page, sweep_page};

@@ -50,7 +50,7 @@ pub struct SweepSpec {
     /// The truth's noise (`None`: the world's).
     pub physics_noise: Vec<Option<PhysicsNoise>>,
     /// Seeds.
-    pub seeds: Vec<u64>,
+    pub seeds: SeedList,
     /// Which bodies every run drives.
     pub model: Bodies,
     /// The cost model of every plan.
@@ -59,7 +59,7 @@ pub struct SweepSpec {
 
 /// A sweep as written: a spec file (`--spec`, TOML) or the flags. Every key
 /// is optional; a missing one keeps the world's value (one value). The
-/// fields are [`KEYS`] in order.
+/// fields are [`KEYS`] in order, and `world`.
 #[derive(Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepFile {
@@ -99,6 +99,11 @@ pub struct SweepFile {
     pub model: Option<String>,
     /// `course` or `octile` (default: course).
     pub cost_model: Option<String>,
+    /// The world file a spec file names, relative to the spec file (a
+    /// spec's own key, none of [`KEYS`]: a sweep folder carries its world
+    /// and never writes it here).
+    #[serde(default, skip_serializing)]
+    pub world: Option<String>,
 }
 
 /// How a key's values are written.
@@ -719,7 +724,7 @@ pub static KEYS: [Key; 17] = [
             resolve: |f, _, s| {
                 s.seeds = match &f.seeds {
                     Some(v) => v.values()?,
-                    None => vec![1],
+                    None => SeedList::List(vec![1]),
                 };
                 if s.seeds.is_empty() {
                     return Err(Error::argument(
@@ -739,9 +744,9 @@ pub static KEYS: [Key; 17] = [
             axis: Some(AxisPart {
                 column: "seed",
                 len: |s| s.seeds.len(),
-                text: |s, i| s.seeds[i].to_string(),
+                text: |s, i| s.seeds.get(i).to_string(),
                 apply: |s, i, d| {
-                    d.query.seed = s.seeds[i];
+                    d.query.seed = s.seeds.get(i);
                     Ok(())
                 },
                 group: Group::Not,
@@ -838,17 +843,59 @@ fn joined<T: fmt::Display>(v: &[T]) -> String {
         .join(", ")
 }
 
-/// Seeds as a reader reads them: `1 to 20` when consecutive, else a list.
-pub fn seeds_text(seeds: &[u64]) -> String {
-    match (seeds.first(), seeds.last()) {
-        (Some(a), Some(b)) if seeds.len() > 2 && seeds.windows(2).all(|w| w[1] == w[0] + 1) => {
-            format!("{a} to {b} ({} seeds)", seeds.len())
-        }
-        _ => seeds
-            .iter()
-            .map(u64::to_string)
+/// Seeds as a reader reads them: `1 to 20` when more than two and
+/// consecutive, else a list.
+pub fn seeds_text(seeds: &SeedList) -> String {
+    let n = seeds.len();
+    let consecutive = match seeds {
+        SeedList::Range { .. } => true,
+        SeedList::List(v) => v.windows(2).all(|w| w[1] == w[0] + 1),
+    };
+    if n > 2 && consecutive {
+        format!("{} to {} ({n} seeds)", seeds.get(0), seeds.get(n - 1))
+    } else {
+        (0..n)
+            .map(|i| seeds.get(i).to_string())
             .collect::<Vec<_>>()
-            .join(", "),
+            .join(", ")
+    }
+}
+
+/// A sweep's seeds: a range, held as its ends (a sweep of ten million
+/// seeds lists none of them), or a list.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum SeedList {
+    /// `first`, `first + 1`, ..., `count` seeds.
+    Range {
+        /// The first seed.
+        first: u64,
+        /// How many.
+        count: usize,
+    },
+    /// The seeds, in order.
+    List(Vec<u64>),
+}
+
+impl SeedList {
+    /// How many seeds.
+    pub fn len(&self) -> usize {
+        match self {
+            SeedList::Range { count, .. } => *count,
+            SeedList::List(v) => v.len(),
+        }
+    }
+
+    /// Whether there is none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Seed `i` (< [`SeedList::len`]).
+    pub fn get(&self, i: usize) -> u64 {
+        match self {
+            SeedList::Range { first, .. } => first + i as u64,
+            SeedList::List(v) => v[i],
+        }
     }
 }
 
@@ -909,7 +956,7 @@ impl SweepSpec {
             gains: [Vec::new(), Vec::new(), Vec::new(), Vec::new()],
             noise: Vec::new(),
             physics_noise: Vec::new(),
-            seeds: Vec::new(),
+            seeds: SeedList::List(Vec::new()),
             model: Bodies::Both,
             cost_model: CostModel::Course,
         }
@@ -1017,6 +1064,10 @@ impl SweepSpec {
     /// twice).
     fn check_distinct(&self) -> Result<()> {
         for (key, a) in KEYS.iter().filter_map(|k| Some((k.key, k.axis?))) {
+            if key == "seeds" && matches!(self.seeds, SeedList::Range { .. }) {
+                // Distinct by construction (and maybe ten million).
+                continue;
+            }
             // A set, not a scan per value: an axis may hold a million seeds.
             let n = (a.len)(self);
             let mut seen = std::collections::HashSet::with_capacity(n);
@@ -1187,7 +1238,7 @@ impl Seeds {
     /// # Errors
     /// [`Error::Argument`] for a malformed or inverted range, or an empty
     /// one.
-    pub fn values(&self) -> Result<Vec<u64>> {
+    pub fn values(&self) -> Result<SeedList> {
         let bad = |s: &str| {
             Error::argument(
                 "sweep seeds",
@@ -1198,7 +1249,7 @@ impl Seeds {
             )
         };
         match self {
-            Seeds::List(v) => Ok(v.clone()),
+            Seeds::List(v) => Ok(SeedList::List(v.clone())),
             Seeds::Range(s) => {
                 let (a, b) = s.split_once("..").ok_or_else(|| bad(s))?;
                 let a: u64 = a.trim().parse().map_err(|_| bad(s))?;
@@ -1206,7 +1257,10 @@ impl Seeds {
                 if a > b || b - a >= MAX_RUNS {
                     return Err(bad(s));
                 }
-                Ok((a..=b).collect())
+                Ok(SeedList::Range {
+                    first: a,
+                    count: usize::try_from(b - a + 1).map_err(|_| bad(s))?,
+                })
             }
         }
     }
@@ -1326,6 +1380,7 @@ mod tests {
             seeds: Some(Seeds::List(vec![1])),
             model: Some("both".into()),
             cost_model: Some("course".into()),
+            world: Some("lab.toml".into()),
         };
         let text = toml::to_string(&all).unwrap();
         let written: Vec<&str> = text

@@ -16,8 +16,8 @@ use crate::world::{ControllerKind, World};
 mod axes;
 
 pub use self::axes::{
-    AXIS_COUNT, AxisPart, Draft, Form, Group, KEYS, Key, MAX_RUNS, RunFlag, Seeds, SweepFile,
-    SweepPoint, SweepSpec, Written, axes, seeds_text,
+    AXIS_COUNT, AxisPart, Draft, Form, Group, KEYS, Key, MAX_RUNS, RunFlag, SeedList, Seeds,
+    SweepFile, SweepPoint, SweepSpec, Written, axes, seeds_text,
 };
 
 /// `s` as one shell word: quoted when it holds anything but letters,
@@ -266,12 +266,17 @@ impl GainScore {
 /// The gains of `spec` (its controller and gain axes) ranked by success
 /// rate, then time to goal, then tracking error, each over every other
 /// axis value (cases, seeds, ...) of the sweep; the runs on `jobs`
-/// threads. Success needs the physics body: a sweep of the kinematic model
-/// alone counts none.
+/// threads, `tick` called after each (in run order). Success needs the
+/// physics body: a sweep of the kinematic model alone counts none.
 ///
 /// # Errors
 /// As [`run_sweep`].
-pub fn tune(world: &World, spec: &SweepSpec, jobs: usize) -> Result<Vec<GainScore>> {
+pub fn tune(
+    world: &World,
+    spec: &SweepSpec,
+    jobs: usize,
+    tick: &dyn Fn(),
+) -> Result<Vec<GainScore>> {
     struct Acc {
         score: GainScore,
         times: Vec<f64>,
@@ -296,6 +301,7 @@ pub fn tune(world: &World, spec: &SweepSpec, jobs: usize) -> Result<Vec<GainScor
             )
         },
         |(kind, gains, ok, time, tracking)| {
+            tick();
             // Gains compare bit for bit: they come from the same axis values.
             let same = |a: &Acc| {
                 a.score.controller == kind

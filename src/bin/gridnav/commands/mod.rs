@@ -121,8 +121,8 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
         Some(Command::Scen(a)) => scen(a, timing, text_ref),
         Some(Command::Grid(a)) => grid(&world()?, a, text_ref),
         Some(Command::Plot(a)) => plot(a, text_ref),
-        Some(Command::Sweep(a)) => sweep(cli.main.world.as_deref(), &world()?, a, timing, text_ref),
-        Some(Command::Merge(a)) => merge(&world()?, a, text_ref),
+        Some(Command::Sweep(a)) => sweep(cli.main.world.as_deref(), a, timing, text_ref),
+        Some(Command::Merge(a)) => merge(cli.main.world.as_deref(), a, text_ref),
         Some(Command::Tune(a)) => tune(&world()?, a, text_ref),
     }?;
     Ok((code, text))
@@ -158,11 +158,31 @@ fn load_world(path: Option<&Path>) -> Result<World> {
 /// The world file at `p`, its warnings printed on stderr (once: a world is
 /// loaded once a command).
 fn loaded_world(p: &Path) -> Result<World> {
-    let world = World::load(p)?;
+    Ok(world_file(Some(p))?.0)
+}
+
+/// The world at `p` (`None`: the embedded ds1) with its file's bytes, its
+/// warnings printed on stderr.
+fn world_file(p: Option<&Path>) -> Result<(World, Vec<u8>)> {
+    let Some(p) = p else {
+        return Ok((World::ds1(), gridnav::world::DS1_TOML.as_bytes().to_vec()));
+    };
+    let bytes = std::fs::read(p).map_err(|source| gridnav::Error::Io {
+        path: p.to_path_buf(),
+        source,
+    })?;
+    let text = std::str::from_utf8(&bytes).map_err(|_| gridnav::Error::Io {
+        path: p.to_path_buf(),
+        source: std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        ),
+    })?;
+    let world = World::from_toml_str(text, &p.display().to_string())?;
     for w in &world.warnings {
         eprintln!("warning: {w}");
     }
-    Ok(world)
+    Ok((world, bytes))
 }
 
 fn heuristics(
@@ -215,7 +235,15 @@ fn plot(a: &PlotArgs, text: &mut String) -> Result<ExitCode> {
 fn scen(a: &ScenArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
     warn_if_inadmissible(a.heuristic, CostModel::Octile);
     let every = usize::try_from(a.every).unwrap_or(usize::MAX);
-    let job = study::scen_job(&a.map, &a.scen, every, a.heuristic)?;
+    let bar = progress(
+        0,
+        "scen: {pos}/{len} queries, {per_sec}, {eta} left {wide_bar}",
+    )?;
+    let job = study::scen_job((&a.map, &a.scen), every, a.heuristic, &|done, total| {
+        bar.set_length(total);
+        bar.set_position(done);
+    })?;
+    bar.finish_and_clear();
     eprint!("{}", output::text::scen_mismatches(&job, 20));
     if let Some(dir) = &a.out {
         output::bundles::scen_outputs(&job, dir, timing)?.write()?;
@@ -298,7 +326,12 @@ fn main_job(
         manifest.as_bytes().to_vec(),
     );
     if png {
-        out.add_pngs()?;
+        let bar = progress(0, "PNG figures: {pos}/{len}, {eta} left {wide_bar}")?;
+        out.add_pngs_with(&|done, total| {
+            bar.set_length(total);
+            bar.set_position(done);
+        })?;
+        bar.finish_and_clear();
     }
     out.replace_folder(dir)?;
     text.push('\n');

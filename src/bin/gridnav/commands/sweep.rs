@@ -9,22 +9,31 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use super::loaded_world;
+use super::world_file;
 
 /// The sweep `--spec` and the axis flags describe (flags override the
-/// spec's keys).
-pub(super) fn sweep_file(a: &SweepArgs) -> Result<gridnav::study::sweep::SweepFile> {
+/// spec's keys), and the world file the spec names (relative to the spec
+/// file).
+pub(super) fn sweep_file(
+    a: &SweepArgs,
+) -> Result<(gridnav::study::sweep::SweepFile, Option<std::path::PathBuf>)> {
     use gridnav::study::sweep::SweepFile;
-    let from_spec = match &a.spec {
+    let (from_spec, world) = match &a.spec {
         Some(p) => {
             let label = p.display().to_string();
             let t = std::fs::read_to_string(p).with_context(|| format!("{label}: cannot read"))?;
-            SweepFile::parse(&t, &label)?
+            let f = SweepFile::parse(&t, &label)?;
+            let world = f.world.as_ref().map(|w| {
+                p.parent()
+                    .filter(|d| !d.as_os_str().is_empty())
+                    .map_or_else(|| Path::new(w).to_path_buf(), |d| d.join(w))
+            });
+            (f, world)
         }
-        None => SweepFile::default(),
+        None => (SweepFile::default(), None),
     };
     let flags = a.axes.file()?;
-    Ok(from_spec.overridden_by(&flags))
+    Ok((from_spec.overridden_by(&flags), world))
 }
 
 /// Whether any flag that describes a sweep (rather than how to run it) is
@@ -48,35 +57,8 @@ pub(super) fn progress_bar(todo: u64, already: u64) -> Result<indicatif::Progres
 /// Most threads a sweep or tuning runs on.
 pub(super) const MAX_JOBS: usize = 256;
 
-/// Refuses to resume `dir`'s sweep (its `manifest`) on a world other than
-/// the one it was run on.
-fn same_world(
-    world: &World,
-    spec: &gridnav::study::sweep::SweepSpec,
-    manifest: &gridnav::output::sweep::Manifest,
-    world_arg: Option<&str>,
-    dir: &Path,
-) -> Result<()> {
-    let here = gridnav::output::sweep::Manifest::new(
-        world,
-        spec,
-        &manifest.spec,
-        manifest.shard()?,
-        !manifest.no_timing,
-        world_arg,
-    );
-    if here.fingerprint != manifest.fingerprint {
-        bail!(
-            "{} is a sweep of another world (or another version of it): give the --world it was run on",
-            dir.display()
-        );
-    }
-    Ok(())
-}
-
 pub(super) fn sweep(
     world_path: Option<&Path>,
-    world: &World,
     a: &SweepArgs,
     timing: bool,
     text: &mut String,
@@ -90,10 +72,7 @@ pub(super) fn sweep(
     if !(1..=MAX_JOBS).contains(&jobs) {
         bail!("--jobs is {jobs}, expected a thread count from 1 to {MAX_JOBS}");
     }
-    let world_arg = world_path.map(|p| p.display().to_string());
-    let loaded;
-    let mut world = world;
-    let (dir, manifest) = if let Some(dir) = &a.resume {
+    let (dir, manifest, world, world_bytes) = if let Some(dir) = &a.resume {
         if axis_flags_given(a) {
             bail!(
                 "--resume takes the sweep from {}/sweep.toml: give no --spec, axis or --shard flags with it",
@@ -101,26 +80,33 @@ pub(super) fn sweep(
             );
         }
         let m = Manifest::read(dir)?;
-        // The world it was run on, unless --world names it now.
-        if world_path.is_none() && !m.world_arg.is_empty() {
-            loaded = loaded_world(Path::new(&m.world_arg))?;
-            world = &loaded;
-        }
-        (dir.clone(), m)
+        // The world the folder carries; a --world given must be it.
+        let given = world_path.map(|p| world_file(Some(p))).transpose()?;
+        let (world, bytes) = m.world_of(dir, given.as_ref().map(|(w, b)| (w, &b[..])))?;
+        (dir.clone(), m, world, bytes)
     } else {
-        let file = sweep_file(a)?;
-        let spec = file.resolve(world)?;
+        let (file, spec_world) = sweep_file(a)?;
+        // --world names the world, else the spec's `world`, else ds1.
+        let path = world_path.map(Path::to_path_buf).or(spec_world);
+        let (world, bytes) = world_file(path.as_deref())?;
+        let spec = file.resolve(&world)?;
         let shard = match &a.shard {
             Some(s) => parse_shard(s)?,
             None => (1, 1),
         };
-        let m = Manifest::new(world, &spec, &file, shard, timing, world_arg.as_deref());
-        (a.out.clone(), m)
+        let world_arg = path.map(|p| p.display().to_string());
+        let m = Manifest::new(
+            &world,
+            &bytes,
+            (&spec, &file),
+            shard,
+            timing,
+            world_arg.as_deref(),
+        );
+        (a.out.clone(), m, world, bytes)
     };
+    let world = &world;
     let spec = manifest.spec.resolve(world)?;
-    if a.resume.is_some() {
-        same_world(world, &spec, &manifest, world_arg.as_deref(), &dir)?;
-    }
     for w in spec.margin_warnings(world) {
         eprintln!("{w}");
     }
@@ -132,7 +118,7 @@ pub(super) fn sweep(
     } else {
         Start::Sweep
     };
-    let mut folder = SweepFolder::open(&dir, &manifest, a.force, start)?;
+    let mut folder = SweepFolder::open(&dir, (&manifest, &world_bytes), a.force, start)?;
     let already = folder.done;
     let todo = gridnav::output::sweep::shard_len(spec.len(), (i, n));
     let bar = progress_bar(todo, already)?;
@@ -143,8 +129,9 @@ pub(super) fn sweep(
         &spec,
         shard_indices(spec.len(), i, n).skip(usize::try_from(already).unwrap_or(usize::MAX)),
         jobs,
-        |run| sweep_row(world, &spec, world_arg, &run, timing),
+        |run| sweep_row(world, &spec, world_arg, &run, timing).checked(&manifest.sweep_hash),
         |row| {
+            let row = row?;
             folder.push(&row)?;
             // The run counted done before its failure: failed <= done.
             bar.inc(1);
@@ -175,8 +162,20 @@ pub(super) fn sweep(
     Ok(ExitCode::SUCCESS)
 }
 
-pub(super) fn merge(world: &World, a: &MergeArgs, text: &mut String) -> Result<ExitCode> {
-    let table = gridnav::output::sweep::merge(&a.out, &a.dirs, world, a.force, a.png)?;
+pub(super) fn merge(
+    world_path: Option<&Path>,
+    a: &MergeArgs,
+    text: &mut String,
+) -> Result<ExitCode> {
+    // The shards carry their world; a --world given must be it.
+    let given = world_path.map(|p| world_file(Some(p))).transpose()?;
+    let table = gridnav::output::sweep::merge(
+        &a.out,
+        &a.dirs,
+        given.as_ref().map(|(w, b)| (w, &b[..])),
+        a.force,
+        a.png,
+    )?;
     say!(
         text,
         "merged {} shard folders into {}",
@@ -211,7 +210,12 @@ pub(super) fn tune(world: &World, a: &TuneArgs, text: &mut String) -> Result<Exi
     if !(1..=MAX_JOBS).contains(&jobs) {
         bail!("--jobs is {jobs}, expected a thread count from 1 to {MAX_JOBS}");
     }
-    let scores = gridnav::study::sweep::tune(world, &spec, jobs)?;
+    let bar = super::progress(
+        spec.len(),
+        "tune: {pos}/{len} runs, {per_sec}, {eta} left {wide_bar}",
+    )?;
+    let scores = gridnav::study::sweep::tune(world, &spec, jobs, &|| bar.inc(1))?;
+    bar.finish_and_clear();
     let rows = gridnav::output::rows::tune_rows(&scores);
     say!(
         text,

@@ -1,0 +1,239 @@
+//! A sweep folder carries its world and checks what it holds: a custom
+//! world's shards merged and resumed from another folder without
+//! `--world`, a spec naming its world, a `--world` of other bytes refused,
+//! every row's `row_check`, each manifest field named when changed, a
+//! folder of the earlier format refused with advice, and two sweeps racing
+//! for one folder.
+
+use std::path::Path;
+
+use crate::support::{root, scratch};
+use crate::sweep::{files, gridnav, ok};
+
+/// The error of a command that must exit 2.
+fn refused(args: &[&str], dir: &Path) -> String {
+    let o = gridnav(args, dir);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    err
+}
+
+const AXES: [&str; 6] = [
+    "--seeds",
+    "1..3",
+    "--no-timing",
+    "--model",
+    "physics",
+    "--jobs=1",
+];
+
+#[test]
+fn a_custom_world_sweep_is_merged_and_resumed_from_another_folder() {
+    let dir = scratch("sweep-carries");
+    let lab = dir.join("lab");
+    std::fs::create_dir_all(&lab).unwrap();
+    std::fs::copy(root().join("worlds/corridor.toml"), lab.join("lab.toml")).unwrap();
+    let elsewhere = dir.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    // The whole sweep and its two shards, run in lab/ on lab.toml.
+    let run = |out: &str, shard: Option<&str>| {
+        let mut args = vec!["--world", "lab.toml", "sweep", "--out", out];
+        args.extend(AXES);
+        if let Some(s) = shard {
+            args.extend(["--shard", s]);
+        }
+        ok(&args, &lab);
+    };
+    run("all", None);
+    run("p1", Some("1/2"));
+    run("p2", Some("2/2"));
+    let source = std::fs::read(lab.join("lab.toml")).unwrap();
+    assert_eq!(std::fs::read(lab.join("p1/world.toml")).unwrap(), source);
+    // The world file goes; the folders carry it.
+    std::fs::rename(lab.join("lab.toml"), lab.join("gone.toml")).unwrap();
+    ok(&["merge", "m", "../lab/p1", "../lab/p2"], &elsewhere);
+    assert_eq!(files(&lab.join("all")), files(&elsewhere.join("m")));
+    // A killed shard (its last row cut) resumes from here on its world.
+    let runs = lab.join("p2/runs.csv");
+    let text = std::fs::read_to_string(&runs).unwrap();
+    let cut: Vec<&str> = text.lines().collect();
+    std::fs::write(&runs, cut[..cut.len() - 1].join("\n") + "\n").unwrap();
+    let p2 = lab.join("p2");
+    ok(&["sweep", "--resume", p2.to_str().unwrap()], &elsewhere);
+    assert_eq!(std::fs::read_to_string(&runs).unwrap(), text);
+    // --world only overrides with the same bytes.
+    std::fs::copy(lab.join("gone.toml"), elsewhere.join("same.toml")).unwrap();
+    ok(
+        &[
+            "--world",
+            "same.toml",
+            "merge",
+            "m2",
+            "../lab/p1",
+            "../lab/p2",
+        ],
+        &elsewhere,
+    );
+    assert_eq!(files(&lab.join("all")), files(&elsewhere.join("m2")));
+    let mut other = source.clone();
+    other.extend_from_slice(b"\n# an edit\n");
+    std::fs::write(elsewhere.join("other.toml"), &other).unwrap();
+    for args in [
+        vec![
+            "--world",
+            "other.toml",
+            "merge",
+            "m3",
+            "../lab/p1",
+            "../lab/p2",
+        ],
+        vec!["--world", "other.toml", "sweep", "--resume", "../lab/p1"],
+    ] {
+        let err = refused(&args, &elsewhere);
+        assert!(
+            err.contains("world_hash") && err.contains("give no --world"),
+            "{err}"
+        );
+    }
+    assert!(!elsewhere.join("m3").exists());
+    // A spec names its world relative to itself.
+    std::fs::write(
+        lab.join("spec.toml"),
+        "world = \"gone.toml\"\nseeds = \"1..3\"\nmodel = \"physics\"\n",
+    )
+    .unwrap();
+    ok(
+        &[
+            "--no-timing",
+            "sweep",
+            "--spec",
+            "../lab/spec.toml",
+            "--jobs=1",
+            "--out",
+            "s",
+        ],
+        &elsewhere,
+    );
+    let all = std::fs::read_to_string(lab.join("all/runs.csv")).unwrap();
+    let spec = std::fs::read_to_string(elsewhere.join("s/runs.csv")).unwrap();
+    // The same runs; the commands name the world as each was given.
+    let strip = |t: &str| -> Vec<String> {
+        t.lines()
+            .map(|l| l.split(",\"gridnav ").next().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(strip(&all), strip(&spec));
+    assert!(spec.contains("--world ../lab/gone.toml run"), "{spec}");
+}
+
+#[test]
+fn every_row_and_each_manifest_field_is_checked() {
+    let dir = scratch("sweep-checks");
+    let mut args = vec!["sweep", "--out", "s", "--cases", "fine-A"];
+    args.extend(AXES);
+    ok(&args, &dir);
+    let folder = dir.join("s");
+    let keep: Vec<(String, Vec<u8>)> = files(&folder);
+    let put_back = || {
+        for (name, bytes) in &keep {
+            std::fs::write(folder.join(name), bytes).unwrap();
+        }
+    };
+    let runs = folder.join("runs.csv");
+    let text = std::fs::read_to_string(&runs).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert_eq!(header.last(), Some(&"row_check"));
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    // A field of row 2 edited, as a hand or a damaged disk would.
+    for (column, to) in [("success", "false"), ("path_cost", "-1"), ("seed", "9")] {
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let mut fields: Vec<String> = lines[2].split(',').map(String::from).collect();
+        assert_ne!(fields[col(column)], to);
+        fields[col(column)] = to.to_string();
+        lines[2] = fields.join(",");
+        std::fs::write(&runs, lines.join("\n") + "\n").unwrap();
+        for args in [vec!["sweep", "--resume", "s"], vec!["merge", "m", "s"]] {
+            let err = refused(&args, &dir);
+            assert!(err.contains("runs.csv:3: row_check"), "{column}: {err}");
+        }
+        put_back();
+    }
+    // A manifest field changed: named.
+    let manifest = std::fs::read_to_string(folder.join("sweep.toml")).unwrap();
+    for (from, to, named) in [
+        ("seeds = \"1..3\"", "seeds = \"1..2\"", "spec.seeds"),
+        ("no_timing = true", "no_timing = false", "no_timing"),
+        ("runs = 3", "runs = 4", "runs"),
+    ] {
+        assert!(manifest.contains(from), "{manifest}");
+        std::fs::write(folder.join("sweep.toml"), manifest.replace(from, to)).unwrap();
+        let err = refused(&["sweep", "--resume", "s"], &dir);
+        assert!(
+            err.contains(&format!("sweep.toml: {named}"))
+                && err.contains("changed since the sweep began"),
+            "{named}: {err}"
+        );
+        put_back();
+    }
+    // The world's copy changed.
+    let mut world = std::fs::read(folder.join("world.toml")).unwrap();
+    world.extend_from_slice(b"# edited\n");
+    std::fs::write(folder.join("world.toml"), world).unwrap();
+    let err = refused(&["sweep", "--resume", "s"], &dir);
+    assert!(
+        err.contains("world.toml") && err.contains("changed since"),
+        "{err}"
+    );
+    put_back();
+    // Untouched, it resumes to the same files.
+    ok(&["sweep", "--resume", "s"], &dir);
+    assert_eq!(files(&folder), keep);
+    // A folder of the earlier format (no world copy, no row checks).
+    let old = manifest
+        .lines()
+        .filter(|l| !l.starts_with("format ="))
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(folder.join("sweep.toml"), old).unwrap();
+    for args in [vec!["sweep", "--resume", "s"], vec!["merge", "m", "s"]] {
+        let err = refused(&args, &dir);
+        assert!(
+            err.contains("format") && err.contains("earlier gridnav"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn two_sweeps_racing_for_one_folder_end_as_one_solo_sweep() {
+    let dir = scratch("sweep-race");
+    let mut solo = vec!["sweep", "--out", "solo", "--cases", "fine-A,fine-B"];
+    solo.extend(AXES);
+    ok(&solo, &dir);
+    let mut race = vec!["sweep", "--out", "race", "--cases", "fine-A,fine-B"];
+    race.extend(AXES);
+    let spawn = || {
+        std::process::Command::new(env!("CARGO_BIN_EXE_gridnav"))
+            .args(&race)
+            .current_dir(&dir)
+            .stderr(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .unwrap()
+    };
+    let (a, b) = (spawn(), spawn());
+    let outs = [a.wait_with_output().unwrap(), b.wait_with_output().unwrap()];
+    // Whichever held the folder wrote it; the other was refused at once
+    // naming the holder, or (started after the first had finished) found
+    // the same sweep done. Never two writers at once.
+    for o in &outs {
+        let err = String::from_utf8_lossy(&o.stderr);
+        match o.status.code() {
+            Some(0) => {}
+            Some(2) => assert!(err.contains("held by host"), "{err}"),
+            other => panic!("{other:?}: {err}"),
+        }
+    }
+    assert!(outs.iter().any(|o| o.status.success()));
+    assert_eq!(files(&dir.join("solo")), files(&dir.join("race")));
+}
