@@ -474,6 +474,31 @@ fn worse_paths(rows: &[HeuristicRow]) -> Vec<String> {
         .collect()
 }
 
+/// The trap drive of `planner` under `model` in words: its outcome (and
+/// why it stuck), the length driven and its collisions; "-" when not driven.
+fn trap_outcome(rs: &[&RunFiles], planner: PlannerKind, model: CostModel) -> String {
+    rs.iter()
+        .find(|r| {
+            r.summary.planner_kind() == Some(planner)
+                && CostModel::named(&r.summary.cost_model) == Some(model)
+        })
+        .map_or_else(
+            || "-".to_string(),
+            |r| {
+                let s = &r.summary;
+                format!(
+                    "{}{} after {} driven, {} collisions",
+                    s.outcome,
+                    s.stuck_cause
+                        .as_deref()
+                        .map_or_else(String::new, |c| format!(" ({c})")),
+                    metres(Some(s.path_length)),
+                    s.collisions.map_or_else(|| "-".into(), |c| c.to_string())
+                )
+            },
+        )
+}
+
 /// Question 12's trap: the online A* that never revisits a cell, stuck in
 /// a dead end, against the planners that revisit, and the course model's
 /// online A* planning into the wall.
@@ -488,28 +513,7 @@ fn trap_section(page: &MainPage) -> Result<Section> {
         });
     };
     let rs = files(&l.trap);
-    let said = |planner: PlannerKind, model: CostModel| {
-        rs.iter()
-            .find(|r| {
-                r.summary.planner_kind() == Some(planner)
-                    && CostModel::named(&r.summary.cost_model) == Some(model)
-            })
-            .map_or_else(
-                || "-".to_string(),
-                |r| {
-                    let s = &r.summary;
-                    format!(
-                        "{}{} after {} driven, {} collisions",
-                        s.outcome,
-                        s.stuck_cause
-                            .as_deref()
-                            .map_or_else(String::new, |c| format!(" ({c})")),
-                        metres(Some(s.path_length)),
-                        s.collisions.map_or_else(|| "-".into(), |c| c.to_string())
-                    )
-                },
-            )
-    };
+    let said = |planner: PlannerKind, model: CostModel| trap_outcome(&rs, planner, model);
     let w = l.trap_world;
     let text = vec![
         format!(
@@ -562,47 +566,38 @@ pub fn trap_table(rows: &[&RunSummaryRow]) -> Table {
     t
 }
 
-/// Question 2: the heuristic comparison.
-fn heuristics_section(page: &MainPage) -> (Section, Finding) {
-    let rows = page.heuristics;
+/// Each heuristic of `rows` once, in their order, with whether it is
+/// admissible.
+fn heuristic_names(rows: &[HeuristicRow]) -> Vec<(&str, bool)> {
     let mut names: Vec<(&str, bool)> = Vec::new();
     for r in rows {
         if !names.iter().any(|(n, _)| *n == r.heuristic) {
             names.push((&r.heuristic, r.admissible));
         }
     }
-    let model = rows.first().map_or("", |r| r.cost_model.as_str());
-    let list = |adm: bool| {
-        names
-            .iter()
-            .filter(|(_, a)| *a == adm)
-            .map(|(n, _)| *n)
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
+    names
+}
+
+/// Each heuristic of `names` with the cells it expanded over every case of
+/// `rows`, as "name count, ...".
+fn expanded_totals(rows: &[HeuristicRow], names: &[(&str, bool)]) -> String {
     let expanded = |name: &str| -> u64 {
         rows.iter()
             .filter(|r| r.heuristic == name)
             .map(|r| r.expanded)
             .sum()
     };
-    let worse = worse_paths(rows);
-    let totals = names
+    names
         .iter()
         .map(|(n, _)| format!("{n} {}", expanded(n)))
         .collect::<Vec<_>>()
-        .join(", ");
-    let answer = format!(
-        "admissible under {model}: {}; not: {}; cells expanded over every case: {totals}; {}",
-        list(true),
-        list(false),
-        if worse.is_empty() {
-            "every heuristic found an optimal path on these cases".to_string()
-        } else {
-            format!("paths not optimal: {}", worse.join("; "))
-        }
-    );
-    let (lesson, mut figures, mut tables) = match &page.lessons {
+        .join(", ")
+}
+
+/// Question 2's lesson from the ds1-heuristics world: its paragraph, its
+/// figures and its table (a note and nothing else without the lessons).
+fn heuristics_lesson(lessons: Option<&LessonPage>) -> (String, Vec<Figure>, Vec<Table>) {
+    match lessons {
         Some(l) => {
             let w = worse_paths(&l.heuristics);
             (
@@ -626,7 +621,35 @@ fn heuristics_section(page: &MainPage) -> (Section, Finding) {
             Vec::new(),
             Vec::new(),
         ),
+    }
+}
+
+/// Question 2: the heuristic comparison.
+fn heuristics_section(page: &MainPage) -> (Section, Finding) {
+    let rows = page.heuristics;
+    let names = heuristic_names(rows);
+    let model = rows.first().map_or("", |r| r.cost_model.as_str());
+    let list = |adm: bool| {
+        names
+            .iter()
+            .filter(|(_, a)| *a == adm)
+            .map(|(n, _)| *n)
+            .collect::<Vec<_>>()
+            .join(", ")
     };
+    let worse = worse_paths(rows);
+    let totals = expanded_totals(rows, &names);
+    let answer = format!(
+        "admissible under {model}: {}; not: {}; cells expanded over every case: {totals}; {}",
+        list(true),
+        list(false),
+        if worse.is_empty() {
+            "every heuristic found an optimal path on these cases".to_string()
+        } else {
+            format!("paths not optimal: {}", worse.join("; "))
+        }
+    );
+    let (lesson, mut figures, mut tables) = heuristics_lesson(page.lessons.as_ref());
     figures.splice(0..0, page.heuristic_figures.iter().cloned());
     tables.insert(0, heuristics_table(rows));
     let section = Section {
@@ -725,6 +748,18 @@ pub fn seeds_table(rows: &[&RunSummaryRow], caption: &str, mismatch: bool) -> Ta
             r.truth_quiet(),
         )
     });
+    let rows = groups.iter().map(|g| seeds_row(g, mismatch)).collect();
+    Table {
+        caption: format!(
+            "{caption} Over seeds 1 to 20 with the noise on (the reference's and the truth's): the first seed's drive (the one played, 1st) beside the medians over every seed with their distribution-free 95 % intervals (order statistics 6 and 15 of 20; time over the reached drives); max_v_cmd is the largest commanded speed, m/s (planning while driving, the speed at which the robot can still stop within the cells it knows); success counts reached without a collision, collided the drives with one (seeds.csv has every drive)."
+        ),
+        head: seeds_head(mismatch),
+        rows,
+    }
+}
+
+/// The seeds table's head; `mismatch` adds the model-mismatch columns.
+fn seeds_head(mismatch: bool) -> Vec<String> {
     let mut head: Vec<String> = [
         "case",
         "grid",
@@ -746,47 +781,41 @@ pub fn seeds_table(rows: &[&RunSummaryRow], caption: &str, mismatch: bool) -> Ta
     if mismatch {
         head.extend(["diverg_mean_m median", "replay_final_m median"].map(String::from));
     }
-    let rows = groups
-        .iter()
-        .map(|g| {
-            let s = g.first();
-            let mut row = vec![
-                s.case.clone(),
-                s.grid.clone(),
-                s.planner.clone(),
-                s.mode.clone(),
-                s.localization.clone().unwrap_or_else(|| "truth".into()),
-                g.seeds(),
-                format!("{}/{}", g.successes(), g.rows.len()),
-                s.time_to_goal
-                    .map_or_else(|| "-".into(), |t| format!("{t:.1}")),
-                Estimate::show(g.median(|r| r.time_to_goal), 1),
-                Estimate::show(g.median(|r| Some(r.max_v_cmd)), 3),
-                format!("{:.4}", s.cross_track_rms),
-                Estimate::show(g.median(|r| Some(r.cross_track_rms)), 4),
-                format!(
-                    "{}/{}",
-                    g.rows
-                        .iter()
-                        .filter(|r| r.collisions.unwrap_or(0) > 0)
-                        .count(),
-                    g.rows.len()
-                ),
-            ];
-            if mismatch {
-                row.push(Estimate::show(g.median(|r| r.divergence_spatial_mean), 4));
-                row.push(Estimate::show(g.median(|r| r.mismatch_final), 4));
-            }
-            row
-        })
-        .collect();
-    Table {
-        caption: format!(
-            "{caption} Over seeds 1 to 20 with the noise on (the reference's and the truth's): the first seed's drive (the one played, 1st) beside the medians over every seed with their distribution-free 95 % intervals (order statistics 6 and 15 of 20; time over the reached drives); max_v_cmd is the largest commanded speed, m/s (planning while driving, the speed at which the robot can still stop within the cells it knows); success counts reached without a collision, collided the drives with one (seeds.csv has every drive)."
+    head
+}
+
+/// The seeds table's row of one group: its first seed's numbers beside
+/// the medians over every seed; `mismatch` adds the model-mismatch columns.
+fn seeds_row(g: &SeedGroup, mismatch: bool) -> Vec<String> {
+    let s = g.first();
+    let mut row = vec![
+        s.case.clone(),
+        s.grid.clone(),
+        s.planner.clone(),
+        s.mode.clone(),
+        s.localization.clone().unwrap_or_else(|| "truth".into()),
+        g.seeds(),
+        format!("{}/{}", g.successes(), g.rows.len()),
+        s.time_to_goal
+            .map_or_else(|| "-".into(), |t| format!("{t:.1}")),
+        Estimate::show(g.median(|r| r.time_to_goal), 1),
+        Estimate::show(g.median(|r| Some(r.max_v_cmd)), 3),
+        format!("{:.4}", s.cross_track_rms),
+        Estimate::show(g.median(|r| Some(r.cross_track_rms)), 4),
+        format!(
+            "{}/{}",
+            g.rows
+                .iter()
+                .filter(|r| r.collisions.unwrap_or(0) > 0)
+                .count(),
+            g.rows.len()
         ),
-        head,
-        rows,
+    ];
+    if mismatch {
+        row.push(Estimate::show(g.median(|r| r.divergence_spatial_mean), 4));
+        row.push(Estimate::show(g.median(|r| r.mismatch_final), 4));
     }
+    row
 }
 
 /// The seeds table's rows of `page` that `keep` picks.
@@ -813,27 +842,33 @@ fn noise_label(s: &RunSummaryRow) -> &'static str {
     if s.quiet() { "off" } else { "on" }
 }
 
-/// Question 9's table in words, from its numbers: whether the PI's
-/// integral counters the noise (PI against P, noise on, case by case) and
-/// where the course's unbounded sums wind up (course-pi against PI).
-fn controllers_text(rows: &[RunSummaryRow]) -> String {
-    let groups = controller_groups(rows);
-    let find = |case: &str, ctrl: &str, noise: &str| {
-        groups.iter().find(|g| {
-            let s = g.first();
-            s.case == case && s.controller == ctrl && noise_label(s) == noise
-        })
-    };
-    let mut cases: Vec<&str> = Vec::new();
-    for g in &groups {
-        if !cases.contains(&g.first().case.as_str()) {
-            cases.push(&g.first().case);
-        }
-    }
+/// Table 1's group of `case` driven by `ctrl` with the noise `noise` ("on"
+/// or "off").
+fn controller_group<'g, 'a>(
+    groups: &'g [SeedGroup<'a>],
+    case: &str,
+    ctrl: &str,
+    noise: &str,
+) -> Option<&'g SeedGroup<'a>> {
+    groups.iter().find(|g| {
+        let s = g.first();
+        s.case == case && s.controller == ctrl && noise_label(s) == noise
+    })
+}
+
+/// The cases where PI's mean cross-track RMS, m, with the noise on lies
+/// below P's beyond both 95 % intervals, above, and where they overlap.
+fn pi_against_p<'c>(
+    groups: &[SeedGroup],
+    cases: &[&'c str],
+) -> (Vec<&'c str>, Vec<&'c str>, Vec<&'c str>) {
     let xt = |r: &RunSummaryRow| Some(r.cross_track_rms);
     let (mut better, mut worse, mut same) = (Vec::new(), Vec::new(), Vec::new());
-    for &c in &cases {
-        let (Some(p), Some(pi)) = (find(c, "p", "on"), find(c, "pi", "on")) else {
+    for &c in cases {
+        let (Some(p), Some(pi)) = (
+            controller_group(groups, c, "p", "on"),
+            controller_group(groups, c, "pi", "on"),
+        ) else {
             continue;
         };
         let (Some(ep), Some(epi)) = (p.mean(xt), pi.mean(xt)) else {
@@ -847,6 +882,45 @@ fn controllers_text(rows: &[RunSummaryRow]) -> String {
             same.push(c);
         }
     }
+    (better, worse, same)
+}
+
+/// The course's PI against gridnav's PI with the noise on, a phrase per
+/// case: its successes and its driven over planned length.
+fn course_pi_windup(groups: &[SeedGroup], cases: &[&str]) -> Vec<String> {
+    let ratio =
+        |r: &RunSummaryRow| (r.planned_length > 0.0).then(|| r.path_length / r.planned_length);
+    let mut wound = Vec::new();
+    for &c in cases {
+        if let (Some(cp), Some(pi)) = (
+            controller_group(groups, c, "course-pi", "on"),
+            controller_group(groups, c, "pi", "on"),
+        ) {
+            let ok = cp.successes();
+            let r = cp.mean(ratio);
+            wound.push(format!(
+                "{c} {ok}/{} succeeded, driven/planned {} (PI {})",
+                cp.rows.len(),
+                Estimate::show(r, 2),
+                Estimate::show(pi.mean(ratio), 2),
+            ));
+        }
+    }
+    wound
+}
+
+/// Question 9's table in words, from its numbers: whether the PI's
+/// integral counters the noise (PI against P, noise on, case by case) and
+/// where the course's unbounded sums wind up (course-pi against PI).
+fn controllers_text(rows: &[RunSummaryRow]) -> String {
+    let groups = controller_groups(rows);
+    let mut cases: Vec<&str> = Vec::new();
+    for g in &groups {
+        if !cases.contains(&g.first().case.as_str()) {
+            cases.push(&g.first().case);
+        }
+    }
+    let (better, worse, same) = pi_against_p(&groups, &cases);
     let list = |v: &[&str]| {
         if v.is_empty() {
             "none".to_string()
@@ -869,21 +943,7 @@ fn controllers_text(rows: &[RunSummaryRow]) -> String {
             "gridnav's PI (its integral held by anti-windup and restarted at each waypoint; P is the same controller without it) does not measurably counter the noise on these cases"
         }
     )];
-    let ratio =
-        |r: &RunSummaryRow| (r.planned_length > 0.0).then(|| r.path_length / r.planned_length);
-    let mut wound = Vec::new();
-    for &c in &cases {
-        if let (Some(cp), Some(pi)) = (find(c, "course-pi", "on"), find(c, "pi", "on")) {
-            let ok = cp.successes();
-            let r = cp.mean(ratio);
-            wound.push(format!(
-                "{c} {ok}/{} succeeded, driven/planned {} (PI {})",
-                cp.rows.len(),
-                Estimate::show(r, 2),
-                Estimate::show(pi.mean(ratio), 2),
-            ));
-        }
-    }
+    let wound = course_pi_windup(&groups, &cases);
     if !wound.is_empty() {
         parts.push(format!(
             "the course's PI, whose sums grow every period with no bound, winds up: its distance sum keeps v at the cap after the waypoint is close, and a robot at 0.5 m/s that cannot turn tighter than v/omega_max circles the waypoint until the noise or a pass lets it on, so the driven length grows (noise on: {})",
@@ -893,16 +953,11 @@ fn controllers_text(rows: &[RunSummaryRow]) -> String {
     parts.join("; ")
 }
 
-/// Questions 8 and 9: the controller driving the planned paths.
-fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Finding; 2])> {
-    let w = page.world;
+/// Question 8's controller in words: its kind, gains and period, s, and
+/// the limits it keeps to.
+fn controller_words(w: &World) -> String {
     let lim = &w.robot.limits;
-    let offline = pick.drives(PlannerKind::Offline, DriveMode::PlanThenDrive, true);
-    let online = pick.drives(PlannerKind::Online, DriveMode::PlanThenDrive, true);
-    let all: Vec<Drive> = offline.iter().chain(&online).copied().collect();
-    let rs = files(&all);
-    let peak = |g: fn(&RunSummaryRow) -> f64| max_of(rs.iter().map(|r| g(&r.summary)));
-    let ctrl = format!(
+    format!(
         "The {} controller (kp_v {}, ki_v {}, kp_omega {}, ki_omega {}, period {} s) turns the distance and heading to the next waypoint into (v, omega), rate-limited to the acceleration limits ({} m/s^2, {} rad/s^2) and capped at {} m/s and {} rad/s",
         w.control.kind.as_str().to_uppercase(),
         w.control.kp_v,
@@ -914,19 +969,52 @@ fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Finding; 2])
         lim.max_alpha,
         lim.max_speed,
         lim.max_omega
-    );
-    let quiet: Vec<&RunSummaryRow> = page
-        .controllers
+    )
+}
+
+/// The executed accelerations' peaks in words: over the drives `rs` (noise
+/// on) and over Table 1's `controllers` rows with the noise off.
+fn executed_words(rs: &[&RunFiles], controllers: &[RunSummaryRow]) -> String {
+    let peak = |g: fn(&RunSummaryRow) -> f64| max_of(rs.iter().map(|r| g(&r.summary)));
+    let quiet: Vec<&RunSummaryRow> = controllers
         .iter()
         .filter(|s| noise_label(s) == "off")
         .collect();
-    let executed = format!(
+    format!(
         "the body's executed |dv/dt| peaked at {:.3} m/s^2 and |domega/dt| at {:.3} rad/s^2 over these drives with the noise on; with it off (Table 1) the peaks are {:.3} and {:.3}: the controller keeps to the limits, and the truth's wheel-speed noise on top of the command adds the rest",
         peak(|s| s.max_dv_dt).unwrap_or(0.0),
         peak(|s| s.max_domega_dt).unwrap_or(0.0),
         max_of(quiet.iter().map(|s| s.max_dv_dt)).unwrap_or(0.0),
         max_of(quiet.iter().map(|s| s.max_domega_dt)).unwrap_or(0.0),
-    );
+    )
+}
+
+/// Question 9's players: the drives `all` of the planned paths, then
+/// Table 1's `controller_drives`.
+fn drive_players(all: &[Drive], controller_drives: &[Drive]) -> Vec<String> {
+    [
+        players(
+            "play-q9",
+            "Play a drive: the body (orange disk, red in contact; collisions marked red as they happen) with its heading and trail, the plan (dashed blue) and the waypoint it drives to (blue ring), the kinematic reference's ghost with its heading (green), over the planning grid's cells (dark: occupied, light: inflated) the physical obstacles the body meets (orange). Choose the drive above.",
+            all,
+        ),
+        players(
+            "play-q9t",
+            "Play Table 1's drives: each case by P, PI and the course's PI, the noise off and on (the first seed), in the table's order.",
+            controller_drives,
+        ),
+    ]
+    .concat()
+}
+
+/// Questions 8 and 9: the controller driving the planned paths.
+fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Finding; 2])> {
+    let offline = pick.drives(PlannerKind::Offline, DriveMode::PlanThenDrive, true);
+    let online = pick.drives(PlannerKind::Online, DriveMode::PlanThenDrive, true);
+    let all: Vec<Drive> = offline.iter().chain(&online).copied().collect();
+    let rs = files(&all);
+    let ctrl = controller_words(page.world);
+    let executed = executed_words(&rs, page.controllers);
     let q9 = format!(
         "Every case's offline plan and its online A* path (question 7's) driven plan then drive on the rapier2d body with its noise, the noisy kinematic reference beside it: {}; time to goal {} to {}.",
         outcomes(&rs),
@@ -945,19 +1033,7 @@ fn drive_section(page: &MainPage, pick: &Pick) -> Result<(Section, [Finding; 2])
             q9.clone(),
             format!("Table 1 (below): {table1}."),
         ],
-        players: [
-            players(
-            "play-q9",
-            "Play a drive: the body (orange disk, red in contact; collisions marked red as they happen) with its heading and trail, the plan (dashed blue) and the waypoint it drives to (blue ring), the kinematic reference's ghost with its heading (green), over the planning grid's cells (dark: occupied, light: inflated) the physical obstacles the body meets (orange). Choose the drive above.",
-            &all,
-        ),
-            players(
-                "play-q9t",
-                "Play Table 1's drives: each case by P, PI and the course's PI, the noise off and on (the first seed), in the table's order.",
-                page.controller_drives,
-            ),
-        ]
-        .concat(),
+        players: drive_players(&all, page.controller_drives),
         figures,
         tables: vec![
             run_table(&rs),
@@ -1016,17 +1092,42 @@ fn off_cell_text(d: &Drive) -> String {
     )
 }
 
+/// Question 10's paragraph on the off-cell search: the example found
+/// among its `tried` runs, or that none landed elsewhere.
+fn off_cell_example_text(example: Option<&Drive>, tried: usize) -> String {
+    let (wind, slip) = crate::study::OFF_CELL_NOISE;
+    example.map_or_else(
+        || format!("None of the {tried} runs of the search (the online A* planning while driving on the finest grid's cases, seeds {}..={}, the truth's wheel-speed noise {wind} m/s and slip {slip} a period) landed in another cell.", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end()),
+        |d| format!("To show that branch, the main job searched (the cases on the finest grid, seeds {}..={}, the truth's wheel-speed noise raised to {wind} m/s and its slip to {slip} a period) and took the first of its {tried} runs whose robot landed elsewhere: {}", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end(), off_cell_text(d)),
+    )
+}
+
+/// The off-cell example's figures, captioned with its seed and noise.
+fn off_cell_figures(d: &Drive) -> Result<Vec<Figure>> {
+    let s = &d.files.summary;
+    Ok(run_figures(&[d.files], false)?
+        .into_iter()
+        .map(|f| {
+            Figure::new(
+                format!(
+                    "The off-cell example, seed {}, truth noise {}: {}",
+                    s.seed,
+                    s.physics_noise.as_deref().unwrap_or("-"),
+                    f.caption
+                ),
+                f.svg,
+            )
+        })
+        .collect())
+}
+
 /// Question 10: planning while driving.
 fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Finding)> {
     let ds = pick.drives(PlannerKind::Online, DriveMode::PlanWhileDrive, true);
     let rs = files(&ds);
     let off: usize = rs.iter().map(|r| r.summary.off_cell).sum();
     let (example, tried) = &page.off_cell;
-    let (wind, slip) = crate::study::OFF_CELL_NOISE;
-    let example_text = example.as_ref().map_or_else(
-        || format!("None of the {tried} runs of the search (the online A* planning while driving on the finest grid's cases, seeds {}..={}, the truth's wheel-speed noise {wind} m/s and slip {slip} a period) landed in another cell.", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end()),
-        |d| format!("To show that branch, the main job searched (the cases on the finest grid, seeds {}..={}, the truth's wheel-speed noise raised to {wind} m/s and its slip to {slip} a period) and took the first of its {tried} runs whose robot landed elsewhere: {}", crate::study::OFF_CELL_SEEDS.start(), crate::study::OFF_CELL_SEEDS.end(), off_cell_text(d)),
-    );
+    let example_text = off_cell_example_text(example.as_ref(), *tried);
     let replanning = pick.drives(PlannerKind::Offline, DriveMode::PlanWhileDrive, true);
     let replanned = files(&replanning);
     let main = format!(
@@ -1040,18 +1141,7 @@ fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Finding)> 
     let mut figures = Vec::new();
     let mut all = Vec::new();
     if let Some(d) = example {
-        let s = &d.files.summary;
-        for f in run_figures(&[d.files], false)? {
-            figures.push(Figure::new(
-                format!(
-                    "The off-cell example, seed {}, truth noise {}: {}",
-                    s.seed,
-                    s.physics_noise.as_deref().unwrap_or("-"),
-                    f.caption
-                ),
-                f.svg,
-            ));
-        }
+        figures.extend(off_cell_figures(d)?);
         all.push(*d);
     }
     figures.extend(run_figures(&rs, false)?);
@@ -1089,8 +1179,10 @@ fn planning_section(page: &MainPage, pick: &Pick) -> Result<(Section, Finding)> 
     ))
 }
 
-/// Question 11: the cases driven on more than one grid.
-fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Finding) {
+/// Question 11's drives: the online A* planning while driving, on its
+/// case's own grid and then on the others, of the cases driven so on more
+/// than one grid.
+fn across_grid_drives<'a>(page: &MainPage<'a>, pick: &Pick<'_, 'a>) -> Vec<Drive<'a>> {
     let on_more = |d: &Drive| {
         page.runs
             .iter()
@@ -1103,29 +1195,47 @@ fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Finding) {
             .count()
             > 1
     };
-    let ds: Vec<Drive> = pick
-        .drives(PlannerKind::Online, DriveMode::PlanWhileDrive, true)
+    pick.drives(PlannerKind::Online, DriveMode::PlanWhileDrive, true)
         .into_iter()
         .chain(pick.drives(PlannerKind::Online, DriveMode::PlanWhileDrive, false))
         .filter(on_more)
-        .collect();
-    let rs = files(&ds);
-    let picked = |r: &RunSummaryRow| {
-        rs.iter().any(|f| {
-            let s = &f.summary;
-            (
-                s.case.as_str(),
-                s.grid.as_str(),
-                s.planner.as_str(),
-                s.mode.as_str(),
-            ) == (
-                r.case.as_str(),
-                r.grid.as_str(),
-                r.planner.as_str(),
-                r.mode.as_str(),
+        .collect()
+}
+
+/// Whether two rows are the same drive (case, grid, planner and mode),
+/// whatever their seeds.
+fn same_drive(s: &RunSummaryRow, r: &RunSummaryRow) -> bool {
+    (
+        s.case.as_str(),
+        s.grid.as_str(),
+        s.planner.as_str(),
+        s.mode.as_str(),
+    ) == (
+        r.case.as_str(),
+        r.grid.as_str(),
+        r.planner.as_str(),
+        r.mode.as_str(),
+    )
+}
+
+/// Question 11's figures: each case's coarse-against-fine SVG, captioned.
+fn resolution_side_by_side(resolution: &[(String, String)]) -> Vec<Figure> {
+    resolution
+        .iter()
+        .map(|(c, svg)| {
+            Figure::new(
+                format!("{c} planned while driving on each grid, side by side: the same physical world (its obstacles orange and named), the planning cells differ."),
+                svg.clone(),
             )
         })
-    };
+        .collect()
+}
+
+/// Question 11: the cases driven on more than one grid.
+fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Finding) {
+    let ds = across_grid_drives(page, pick);
+    let rs = files(&ds);
+    let picked = |r: &RunSummaryRow| rs.iter().any(|f| same_drive(&f.summary, r));
     let seeds = seed_rows(page, |r, _| on_truth(r) && picked(r));
     let text = across_grids_text(
         &rs,
@@ -1142,16 +1252,7 @@ fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Finding) {
             "Play a coarse case planned while driving on its own grid and on the finest.",
             &ds,
         ),
-        figures: page
-            .resolution
-            .iter()
-            .map(|(c, svg)| {
-                Figure::new(
-                    format!("{c} planned while driving on each grid, side by side: the same physical world (its obstacles orange and named), the planning cells differ."),
-                    svg.clone(),
-                )
-            })
-            .collect(),
+        figures: resolution_side_by_side(page.resolution),
         tables: vec![
             run_table(&rs),
             seeds_table(&seeds, "The same drives over seeds.", false),
@@ -1167,6 +1268,55 @@ fn across_grids_section(page: &MainPage, pick: &Pick) -> (Section, Finding) {
             id: "q11".into(),
         },
     )
+}
+
+/// Question 11's sentence on one grid `(name, cell side in m)`, written to
+/// `text`: its drives' outcomes, clearance, times and commanded speeds, and
+/// the speed from which braking stops within one cell. Returns the grid's
+/// cell side, m, the speed its sensing allows, m/s, and the mean time to
+/// goal over the seeds, s (when one reached).
+fn write_grid(
+    text: &mut String,
+    (g, res): (&str, f64),
+    runs: &[&RunFiles],
+    seeds: &[&RunSummaryRow],
+    limits: &crate::world::RobotLimits,
+    period: f64,
+) -> Option<(f64, f64, f64)> {
+    let on: Vec<&RunFiles> = runs
+        .iter()
+        .copied()
+        .filter(|r| r.summary.grid == g)
+        .collect();
+    let over: Vec<&RunSummaryRow> = seeds.iter().copied().filter(|r| r.grid == g).collect();
+    let times: Vec<f64> = over.iter().filter_map(|r| r.time_to_goal).collect();
+    let caps: Vec<f64> = over.iter().map(|r| r.max_v_cmd).collect();
+    let stop = crate::control::braking_speed(res, 0.0, limits.max_accel, period);
+    let point = crate::output::page::spread::mean(&times)
+        .map(|m| (res, stop.min(limits.max_speed), m.value));
+    let _ = write!(
+        text,
+        " On {g} ({res} m cells): {}, the smallest clearance was {}, the mean time to goal {} (over the seeds {}); the commanded speed peaked at {} m/s ({} to {} over the seeds' drives): a robot that knows the cell it is sent to and no further must stop within it, and braking at {} m/s^2 one period late stops within one {res} m cell from {:.3} m/s{}.",
+        outcomes(&on),
+        metres(min_of(on.iter().filter_map(|r| r.summary.min_clearance))),
+        seconds(mean_of(on.iter().filter_map(|r| r.summary.time_to_goal))),
+        Estimate::show(crate::output::page::spread::mean(&times), 1),
+        max_of(on.iter().map(|r| r.summary.max_v_cmd))
+            .map_or_else(|| "-".into(), |v| format!("{v:.3}")),
+        min_of(caps.iter().copied()).map_or_else(|| "-".into(), |v| format!("{v:.3}")),
+        max_of(caps.iter().copied()).map_or_else(|| "-".into(), |v| format!("{v:.3}")),
+        limits.max_accel,
+        stop,
+        if stop >= limits.max_speed {
+            format!(
+                ", above the {} m/s speed cap, which binds instead",
+                limits.max_speed
+            )
+        } else {
+            " (a little more on a diagonal or while the next cell is decided)".to_string()
+        },
+    );
+    point
 }
 
 /// Question 11's paragraph, from the drives on more than one grid (and
@@ -1195,40 +1345,9 @@ fn across_grids_text(
         "Each case whose grid is coarser than the finest preset, planned while driving by the online A* on its own grid and on the finest, in one physical world (obstacles as {truth}, whatever the planning grid)."
     );
     for (g, res) in grids {
-        let on: Vec<&RunFiles> = runs
-            .iter()
-            .copied()
-            .filter(|r| r.summary.grid == g)
-            .collect();
-        let over: Vec<&RunSummaryRow> = seeds.iter().copied().filter(|r| r.grid == g).collect();
-        let times: Vec<f64> = over.iter().filter_map(|r| r.time_to_goal).collect();
-        let caps: Vec<f64> = over.iter().map(|r| r.max_v_cmd).collect();
-        let stop = crate::control::braking_speed(res, 0.0, limits.max_accel, period);
-        if let Some(m) = crate::output::page::spread::mean(&times) {
-            summary.push((res, stop.min(limits.max_speed), m.value));
+        if let Some(point) = write_grid(&mut text, (g, res), runs, seeds, limits, period) {
+            summary.push(point);
         }
-        let _ = write!(
-            text,
-            " On {g} ({res} m cells): {}, the smallest clearance was {}, the mean time to goal {} (over the seeds {}); the commanded speed peaked at {} m/s ({} to {} over the seeds' drives): a robot that knows the cell it is sent to and no further must stop within it, and braking at {} m/s^2 one period late stops within one {res} m cell from {:.3} m/s{}.",
-            outcomes(&on),
-            metres(min_of(on.iter().filter_map(|r| r.summary.min_clearance))),
-            seconds(mean_of(on.iter().filter_map(|r| r.summary.time_to_goal))),
-            Estimate::show(crate::output::page::spread::mean(&times), 1),
-            max_of(on.iter().map(|r| r.summary.max_v_cmd))
-                .map_or_else(|| "-".into(), |v| format!("{v:.3}")),
-            min_of(caps.iter().copied()).map_or_else(|| "-".into(), |v| format!("{v:.3}")),
-            max_of(caps.iter().copied()).map_or_else(|| "-".into(), |v| format!("{v:.3}")),
-            limits.max_accel,
-            stop,
-            if stop >= limits.max_speed {
-                format!(
-                    ", above the {} m/s speed cap, which binds instead",
-                    limits.max_speed
-                )
-            } else {
-                " (a little more on a diagonal or while the next cell is decided)".to_string()
-            },
-        );
     }
     // The finest grid slower than the coarsest, under a lower cap: say so.
     summary.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -1348,18 +1467,45 @@ fn mismatch_table(rows: &[RunSummaryRow]) -> Table {
     }
 }
 
+/// The cases of `rs`, each once, in their order.
+fn cases_of<'a>(rs: &[&'a RunFiles]) -> Vec<&'a str> {
+    let mut cases: Vec<&str> = Vec::new();
+    for r in rs {
+        if !cases.contains(&r.summary.case.as_str()) {
+            cases.push(&r.summary.case);
+        }
+    }
+    cases
+}
+
+/// One case among changing obstacles in words: each planner's outcome
+/// and its collisions, if any.
+fn dynamic_case_text(rs: &[&RunFiles], case: &str) -> String {
+    let of: Vec<String> = rs
+        .iter()
+        .filter(|r| r.summary.case == case)
+        .map(|r| {
+            let s = &r.summary;
+            format!(
+                "{} {}{}",
+                s.planner,
+                s.outcome,
+                s.collisions
+                    .filter(|&n| n > 0)
+                    .map_or_else(String::new, |n| format!(" ({n} collisions)"))
+            )
+        })
+        .collect();
+    format!("{case}: {}", of.join(", "))
+}
+
 /// Question 12's changing obstacles.
 fn dynamic_section(page: &MainPage) -> Result<Option<(Section, Finding)>> {
     let Some((world, ds)) = page.dynamic else {
         return Ok(None);
     };
     let rs = files(ds);
-    let mut cases: Vec<&str> = Vec::new();
-    for r in &rs {
-        if !cases.contains(&r.summary.case.as_str()) {
-            cases.push(&r.summary.case);
-        }
-    }
+    let cases = cases_of(&rs);
     // The cases where the planners' outcomes differ are the ones to see.
     let differs = |case: &str| {
         let of: Vec<&&RunFiles> = rs.iter().filter(|r| r.summary.case == case).collect();
@@ -1367,27 +1513,7 @@ fn dynamic_section(page: &MainPage) -> Result<Option<(Section, Finding)>> {
             .any(|r| r.summary.success != of[0].summary.success)
     };
     let shown: Vec<&str> = cases.iter().copied().filter(|c| differs(c)).collect();
-    let per_case: Vec<String> = cases
-        .iter()
-        .map(|c| {
-            let of: Vec<String> = rs
-                .iter()
-                .filter(|r| r.summary.case == *c)
-                .map(|r| {
-                    let s = &r.summary;
-                    format!(
-                        "{} {}{}",
-                        s.planner,
-                        s.outcome,
-                        s.collisions
-                            .filter(|&n| n > 0)
-                            .map_or_else(String::new, |n| format!(" ({n} collisions)"))
-                    )
-                })
-                .collect();
-            format!("{c}: {}", of.join(", "))
-        })
-        .collect();
+    let per_case: Vec<String> = cases.iter().map(|c| dynamic_case_text(&rs, c)).collect();
     let figures = run_figures(
         &rs.iter()
             .copied()
@@ -1450,7 +1576,7 @@ fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Find
     );
     let q7 = online_against_offline(&fine_on, &fine_off);
     let online_text = "The course's online A*: the robot senses only its 8 neighbouring cells, moves to the best of them by cost so far plus heuristic, and never returns; the open set does not accumulate and the path is the cells visited.";
-    let sections = vec![
+    let mut sections = vec![
         plan_section(
             "q1",
             "1, 3. The coarse grid and offline A*",
@@ -1484,15 +1610,15 @@ fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Find
     ];
     // A world without a coarse grid has no coarse section: its summary
     // rows say so and link to the page's top.
-    let shown: Vec<String> = sections
-        .iter()
-        .filter(|sec| !sec.figures.is_empty())
-        .map(|sec| sec.id.clone())
-        .collect();
-    let sections: Vec<Section> = sections
-        .into_iter()
-        .filter(|sec| shown.contains(&sec.id))
-        .collect();
+    sections.retain(|sec| !sec.figures.is_empty());
+    let shown: Vec<String> = sections.iter().map(|sec| sec.id.clone()).collect();
+    Ok((sections, plan_findings(&shown, [q1, q3, q5, q6, q7])))
+}
+
+/// Questions 1, 3, 5, 6 and 7's findings from their answers, in that
+/// order, each linked to its section when `shown` holds it (else to the
+/// summary).
+fn plan_findings(shown: &[String], [q1, q3, q5, q6, q7]: [String; 5]) -> Vec<Finding> {
     let answer = |q: &str, a: String, id: &str| Finding {
         topic: q.into(),
         answer: a,
@@ -1502,14 +1628,13 @@ fn plan_sections(page: &MainPage, pick: &Pick) -> Result<(Vec<Section>, Vec<Find
             "summary".into()
         },
     };
-    let answers = vec![
+    vec![
         answer("1. The coarse grid, obstacle cells marked", q1, "q1"),
         answer("3. Offline A* on the coarse cases", q3, "q1"),
         answer("4, 5. Online A* on the coarse cases", q5, "q4"),
         answer("6. The fine grid with inflation", q6, "q6"),
         answer("7. Online A* on the fine cases", q7, "q7"),
-    ];
-    Ok((sections, answers))
+    ]
 }
 
 /// Question 12's collisions and model-mismatch sections, and its answer.
@@ -1565,6 +1690,32 @@ fn collision_sections(page: &MainPage) -> (Vec<Section>, Finding) {
     )
 }
 
+/// The resolution sweep's section: what resolution alone buys, with the
+/// sweep's first figures.
+fn resolution_section(page: &MainPage) -> Section {
+    Section {
+        id: "res".into(),
+        title: "What resolution buys".into(),
+        nav: "resolution".into(),
+        text: vec![format!(
+            "A study of what resolution alone buys: the physical world, the robot and the planning margin stay the same (the inflation held in metres for every case and resolution: a cell is inflated when its centre is closer than the inflation to an obstacle's cell), and only the planning grid's cell side changes. Each point is every seed's run; the figures show the success rate with its 95 % interval, the outcomes by cause, and each metric's median with its p10-p90 bar against the planning resolution, a panel per case (sweep/ has every run, the aggregate and each figure full size). The finding: {}",
+            page.sweep_answer
+        )],
+        // The success rate, the outcomes, time to goal, planning effort,
+        // clearance and tracking, each linked to its file under sweep/.
+        figures: page
+            .sweep
+            .iter()
+            .take(6)
+            .map(|f| Figure {
+                href: format!("sweep/{}", f.href),
+                ..f.clone()
+            })
+            .collect(),
+        ..Section::default()
+    }
+}
+
 /// The report page of the main job: the summary, then one section per
 /// question group of the assignment with its prose, figures, drives and
 /// tables.
@@ -1594,27 +1745,7 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
         sections.push(dynamic);
         answers.push(d_answer);
     }
-    sections.push(Section {
-        id: "res".into(),
-        title: "What resolution buys".into(),
-        nav: "resolution".into(),
-        text: vec![format!(
-            "A study of what resolution alone buys: the physical world, the robot and the planning margin stay the same (the inflation held in metres for every case and resolution: a cell is inflated when its centre is closer than the inflation to an obstacle's cell), and only the planning grid's cell side changes. Each point is every seed's run; the figures show the success rate with its 95 % interval, the outcomes by cause, and each metric's median with its p10-p90 bar against the planning resolution, a panel per case (sweep/ has every run, the aggregate and each figure full size). The finding: {}",
-            page.sweep_answer
-        )],
-        // The success rate, the outcomes, time to goal, planning effort,
-        // clearance and tracking, each linked to its file under sweep/.
-        figures: page
-            .sweep
-            .iter()
-            .take(6)
-            .map(|f| Figure {
-                href: format!("sweep/{}", f.href),
-                ..f.clone()
-            })
-            .collect(),
-        ..Section::default()
-    });
+    sections.push(resolution_section(page));
     answers.push(Finding {
         topic: "What resolution buys".into(),
         answer: page.sweep_answer.clone(),
