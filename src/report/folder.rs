@@ -44,6 +44,29 @@ pub fn main_manifest(world: &str, world_file: Option<&Path>, command: &str) -> S
     )
 }
 
+/// Why replacing `dir` whole would delete what it must not: the working
+/// folder or one of the `inputs` inside it; `None` when neither is.
+fn replacing_deletes(dir: &Path, inputs: &[&Path]) -> Option<String> {
+    let real = std::fs::canonicalize(dir).ok()?;
+    if std::env::current_dir()
+        .and_then(std::fs::canonicalize)
+        .is_ok_and(|cwd| cwd.starts_with(&real))
+    {
+        return Some(
+            "it is the working folder or holds it, which replacing it whole would delete: name a folder inside it".into(),
+        );
+    }
+    inputs
+        .iter()
+        .find(|input| std::fs::canonicalize(input).is_ok_and(|p| p.starts_with(&real)))
+        .map(|input| {
+            format!(
+                "it holds the input {}, which replacing it whole would delete: name another folder",
+                input.display()
+            )
+        })
+}
+
 /// Checks that the main job may write `dir`: missing, empty, or holding an
 /// earlier main job's [`MAIN_MANIFEST`]; any other folder only with
 /// `force`.
@@ -76,25 +99,8 @@ pub fn check_main_folder(dir: &Path, force: bool, inputs: &[&Path]) -> Result<()
         return refuse("it is a file".into());
     }
     beside(dir)?;
-    // Replacing the folder must not take the working folder or the
-    // inputs with it.
-    if let Ok(real) = std::fs::canonicalize(dir) {
-        if std::env::current_dir()
-            .and_then(std::fs::canonicalize)
-            .is_ok_and(|cwd| cwd.starts_with(&real))
-        {
-            return refuse(
-                "it is the working folder or holds it, which replacing it whole would delete: name a folder inside it".into(),
-            );
-        }
-        for input in inputs {
-            if std::fs::canonicalize(input).is_ok_and(|p| p.starts_with(&real)) {
-                return refuse(format!(
-                    "it holds the input {}, which replacing it whole would delete: name another folder",
-                    input.display()
-                ));
-            }
-        }
+    if let Some(what) = replacing_deletes(dir, inputs) {
+        return refuse(what);
     }
     let mut entries = std::fs::read_dir(dir).map_err(|source| Error::Io {
         path: dir.to_path_buf(),

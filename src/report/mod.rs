@@ -34,26 +34,7 @@ pub fn main_job_outputs(
     let mut text = main_text(world, job, &seed_rows, timing);
     let text = &mut text;
     let mut out = Outputs::new();
-    let summary: Vec<_> = job
-        .plans
-        .iter()
-        .map(|r| rows::summary_row(world, r, timing))
-        .collect();
-    out.add_csv(dir.join("summary.csv"), &summary)?;
-    let mut plan_files = Vec::new();
-    for r in &job.plans {
-        let sub: PathBuf = dir.join("plans").join(r.query.label(world));
-        let files = bundles::plan_files(world, r, timing);
-        files.add_to(&mut out, &sub)?;
-        plan_files.push(files);
-    }
-    for preset in &world.grids {
-        let g = OccupancyGrid::from_world(world, &preset.params)?;
-        out.add_csv(
-            dir.join("grids").join(format!("{}.csv", preset.name)),
-            &rows::grid_rows(&g),
-        )?;
-    }
+    let plan_files = add_plans(world, job, dir, timing, &mut out)?;
     let run_rows: Vec<_> = job
         .runs
         .iter()
@@ -68,13 +49,7 @@ pub fn main_job_outputs(
     out.add_csv(dir.join("seeds.csv"), &seed_rows)?;
     let run_files = add_runs(world, &job.runs, &dir.join("runs"), timing, &mut out)?;
     let (hrows, heuristic_figures) = add_heuristics(world, job, dir, timing, &mut out)?;
-    let resolution = page::resolution_figures(&run_files)?;
-    for (case, svg) in &resolution {
-        out.add(
-            dir.join(format!("resolution-{case}.svg")),
-            svg.clone().into_bytes(),
-        );
-    }
+    let resolution = add_resolution_figures(&run_files, dir, &mut out)?;
     let (sweep_figures, sweep_answer) =
         add_resolution_sweep(world, job, dir, timing, &mut out, text)?;
     let q = add_questions(world, job, dir, timing, &mut out, text)?;
@@ -106,6 +81,55 @@ pub fn main_job_outputs(
     })?;
     out.add(dir.join("index.html"), page.into_bytes());
     Ok((std::mem::take(text), out))
+}
+
+/// The plans' `summary.csv` and `plans/` (a folder a plan), and each grid
+/// preset's `grids/NAME.csv`: the plans' files, for the page.
+fn add_plans(
+    world: &World,
+    job: &MainJob,
+    dir: &Path,
+    timing: bool,
+    out: &mut Outputs,
+) -> Result<Vec<bundles::PlanFiles>> {
+    let summary: Vec<_> = job
+        .plans
+        .iter()
+        .map(|r| rows::summary_row(world, r, timing))
+        .collect();
+    out.add_csv(dir.join("summary.csv"), &summary)?;
+    let mut plan_files = Vec::new();
+    for r in &job.plans {
+        let sub: PathBuf = dir.join("plans").join(r.query.label(world));
+        let files = bundles::plan_files(world, r, timing);
+        files.add_to(out, &sub)?;
+        plan_files.push(files);
+    }
+    for preset in &world.grids {
+        let g = OccupancyGrid::from_world(world, &preset.params)?;
+        out.add_csv(
+            dir.join("grids").join(format!("{}.csv", preset.name)),
+            &rows::grid_rows(&g),
+        )?;
+    }
+    Ok(plan_files)
+}
+
+/// The coarse-against-fine figures (see [`page::resolution_figures`]), each
+/// as `resolution-CASE.svg`: the case and SVG of each.
+fn add_resolution_figures(
+    run_files: &[bundles::RunFiles],
+    dir: &Path,
+    out: &mut Outputs,
+) -> Result<Vec<(String, String)>> {
+    let resolution = page::resolution_figures(run_files)?;
+    for (case, svg) in &resolution {
+        out.add(
+            dir.join(format!("resolution-{case}.svg")),
+            svg.clone().into_bytes(),
+        );
+    }
+    Ok(resolution)
 }
 
 /// The heuristic comparison's `heuristics.csv`, its figure and the paths'
@@ -450,6 +474,22 @@ struct LessonFiles {
     figures: Vec<draw::Figure>,
 }
 
+/// The ds1-heuristics comparison's figures, from its files `h` under
+/// `hdir`: the bars and the paths, captioned.
+fn lesson_heuristic_figures(h: &Outputs, hdir: &Path) -> Vec<draw::Figure> {
+    let svg = |name: &str| {
+        h.bytes(&hdir.join(name))
+            .map(|b| String::from_utf8_lossy(b).into_owned())
+    };
+    [
+        ("heuristics.svg", "On ds1-heuristics: the cost above the optimum (top) and the cells expanded (bottom) per case and heuristic."),
+        ("heuristic-paths.svg", "On ds1-heuristics: each heuristic's path per case, an inadmissible heuristic's panel outlined and its path dashed."),
+    ]
+    .iter()
+    .filter_map(|(name, caption)| svg(name).map(|s| draw::Figure::new(*caption, s)))
+    .collect()
+}
+
 /// The lessons' `trap.csv` and `trap/` (a folder a drive, named by its
 /// label and cost model), and `ds1-heuristics/` (what `gridnav
 /// heuristics --out` writes), with their printed tables.
@@ -485,17 +525,7 @@ fn add_lessons(
     let hw = &l.heuristics_world;
     let hdir = dir.join(&hw.name);
     let h = bundles::heuristics_outputs(hw, &l.heuristics, &hdir, true, timing)?;
-    let svg = |name: &str| {
-        h.bytes(&hdir.join(name))
-            .map(|b| String::from_utf8_lossy(b).into_owned())
-    };
-    let figures = [
-        ("heuristics.svg", "On ds1-heuristics: the cost above the optimum (top) and the cells expanded (bottom) per case and heuristic."),
-        ("heuristic-paths.svg", "On ds1-heuristics: each heuristic's path per case, an inadmissible heuristic's panel outlined and its path dashed."),
-    ]
-    .iter()
-    .filter_map(|(name, caption)| svg(name).map(|s| draw::Figure::new(*caption, s)))
-    .collect();
+    let figures = lesson_heuristic_figures(&h, &hdir);
     out.extend(h);
     let heuristics: Vec<_> = l
         .heuristics
@@ -564,6 +594,53 @@ fn add_controllers(
     Ok((controllers, controllers_figure))
 }
 
+/// Question 10's off-cell example `r` under `off-cell/`, and its printed
+/// line: its files.
+fn add_off_cell(
+    world: &World,
+    r: &RunReport,
+    dir: &Path,
+    timing: bool,
+    out: &mut Outputs,
+    text: &mut String,
+) -> Result<bundles::RunFiles> {
+    let f = bundles::run_files(world, r, timing);
+    f.add_to(out, &dir.join("off-cell").join(r.query.label(world)))?;
+    say!(
+        text,
+        "\nQuestion 10, a robot landing in another cell: {} seed {}, {} off-cell legs (see off-cell/)",
+        r.query.plan.case,
+        r.query.seed,
+        r.drive.off_cell
+    );
+    Ok(f)
+}
+
+/// Question 12's changing obstacles: `dynamic.csv`, `dynamic/` (a folder a
+/// drive) and the printed table; the drives' files.
+fn add_dynamic(
+    d: &crate::study::DynamicStudy,
+    dir: &Path,
+    timing: bool,
+    out: &mut Outputs,
+    text: &mut String,
+) -> Result<Vec<bundles::RunFiles>> {
+    let rows: Vec<_> = d
+        .runs
+        .iter()
+        .map(|r| rows::run_summary_row(&d.world, r, timing))
+        .collect();
+    out.add_csv(dir.join("dynamic.csv"), &rows)?;
+    text.push('\n');
+    say!(
+        text,
+        "Question 12, changing obstacles in {} (see dynamic.csv):",
+        d.world.name
+    );
+    text.push_str(&text::run_table(&d.world, &d.runs, timing));
+    add_runs(&d.world, &d.runs, &dir.join("dynamic"), timing, out)
+}
+
 /// Question 9's `controllers.csv` and `controllers.svg`, question 10's
 /// `off-cell/`, question 12's `dynamic.csv` and `dynamic/`.
 fn add_questions(
@@ -576,43 +653,11 @@ fn add_questions(
 ) -> Result<Questions> {
     let (controllers, controllers_figure) = add_controllers(world, job, dir, timing, out, text)?;
     let off_cell = match &job.off_cell.run {
-        Some(r) => {
-            let f = bundles::run_files(world, r, timing);
-            f.add_to(out, &dir.join("off-cell").join(r.query.label(world)))?;
-            say!(
-                text,
-                "\nQuestion 10, a robot landing in another cell: {} seed {}, {} off-cell legs (see off-cell/)",
-                r.query.plan.case,
-                r.query.seed,
-                r.drive.off_cell
-            );
-            Some(f)
-        }
+        Some(r) => Some(add_off_cell(world, r, dir, timing, out, text)?),
         None => None,
     };
     let dynamic = match &job.dynamic {
-        Some(d) => {
-            let rows: Vec<_> = d
-                .runs
-                .iter()
-                .map(|r| rows::run_summary_row(&d.world, r, timing))
-                .collect();
-            out.add_csv(dir.join("dynamic.csv"), &rows)?;
-            text.push('\n');
-            say!(
-                text,
-                "Question 12, changing obstacles in {} (see dynamic.csv):",
-                d.world.name
-            );
-            text.push_str(&text::run_table(&d.world, &d.runs, timing));
-            Some(add_runs(
-                &d.world,
-                &d.runs,
-                &dir.join("dynamic"),
-                timing,
-                out,
-            )?)
-        }
+        Some(d) => Some(add_dynamic(d, dir, timing, out, text)?),
         None => None,
     };
     let static_cells = match &job.dynamic {
@@ -690,20 +735,7 @@ fn add_resolution_sweep(
 /// median factor on cells expanded and on search memory) and what it buys
 /// in time to goal and clearance (medians at the coarsest and finest
 /// resolutions), and the failures by cause.
-#[allow(clippy::too_many_lines)] // one sentence a drive, built in order
 fn resolution_findings(spec: &crate::study::sweep::SweepSpec, rows: &[rows::SweepRow]) -> String {
-    let median = |mut v: Vec<f64>| -> Option<f64> {
-        v.retain(|x| x.is_finite());
-        v.sort_by(f64::total_cmp);
-        (!v.is_empty()).then(|| {
-            let m = v.len() / 2;
-            if v.len() % 2 == 1 {
-                v[m]
-            } else {
-                f64::midpoint(v[m - 1], v[m])
-            }
-        })
-    };
     let mut resolutions: Vec<f64> = rows.iter().map(|r| r.resolution).collect();
     resolutions.sort_by(|a, b| b.total_cmp(a));
     resolutions.dedup();
@@ -727,106 +759,182 @@ fn resolution_findings(spec: &crate::study::sweep::SweepSpec, rows: &[rows::Swee
         rows.len()
     )];
     for (planner, mode) in crate::study::SWEEP_DRIVES {
-        let of = |res: f64| {
-            rows.iter().filter(move |r| {
-                r.planner == planner.as_str()
-                    && r.mode == mode.as_str()
-                    && r.resolution.total_cmp(&res).is_eq()
-            })
-        };
-        let rate = |res: f64| {
-            let (ok, n) = of(res).fold((0usize, 0usize), |(ok, n), r| {
-                (ok + usize::from(r.success == Some(true)), n + 1)
-            });
-            (ok, n)
-        };
-        let rates: Vec<String> = resolutions
-            .iter()
-            .map(|&res| {
-                let (ok, n) = rate(res);
-                format!("{ok}/{n} at {} m", crate::error::shown(res))
-            })
-            .collect();
-        // Where success stops rising: the coarsest resolution from which no
-        // finer one succeeds more often.
-        let share = |res: f64| {
-            let (ok, n) = rate(res);
-            if n == 0 { 0.0 } else { ok as f64 / n as f64 }
-        };
-        let plateau = resolutions
-            .iter()
-            .enumerate()
-            .find(|(i, res)| {
-                resolutions[i + 1..]
-                    .iter()
-                    .all(|&f| share(f) <= share(**res) + 1e-12)
-            })
-            .map(|(_, &r)| r);
-        // Each halving: the median ratio of the medians of neighbouring
-        // resolutions.
-        let factor = |get: &dyn Fn(&rows::SweepRow) -> Option<f64>| {
-            let meds: Vec<Option<f64>> = resolutions
-                .iter()
-                .map(|&res| median(of(res).filter_map(get).collect()))
-                .collect();
-            let ratios: Vec<f64> = meds
-                .windows(2)
-                .zip(resolutions.windows(2))
-                .filter_map(|(m, r)| Some((m[1]? / m[0]?).powf(1.0 / (r[0] / r[1]).log2())))
-                .filter(|x| x.is_finite())
-                .collect();
-            median(ratios)
-        };
-        let expanded = factor(&|r| Some(r.expanded as f64).filter(|&e| e > 0.0));
-        let memory = factor(&|r| r.search_bytes.map(|b| b as f64));
-        // The medians at the coarsest and the finest resolution, to `d`
-        // decimals.
-        let ends = |get: &dyn Fn(&rows::SweepRow) -> Option<f64>, d: usize| {
-            let at = |r: Option<&f64>| r.and_then(|&r| median(of(r).filter_map(get).collect()));
-            match (at(resolutions.first()), at(resolutions.last())) {
-                (Some(c), Some(f)) => {
-                    format!(
-                        "{} -> {}",
-                        crate::output::write::decimals(c, d),
-                        crate::output::write::decimals(f, d)
-                    )
-                }
-                _ => "-".into(),
-            }
-        };
-        let mut causes: Vec<(String, usize)> = Vec::new();
-        for r in rows.iter().filter(|r| {
-            r.planner == planner.as_str() && r.mode == mode.as_str() && r.success != Some(true)
-        }) {
-            let cause = match (&r.outcome[..], &r.stuck_cause) {
-                ("stuck", Some(c)) => format!("stuck ({c})"),
-                ("reached", _) => "reached with a collision".into(),
-                (o, _) => o.to_string(),
-            };
-            match causes.iter_mut().find(|(c, _)| *c == cause) {
-                Some((_, n)) => *n += 1,
-                None => causes.push((cause, 1)),
-            }
-        }
-        let times = |x: Option<f64>| {
-            x.map_or("-".into(), |x| {
-                format!("x{}", crate::output::write::decimals(x, 2))
-            })
+        let d = SweepDrive {
+            rows,
+            planner: planner.as_str(),
+            mode: mode.as_str(),
         };
         parts.push(format!(
-            "{planner} {mode}: success {}; it stops rising at {}; each halving of the cell side multiplies the cells expanded by {} and the search memory by {}, and takes the median time to goal from {} s and the body's median clearance from {} m (coarsest -> finest); failures: {}",
-            rates.join(", "),
-            plateau.map_or("-".into(), |r| format!("{} m", crate::error::shown(r))),
-            times(expanded),
-            times(memory),
-            ends(&|r| r.time_to_goal, 1),
-            ends(&|r| r.min_clearance, 3),
-            if causes.is_empty() {
-                "none".to_string()
-            } else {
-                causes.iter().map(|(c, n)| format!("{n} {c}")).collect::<Vec<_>>().join(", ")
-            }
+            "{planner} {mode}: {}",
+            drive_finding(d, &resolutions)
         ));
     }
     parts.join(". ")
+}
+
+/// The median of the finite values of `v`, the mean of the middle two when
+/// their number is even; `None` without any.
+fn finite_median(mut v: Vec<f64>) -> Option<f64> {
+    v.retain(|x| x.is_finite());
+    v.sort_by(f64::total_cmp);
+    (!v.is_empty()).then(|| {
+        let m = v.len() / 2;
+        if v.len() % 2 == 1 {
+            v[m]
+        } else {
+            f64::midpoint(v[m - 1], v[m])
+        }
+    })
+}
+
+/// One planner and mode's rows of the resolution sweep.
+#[derive(Clone, Copy)]
+struct SweepDrive<'r> {
+    /// Every row of the sweep.
+    rows: &'r [rows::SweepRow],
+    /// The planner's name.
+    planner: &'r str,
+    /// The drive mode's name.
+    mode: &'r str,
+}
+
+impl<'r> SweepDrive<'r> {
+    /// Its rows at the resolution `res`, m.
+    fn at(self, res: f64) -> impl Iterator<Item = &'r rows::SweepRow> {
+        self.rows.iter().filter(move |r| {
+            r.planner == self.planner && r.mode == self.mode && r.resolution.total_cmp(&res).is_eq()
+        })
+    }
+
+    /// Its successes and its runs at the resolution `res`, m.
+    fn rate(self, res: f64) -> (usize, usize) {
+        self.at(res).fold((0usize, 0usize), |(ok, n), r| {
+            (ok + usize::from(r.success == Some(true)), n + 1)
+        })
+    }
+
+    /// Its share of successes at the resolution `res`, m (0 without runs).
+    fn share(self, res: f64) -> f64 {
+        let (ok, n) = self.rate(res);
+        if n == 0 { 0.0 } else { ok as f64 / n as f64 }
+    }
+
+    /// The median of `get` over its rows at the resolution `res`, m.
+    fn median(self, res: f64, get: &dyn Fn(&rows::SweepRow) -> Option<f64>) -> Option<f64> {
+        finite_median(self.at(res).filter_map(get).collect())
+    }
+}
+
+/// One drive's sentence of the resolution finding (after its name), over
+/// `resolutions`, m, coarsest first: success at each, where it stops
+/// rising, what each halving costs and buys, and the failures by cause.
+fn drive_finding(d: SweepDrive, resolutions: &[f64]) -> String {
+    let rates: Vec<String> = resolutions
+        .iter()
+        .map(|&res| {
+            let (ok, n) = d.rate(res);
+            format!("{ok}/{n} at {} m", crate::error::shown(res))
+        })
+        .collect();
+    let expanded = halving_factor(d, resolutions, &|r| {
+        Some(r.expanded as f64).filter(|&e| e > 0.0)
+    });
+    let memory = halving_factor(d, resolutions, &|r| r.search_bytes.map(|b| b as f64));
+    let times = |x: Option<f64>| {
+        x.map_or("-".into(), |x| {
+            format!("x{}", crate::output::write::decimals(x, 2))
+        })
+    };
+    format!(
+        "success {}; it stops rising at {}; each halving of the cell side multiplies the cells expanded by {} and the search memory by {}, and takes the median time to goal from {} s and the body's median clearance from {} m (coarsest -> finest); failures: {}",
+        rates.join(", "),
+        plateau(d, resolutions).map_or("-".into(), |r| format!("{} m", crate::error::shown(r))),
+        times(expanded),
+        times(memory),
+        ends(d, resolutions, &|r| r.time_to_goal, 1),
+        ends(d, resolutions, &|r| r.min_clearance, 3),
+        failure_causes(d)
+    )
+}
+
+/// Where success stops rising: the coarsest of `resolutions`, m (coarsest
+/// first), from which no finer one succeeds more often.
+fn plateau(d: SweepDrive, resolutions: &[f64]) -> Option<f64> {
+    resolutions
+        .iter()
+        .enumerate()
+        .find(|(i, res)| {
+            resolutions[i + 1..]
+                .iter()
+                .all(|&f| d.share(f) <= d.share(**res) + 1e-12)
+        })
+        .map(|(_, &r)| r)
+}
+
+/// What each halving of the cell side multiplies `get` by: the median
+/// ratio of the medians of neighbouring `resolutions`, per halving.
+fn halving_factor(
+    d: SweepDrive,
+    resolutions: &[f64],
+    get: &dyn Fn(&rows::SweepRow) -> Option<f64>,
+) -> Option<f64> {
+    let meds: Vec<Option<f64>> = resolutions.iter().map(|&res| d.median(res, get)).collect();
+    let ratios: Vec<f64> = meds
+        .windows(2)
+        .zip(resolutions.windows(2))
+        .filter_map(|(m, r)| Some((m[1]? / m[0]?).powf(1.0 / (r[0] / r[1]).log2())))
+        .filter(|x| x.is_finite())
+        .collect();
+    finite_median(ratios)
+}
+
+/// The medians of `get` at the coarsest and the finest of `resolutions`,
+/// to `decimals`, as "coarse -> fine" ("-" without both).
+fn ends(
+    d: SweepDrive,
+    resolutions: &[f64],
+    get: &dyn Fn(&rows::SweepRow) -> Option<f64>,
+    decimals: usize,
+) -> String {
+    let at = |r: Option<&f64>| r.and_then(|&r| d.median(r, get));
+    match (at(resolutions.first()), at(resolutions.last())) {
+        (Some(c), Some(f)) => {
+            format!(
+                "{} -> {}",
+                crate::output::write::decimals(c, decimals),
+                crate::output::write::decimals(f, decimals)
+            )
+        }
+        _ => "-".into(),
+    }
+}
+
+/// The drive's failures over every resolution by cause, as "count cause,
+/// ..." in the order first met ("none" without any).
+fn failure_causes(d: SweepDrive) -> String {
+    let mut causes: Vec<(String, usize)> = Vec::new();
+    for r in d
+        .rows
+        .iter()
+        .filter(|r| r.planner == d.planner && r.mode == d.mode && r.success != Some(true))
+    {
+        let cause = match (&r.outcome[..], &r.stuck_cause) {
+            ("stuck", Some(c)) => format!("stuck ({c})"),
+            ("reached", _) => "reached with a collision".into(),
+            (o, _) => o.to_string(),
+        };
+        match causes.iter_mut().find(|(c, _)| *c == cause) {
+            Some((_, n)) => *n += 1,
+            None => causes.push((cause, 1)),
+        }
+    }
+    if causes.is_empty() {
+        "none".to_string()
+    } else {
+        causes
+            .iter()
+            .map(|(c, n)| format!("{n} {c}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
