@@ -385,25 +385,37 @@ pub(super) fn plan_on(
         states: Vec::new(),
         step_costs: Vec::new(),
     };
-    if let Some(planned) = report.path.take() {
-        // Execute the plan on the world as it changes (without events the
-        // walk is the plan, step for step).
-        let mut truth = Truth::of_world(world, &query.params)?;
-        let walk = follow_path(&mut truth, query.model, &planned.cells, &limits);
-        report.outcome = walk.outcome;
-        // The path walked when the world changed it or the time limit cut
-        // it short: the report never shows cells the robot did not reach.
-        report.path = Some(if truth.is_dynamic() || walk.outcome != Outcome::Reached {
-            Path {
-                cells: walk.cells.clone(),
-                cost: walk.cost,
-            }
-        } else {
-            planned
-        });
-        record_walk(&mut report, walk);
-    }
+    walk_plan(world, query, &mut report, &limits)?;
     Ok(report)
+}
+
+/// Executes the report's plan, if any, on the world as it changes
+/// (without events the walk is the plan, step for step): its outcome, the
+/// path walked and the walk's timeline.
+fn walk_plan(
+    world: &World,
+    query: &PlanQuery,
+    report: &mut PlanReport,
+    limits: &RunLimits,
+) -> Result<()> {
+    let Some(planned) = report.path.take() else {
+        return Ok(());
+    };
+    let mut truth = Truth::of_world(world, &query.params)?;
+    let walk = follow_path(&mut truth, query.model, &planned.cells, limits);
+    report.outcome = walk.outcome;
+    // The path walked when the world changed it or the time limit cut
+    // it short: the report never shows cells the robot did not reach.
+    report.path = Some(if truth.is_dynamic() || walk.outcome != Outcome::Reached {
+        Path {
+            cells: walk.cells.clone(),
+            cost: walk.cost,
+        }
+    } else {
+        planned
+    });
+    record_walk(report, walk);
+    Ok(())
 }
 
 /// Copies a walk's timeline into a report.

@@ -213,7 +213,6 @@ struct ClosedLoop {
 /// Bad parameters (controller, noise, sensor range, substeps, physics dt,
 /// truth resolution, a start pose in a collider) as [`Error::Argument`]; as
 /// [`super::plan_query`] for the endpoints and the grid.
-#[allow(clippy::too_many_lines)] // the run's steps in order: grid, plan, bodies, drives, metrics
 pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     let t0 = Instant::now();
     let time_limit = checked_run(world, query)?;
@@ -223,34 +222,9 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         .map_err(|e| in_case(world, &q.case, e))?;
     let goal =
         endpoint(world, &grid, q.model, "goal", q.goal).map_err(|e| in_case(world, &q.case, e))?;
-    let config = DriveConfig {
-        control: query.control,
-        limits: world.robot.limits,
-        time_limit,
-        max_legs: q
-            .max_steps
-            .unwrap_or(crate::plan::default_max_steps(grid.len())),
-        stop_on_collision: query.collision == CollisionPolicy::Stop,
-        sensing: query.sensing,
-        grid: q.params,
-        radius: world.robot.radius,
-    };
+    let config = drive_config(world, query, &grid, time_limit);
     let pose = Pose::new(q.start.x, q.start.y, world.robot.start_heading);
-    let plan = match query.mode {
-        DriveMode::PlanThenDrive => {
-            let mut astar = AStar::new(&grid, q.model);
-            let plan = plan_on(world, &grid, &mut astar, q)?;
-            // The walks of the other planners run their own searches.
-            let bytes = (q.planner == crate::plan::PlannerKind::Offline)
-                .then(|| astar.buffer_bytes() as u64);
-            Some((plan, bytes))
-        }
-        DriveMode::PlanWhileDrive => None,
-    };
-    let (plan, search_bytes) = match plan {
-        Some((p, b)) => (Some(p), b),
-        None => (None, None),
-    };
+    let (plan, search_bytes) = plan_first(world, &grid, query)?;
     let setup = Setup {
         world,
         query,
@@ -261,52 +235,16 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         config: &config,
         search_bytes,
     };
-    let run = |body: &mut dyn Body| drive_on(&setup, body);
-    let physics = match query.model {
-        Bodies::Physics | Bodies::Both => Some(
-            Physics::new(&PhysicsSetup {
-                world,
-                scene: &Scene::new(world),
-                params: &query.physics,
-                period: query.control.period,
-                start: pose,
-                seed: query.seed,
-            })
-            .map_err(|e| in_case(world, &q.case, e))?,
-        ),
-        Bodies::Kinematic => None,
-    };
-    let kinematic =
-        |query: &RunQuery| Kinematic::new(pose, query.noise, query.seed, query.substeps);
-    // The accelerations the truth measured itself, when it does.
-    let (truth, reference, contacts, executed) = if let Some(mut p) = physics {
-        let truth = run(&mut p)?;
-        let both = query.model == Bodies::Both;
-        let reference = both.then(|| run(&mut kinematic(query))).transpose()?;
-        (
-            truth,
-            reference,
-            Some(p.report().clone()),
-            (p.executed_accelerations(), p.executed_speeds()),
-        )
-    } else {
-        let mut k = kinematic(query);
-        (
-            run(&mut k)?,
-            None,
-            None,
-            (k.executed_accelerations(), k.executed_speeds()),
-        )
-    };
+    let physics = physics_body(world, query, pose)?;
+    let Driven {
+        truth,
+        reference,
+        contacts,
+        executed,
+    } = drive_bodies(&setup, physics, pose)?;
     let period = query.control.period;
     let metrics = truth_metrics(&truth.drive, q.goal, period, executed);
-    let reference = reference.map(|r| {
-        let metrics = drive_metrics(&r.drive, q.goal, period);
-        ReferenceDrive {
-            drive: r.drive,
-            metrics,
-        }
-    });
+    let reference = reference.map(|r| reference_drive(r, q.goal, period));
     // No divergence from a truth that never moved.
     let divergence = (reference.as_ref())
         .filter(|_| !truth.drive.samples.is_empty())
@@ -330,6 +268,118 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         effort: truth.effort,
         search_bytes: truth.search_bytes,
         elapsed: t0.elapsed(),
+    })
+}
+
+/// The kinematic reference's closed loop `r` as a drive with its metrics
+/// toward `goal`, over control periods of `period` s.
+fn reference_drive(r: ClosedLoop, goal: crate::geometry::Point2, period: f64) -> ReferenceDrive {
+    let metrics = drive_metrics(&r.drive, goal, period);
+    ReferenceDrive {
+        drive: r.drive,
+        metrics,
+    }
+}
+
+/// The drive's configuration for `query` on `grid`, with the run's
+/// `time_limit`, s.
+fn drive_config(
+    world: &World,
+    query: &RunQuery,
+    grid: &OccupancyGrid,
+    time_limit: f64,
+) -> DriveConfig {
+    let q = &query.plan;
+    DriveConfig {
+        control: query.control,
+        limits: world.robot.limits,
+        time_limit,
+        max_legs: q
+            .max_steps
+            .unwrap_or(crate::plan::default_max_steps(grid.len())),
+        stop_on_collision: query.collision == CollisionPolicy::Stop,
+        sensing: query.sensing,
+        grid: q.params,
+        radius: world.robot.radius,
+    }
+}
+
+/// The plan made before driving (plan then drive only) and the offline
+/// planner's search buffers, bytes (the walks of the other planners run
+/// their own searches).
+fn plan_first(
+    world: &World,
+    grid: &OccupancyGrid,
+    query: &RunQuery,
+) -> Result<(Option<PlanReport>, Option<u64>)> {
+    let q = &query.plan;
+    match query.mode {
+        DriveMode::PlanThenDrive => {
+            let mut astar = AStar::new(grid, q.model);
+            let plan = plan_on(world, grid, &mut astar, q)?;
+            let bytes = (q.planner == crate::plan::PlannerKind::Offline)
+                .then(|| astar.buffer_bytes() as u64);
+            Ok((Some(plan), bytes))
+        }
+        DriveMode::PlanWhileDrive => Ok((None, None)),
+    }
+}
+
+/// The rapier2d body at `pose` when `query` drives it (physics or both).
+fn physics_body(world: &World, query: &RunQuery, pose: Pose) -> Result<Option<Physics>> {
+    match query.model {
+        Bodies::Physics | Bodies::Both => Ok(Some(
+            Physics::new(&PhysicsSetup {
+                world,
+                scene: &Scene::new(world),
+                params: &query.physics,
+                period: query.control.period,
+                start: pose,
+                seed: query.seed,
+            })
+            .map_err(|e| in_case(world, &query.plan.case, e))?,
+        )),
+        Bodies::Kinematic => Ok(None),
+    }
+}
+
+/// What the bodies of a run drove.
+struct Driven {
+    /// The truth's closed loop: the physics body's when there is one.
+    truth: ClosedLoop,
+    /// The kinematic reference's beside the physics body (both bodies).
+    reference: Option<ClosedLoop>,
+    /// The physics body's contacts.
+    contacts: Option<ContactReport>,
+    /// The accelerations and speeds the truth measured itself, when it does.
+    executed: (Executed, Executed),
+}
+
+/// Drives `setup` on `physics` (and on the kinematic reference from `pose`
+/// beside it when the run has both), or on the kinematic body alone.
+fn drive_bodies(setup: &Setup, physics: Option<Physics>, pose: Pose) -> Result<Driven> {
+    let query = setup.query;
+    let run = |body: &mut dyn Body| drive_on(setup, body);
+    let kinematic =
+        |query: &RunQuery| Kinematic::new(pose, query.noise, query.seed, query.substeps);
+    Ok(if let Some(mut p) = physics {
+        let truth = run(&mut p)?;
+        let both = query.model == Bodies::Both;
+        let reference = both.then(|| run(&mut kinematic(query))).transpose()?;
+        Driven {
+            truth,
+            reference,
+            contacts: Some(p.report().clone()),
+            executed: (p.executed_accelerations(), p.executed_speeds()),
+        }
+    } else {
+        let mut k = kinematic(query);
+        Driven {
+            truth: run(&mut k)?,
+            reference: None,
+            contacts: None,
+            executed: (k.executed_accelerations(), k.executed_speeds()),
+        }
     })
 }
 
