@@ -70,6 +70,27 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
         self.grid().nearest_cell(self.body.estimate().point())
     }
 
+    /// Whether the body, now at `at`, has stood (moved less than
+    /// [`STUCK_DISTANCE`], m) for more than [`STUCK_TIME`], s: then it is
+    /// stalled, pinned when it touched something while it stood, else free.
+    #[inline]
+    fn stood_too_long(&mut self, at: Point2) -> bool {
+        if at.distance(self.moved.0) >= STUCK_DISTANCE {
+            self.moved = (at, self.t);
+            false
+        } else if self.t - self.moved.1 > STUCK_TIME {
+            let pinned = self.last_contact.is_some_and(|t| t >= self.moved.1);
+            self.stalled = Some(if pinned {
+                StuckCause::Contact
+            } else {
+                StuckCause::Free
+            });
+            true
+        } else {
+            false
+        }
+    }
+
     /// One control period toward `target`.
     pub(super) fn tick(&mut self, target: &Target, waypoint: usize, cross_track: f64) -> Tick {
         let pose = self.body.pose();
@@ -115,16 +136,7 @@ impl<'a, B: Body + ?Sized> ControlLoop<'a, B> {
         if self.config.stop_on_collision && self.body.touched() {
             return Tick::Ended(DriveOutcome::Collided);
         }
-        if pose.point().distance(self.moved.0) >= STUCK_DISTANCE {
-            self.moved = (pose.point(), self.t);
-        } else if self.t - self.moved.1 > STUCK_TIME {
-            // Pinned when the body touched something while it stood.
-            let pinned = self.last_contact.is_some_and(|t| t >= self.moved.1);
-            self.stalled = Some(if pinned {
-                StuckCause::Contact
-            } else {
-                StuckCause::Free
-            });
+        if self.stood_too_long(pose.point()) {
             return Tick::Ended(DriveOutcome::Stuck);
         }
         self.body.step(step.command, dt, self.truth.scene());

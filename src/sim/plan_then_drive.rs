@@ -4,8 +4,29 @@
 use super::control_loop::{ControlLoop, Tick};
 use super::{Body, Drive, DriveConfig, DriveOutcome, Trip};
 use crate::control::{Follower, Route};
-use crate::grid::{Cell, Truth};
+use crate::grid::{Cell, OccupancyGrid, Truth};
 use crate::plan::Outcome;
+
+/// The drive of the plan `cells` before it starts: the cells, their cost on
+/// `grid`, the plan's outcome `end`, and the trip's start as its only
+/// waypoint (a drive with no plan stays there).
+fn planned_drive(grid: &OccupancyGrid, trip: &Trip, cells: &[Cell], end: Outcome) -> Drive {
+    let planned_cost: f64 = cells
+        .windows(2)
+        .filter_map(|w| trip.model.step_cost(grid, w[0], w[1]))
+        .fold(0.0, |sum, c| sum + c);
+    Drive {
+        samples: Vec::new(),
+        outcome: end.into(),
+        time_to_goal: None,
+        waypoints: vec![trip.start],
+        cells: cells.to_vec(),
+        planned_cost,
+        off_cell: 0,
+        route_clearance: None,
+        stuck_cause: None,
+    }
+}
 
 /// Drives `cells` (planned beforehand, 8-adjacent) from `start` to `goal`
 /// on `body`, with the world following `truth`'s events. `end` is the
@@ -19,24 +40,9 @@ pub fn plan_then_drive<B: Body + ?Sized>(
     end: Outcome,
     config: &DriveConfig,
 ) -> Drive {
-    let Trip { model, start, goal } = *trip;
+    let Trip { start, goal, .. } = *trip;
     let grid = truth.grid().clone();
-    let planned_cost: f64 = cells
-        .windows(2)
-        .filter_map(|w| model.step_cost(&grid, w[0], w[1]))
-        .fold(0.0, |sum, c| sum + c);
-    let mut drive = Drive {
-        samples: Vec::new(),
-        outcome: end.into(),
-        time_to_goal: None,
-        // A drive with no plan stays at its start, its only waypoint.
-        waypoints: vec![start],
-        cells: cells.to_vec(),
-        planned_cost,
-        off_cell: 0,
-        route_clearance: None,
-        stuck_cause: None,
-    };
+    let mut drive = planned_drive(&grid, trip, cells, end);
     if cells.is_empty() || end == Outcome::NoPath {
         drive.outcome = DriveOutcome::NoPath;
         return drive;

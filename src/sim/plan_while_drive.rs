@@ -33,7 +33,7 @@ pub fn plan_while_drive<B: Body + ?Sized>(
     trip: &Trip,
     config: &DriveConfig,
 ) -> Drive {
-    let Trip { model, start, goal } = *trip;
+    let Trip { start, .. } = *trip;
     let mut drive = Drive::starting_at(start);
     let Some(mut here) = truth.grid().cell_of(start) else {
         drive.outcome = DriveOutcome::NoPath;
@@ -44,87 +44,33 @@ pub fn plan_while_drive<B: Body + ?Sized>(
     // began (a world's events change it later).
     let planning = truth.grid().clone();
     let mut lp = ControlLoop::new(body, truth, config);
-    let p = config.control;
-    let goal_cell = pilot.goal();
     let mut legs = 0;
-    // What ray casts have found so far (physics sensing): occupied cells,
-    // uninflated (a cell stays as last observed until a ray observes it),
-    // and the same inflated as the grid preset says, the map the pilot
-    // senses from; kept up to date around the cells that change.
+    // What ray casts have found so far (physics sensing; see `decide_in`).
     let mut observed: Option<(OccupancyGrid, OccupancyGrid)> = None;
-    let outcome = 'drive: loop {
+    let outcome = loop {
         if legs == config.max_legs {
             break DriveOutcome::Stuck;
         }
         legs += 1;
-        let decision = match (config.sensing, pilot.sensed_ahead()) {
-            (Sensing::Physics, Some(range)) if lp.body.can_sense() => {
-                let (seen, planning) = observed.get_or_insert_with(|| {
-                    let seen = lp.grid().with_obstacles(&[], &GridParams::default());
-                    let planning = seen.with_obstacles(&[], &config.grid);
-                    (seen, planning)
-                });
-                let changed = sense_by_rays(&*lp.body, seen, here, range);
-                planning.reinflate_around(seen, &changed, &config.grid);
-                pilot.decide(planning, here)
-            }
-            _ => pilot.decide(lp.grid(), here),
-        };
-        // Cells of the plan the robot went through past the one it was
-        // sent to (the offline pilot carries on along its plan): its moves.
-        for c in pilot.take_passed() {
-            let last = *drive.cells.last().unwrap_or(&c);
-            drive.planned_cost += model.leave_cost(lp.grid(), last, c).unwrap_or(0.0);
-            drive.cells.push(c);
-        }
-        let (target, next) = match decision {
-            Decision::Arrived => (Target::final_point(goal), goal_cell),
-            Decision::NoPath => break DriveOutcome::NoPath,
-            Decision::Stuck => break DriveOutcome::Stuck,
-            Decision::Next(next) => {
-                let Some(cost) = model.leave_cost(lp.grid(), here, next) else {
-                    break DriveOutcome::Stuck;
-                };
-                drive.planned_cost += cost;
-                drive.cells.push(next);
-                let target = leg_target(lp.grid(), pilot, here, next, goal, config);
-                (target, next)
-            }
-        };
-        let from = *drive.waypoints.last().unwrap_or(&start);
-        let (vias, target) = detours(
-            lp.grid(),
-            (here, next),
-            from,
-            legs == 1,
-            target,
-            goal,
-            config,
-        );
-        for via in vias {
-            let leg = Target {
-                point: via,
-                end_speed: p.corner_speed_for(std::f64::consts::FRAC_PI_2, &config.limits),
-                remaining: via.distance(goal),
-                is_final: false,
+        let decision = decide_in(&mut lp, pilot, &mut observed, here, config);
+        let (target, next) =
+            match record_moves(decision, lp.grid(), pilot, &mut drive, here, trip, config) {
+                Ok(m) => m,
+                Err(o) => break o,
             };
-            match drive_leg(&mut lp, &mut drive, &leg, via, None, config) {
-                Leg::Done => {}
-                Leg::Reached => break 'drive DriveOutcome::Reached,
-                Leg::Ended(o) => break 'drive o,
-            }
-        }
-        // The leg ends in `next` (its centre is the waypoint); the target
-        // the robot steers for may lie further along the plan.
-        let leg_end = if target.is_final {
-            target.point
-        } else {
-            lp.grid().center_of(next)
-        };
-        match drive_leg(&mut lp, &mut drive, &target, leg_end, Some(here), config) {
+        let first = legs == 1;
+        match drive_move(
+            &mut lp,
+            &mut drive,
+            (here, next),
+            target,
+            first,
+            trip,
+            config,
+        ) {
             Leg::Done => {}
-            Leg::Reached => break 'drive DriveOutcome::Reached,
-            Leg::Ended(o) => break 'drive o,
+            Leg::Reached => break DriveOutcome::Reached,
+            Leg::Ended(o) => break o,
         }
         let now = lp.nearest_cell().unwrap_or(here);
         if now != next {
@@ -137,6 +83,106 @@ pub fn plan_while_drive<B: Body + ?Sized>(
     drive.route_clearance = planning.route_clearance(&drive.waypoints);
     drive.end(outcome, stalled);
     drive
+}
+
+/// The pilot's decision in `here`: on the map the body's rays have
+/// `observed` so far (physics sensing, when the body can sense and the
+/// pilot senses ahead), else on the grid. That map is the occupied cells
+/// found, uninflated (a cell stays as last observed until a ray observes
+/// it), and the same inflated as the grid preset says, the map the pilot
+/// senses from; kept up to date around the cells that change.
+fn decide_in<B: Body + ?Sized>(
+    lp: &mut ControlLoop<'_, B>,
+    pilot: &mut Pilot,
+    observed: &mut Option<(OccupancyGrid, OccupancyGrid)>,
+    here: Cell,
+    config: &DriveConfig,
+) -> Decision {
+    match (config.sensing, pilot.sensed_ahead()) {
+        (Sensing::Physics, Some(range)) if lp.body.can_sense() => {
+            let (seen, planning) = observed.get_or_insert_with(|| {
+                let seen = lp.grid().with_obstacles(&[], &GridParams::default());
+                let planning = seen.with_obstacles(&[], &config.grid);
+                (seen, planning)
+            });
+            let changed = sense_by_rays(&*lp.body, seen, here, range);
+            planning.reinflate_around(seen, &changed, &config.grid);
+            pilot.decide(planning, here)
+        }
+        _ => pilot.decide(lp.grid(), here),
+    }
+}
+
+/// Records the pilot's `decision` in `here` in the drive: first the cells
+/// of the plan the robot went through past the one it was sent to (the
+/// offline pilot carries on along its plan), then the move decided. Returns
+/// the leg's target and the cell it ends in, or how the drive ends.
+fn record_moves(
+    decision: Decision,
+    grid: &OccupancyGrid,
+    pilot: &mut Pilot,
+    drive: &mut Drive,
+    here: Cell,
+    trip: &Trip,
+    config: &DriveConfig,
+) -> Result<(Target, Cell), DriveOutcome> {
+    let Trip { model, goal, .. } = *trip;
+    for c in pilot.take_passed() {
+        let last = *drive.cells.last().unwrap_or(&c);
+        drive.planned_cost += model.leave_cost(grid, last, c).unwrap_or(0.0);
+        drive.cells.push(c);
+    }
+    match decision {
+        Decision::Arrived => Ok((Target::final_point(goal), pilot.goal())),
+        Decision::NoPath => Err(DriveOutcome::NoPath),
+        Decision::Stuck => Err(DriveOutcome::Stuck),
+        Decision::Next(next) => {
+            let Some(cost) = model.leave_cost(grid, here, next) else {
+                return Err(DriveOutcome::Stuck);
+            };
+            drive.planned_cost += cost;
+            drive.cells.push(next);
+            Ok((leg_target(grid, pilot, here, next, goal, config), next))
+        }
+    }
+}
+
+/// Drives the decided move `here -> next` toward `target`: through its
+/// [`detours`] first (the `first` leg from the trip's start), then the leg
+/// that ends in `next` (its centre is the waypoint; the target the robot
+/// steers for may lie further along the plan).
+fn drive_move<B: Body + ?Sized>(
+    lp: &mut ControlLoop<'_, B>,
+    drive: &mut Drive,
+    (here, next): (Cell, Cell),
+    target: Target,
+    first: bool,
+    trip: &Trip,
+    config: &DriveConfig,
+) -> Leg {
+    let goal = trip.goal;
+    let from = *drive.waypoints.last().unwrap_or(&trip.start);
+    let (vias, target) = detours(lp.grid(), (here, next), from, first, target, goal, config);
+    for via in vias {
+        let leg = Target {
+            point: via,
+            end_speed: config
+                .control
+                .corner_speed_for(std::f64::consts::FRAC_PI_2, &config.limits),
+            remaining: via.distance(goal),
+            is_final: false,
+        };
+        match drive_leg(lp, drive, &leg, via, None, config) {
+            Leg::Done => {}
+            ended => return ended,
+        }
+    }
+    let leg_end = if target.is_final {
+        target.point
+    } else {
+        lp.grid().center_of(next)
+    };
+    drive_leg(lp, drive, &target, leg_end, Some(here), config)
 }
 
 /// How a leg of a drive ended.
@@ -164,14 +210,7 @@ fn drive_leg<B: Body + ?Sized>(
     config: &DriveConfig,
 ) -> Leg {
     let p = config.control;
-    let from = *drive.waypoints.last().unwrap_or(&leg_end);
-    let previous = drive
-        .waypoints
-        .len()
-        .checked_sub(2)
-        .map(|i| drive.waypoints[i]);
-    drive.waypoints.push(leg_end);
-    let waypoint = drive.waypoints.len() - 1;
+    let (from, previous, waypoint) = push_waypoint(drive, leg_end);
     lp.controller.new_target();
     // "Passed" is judged along the leg from where the robot is now: the
     // pilot may send it back to a cell it has just left. The robot judges
@@ -208,10 +247,7 @@ fn drive_leg<B: Body + ?Sized>(
             lp.instant_legs = 0;
             return Leg::Done;
         }
-        let mut cross = segment_distance(at, from, leg_end);
-        if let Some(prev) = previous {
-            cross = cross.min(segment_distance(at, prev, from));
-        }
+        let cross = cross_track(at, (previous, from, leg_end));
         match lp.tick(target, waypoint, cross) {
             Tick::Going => {}
             Tick::Reached => {
@@ -221,6 +257,30 @@ fn drive_leg<B: Body + ?Sized>(
             Tick::Ended(o) => return Leg::Ended(o),
         }
     }
+}
+
+/// Pushes the leg's end `leg_end` as the drive's newest waypoint: returns
+/// the leg's start (the waypoint before, or `leg_end` for the first), the
+/// waypoint before that, and the new waypoint's index.
+fn push_waypoint(drive: &mut Drive, leg_end: Point2) -> (Point2, Option<Point2>, usize) {
+    let from = *drive.waypoints.last().unwrap_or(&leg_end);
+    let previous = drive
+        .waypoints
+        .len()
+        .checked_sub(2)
+        .map(|i| drive.waypoints[i]);
+    drive.waypoints.push(leg_end);
+    (from, previous, drive.waypoints.len() - 1)
+}
+
+/// The cross-track error at `at`, m: its distance from the leg `from ->
+/// leg_end` or from the leg before it (`previous -> from`), the nearer.
+fn cross_track(at: Point2, (previous, from, leg_end): (Option<Point2>, Point2, Point2)) -> f64 {
+    let mut cross = segment_distance(at, from, leg_end);
+    if let Some(prev) = previous {
+        cross = cross.min(segment_distance(at, prev, from));
+    }
+    cross
 }
 
 /// Where the leg of the move `here -> next` goes before its target, so that
@@ -290,6 +350,39 @@ fn joins_directly(grid: &OccupancyGrid, a: Point2, b: Point2, c: Point2, radius:
     clear(a, c) >= clear(a, b).min(clear(b, c)) - 1e-12
 }
 
+/// The plan's straight run from the move `here -> next`: its cells after
+/// `next` in the same direction, within the `sensed` range, m, of `here`'s
+/// centre (when the pilot senses) and not past the goal. Returns the cell
+/// before the run's last, its last, and the plan's cell after it.
+fn straight_run(
+    grid: &OccupancyGrid,
+    pilot: &Pilot,
+    (here, next): (Cell, Cell),
+    sensed: Option<f64>,
+) -> (Cell, Cell, Option<Cell>) {
+    let step = |a: Cell, b: Cell| {
+        (
+            i64::from(b.ix) - i64::from(a.ix),
+            i64::from(b.iy) - i64::from(a.iy),
+        )
+    };
+    let origin = grid.center_of(here);
+    let within = |c: Cell| sensed.is_none_or(|r| origin.distance(grid.center_of(c)) <= r + 1e-9);
+    let ahead = pilot.plan_after(RUN_CELLS);
+    let direction = step(here, next);
+    let (mut last, mut before) = (next, here);
+    let mut after = None;
+    for &c in &ahead {
+        if step(last, c) == direction && within(c) && last != pilot.goal() {
+            (before, last) = (last, c);
+        } else {
+            after = Some(c);
+            break;
+        }
+    }
+    (before, last, after)
+}
+
 /// The target of a plan-while-drive leg from `here` to `next`: the goal
 /// point (final when `next` is the goal cell) when the plan's straight run
 /// through `next` ends there, else the centre of the run's last cell (the
@@ -311,28 +404,9 @@ fn leg_target(
     if next == pilot.goal() {
         return Target::final_point(goal);
     }
-    let step = |a: Cell, b: Cell| {
-        (
-            i64::from(b.ix) - i64::from(a.ix),
-            i64::from(b.iy) - i64::from(a.iy),
-        )
-    };
     let origin = grid.center_of(here);
     let sensed = pilot.sensed_ahead().map(|r| r * grid.resolution());
-    let within = |c: Cell| sensed.is_none_or(|r| origin.distance(grid.center_of(c)) <= r + 1e-9);
-    // The straight run: the plan's cells after `next` in the same direction.
-    let ahead = pilot.plan_after(RUN_CELLS);
-    let direction = step(here, next);
-    let (mut last, mut before) = (next, here);
-    let mut after = None;
-    for &c in &ahead {
-        if step(last, c) == direction && within(c) && last != pilot.goal() {
-            (before, last) = (last, c);
-        } else {
-            after = Some(c);
-            break;
-        }
-    }
+    let (before, last, after) = straight_run(grid, pilot, (here, next), sensed);
     if last == pilot.goal() {
         // The run ends on the goal: steer for the goal point, ready to stop
         // there, and still decide again in `next`.
