@@ -429,6 +429,116 @@ fn physics_rng(seed: u64) -> StdRng {
     StdRng::seed_from_u64(seed ^ 0x5048_5953_4943_5321)
 }
 
+/// The centre of the world's `bounds`, m: the origin of the frame the
+/// physics runs in (its f32 positions are most precise near it).
+fn bounds_centre(b: &crate::world::Bounds) -> Point2 {
+    Point2::new(
+        f64::midpoint(b.min.x, b.max.x),
+        f64::midpoint(b.min.y, b.max.y),
+    )
+}
+
+/// The obstacles and walls of a physical world as built.
+struct Scenery {
+    /// The four walls' colliders.
+    walls: Vec<ColliderHandle>,
+    /// Fixed obstacles, with their presence as applied.
+    fixed: Vec<(usize, bool)>,
+    /// The entries of `fixed` whose obstacle an event switches.
+    toggled: Vec<usize>,
+    /// The fixed obstacles' colliders.
+    obstacles: Obstacles,
+    /// Their representation.
+    colliders: Colliders,
+    /// The size of a point obstacle, m (post radius, or half a truth cell).
+    post_radius: f64,
+    /// Moving obstacles: index, body, collider.
+    movers: Vec<(usize, RigidBodyHandle, ColliderHandle)>,
+}
+
+/// Builds the walls, the fixed obstacles of `scene` (as `params.truth`
+/// says) and its moving ones into `world_`, in the frame `local`, and
+/// checks that the robot's disk at `start` is clear of them.
+fn add_scenery(
+    world_: &mut PhysicsWorld,
+    world: &World,
+    scene: &Scene,
+    params: &PhysicsParams,
+    local: Frame,
+    start: Pose,
+) -> Result<Scenery> {
+    let ground = world_.insert_body(RigidBodyBuilder::fixed());
+    let walls = add_walls(world_, world, local, ground);
+    let fixed: Vec<(usize, bool)> = (0..scene.len())
+        .filter(|&i| !scene.ever_moves(i))
+        .map(|i| (i, scene.is_present(i)))
+        .collect();
+    let toggled: Vec<usize> = (0..fixed.len())
+        .filter(|&k| scene.changing().binary_search(&fixed[k].0).is_ok())
+        .collect();
+    let (obstacles, colliders, post_radius) =
+        add_obstacles(world_, world, scene, &fixed, params.truth, local, ground)?;
+    let shapes_truth = matches!(params.truth, TruthGeometry::Shapes { .. });
+    let movers = add_movers(world_, scene, post_radius, shapes_truth, local);
+    check_start(world, &obstacles, scene, post_radius, shapes_truth, start)?;
+    Ok(Scenery {
+        walls,
+        fixed,
+        toggled,
+        obstacles,
+        colliders,
+        post_radius,
+        movers,
+    })
+}
+
+/// The robot as drawn for a run, and the RNG that drew it.
+struct DrawnRobot {
+    /// The body as drawn.
+    drawn: BodyDraw,
+    /// The physics RNG after the draw.
+    rng: StdRng,
+    /// The robot's body.
+    robot: RigidBodyHandle,
+    /// Its collider.
+    robot_collider: ColliderHandle,
+}
+
+/// Draws the body for this run from the physics RNG of `seed`, gives every
+/// collider so far (obstacles and walls) and the robot the contact's
+/// material (whatever the combine rule, the pair has these values), and
+/// adds the robot at rest at `start`.
+fn add_drawn_robot(
+    world_: &mut PhysicsWorld,
+    world: &World,
+    params: &PhysicsParams,
+    seed: u64,
+    local: Frame,
+    start: Pose,
+) -> DrawnRobot {
+    let mut rng = physics_rng(seed);
+    let drawn = BodyDraw::drawn(&world.robot.drive, &params.noise, &mut rng);
+    let contact = params.contact;
+    for (_, c) in world_.colliders.iter_mut() {
+        c.set_friction(contact.friction as f32);
+        c.set_restitution(contact.restitution as f32);
+    }
+    let (robot, robot_collider) = add_robot(
+        world_,
+        world,
+        local.vec(start.point()),
+        start.theta,
+        &drawn,
+        contact,
+    );
+    DrawnRobot {
+        drawn,
+        rng,
+        robot,
+        robot_collider,
+    }
+}
+
 impl Physics {
     /// Builds the physical world of `setup.world` as `setup.scene` is now,
     /// with the robot at rest at `setup.start` (see [`PhysicsSetup`]).
@@ -448,66 +558,22 @@ impl Physics {
         } = setup;
         check_inputs(world, params, period)?;
         let dt = params.dt;
-        let b = &world.bounds;
-        let origin = Point2::new(
-            f64::midpoint(b.min.x, b.max.x),
-            f64::midpoint(b.min.y, b.max.y),
-        );
+        let origin = bounds_centre(&world.bounds);
         let local = Frame { origin };
         let mut world_ = new_world(dt, world.robot.radius);
-        let ground = world_.insert_body(RigidBodyBuilder::fixed());
-        let walls = add_walls(&mut world_, world, local, ground);
-        let fixed: Vec<(usize, bool)> = (0..scene.len())
-            .filter(|&i| !scene.ever_moves(i))
-            .map(|i| (i, scene.is_present(i)))
-            .collect();
-        let toggled: Vec<usize> = (0..fixed.len())
-            .filter(|&k| scene.changing().binary_search(&fixed[k].0).is_ok())
-            .collect();
-        let (obstacles, colliders, post_radius) = add_obstacles(
-            &mut world_,
-            world,
-            scene,
-            &fixed,
-            params.truth,
-            local,
-            ground,
-        )?;
-        let shapes_truth = matches!(params.truth, TruthGeometry::Shapes { .. });
-        let movers = add_movers(&mut world_, scene, post_radius, shapes_truth, local);
-        check_start(world, &obstacles, scene, post_radius, shapes_truth, start)?;
-
-        // The body as drawn for this run.
-        let nominal = world.robot.drive;
-        let noise = params.noise;
-        let mut rng = physics_rng(seed);
-        let drawn = BodyDraw::drawn(&nominal, &noise, &mut rng);
-        // Every obstacle and wall, and the robot, carry the contact's
-        // material: whatever the combine rule, the pair has these values.
-        let contact = params.contact;
-        for (_, c) in world_.colliders.iter_mut() {
-            c.set_friction(contact.friction as f32);
-            c.set_restitution(contact.restitution as f32);
-        }
-        let (robot, robot_collider) = add_robot(
-            &mut world_,
-            world,
-            local.vec(start.point()),
-            start.theta,
-            &drawn,
-            contact,
-        );
+        let s = add_scenery(&mut world_, world, scene, params, local, start)?;
+        let r = add_drawn_robot(&mut world_, world, params, seed, local, start);
         Ok(Physics {
             world: world_,
-            robot,
-            robot_collider,
+            robot: r.robot,
+            robot_collider: r.robot_collider,
             origin,
             radius: world.robot.radius,
-            nominal,
+            nominal: world.robot.drive,
             limits: world.robot.limits,
-            drawn,
-            noise,
-            rng,
+            drawn: r.drawn,
+            noise: params.noise,
+            rng: r.rng,
             wheel_noise: [0.0; 2],
             slip: [0.0; 2],
             clock: super::NoiseClock::default(),
@@ -516,13 +582,13 @@ impl Physics {
             h: dt,
             t: 0.0,
             failed: false,
-            obstacles,
-            toggled,
-            fixed,
-            movers,
-            post_radius,
-            walls,
-            contact,
+            obstacles: s.obstacles,
+            toggled: s.toggled,
+            fixed: s.fixed,
+            movers: s.movers,
+            post_radius: s.post_radius,
+            walls: s.walls,
+            contact: params.contact,
             open: Vec::new(),
             approaching: Vec::new(),
             modes: Modes::default(),
@@ -533,7 +599,7 @@ impl Physics {
             travel: 0.0,
             clear_bound: f64::NEG_INFINITY,
             measure_now: true,
-            report: ContactReport::empty(colliders, drawn),
+            report: ContactReport::empty(s.colliders, r.drawn),
             in_contact: false,
             clearance: f64::INFINITY,
         })
@@ -1346,65 +1412,92 @@ fn add_obstacles(
 ) -> Result<(Obstacles, Colliders, f64)> {
     Ok(match truth {
         TruthGeometry::Cells { resolution } => {
-            let grid_params = GridParams {
-                resolution,
-                inflation: 0.0,
-                ..GridParams::default()
-            };
-            let grid = if scene.is_static() {
-                OccupancyGrid::from_shapes(&world.bounds, scene.shapes(), &grid_params)?
-            } else {
-                let shapes = fixed
-                    .iter()
-                    .filter(|(_, p)| *p)
-                    .map(|&(i, _)| scene.shape_at(i, 0.0))
-                    .collect::<Vec<_>>();
-                OccupancyGrid::from_shapes(&world.bounds, shapes.iter(), &grid_params)?
-            };
-            let (colliders, coverage, voxels) =
-                add_cells(world_, scene, fixed, &grid, local, ground);
-            let mut owners = HashMap::new();
-            for &(i, _) in fixed {
-                for c in grid.shape_cells(&scene.shape_at(i, 0.0)) {
-                    owners.entry(grid.index(c)).or_insert(i);
-                }
-            }
-            (
-                Obstacles::Cells {
-                    grid,
-                    coverage,
-                    voxels,
-                    owners,
-                },
-                colliders,
-                resolution / 2.0,
-            )
+            add_cell_obstacles(world_, world, scene, fixed, resolution, local, ground)?
         }
         TruthGeometry::Shapes { post_radius } => {
-            let mut handles = Vec::with_capacity(fixed.len());
-            for &(i, present) in fixed {
-                let shape = scene.shape_at(i, 0.0);
-                let (centre, builder) = shape_collider(&shape, post_radius, true);
-                let h = world_.insert_collider(
-                    builder
-                        .translation(local.vec(centre))
-                        .density(0.0)
-                        .user_data(i as u128 + 1),
-                    Some(ground),
-                );
-                if let Some(c) = world_.colliders.get_mut(h) {
-                    c.set_enabled(present);
-                }
-                handles.push((i, h));
-            }
-            let n = handles.len();
-            (
-                Obstacles::Shapes { colliders: handles },
-                Colliders::Shapes(n),
-                post_radius,
-            )
+            add_shape_obstacles(world_, scene, fixed, post_radius, local, ground)
         }
     })
+}
+
+/// The fixed obstacles as truth cells of `resolution` m (the present ones
+/// rasterized, uninflated), with each cell's first obstacle as its owner;
+/// as [`add_obstacles`].
+fn add_cell_obstacles(
+    world_: &mut PhysicsWorld,
+    world: &World,
+    scene: &Scene,
+    fixed: &[(usize, bool)],
+    resolution: f64,
+    local: Frame,
+    ground: RigidBodyHandle,
+) -> Result<(Obstacles, Colliders, f64)> {
+    let grid_params = GridParams {
+        resolution,
+        inflation: 0.0,
+        ..GridParams::default()
+    };
+    let grid = if scene.is_static() {
+        OccupancyGrid::from_shapes(&world.bounds, scene.shapes(), &grid_params)?
+    } else {
+        let shapes = fixed
+            .iter()
+            .filter(|(_, p)| *p)
+            .map(|&(i, _)| scene.shape_at(i, 0.0))
+            .collect::<Vec<_>>();
+        OccupancyGrid::from_shapes(&world.bounds, shapes.iter(), &grid_params)?
+    };
+    let (colliders, coverage, voxels) = add_cells(world_, scene, fixed, &grid, local, ground);
+    let mut owners = HashMap::new();
+    for &(i, _) in fixed {
+        for c in grid.shape_cells(&scene.shape_at(i, 0.0)) {
+            owners.entry(grid.index(c)).or_insert(i);
+        }
+    }
+    Ok((
+        Obstacles::Cells {
+            grid,
+            coverage,
+            voxels,
+            owners,
+        },
+        colliders,
+        resolution / 2.0,
+    ))
+}
+
+/// The fixed obstacles as their own shapes (a point as a post of
+/// `post_radius` m), each enabled when present; as [`add_obstacles`].
+fn add_shape_obstacles(
+    world_: &mut PhysicsWorld,
+    scene: &Scene,
+    fixed: &[(usize, bool)],
+    post_radius: f64,
+    local: Frame,
+    ground: RigidBodyHandle,
+) -> (Obstacles, Colliders, f64) {
+    let mut handles = Vec::with_capacity(fixed.len());
+    for &(i, present) in fixed {
+        let shape = scene.shape_at(i, 0.0);
+        let (centre, builder) = shape_collider(&shape, post_radius, true);
+        let h = world_.insert_collider(
+            builder
+                .translation(local.vec(centre))
+                .density(0.0)
+                .user_data(i as u128 + 1),
+            Some(ground),
+        );
+        if let Some(c) = world_.colliders.get_mut(h) {
+            c.set_enabled(present);
+        }
+        handles.push((i, h));
+    }
+    let n = handles.len();
+    (
+        Obstacles::Shapes { colliders: handles },
+        Colliders::Shapes(n),
+        post_radius,
+    )
 }
 
 /// The obstacle cells' colliders: merged rectangles or voxels (see the
@@ -1603,6 +1696,33 @@ fn shape_distance(shape: &Shape, p: Point2, size: f64, round: bool) -> f64 {
     }
 }
 
+/// The first occupied cell of `cells` (row by row from below the disk's
+/// cell) that the disk of radius `r` m at `p` overlaps by more than
+/// `margin` m, if any.
+fn overlapped_cell(cells: &OccupancyGrid, p: Point2, r: f64, margin: f64) -> Option<Cell> {
+    let res = cells.resolution();
+    let reach = (r / res).ceil() as i64 + 1;
+    let c = cells.cell_of(p)?;
+    for dy in -reach..=reach {
+        for dx in -reach..=reach {
+            let (ix, iy) = (i64::from(c.ix) + dx, i64::from(c.iy) + dy);
+            let Ok(ix) = u32::try_from(ix) else { continue };
+            let Ok(iy) = u32::try_from(iy) else { continue };
+            let n = Cell::new(ix, iy);
+            if cells.get(n) != Some(crate::grid::CellState::Occupied) {
+                continue;
+            }
+            let lo = cells.cell_min(n);
+            let qx = p.x.clamp(lo.x, lo.x + res);
+            let qy = p.y.clamp(lo.y, lo.y + res);
+            if (p.x - qx).hypot(p.y - qy) < r - margin {
+                return Some(n);
+            }
+        }
+    }
+    None
+}
+
 /// Rejects a start pose whose disk overlaps an obstacle collider (cells or
 /// shapes), a moving obstacle present at the start, or a wall.
 fn check_start(
@@ -1633,26 +1753,8 @@ fn check_start(
     }
     match obstacles {
         Obstacles::Cells { grid: cells, .. } => {
-            let res = cells.resolution();
-            let reach = (r / res).ceil() as i64 + 1;
-            if let Some(c) = cells.cell_of(p) {
-                for dy in -reach..=reach {
-                    for dx in -reach..=reach {
-                        let (ix, iy) = (i64::from(c.ix) + dx, i64::from(c.iy) + dy);
-                        let Ok(ix) = u32::try_from(ix) else { continue };
-                        let Ok(iy) = u32::try_from(iy) else { continue };
-                        let n = Cell::new(ix, iy);
-                        if cells.get(n) != Some(crate::grid::CellState::Occupied) {
-                            continue;
-                        }
-                        let lo = cells.cell_min(n);
-                        let qx = p.x.clamp(lo.x, lo.x + res);
-                        let qy = p.y.clamp(lo.y, lo.y + res);
-                        if (p.x - qx).hypot(p.y - qy) < r - margin {
-                            return Err(fail(format!("it overlaps obstacle cell {n}")));
-                        }
-                    }
-                }
+            if let Some(n) = overlapped_cell(cells, p, r, margin) {
+                return Err(fail(format!("it overlaps obstacle cell {n}")));
             }
         }
         Obstacles::Shapes { colliders } => {
