@@ -574,13 +574,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
     let ctx = Ctx::new(text, file);
     let bounds = bounds(&ctx, &raw.bounds)?;
     let robot = robot(&ctx, &raw.robot, &bounds)?;
-    let mut ids = HashSet::new();
-    let obstacles = raw
-        .obstacles
-        .iter()
-        .enumerate()
-        .map(|(i, o)| obstacle(&ctx, i, o, &bounds, &mut ids))
-        .collect::<Result<Vec<_>>>()?;
+    let obstacles = obstacles(&ctx, &raw.obstacles, &bounds)?;
     let mut names = HashSet::new();
     let mut warnings = Vec::new();
     let grids = raw
@@ -589,27 +583,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         .enumerate()
         .map(|ig| grid(&ctx, ig, &bounds, &mut names, &mut warnings))
         .collect::<Result<Vec<_>>>()?;
-    let mut names = HashSet::new();
-    let mut cases = Vec::with_capacity(raw.cases.len());
-    for (i, c) in raw.cases.iter().enumerate() {
-        let field = |f: &str| format!("cases[{i}].{f}");
-        let grid_name = c.grid.get_ref();
-        if !grids.iter().any(|g| &g.name == grid_name) {
-            let known: Vec<&str> = grids.iter().map(|g| g.name.as_str()).collect();
-            return Err(ctx.err(
-                &c.grid,
-                &field("grid"),
-                format!("{grid_name:?}"),
-                &format!("the name of a grid preset ({})", known.join(", ")),
-            ));
-        }
-        cases.push(Case {
-            name: ctx.name(&c.name, &field("name"), &mut names)?,
-            start: ctx.inside(&c.start, &field("start"), &bounds)?,
-            goal: ctx.inside(&c.goal, &field("goal"), &bounds)?,
-            grid: grid_name.clone(),
-        });
-    }
+    let cases = cases(&ctx, &raw.cases, &grids, &bounds)?;
     check_event_counts(&ctx, &raw.events)?;
     let events = raw
         .events
@@ -618,19 +592,7 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         .map(|(i, e)| event(&ctx, i, e, &obstacles, &bounds))
         .collect::<Result<Vec<_>>>()?;
     let control = control(&ctx, &raw.control, &bounds)?;
-    if let Some(s) = &raw.control.corner_speed
-        && control.corner_speed > robot.limits.max_speed
-    {
-        return Err(ctx.err(
-            s,
-            "control.corner_speed",
-            crate::error::shown(control.corner_speed),
-            &format!(
-                "a speed of at most robot.max_speed ({} m/s): the robot never drives faster",
-                crate::error::shown(robot.limits.max_speed)
-            ),
-        ));
-    }
+    check_corner_speed(&ctx, &raw.control, &control, &robot)?;
     let noise = noise(&ctx, &raw.noise)?;
     let mut physics = physics(
         &ctx,
@@ -658,6 +620,57 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         cases,
         warnings,
     })
+}
+
+/// The cases, each on a grid preset of `grids`, its name unique, its start
+/// and goal inside `bounds`.
+fn cases(ctx: &Ctx, raw: &[RawCase], grids: &[GridPreset], bounds: &Bounds) -> Result<Vec<Case>> {
+    let mut names = HashSet::new();
+    let mut cases = Vec::with_capacity(raw.len());
+    for (i, c) in raw.iter().enumerate() {
+        let field = |f: &str| format!("cases[{i}].{f}");
+        let grid_name = c.grid.get_ref();
+        if !grids.iter().any(|g| &g.name == grid_name) {
+            let known: Vec<&str> = grids.iter().map(|g| g.name.as_str()).collect();
+            return Err(ctx.err(
+                &c.grid,
+                &field("grid"),
+                format!("{grid_name:?}"),
+                &format!("the name of a grid preset ({})", known.join(", ")),
+            ));
+        }
+        cases.push(Case {
+            name: ctx.name(&c.name, &field("name"), &mut names)?,
+            start: ctx.inside(&c.start, &field("start"), bounds)?,
+            goal: ctx.inside(&c.goal, &field("goal"), bounds)?,
+            grid: grid_name.clone(),
+        });
+    }
+    Ok(cases)
+}
+
+/// Refuses a corner speed written in the file above the robot's top speed,
+/// m/s (the robot never drives faster).
+fn check_corner_speed(
+    ctx: &Ctx,
+    r: &RawControl,
+    control: &ControlParams,
+    robot: &Robot,
+) -> Result<()> {
+    if let Some(s) = &r.corner_speed
+        && control.corner_speed > robot.limits.max_speed
+    {
+        return Err(ctx.err(
+            s,
+            "control.corner_speed",
+            crate::error::shown(control.corner_speed),
+            &format!(
+                "a speed of at most robot.max_speed ({} m/s): the robot never drives faster",
+                crate::error::shown(robot.limits.max_speed)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn control(ctx: &Ctx, r: &RawControl, bounds: &Bounds) -> Result<ControlParams> {
@@ -713,21 +726,11 @@ fn noise(ctx: &Ctx, r: &RawNoise) -> Result<Noise> {
     Ok(noise)
 }
 
-fn physics(
-    ctx: &Ctx,
-    r: &RawPhysics,
-    n: &RawPhysicsNoise,
-    grids: &[GridPreset],
-    control: &ControlParams,
-    bounds: &Bounds,
-) -> Result<PhysicsParams> {
-    let d = PhysicsParams::default();
-    let finest = grids
-        .iter()
-        .map(|g| g.params.resolution)
-        .fold(f64::INFINITY, f64::min);
-    let default_res = if finest.is_finite() { finest } else { 0.1 };
-    let truth = match r.truth.as_ref().map(|s| (s, s.get_ref().as_str())) {
+/// The physics' truth geometry: cells (of the file's truth resolution, m,
+/// else `default_res`) or shapes (with the file's post radius, m, else the
+/// default), each refusing the other's field.
+fn truth_geometry(ctx: &Ctx, r: &RawPhysics, default_res: f64) -> Result<TruthGeometry> {
+    Ok(match r.truth.as_ref().map(|s| (s, s.get_ref().as_str())) {
         None | Some((_, "cells")) => {
             if let Some(p) = &r.post_radius {
                 return Err(ctx.err(
@@ -762,7 +765,24 @@ fn physics(
                 "\"cells\" or \"shapes\"",
             ));
         }
-    };
+    })
+}
+
+fn physics(
+    ctx: &Ctx,
+    r: &RawPhysics,
+    n: &RawPhysicsNoise,
+    grids: &[GridPreset],
+    control: &ControlParams,
+    bounds: &Bounds,
+) -> Result<PhysicsParams> {
+    let d = PhysicsParams::default();
+    let finest = grids
+        .iter()
+        .map(|g| g.params.resolution)
+        .fold(f64::INFINITY, f64::min);
+    let default_res = if finest.is_finite() { finest } else { 0.1 };
+    let truth = truth_geometry(ctx, r, default_res)?;
     let dc = super::ContactParams::DEFAULT;
     let dn = PhysicsNoise::DEFAULT;
     let p = PhysicsParams {
@@ -890,6 +910,15 @@ fn localization(ctx: &Ctx, r: &RawRobot) -> Result<super::Localization> {
     })
 }
 
+/// The obstacles, each inside `bounds`, their ids unique.
+fn obstacles(ctx: &Ctx, raw: &[RawObstacle], bounds: &Bounds) -> Result<Vec<Obstacle>> {
+    let mut ids = HashSet::new();
+    raw.iter()
+        .enumerate()
+        .map(|(i, o)| obstacle(ctx, i, o, bounds, &mut ids))
+        .collect()
+}
+
 fn obstacle(
     ctx: &Ctx,
     i: usize,
@@ -902,6 +931,28 @@ fn obstacle(
         o.id.as_ref()
             .map(|s| ctx.name(s, &field("id"), ids))
             .transpose()?;
+    let kind = o.kind.get_ref().as_str();
+    check_obstacle_fields(ctx, i, o)?;
+    let shape = obstacle_shape(ctx, i, o, bounds)?;
+    if !overlaps_bounds(&shape, bounds) {
+        return Err(ctx.err(
+            &o.kind,
+            &field("kind"),
+            kind,
+            &format!("an obstacle that overlaps the world bounds ({bounds})"),
+        ));
+    }
+    Ok(Obstacle {
+        id,
+        shape,
+        present: o.present.unwrap_or(true),
+    })
+}
+
+/// Refuses an obstacle of an unknown kind, or with a field its kind does
+/// not take or without one it needs.
+fn check_obstacle_fields(ctx: &Ctx, i: usize, o: &RawObstacle) -> Result<()> {
+    let field = |f: &str| format!("obstacles[{i}].{f}");
     let kind = o.kind.get_ref().as_str();
     // Which fields each kind takes; any other field present is an error.
     let (takes, needs): (&[&str], &[&str]) = match kind {
@@ -942,7 +993,15 @@ fn obstacle(
             ));
         }
     }
-    let shape = match (kind, &o.at, &o.center, &o.radius, &o.min, &o.max) {
+    Ok(())
+}
+
+/// The shape of an obstacle whose fields [`check_obstacle_fields`] passed:
+/// a point (a circle when its radius, m, is not 0), a circle or a rect.
+fn obstacle_shape(ctx: &Ctx, i: usize, o: &RawObstacle, bounds: &Bounds) -> Result<Shape> {
+    let field = |f: &str| format!("obstacles[{i}].{f}");
+    let kind = o.kind.get_ref().as_str();
+    Ok(match (kind, &o.at, &o.center, &o.radius, &o.min, &o.max) {
         ("point", Some(at), _, radius, _, _) => {
             let at = ctx.inside(at, &field("at"), bounds)?;
             match radius {
@@ -981,19 +1040,6 @@ fn obstacle(
             Shape::Rect { min: lo, max: hi }
         }
         _ => unreachable!("fields were checked above"),
-    };
-    if !overlaps_bounds(&shape, bounds) {
-        return Err(ctx.err(
-            &o.kind,
-            &field("kind"),
-            kind,
-            &format!("an obstacle that overlaps the world bounds ({bounds})"),
-        ));
-    }
-    Ok(Obstacle {
-        id,
-        shape,
-        present: o.present.unwrap_or(true),
     })
 }
 
@@ -1153,58 +1199,7 @@ fn event_action(ctx: &Ctx, i: usize, e: &RawEvent, bounds: &Bounds) -> Result<Ev
                 EventAction::Vanish
             }
         }
-        "move" => {
-            let Some(w) = &e.waypoints else {
-                return Err(ctx.err(
-                    &e.action,
-                    &field("waypoints"),
-                    "missing",
-                    "a move to have waypoints",
-                ));
-            };
-            let waypoints: Vec<Point2> = w
-                .get_ref()
-                .iter()
-                .map(|p| Point2::new(p.0[0], p.0[1]))
-                .collect();
-            if waypoints.is_empty() {
-                return Err(ctx.err(
-                    w,
-                    &field("waypoints"),
-                    "no points",
-                    "one or more points [x, y] in m",
-                ));
-            }
-            if let Some(p) = waypoints
-                .iter()
-                .find(|p| !(p.x.is_finite() && p.y.is_finite() && bounds.contains(**p)))
-            {
-                return Err(ctx.err(
-                    w,
-                    &field("waypoints"),
-                    p,
-                    &format!("points inside the world bounds ({bounds})"),
-                ));
-            }
-            let Some(sp) = &e.speed else {
-                return Err(ctx.err(
-                    &e.action,
-                    &field("speed"),
-                    "missing",
-                    "a move to have a speed in m/s",
-                ));
-            };
-            let speed = ctx.number(
-                sp,
-                &field("speed"),
-                &format!(
-                    "a speed > 0 and at most {} m/s (the physics catches every crossing up to it)",
-                    super::MAX_MOVER_SPEED
-                ),
-                |v| v > 0.0 && v <= super::MAX_MOVER_SPEED,
-            )?;
-            EventAction::Move { waypoints, speed }
-        }
+        "move" => move_action(ctx, i, e, bounds)?,
         other => {
             return Err(ctx.err(
                 &e.action,
@@ -1214,6 +1209,63 @@ fn event_action(ctx: &Ctx, i: usize, e: &RawEvent, bounds: &Bounds) -> Result<Ev
             ));
         }
     })
+}
+
+/// A move event's action: its waypoints (one or more, inside `bounds`)
+/// and its speed, m/s (above 0, at most the fastest mover the physics
+/// catches).
+fn move_action(ctx: &Ctx, i: usize, e: &RawEvent, bounds: &Bounds) -> Result<EventAction> {
+    let field = |f: &str| format!("events[{i}].{f}");
+    let Some(w) = &e.waypoints else {
+        return Err(ctx.err(
+            &e.action,
+            &field("waypoints"),
+            "missing",
+            "a move to have waypoints",
+        ));
+    };
+    let waypoints: Vec<Point2> = w
+        .get_ref()
+        .iter()
+        .map(|p| Point2::new(p.0[0], p.0[1]))
+        .collect();
+    if waypoints.is_empty() {
+        return Err(ctx.err(
+            w,
+            &field("waypoints"),
+            "no points",
+            "one or more points [x, y] in m",
+        ));
+    }
+    if let Some(p) = waypoints
+        .iter()
+        .find(|p| !(p.x.is_finite() && p.y.is_finite() && bounds.contains(**p)))
+    {
+        return Err(ctx.err(
+            w,
+            &field("waypoints"),
+            p,
+            &format!("points inside the world bounds ({bounds})"),
+        ));
+    }
+    let Some(sp) = &e.speed else {
+        return Err(ctx.err(
+            &e.action,
+            &field("speed"),
+            "missing",
+            "a move to have a speed in m/s",
+        ));
+    };
+    let speed = ctx.number(
+        sp,
+        &field("speed"),
+        &format!(
+            "a speed > 0 and at most {} m/s (the physics catches every crossing up to it)",
+            super::MAX_MOVER_SPEED
+        ),
+        |v| v > 0.0 && v <= super::MAX_MOVER_SPEED,
+    )?;
+    Ok(EventAction::Move { waypoints, speed })
 }
 
 fn overlaps_bounds(shape: &Shape, b: &Bounds) -> bool {
@@ -1280,12 +1332,24 @@ fn grid(
         })
     })?;
     let (resolution, inflation) = (params.resolution, params.inflation);
-    // Every preset, used by a case or not, fits the memory cap.
+    check_grid_cells(ctx, (i, g), bounds, resolution)?;
+    grid_warnings(ctx, (i, g), inflation, warnings);
+    Ok(GridPreset { name, params })
+}
+
+/// Refuses a grid preset, used by a case or not, whose cells of
+/// `resolution` m over `bounds` exceed the memory cap.
+fn check_grid_cells(
+    ctx: &Ctx,
+    (i, g): (usize, &RawGrid),
+    bounds: &Bounds,
+    resolution: f64,
+) -> Result<()> {
     let (w, h) = bounds.grid_size(resolution);
     if w * h > super::HARD_MAX_CELLS as f64 {
         return Err(ctx.err(
             &g.resolution,
-            &field("resolution"),
+            &format!("grids[{i}].resolution"),
             crate::error::shown(resolution),
             &format!(
                 "a cell side that makes at most {} cells (the memory cap) over the world's bounds: {} x {} cells here",
@@ -1295,8 +1359,7 @@ fn grid(
             ),
         ));
     }
-    grid_warnings(ctx, (i, g), inflation, warnings);
-    Ok(GridPreset { name, params })
+    Ok(())
 }
 
 /// The warnings of a grid preset whose fields mean nothing: an inflation

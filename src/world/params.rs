@@ -185,32 +185,8 @@ impl ControlParams {
     /// # Errors
     /// [`Error::Argument`] naming the field, its value and what was expected.
     pub fn validate(&self) -> Result<()> {
-        // A proportional gain of 0 first, with what it would mean.
-        for (name, v, zero) in [
-            ("kp_v", self.kp_v, "the robot never moves"),
-            ("kp_omega", self.kp_omega, "the robot never turns"),
-        ] {
-            if v == 0.0 {
-                return Err(Error::argument(
-                    format!("control {name}"),
-                    "0",
-                    format!("a number > 0 (with {name} = 0 {zero})"),
-                ));
-            }
-        }
-        let fields = [
-            ("kp_v", self.kp_v, true),
-            ("ki_v", self.ki_v, false),
-            ("kp_omega", self.kp_omega, true),
-            ("ki_omega", self.ki_omega, false),
-            ("integral_limit_v", self.integral_limit_v, false),
-            ("integral_limit_omega", self.integral_limit_omega, false),
-            ("period", self.period, true),
-            ("waypoint_tolerance", self.waypoint_tolerance, true),
-            ("goal_tolerance", self.goal_tolerance, true),
-            ("turn_in_place", self.turn_in_place, true),
-            ("corner_speed", self.corner_speed, false),
-        ];
+        self.check_proportional_gains()?;
+        let fields = self.fields();
         for (name, v, strict) in fields {
             let ok = v.is_finite() && if strict { v > 0.0 } else { v >= 0.0 };
             if !ok {
@@ -261,6 +237,42 @@ impl ControlParams {
             }
         }
         Ok(())
+    }
+
+    /// A proportional gain of 0 refused, with what it would mean (checked
+    /// first).
+    fn check_proportional_gains(&self) -> Result<()> {
+        for (name, v, zero) in [
+            ("kp_v", self.kp_v, "the robot never moves"),
+            ("kp_omega", self.kp_omega, "the robot never turns"),
+        ] {
+            if v == 0.0 {
+                return Err(Error::argument(
+                    format!("control {name}"),
+                    "0",
+                    format!("a number > 0 (with {name} = 0 {zero})"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every field by name with its value and whether it must be > 0 (else
+    /// >= 0); the four gains first.
+    fn fields(&self) -> [(&'static str, f64, bool); 11] {
+        [
+            ("kp_v", self.kp_v, true),
+            ("ki_v", self.ki_v, false),
+            ("kp_omega", self.kp_omega, true),
+            ("ki_omega", self.ki_omega, false),
+            ("integral_limit_v", self.integral_limit_v, false),
+            ("integral_limit_omega", self.integral_limit_omega, false),
+            ("period", self.period, true),
+            ("waypoint_tolerance", self.waypoint_tolerance, true),
+            ("goal_tolerance", self.goal_tolerance, true),
+            ("turn_in_place", self.turn_in_place, true),
+            ("corner_speed", self.corner_speed, false),
+        ]
     }
 
     /// Checks the tolerances against a world whose smaller side is `side`
