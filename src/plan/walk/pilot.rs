@@ -216,14 +216,20 @@ impl Pilot {
     pub fn decide(&mut self, truth: &OccupancyGrid, here: Cell) -> Decision {
         let first = self.last.is_none();
         let moved = self.last != Some(here);
-        let expected = self.chosen == Some(here);
         if moved && !first {
             self.moves += 1;
         }
+        let at = Moment {
+            here,
+            goal: self.goal,
+            model: self.model,
+            first,
+            moved,
+            expected: self.chosen == Some(here),
+            steps: self.moves,
+        };
         self.last = Some(here);
         let model = self.model;
-        let goal = self.goal;
-        let steps = self.moves;
         let decision = match &mut self.inner {
             Inner::Offline {
                 astar,
@@ -238,30 +244,17 @@ impl Pilot {
                 let skipped = skip_to(path, here);
                 let on_plan = skipped.is_some();
                 self.passed = skipped.unwrap_or_default();
-                if here == goal {
-                    Decision::Arrived
-                } else {
-                    if first || !(expected || on_plan) || path.is_empty() {
-                        let (cost, stats) = astar.search(here, goal, *h);
-                        *searches += 1;
-                        *expanded += stats.expanded;
-                        path.clear();
-                        if cost.is_some() {
-                            astar.write_path(path);
-                            path.reverse();
-                            path.pop();
-                        }
-                    }
-                    path.last().map_or(Decision::NoPath, |&c| Decision::Next(c))
-                }
+                offline_decision(astar, *h, path, (searches, expanded), at, on_plan)
             }
             Inner::Online(state) => {
-                if here == goal {
+                if here == at.goal {
                     Decision::Arrived
-                } else if first && !(passable(truth, model, here) && passable(truth, model, goal)) {
+                } else if first
+                    && !(passable(truth, model, here) && passable(truth, model, at.goal))
+                {
                     Decision::NoPath
                 } else {
-                    state.step(truth, model, goal, here)
+                    state.step(truth, model, at.goal, here)
                 }
             }
             Inner::Sensing {
@@ -269,49 +262,9 @@ impl Pilot {
                 known,
                 range_cells,
                 replans,
-            } => {
-                let on_plan = moved && !first && planner.moved(here);
-                let changed = sense(truth, known, here, *range_cells);
-                planner.learn(&changed);
-                if here == goal {
-                    Decision::Arrived
-                } else {
-                    let mut next = if first {
-                        None
-                    } else {
-                        planner.next_after_move()
-                    };
-                    if first
-                        || !changed.is_empty()
-                        || (moved && !expected && !on_plan)
-                        || next.is_none()
-                    {
-                        let before = next;
-                        let (effort, cost_to_go, planned) = planner.replan(model, here, goal);
-                        replans.push(ReplanEvent {
-                            step: steps,
-                            at: here,
-                            changed: changed.len(),
-                            expanded: effort.expanded,
-                            pushes: effort.pushes,
-                            cost_to_go,
-                            switched: !first && planned != before,
-                        });
-                        next = planned;
-                    }
-                    next.map_or(Decision::NoPath, Decision::Next)
-                }
-            }
+            } => sensing_decision(planner, known, *range_cells, replans, truth, at),
         };
-        // A robot that ended a move inside its planning margin (a cell the
-        // cost model forbids, say an inflated one under `octile`) has no
-        // path from there: it heads for the nearest cell it may plan from.
-        let decision = match decision {
-            Decision::NoPath | Decision::Stuck if !passable(truth, model, here) => {
-                escape(truth, model, here).map_or(decision, Decision::Next)
-            }
-            d => d,
-        };
+        let decision = out_of_margin(decision, truth, model, here);
         self.chosen = match decision {
             Decision::Next(c) => Some(c),
             _ => None,
@@ -487,6 +440,120 @@ impl OnlineState {
         // above): a robot that landed elsewhere than it was sent may still
         // enter the cell it missed.
         Decision::Next(next)
+    }
+}
+
+/// Where a pilot decides: the robot's cell, and what its last moves say.
+#[derive(Clone, Copy)]
+struct Moment {
+    /// The robot's cell.
+    here: Cell,
+    /// The goal cell.
+    goal: Cell,
+    /// The cost model.
+    model: CostModel,
+    /// Whether this is the walk's first decision.
+    first: bool,
+    /// Whether the robot is in another cell than at the last decision.
+    moved: bool,
+    /// Whether the robot is in the cell it was last sent to.
+    expected: bool,
+    /// The moves made so far.
+    steps: usize,
+}
+
+/// The offline pilot's decision `at`: arrived on the goal, else the plan's
+/// next cell, searched again (counted in `searches` and `expanded`) first,
+/// when the robot is off the plan (not where it was sent, nor further along
+/// it: `on_plan`) or the plan is used up.
+fn offline_decision(
+    astar: &mut AStar,
+    h: Heuristic,
+    path: &mut Vec<Cell>,
+    (searches, expanded): (&mut usize, &mut u64),
+    at: Moment,
+    on_plan: bool,
+) -> Decision {
+    if at.here == at.goal {
+        return Decision::Arrived;
+    }
+    if at.first || !(at.expected || on_plan) || path.is_empty() {
+        let (cost, stats) = astar.search(at.here, at.goal, h);
+        *searches += 1;
+        *expanded += stats.expanded;
+        path.clear();
+        if cost.is_some() {
+            astar.write_path(path);
+            path.reverse();
+            path.pop();
+        }
+    }
+    path.last().map_or(Decision::NoPath, |&c| Decision::Next(c))
+}
+
+/// The sensing pilot's decision `at`: it senses `truth` within
+/// `range_cells` into `known` and tells the planner what changed; arrived
+/// on the goal, else the plan's next cell, replanned (and recorded in
+/// `replans`) first when the walk begins, the map changed, the robot left
+/// the plan or the plan has no next cell.
+fn sensing_decision(
+    planner: &mut SensingPlanner,
+    known: &mut OccupancyGrid,
+    range_cells: f64,
+    replans: &mut Vec<ReplanEvent>,
+    truth: &OccupancyGrid,
+    at: Moment,
+) -> Decision {
+    let Moment {
+        here,
+        goal,
+        first,
+        moved,
+        ..
+    } = at;
+    let on_plan = moved && !first && planner.moved(here);
+    let changed = sense(truth, known, here, range_cells);
+    planner.learn(&changed);
+    if here == goal {
+        return Decision::Arrived;
+    }
+    let mut next = if first {
+        None
+    } else {
+        planner.next_after_move()
+    };
+    if first || !changed.is_empty() || (moved && !at.expected && !on_plan) || next.is_none() {
+        let before = next;
+        let (effort, cost_to_go, planned) = planner.replan(at.model, here, goal);
+        replans.push(ReplanEvent {
+            step: at.steps,
+            at: here,
+            changed: changed.len(),
+            expanded: effort.expanded,
+            pushes: effort.pushes,
+            cost_to_go,
+            switched: !first && planned != before,
+        });
+        next = planned;
+    }
+    next.map_or(Decision::NoPath, Decision::Next)
+}
+
+/// A robot that ended a move inside its planning margin (a cell the cost
+/// model forbids, say an inflated one under `octile`) has no path from
+/// there: its `decision` (no path, stuck) becomes the nearest cell it may
+/// plan from.
+fn out_of_margin(
+    decision: Decision,
+    truth: &OccupancyGrid,
+    model: CostModel,
+    here: Cell,
+) -> Decision {
+    match decision {
+        Decision::NoPath | Decision::Stuck if !passable(truth, model, here) => {
+            escape(truth, model, here).map_or(decision, Decision::Next)
+        }
+        d => d,
     }
 }
 
