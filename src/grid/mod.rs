@@ -305,18 +305,7 @@ impl OccupancyGrid {
         let (w, h) = (self.width, self.height);
         let band = self.bounds_band(params);
         let tile = reinflation_tile(k);
-        let mut tiles: Vec<(u32, u32)> = Vec::new();
-        for c in changed {
-            let (x0, x1) = (c.ix.saturating_sub(k) / tile, (c.ix + k).min(w - 1) / tile);
-            let (y0, y1) = (c.iy.saturating_sub(k) / tile, (c.iy + k).min(h - 1) / tile);
-            for ty in y0..=y1 {
-                for tx in x0..=x1 {
-                    tiles.push((ty, tx));
-                }
-            }
-        }
-        tiles.sort_unstable();
-        tiles.dedup();
+        let tiles = self.tiles_near(changed, k, tile);
         let mut g = OccupancyGrid {
             origin: self.origin,
             resolution: self.resolution,
@@ -355,6 +344,25 @@ impl OccupancyGrid {
                 }
             }
         }
+    }
+
+    /// The tiles of side `tile` (row, column; sorted, each once) within `k`
+    /// cells of a `changed` cell.
+    fn tiles_near(&self, changed: &[Cell], k: u32, tile: u32) -> Vec<(u32, u32)> {
+        let (w, h) = (self.width, self.height);
+        let mut tiles: Vec<(u32, u32)> = Vec::new();
+        for c in changed {
+            let (x0, x1) = (c.ix.saturating_sub(k) / tile, (c.ix + k).min(w - 1) / tile);
+            let (y0, y1) = (c.iy.saturating_sub(k) / tile, (c.iy + k).min(h - 1) / tile);
+            for ty in y0..=y1 {
+                for tx in x0..=x1 {
+                    tiles.push((ty, tx));
+                }
+            }
+        }
+        tiles.sort_unstable();
+        tiles.dedup();
+        tiles
     }
 
     /// The cells `shape` occupies on this grid (without inflation), row by
@@ -402,26 +410,7 @@ impl OccupancyGrid {
             return Err(too_large(w, h, res, cap));
         }
         let shapes: Vec<&Shape> = shapes.collect();
-        // Filling a shape costs its cells: the total is bounded (a world of
-        // 30 000 overlapping boxes on a fine grid would fill for hours).
-        let work: f64 = shapes
-            .iter()
-            .map(|s| shape_cells_estimate(s, res, w, h))
-            .sum();
-        if work > MAX_FILL_CELLS {
-            return Err(Error::argument(
-                "obstacles",
-                format!(
-                    "{} shapes covering {} cells",
-                    shapes.len(),
-                    crate::error::count(work)
-                ),
-                format!(
-                    "at most {} cells filled in all at {res} m cells (coarsen the resolution, or merge overlapping shapes)",
-                    crate::error::count(MAX_FILL_CELLS)
-                ),
-            ));
-        }
+        check_fill_work(&shapes, res, (w, h))?;
         let mut grid = OccupancyGrid::new(b.min, res, w as u32, h as u32, cap)?;
         for shape in shapes {
             raster::fill_shape(&mut grid, shape);
@@ -649,6 +638,31 @@ pub fn merged_runs(
 /// m cells, clamped to its diagonal (see [`OccupancyGrid::radius_cells`]).
 fn radius_cells(inflation: f64, res: f64, w: f64, h: f64) -> f64 {
     (inflation / res).min(w.hypot(h) + 1.0)
+}
+
+/// Refuses `shapes` whose filling on a `w` x `h` grid of `res` m cells
+/// costs more than [`MAX_FILL_CELLS`]: filling a shape costs its cells (a
+/// world of 30 000 overlapping boxes on a fine grid would fill for hours).
+fn check_fill_work(shapes: &[&Shape], res: f64, (w, h): (f64, f64)) -> Result<()> {
+    let work: f64 = shapes
+        .iter()
+        .map(|s| shape_cells_estimate(s, res, w, h))
+        .sum();
+    if work > MAX_FILL_CELLS {
+        return Err(Error::argument(
+            "obstacles",
+            format!(
+                "{} shapes covering {} cells",
+                shapes.len(),
+                crate::error::count(work)
+            ),
+            format!(
+                "at most {} cells filled in all at {res} m cells (coarsen the resolution, or merge overlapping shapes)",
+                crate::error::count(MAX_FILL_CELLS)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The side, in cells, of the tiles [`OccupancyGrid::reinflate_around`]

@@ -66,12 +66,30 @@ impl MovingAiMap {
 /// assert_eq!(m.grid.state(wall), gridnav::grid::CellState::Occupied);
 /// ```
 pub fn parse_movingai_map(text: &str, file: &str) -> Result<MovingAiMap> {
-    let err = |line: usize, message: String| Error::Line {
+    let mut lines = text.lines().map(|l| l.strip_suffix('\r').unwrap_or(l));
+    let (w, h, n) = read_header(&mut lines, file)?;
+    let mut grid = OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, w, h, super::DEFAULT_MAX_CELLS)
+        .map_err(|e| line_error(file, n, e.to_string()))?;
+    read_rows(&mut grid, (w, h), lines, n, file)?;
+    Ok(MovingAiMap { grid })
+}
+
+/// An error at line `line` of `file`.
+fn line_error(file: &str, line: usize, message: String) -> Error {
+    Error::Line {
         file: file.to_string(),
         line,
         message,
-    };
-    let mut lines = text.lines().map(|l| l.strip_suffix('\r').unwrap_or(l));
+    }
+}
+
+/// Reads the header through the line `map`: the map's width and height
+/// (an octile map of at most the cells gridnav reads), and the lines read.
+fn read_header<'t>(
+    lines: &mut impl Iterator<Item = &'t str>,
+    file: &str,
+) -> Result<(u32, u32, usize)> {
+    let err = |line: usize, message: String| line_error(file, line, message);
     let (mut width, mut height, mut kind) = (None, None, None);
     let mut n = 0;
     loop {
@@ -125,8 +143,19 @@ pub fn parse_movingai_map(text: &str, file: &str) -> Result<MovingAiMap> {
             ),
         ));
     }
-    let mut grid = OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, w, h, super::DEFAULT_MAX_CELLS)
-        .map_err(|e| err(n, e.to_string()))?;
+    Ok((w, h, n))
+}
+
+/// Reads the map's `h` rows of `w` characters each into `grid`, the top
+/// row first, after the header's `n` lines; blank lines may follow.
+fn read_rows<'t>(
+    grid: &mut OccupancyGrid,
+    (w, h): (u32, u32),
+    lines: impl Iterator<Item = &'t str>,
+    mut n: usize,
+    file: &str,
+) -> Result<()> {
+    let err = |line: usize, message: String| line_error(file, line, message);
     let mut rows = 0u32;
     for line in lines {
         n += 1;
@@ -165,7 +194,7 @@ pub fn parse_movingai_map(text: &str, file: &str) -> Result<MovingAiMap> {
             format!("the map has {rows} rows, expected the header's height {h}"),
         ));
     }
-    Ok(MovingAiMap { grid })
+    Ok(())
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@
 //! kernel), not O(occupied · kernel area).
 
 use super::{Cell, CellState, InflationShape, OccupancyGrid, snap};
+use crate::geometry::Point2;
 use crate::world::Shape;
 
 /// Marks the cells `shape` overlaps as occupied.
@@ -56,37 +57,40 @@ pub(super) fn shape_cells(grid: &OccupancyGrid, shape: &Shape, mut f: impl FnMut
                 }
             }
         }
-        Shape::Circle { center, radius } => {
-            let (cx, cy) = (center.x - grid.origin.x, center.y - grid.origin.y);
-            let (Some(xs), Some(ys)) = (
-                span(grid, cx - radius, cx + radius, grid.width),
-                span(grid, cy - radius, cy + radius, grid.height),
-            ) else {
-                return;
-            };
-            let res = grid.resolution;
-            // A circle tangent to a cell does not overlap it. The tolerance
-            // covers the rounding of the coordinates themselves (a world at
-            // UTM coordinates rasterizes as its translated copy does).
-            let scale = center
-                .x
-                .abs()
-                .max(center.y.abs())
-                .max(grid.origin.x.abs())
-                .max(grid.origin.y.abs());
-            let tol = 1e-9 + 8.0 * f64::EPSILON * scale;
-            let inner = (radius - tol).max(0.0);
-            let r2 = inner * inner;
-            for iy in ys.0..=ys.1 {
-                let (y0, y1) = (f64::from(iy) * res, f64::from(iy + 1) * res);
-                let dy = (y0 - cy).max(0.0).max(cy - y1);
-                for ix in xs.0..=xs.1 {
-                    let (x0, x1) = (f64::from(ix) * res, f64::from(ix + 1) * res);
-                    let dx = (x0 - cx).max(0.0).max(cx - x1);
-                    if dx * dx + dy * dy < r2 {
-                        f(Cell::new(ix, iy));
-                    }
-                }
+        Shape::Circle { center, radius } => circle_cells(grid, center, radius, f),
+    }
+}
+
+/// Calls `f` with every cell of `grid` that the circle of `radius` m about
+/// `center` overlaps (a circle tangent to a cell does not), row by row.
+fn circle_cells(grid: &OccupancyGrid, center: Point2, radius: f64, mut f: impl FnMut(Cell)) {
+    let (cx, cy) = (center.x - grid.origin.x, center.y - grid.origin.y);
+    let (Some(xs), Some(ys)) = (
+        span(grid, cx - radius, cx + radius, grid.width),
+        span(grid, cy - radius, cy + radius, grid.height),
+    ) else {
+        return;
+    };
+    let res = grid.resolution;
+    // The tolerance covers the rounding of the coordinates themselves (a
+    // world at UTM coordinates rasterizes as its translated copy does).
+    let scale = center
+        .x
+        .abs()
+        .max(center.y.abs())
+        .max(grid.origin.x.abs())
+        .max(grid.origin.y.abs());
+    let tol = 1e-9 + 8.0 * f64::EPSILON * scale;
+    let inner = (radius - tol).max(0.0);
+    let r2 = inner * inner;
+    for iy in ys.0..=ys.1 {
+        let (y0, y1) = (f64::from(iy) * res, f64::from(iy + 1) * res);
+        let dy = (y0 - cy).max(0.0).max(cy - y1);
+        for ix in xs.0..=xs.1 {
+            let (x0, x1) = (f64::from(ix) * res, f64::from(ix + 1) * res);
+            let dx = (x0 - cx).max(0.0).max(cx - x1);
+            if dx * dx + dy * dy < r2 {
+                f(Cell::new(ix, iy));
             }
         }
     }
