@@ -33,6 +33,39 @@ pub struct PlanFiles {
     pub replans: Vec<ReplanRow>,
 }
 
+/// The cells a sensing walk `walk` sensed and did not visit (every cell of
+/// the walk senses, but the goal it ends on), with their legend's label;
+/// none for the offline planner or without a sensor range.
+fn sensed_along(
+    s: &SummaryRow,
+    map: &MapData,
+    walk: &[(u32, u32)],
+    online: bool,
+) -> (Vec<(u32, u32)>, String) {
+    match s.sensor_range_m {
+        Some(range) if s.planner_kind() != Some(PlannerKind::Offline) => {
+            let from = if s.outcome_kind() == Some(Outcome::Reached) {
+                &walk[..walk.len().saturating_sub(1)]
+            } else {
+                walk
+            };
+            // The planners' bound on the range (64 cells).
+            let cells = (range / map.row.resolution).min(64.0);
+            let label = if online {
+                "sensed (8 neighbours a step)".to_string()
+            } else {
+                format!("sensed (in sight, {range} m)")
+            };
+            let mut sensed = sensed_cells(map, from, cells);
+            // The goal the walk ends on is visited, not only sensed.
+            let visited: std::collections::HashSet<&(u32, u32)> = walk.iter().collect();
+            sensed.retain(|c| !visited.contains(c));
+            (sensed, label)
+        }
+        _ => (Vec::new(), String::new()),
+    }
+}
+
 impl PlanFiles {
     /// The figure's data, the map cropped to the route (start, goal, path,
     /// expanded and sensed cells, replans).
@@ -44,29 +77,7 @@ impl PlanFiles {
             Some(Strategy::Online(_))
         );
         let walk: Vec<(u32, u32)> = self.path.iter().map(|p| (p.ix, p.iy)).collect();
-        let (sensed, sensed_label) = match s.sensor_range_m {
-            Some(range) if s.planner_kind() != Some(PlannerKind::Offline) => {
-                // Every cell of the walk senses, but the goal it ends on.
-                let from = if s.outcome_kind() == Some(Outcome::Reached) {
-                    &walk[..walk.len().saturating_sub(1)]
-                } else {
-                    &walk[..]
-                };
-                // The planners' bound on the range (64 cells).
-                let cells = (range / map.row.resolution).min(64.0);
-                let label = if online {
-                    "sensed (8 neighbours a step)".to_string()
-                } else {
-                    format!("sensed (in sight, {range} m)")
-                };
-                let mut sensed = sensed_cells(&map, from, cells);
-                // The goal the walk ends on is visited, not only sensed.
-                let visited: std::collections::HashSet<&(u32, u32)> = walk.iter().collect();
-                sensed.retain(|c| !visited.contains(c));
-                (sensed, label)
-            }
-            _ => (Vec::new(), String::new()),
-        };
+        let (sensed, sensed_label) = sensed_along(s, &map, &walk, online);
         // The online A*'s expanded cells are the cells it visited: the path.
         let expanded: Vec<(u32, u32)> = if online {
             Vec::new()
@@ -187,6 +198,71 @@ fn disk_places(body: &[(f64, f64)], collisions: &[(f64, f64)]) -> Vec<(f64, f64)
         .collect()
 }
 
+/// Moves the reference's unwrapped headings `ref_theta`, rad, onto the
+/// truth's branch `theta`: the two loops may turn opposite ways from a
+/// start heading pi from the target; whole turns apart they would read as
+/// a bug. The whole curve moves by the whole turns that bring it closest to
+/// the truth's on average.
+fn onto_branch(theta: &[f64], ref_theta: &mut [f64]) {
+    let common = theta.len().min(ref_theta.len());
+    if common > 0 {
+        let gap = theta[..common]
+            .iter()
+            .zip(&ref_theta[..common])
+            .map(|(a, b)| a - b)
+            .sum::<f64>()
+            / common as f64;
+        let turns = (gap / std::f64::consts::TAU).round() * std::f64::consts::TAU;
+        if turns.is_finite() {
+            for v in ref_theta {
+                *v += turns;
+            }
+        }
+    }
+}
+
+/// The truth's and the reference's accelerations, from the truth's rows
+/// and the reference's `(t, theta, v, omega)`.
+fn accelerations(truth: &[TrajectoryRow], refs: &[(f64, f64, f64, f64)]) -> Accelerations {
+    let of = |f: fn(&TrajectoryRow) -> f64| -> Vec<(f64, f64)> {
+        truth.iter().map(|r| (r.t, f(r))).collect()
+    };
+    Accelerations {
+        linear: rates(&of(|r| r.v)),
+        angular: rates(&of(|r| r.omega)),
+        ref_linear: rates(&refs.iter().map(|r| (r.0, r.2)).collect::<Vec<_>>()),
+        ref_angular: rates(&refs.iter().map(|r| (r.0, r.3)).collect::<Vec<_>>()),
+    }
+}
+
+/// The legend's name of the body a run drove as its truth.
+fn body_label(s: &RunSummaryRow) -> &'static str {
+    if s.bodies() == Some(Bodies::Kinematic) {
+        "kinematic model"
+    } else {
+        "physics body"
+    }
+}
+
+/// The time series of the truth's rows, with its unwrapped headings
+/// `theta`, rad.
+fn series(truth: &[TrajectoryRow], theta: Vec<f64>) -> Vec<SeriesPoint> {
+    truth
+        .iter()
+        .zip(theta)
+        .map(|(r, theta)| SeriesPoint {
+            t: r.t,
+            v: r.v,
+            omega: r.omega,
+            v_cmd: r.v_cmd,
+            omega_cmd: r.omega_cmd,
+            theta,
+            distance: r.distance_error,
+            cross_track: r.cross_track,
+        })
+        .collect()
+}
+
 impl RunFiles {
     /// The figures' data.
     pub fn figure(&self) -> RunFigure {
@@ -223,34 +299,8 @@ impl RunFiles {
             .filter_map(|r| Some((r.t, r.ref_theta?, r.ref_v?, r.ref_omega?)))
             .collect();
         let mut ref_theta = unwrap_angles(&refs.iter().map(|r| r.1).collect::<Vec<_>>());
-        // On the truth's branch: the two loops may turn opposite ways from a
-        // start heading pi from the target; whole turns apart they would
-        // read as a bug. The whole curve moves by the whole turns that bring
-        // it closest to the truth's on average.
-        let common = theta.len().min(ref_theta.len());
-        if common > 0 {
-            let gap = theta[..common]
-                .iter()
-                .zip(&ref_theta[..common])
-                .map(|(a, b)| a - b)
-                .sum::<f64>()
-                / common as f64;
-            let turns = (gap / std::f64::consts::TAU).round() * std::f64::consts::TAU;
-            if turns.is_finite() {
-                for v in &mut ref_theta {
-                    *v += turns;
-                }
-            }
-        }
-        let of = |f: fn(&TrajectoryRow) -> f64| -> Vec<(f64, f64)> {
-            truth.iter().map(|r| (r.t, f(r))).collect()
-        };
-        let accel = Accelerations {
-            linear: rates(&of(|r| r.v)),
-            angular: rates(&of(|r| r.omega)),
-            ref_linear: rates(&refs.iter().map(|r| (r.0, r.2)).collect::<Vec<_>>()),
-            ref_angular: rates(&refs.iter().map(|r| (r.0, r.3)).collect::<Vec<_>>()),
-        };
+        onto_branch(&theta, &mut ref_theta);
+        let accel = accelerations(truth, &refs);
         RunFigure {
             title: format!(
                 "{} · {} on {} ({} m) · {}, {} · {} · seed {}",
@@ -258,11 +308,7 @@ impl RunFiles {
             ),
             map,
             body,
-            body_label: if s.bodies() == Some(Bodies::Kinematic) {
-                "kinematic model".into()
-            } else {
-                "physics body".into()
-            },
+            body_label: body_label(s).into(),
             reference,
             arrows,
             collisions,
@@ -273,20 +319,7 @@ impl RunFiles {
             start: wp.first().copied().unwrap_or_default(),
             goal: wp.last().copied().unwrap_or_default(),
             waypoints: wp,
-            series: truth
-                .iter()
-                .zip(theta)
-                .map(|(r, theta)| SeriesPoint {
-                    t: r.t,
-                    v: r.v,
-                    omega: r.omega,
-                    v_cmd: r.v_cmd,
-                    omega_cmd: r.omega_cmd,
-                    theta,
-                    distance: r.distance_error,
-                    cross_track: r.cross_track,
-                })
-                .collect(),
+            series: series(truth, theta),
             ref_theta: refs.iter().map(|r| r.0).zip(ref_theta).collect(),
             accel,
         }
