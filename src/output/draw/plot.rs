@@ -211,80 +211,92 @@ fn draw_keys(area: &Area<'_>, keys: &[Key], top: i32) -> Result<()> {
     let x = 10;
     for (i, k) in keys.iter().enumerate() {
         let y = top + 20 * i as i32;
-        let draw = |e: &dyn Fn(&Area<'_>) -> Result<()>| e(area);
-        match k.swatch {
-            Swatch::Fill(c) => draw(&|a| {
-                a.draw(&Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()))
-                    .map_err(plot_error)
-            })?,
-            Swatch::Outline(c) => draw(&|a| {
-                a.draw(&Rectangle::new(
-                    [(x, y - 5), (x + 14, y + 5)],
-                    c.mix(0.2).filled(),
-                ))
-                .map_err(plot_error)?;
-                a.draw(&Rectangle::new(
-                    [(x, y - 5), (x + 14, y + 5)],
-                    c.stroke_width(2),
-                ))
-                .map_err(plot_error)
-            })?,
-            Swatch::Line(c, w) => area
-                .draw(&PathElement::new(
-                    vec![(x, y), (x + 16, y)],
-                    c.stroke_width(w),
-                ))
-                .map_err(plot_error)?,
-            Swatch::Dashed(c) => {
-                for dx in [0, 6, 12] {
-                    area.draw(&PathElement::new(
-                        vec![(x + dx, y), (x + dx + 4, y)],
-                        c.stroke_width(1),
-                    ))
-                    .map_err(plot_error)?;
-                }
-            }
-            Swatch::Dot(c) => area
-                .draw(&Circle::new((x + 7, y), 5, c.filled()))
-                .map_err(plot_error)?,
-            Swatch::Ring(c) => area
-                .draw(&Circle::new((x + 7, y), 5, c.stroke_width(2)))
-                .map_err(plot_error)?,
-            Swatch::Cross(c) => area
-                .draw(&Cross::new((x + 7, y), 5, c.stroke_width(3)))
-                .map_err(plot_error)?,
-            Swatch::Triangle(c) => area
-                .draw(&TriangleMarker::new((x + 7, y), 5, c.filled()))
-                .map_err(plot_error)?,
-            Swatch::Arrow => area
-                .draw(&PathElement::new(
-                    vec![
-                        (x, y),
-                        (x + 14, y),
-                        (x + 9, y - 4),
-                        (x + 14, y),
-                        (x + 9, y + 4),
-                    ],
-                    BLACK.stroke_width(1),
-                ))
-                .map_err(plot_error)?,
-            Swatch::Whisker(c) => {
-                area.draw(&PathElement::new(
-                    vec![(x + 7, y - 8), (x + 7, y + 8)],
-                    c.stroke_width(2),
-                ))
-                .map_err(plot_error)?;
-                area.draw(&Circle::new((x + 7, y), 4, c.filled()))
-                    .map_err(plot_error)?;
-            }
-            Swatch::Blank => {}
-        }
+        draw_swatch(area, k.swatch, (x, y))?;
         area.draw(&Text::new(
             k.label.clone(),
             (x + 24, y - 8),
             (FONT, 14).into_font(),
         ))
         .map_err(plot_error)?;
+    }
+    Ok(())
+}
+
+/// Draws a legend row's swatch with its left end at `(x, y)` px (the
+/// row's middle); the line swatches as [`draw_line_swatch`].
+fn draw_swatch(area: &Area<'_>, swatch: Swatch, (x, y): (i32, i32)) -> Result<()> {
+    let square = [(x, y - 5), (x + 14, y + 5)];
+    match swatch {
+        Swatch::Fill(c) => area
+            .draw(&Rectangle::new(square, c.filled()))
+            .map_err(plot_error)?,
+        Swatch::Outline(c) => {
+            area.draw(&Rectangle::new(square, c.mix(0.2).filled()))
+                .map_err(plot_error)?;
+            area.draw(&Rectangle::new(square, c.stroke_width(2)))
+                .map_err(plot_error)?;
+        }
+        Swatch::Dot(c) => area
+            .draw(&Circle::new((x + 7, y), 5, c.filled()))
+            .map_err(plot_error)?,
+        Swatch::Ring(c) => area
+            .draw(&Circle::new((x + 7, y), 5, c.stroke_width(2)))
+            .map_err(plot_error)?,
+        Swatch::Cross(c) => area
+            .draw(&Cross::new((x + 7, y), 5, c.stroke_width(3)))
+            .map_err(plot_error)?,
+        Swatch::Triangle(c) => area
+            .draw(&TriangleMarker::new((x + 7, y), 5, c.filled()))
+            .map_err(plot_error)?,
+        Swatch::Blank => {}
+        Swatch::Line(..) | Swatch::Dashed(_) | Swatch::Arrow | Swatch::Whisker(_) => {
+            draw_line_swatch(area, swatch, (x, y))?;
+        }
+    }
+    Ok(())
+}
+
+/// Draws a legend row's line swatch (a line, dashes, an arrow or a
+/// whisker) with its left end at `(x, y)` px; nothing for the others.
+fn draw_line_swatch(area: &Area<'_>, swatch: Swatch, (x, y): (i32, i32)) -> Result<()> {
+    match swatch {
+        Swatch::Line(c, w) => area
+            .draw(&PathElement::new(
+                vec![(x, y), (x + 16, y)],
+                c.stroke_width(w),
+            ))
+            .map_err(plot_error)?,
+        Swatch::Dashed(c) => {
+            for dx in [0, 6, 12] {
+                area.draw(&PathElement::new(
+                    vec![(x + dx, y), (x + dx + 4, y)],
+                    c.stroke_width(1),
+                ))
+                .map_err(plot_error)?;
+            }
+        }
+        Swatch::Arrow => area
+            .draw(&PathElement::new(
+                vec![
+                    (x, y),
+                    (x + 14, y),
+                    (x + 9, y - 4),
+                    (x + 14, y),
+                    (x + 9, y + 4),
+                ],
+                BLACK.stroke_width(1),
+            ))
+            .map_err(plot_error)?,
+        Swatch::Whisker(c) => {
+            area.draw(&PathElement::new(
+                vec![(x + 7, y - 8), (x + 7, y + 8)],
+                c.stroke_width(2),
+            ))
+            .map_err(plot_error)?;
+            area.draw(&Circle::new((x + 7, y), 4, c.filled()))
+                .map_err(plot_error)?;
+        }
+        _ => {}
     }
     Ok(())
 }
@@ -332,21 +344,6 @@ fn draw_map<'a, 'b>(
         let y1 = (map.row.y_min + f64::from(b.iy + 1) * res).min(v.y_max);
         (x1 > x0 && y1 > y0).then_some([(x0, y0), (x1, y1)])
     };
-    let layer = |cells: &[(u32, u32)]| {
-        let mut mask = vec![false; (map.row.width as usize) * (map.row.height as usize)];
-        for &(ix, iy) in cells {
-            if ix < map.row.width && iy < map.row.height {
-                mask[iy as usize * map.row.width as usize + ix as usize] = true;
-            }
-        }
-        merged_runs(
-            map.row.width,
-            map.row.height,
-            |ix, iy| mask[iy as usize * map.row.width as usize + ix as usize],
-            usize::MAX,
-        )
-        .unwrap_or_default()
-    };
     let base = [
         (&map.inflated[..], INFLATED.to_rgba(), "inflated"),
         (&map.occupied[..], OCCUPIED.to_rgba(), "occupied"),
@@ -357,7 +354,7 @@ fn draw_map<'a, 'b>(
         }
         chart
             .draw_series(
-                layer(cells)
+                layer_runs(map, cells)
                     .into_iter()
                     .filter_map(|(a, b)| rect(a, b))
                     .map(|r| Rectangle::new(r, color.filled())),
@@ -366,6 +363,24 @@ fn draw_map<'a, 'b>(
         keys.push(key(label, Swatch::Fill(color)));
     }
     Ok(chart)
+}
+
+/// The cells of a layer (those on the map) merged into runs of cells
+/// (lower-left, upper-right), as [`merged_runs`].
+fn layer_runs(map: &MapData, cells: &[(u32, u32)]) -> Vec<(Cell, Cell)> {
+    let mut mask = vec![false; (map.row.width as usize) * (map.row.height as usize)];
+    for &(ix, iy) in cells {
+        if ix < map.row.width && iy < map.row.height {
+            mask[iy as usize * map.row.width as usize + ix as usize] = true;
+        }
+    }
+    merged_runs(
+        map.row.width,
+        map.row.height,
+        |ix, iy| mask[iy as usize * map.row.width as usize + ix as usize],
+        usize::MAX,
+    )
+    .unwrap_or_default()
 }
 
 /// A map figure: the title across the top, the map on the left, the
@@ -507,21 +522,7 @@ fn draw_truth(chart: &mut MapChart<'_, '_>, f: &RunFigure, keys: &mut Vec<Key>) 
             )
         }))
         .map_err(plot_error)?;
-    // Each obstacle's name just right of its pieces' box, at its top.
-    let mut names: Vec<(&str, f64, f64)> = Vec::new();
-    for t in &shown {
-        match names.iter_mut().find(|(n, _, _)| *n == t.id) {
-            Some(e) => {
-                e.1 = e.1.max(t.x_max);
-                e.2 = e.2.max(t.y_max);
-            }
-            None => names.push((&t.id, t.x_max, t.y_max)),
-        }
-    }
-    let gap = 0.01 * (v.x_max - v.x_min);
-    for n in &mut names {
-        n.1 += gap;
-    }
+    let names = truth_names(&shown, 0.01 * (v.x_max - v.x_min));
     chart
         .draw_series(names.iter().map(|&(n, x, y)| {
             Text::new(
@@ -535,7 +536,35 @@ fn draw_truth(chart: &mut MapChart<'_, '_>, f: &RunFigure, keys: &mut Vec<Key>) 
         format!("physical obstacles ({})", f.truth_label),
         Swatch::Outline(TRUTH),
     ));
-    // Their names, a few a legend row.
+    push_name_rows(&names, keys);
+    Ok(())
+}
+
+/// Where each obstacle of `shown` is named: just right (by `gap` m) of its
+/// pieces' box, at its top; each name once, in the order first met.
+fn truth_names<'t>(
+    shown: &[&'t crate::output::rows::TruthRow],
+    gap: f64,
+) -> Vec<(&'t str, f64, f64)> {
+    let mut names: Vec<(&str, f64, f64)> = Vec::new();
+    for t in shown {
+        match names.iter_mut().find(|(n, _, _)| *n == t.id) {
+            Some(e) => {
+                e.1 = e.1.max(t.x_max);
+                e.2 = e.2.max(t.y_max);
+            }
+            None => names.push((&t.id, t.x_max, t.y_max)),
+        }
+    }
+    for n in &mut names {
+        n.1 += gap;
+    }
+    names
+}
+
+/// The obstacles' `names` in the legend, a few a row (about 30
+/// characters), comma-separated.
+fn push_name_rows(names: &[(&str, f64, f64)], keys: &mut Vec<Key>) {
     let mut line = String::new();
     for (i, (n, _, _)) in names.iter().enumerate() {
         let piece = if i + 1 < names.len() {
@@ -554,7 +583,6 @@ fn draw_truth(chart: &mut MapChart<'_, '_>, f: &RunFigure, keys: &mut Vec<Key>) 
     if !line.is_empty() {
         keys.push(key(line, Swatch::Blank));
     }
-    Ok(())
 }
 
 /// Draws the robot's disk (its radius, to scale) at each of `f.disks`.
@@ -578,12 +606,9 @@ fn draw_disks(chart: &mut MapChart<'_, '_>, f: &RunFigure, keys: &mut Vec<Key>) 
     Ok(())
 }
 
-/// Draws a run's map layers on `area`, its legend entries into `keys`.
-fn draw_run(area: &Area<'_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
-    let mut chart = draw_map(area, &f.map, &[], keys)?;
-    draw_truth(&mut chart, f, keys)?;
+/// Draws the moving and changing obstacles over time, later ones darker.
+fn draw_changing(chart: &mut MapChart<'_, '_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
     let v = f.map.view;
-    // Moving and changing obstacles over time, later ones darker.
     let t_end = f
         .obstacles
         .iter()
@@ -608,6 +633,15 @@ fn draw_run(area: &Area<'_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
             Swatch::Fill(MOVER.mix(0.6)),
         ));
     }
+    Ok(())
+}
+
+/// Draws a run's map layers on `area`, its legend entries into `keys`.
+fn draw_run(area: &Area<'_>, f: &RunFigure, keys: &mut Vec<Key>) -> Result<()> {
+    let mut chart = draw_map(area, &f.map, &[], keys)?;
+    draw_truth(&mut chart, f, keys)?;
+    let v = f.map.view;
+    draw_changing(&mut chart, f, keys)?;
     if f.waypoints.len() > 1 {
         chart
             .draw_series(LineSeries::new(
@@ -803,43 +837,42 @@ fn limit_range(limit: f64, values: &[&[(f64, f64)]]) -> f64 {
     (reach * 1.1).clamp(1.25 * limit, 5.0 * limit)
 }
 
-/// The run's time series: v and ω (commanded and executed, with the caps),
-/// heading (unwrapped, truth and reference), the executed linear and
-/// angular accelerations of the truth and the reference against the
-/// robot's limits (dashed), distance to the target and cross-track
-/// error, against time.
-///
-/// # Errors
-/// Only if plotters fails to draw into a string.
-pub fn series_svg(f: &RunFigure) -> Result<String> {
+/// A series panel of one error of the truth (`name`, m, got by `g`), from
+/// 0 to a little above its largest.
+fn error_panel(
+    s: &[crate::output::figures::SeriesPoint],
+    label: &'static str,
+    name: &'static str,
+    g: fn(&crate::output::figures::SeriesPoint) -> f64,
+) -> Panel<'static> {
+    Panel {
+        label,
+        lo: 0.0,
+        hi: s.iter().map(g).fold(0.0, f64::max).max(0.01) * 1.1,
+        lines: vec![(name, PHYSICS, s.iter().map(|p| (p.t, g(p))).collect())],
+        cap: None,
+    }
+}
+
+/// A series panel's lines: the truth's, and the reference's beside it when
+/// there is one.
+fn with_reference<'a>(truth: Vec<(f64, f64)>, reference: &[(f64, f64)]) -> Vec<Line<'a>> {
+    let mut lines = vec![("truth", PHYSICS, truth)];
+    if !reference.is_empty() {
+        lines.push(("reference", REFERENCE, reference.to_vec()));
+    }
+    lines
+}
+
+/// The series' speed panels: v and omega, commanded and executed, with
+/// their caps.
+fn speed_panels(f: &RunFigure) -> [Panel<'static>; 2] {
     let s = &f.series;
     let line = |g: fn(&crate::output::figures::SeriesPoint) -> f64| -> Vec<(f64, f64)> {
         s.iter().map(|p| (p.t, g(p))).collect()
     };
-    let top = |g: fn(&crate::output::figures::SeriesPoint) -> f64| {
-        s.iter().map(g).fold(0.0, f64::max).max(0.01) * 1.1
-    };
     let (v_cap, w_cap) = (f.map.row.max_speed, f.map.row.max_omega);
-    let a = &f.accel;
-    let (a_lim, w_lim) = (f.map.row.max_accel, f.map.row.max_alpha);
-    let a_top = limit_range(a_lim, &[&a.linear, &a.ref_linear]);
-    let w_top = limit_range(w_lim, &[&a.angular, &a.ref_angular]);
-    let theta = line(|p| p.theta);
-    let [_, _, h0, h1] = extent(
-        theta.iter().chain(&f.ref_theta).copied(),
-        [0.0, 0.0, -3.3, 3.3],
-    );
-    let h_pad = ((h1 - h0) * 0.08).max(0.2);
-    let a_label = format!("limit ±{a_lim} m/s²");
-    let w_label = format!("limit ±{w_lim} rad/s²");
-    let with_ref = |name_ref: &'static str, truth: Vec<(f64, f64)>, reference: &[(f64, f64)]| {
-        let mut lines = vec![("truth", PHYSICS, truth)];
-        if !reference.is_empty() {
-            lines.push((name_ref, REFERENCE, reference.to_vec()));
-        }
-        lines
-    };
-    let panels = [
+    [
         Panel {
             label: "v (m/s)",
             lo: -0.05 * v_cap,
@@ -860,41 +893,73 @@ pub fn series_svg(f: &RunFigure) -> Result<String> {
             ],
             cap: Some((w_cap, "speed cap", false)),
         },
-        Panel {
-            label: "heading, unwrapped (rad)",
-            lo: h0 - h_pad,
-            hi: h1 + h_pad,
-            lines: with_ref("reference", theta, &f.ref_theta),
-            cap: None,
-        },
+    ]
+}
+
+/// The series' acceleration panels: dv/dt and domega/dt of the truth and
+/// the reference against the robot's limits (dashed, labelled `a_label`
+/// and `w_label`).
+fn acceleration_panels<'a>(f: &RunFigure, a_label: &'a str, w_label: &'a str) -> [Panel<'a>; 2] {
+    let a = &f.accel;
+    let (a_lim, w_lim) = (f.map.row.max_accel, f.map.row.max_alpha);
+    let a_top = limit_range(a_lim, &[&a.linear, &a.ref_linear]);
+    let w_top = limit_range(w_lim, &[&a.angular, &a.ref_angular]);
+    [
         Panel {
             label: "dv/dt (m/s²)",
             lo: -a_top,
             hi: a_top,
-            lines: with_ref("reference", a.linear.clone(), &a.ref_linear),
-            cap: Some((a_lim, &a_label, true)),
+            lines: with_reference(a.linear.clone(), &a.ref_linear),
+            cap: Some((a_lim, a_label, true)),
         },
         Panel {
             label: "dω/dt (rad/s²)",
             lo: -w_top,
             hi: w_top,
-            lines: with_ref("reference", a.angular.clone(), &a.ref_angular),
-            cap: Some((w_lim, &w_label, true)),
+            lines: with_reference(a.angular.clone(), &a.ref_angular),
+            cap: Some((w_lim, w_label, true)),
         },
+    ]
+}
+
+/// The run's time series: v and ω (commanded and executed, with the caps),
+/// heading (unwrapped, truth and reference), the executed linear and
+/// angular accelerations of the truth and the reference against the
+/// robot's limits (dashed), distance to the target and cross-track
+/// error, against time.
+///
+/// # Errors
+/// Only if plotters fails to draw into a string.
+pub fn series_svg(f: &RunFigure) -> Result<String> {
+    let s = &f.series;
+    let line = |g: fn(&crate::output::figures::SeriesPoint) -> f64| -> Vec<(f64, f64)> {
+        s.iter().map(|p| (p.t, g(p))).collect()
+    };
+    let (a_lim, w_lim) = (f.map.row.max_accel, f.map.row.max_alpha);
+    let theta = line(|p| p.theta);
+    let [_, _, h0, h1] = extent(
+        theta.iter().chain(&f.ref_theta).copied(),
+        [0.0, 0.0, -3.3, 3.3],
+    );
+    let h_pad = ((h1 - h0) * 0.08).max(0.2);
+    let a_label = format!("limit ±{a_lim} m/s²");
+    let w_label = format!("limit ±{w_lim} rad/s²");
+    let [v, omega] = speed_panels(f);
+    let [dv, domega] = acceleration_panels(f, &a_label, &w_label);
+    let panels = [
+        v,
+        omega,
         Panel {
-            label: "distance to target (m)",
-            lo: 0.0,
-            hi: top(|p| p.distance),
-            lines: vec![("distance", PHYSICS, line(|p| p.distance))],
+            label: "heading, unwrapped (rad)",
+            lo: h0 - h_pad,
+            hi: h1 + h_pad,
+            lines: with_reference(theta, &f.ref_theta),
             cap: None,
         },
-        Panel {
-            label: "cross-track (m)",
-            lo: 0.0,
-            hi: top(|p| p.cross_track),
-            lines: vec![("cross-track", PHYSICS, line(|p| p.cross_track))],
-            cap: None,
-        },
+        dv,
+        domega,
+        error_panel(s, "distance to target (m)", "distance", |p| p.distance),
+        error_panel(s, "cross-track (m)", "cross-track", |p| p.cross_track),
     ];
     let n = panels.len();
     let mut svg = String::new();
@@ -974,18 +1039,24 @@ fn heuristic_keys(f: &HeuristicsFigure) -> Vec<Key> {
     keys
 }
 
-/// The heuristic figure's cost panel: cost above the optimum, %.
-fn draw_excess(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()> {
-    let nc = f.cases.len().max(1);
-    let excess = excess_costs(f);
-    let top = excess
+/// The top of the cost panel's axis, %: a fifth above the largest excess
+/// cost (at least 8 %).
+fn excess_top(excess: &[Vec<Option<(f64, f64)>>]) -> f64 {
+    excess
         .iter()
         .flatten()
         .flatten()
         .map(|e| e.0)
         .fold(0.0f64, f64::max)
         .max(8.0)
-        * 1.2;
+        * 1.2
+}
+
+/// The heuristic figure's cost panel: cost above the optimum, %.
+fn draw_excess(area: &Area<'_>, f: &HeuristicsFigure, width: f64) -> Result<()> {
+    let nc = f.cases.len().max(1);
+    let excess = excess_costs(f);
+    let top = excess_top(&excess);
     let mut chart = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(42)
@@ -1203,7 +1274,17 @@ fn draw_path_panel(
             outline,
         )))
         .map_err(plot_error)?;
-    let pts = &panel.points;
+    draw_panel_path(&mut chart, &panel.points, color, admissible)
+}
+
+/// Draws a heuristic's path `pts` on its panel (solid when `admissible`,
+/// else dashed), with its start and goal.
+fn draw_panel_path(
+    chart: &mut MapChart<'_, '_>,
+    pts: &[(f64, f64)],
+    color: RGBColor,
+    admissible: bool,
+) -> Result<()> {
     if pts.len() > 1 {
         let style = color.stroke_width(2);
         if admissible {
@@ -1259,6 +1340,77 @@ fn panel_caption(
     [format!("{h} · {mark}"), cost]
 }
 
+/// Draws a case's row of the heuristic paths figure from `y` px down: its
+/// label and optimum on the left, then a captioned panel per heuristic.
+fn draw_case_row(
+    root: &Area<'_>,
+    f: &crate::output::figures::HeuristicPathsFigure,
+    case: &crate::output::figures::PathCase,
+    y: i32,
+) -> Result<()> {
+    let col = PANEL_W as i32 + PANEL_GAP;
+    let ph = panel_height(&case.map.view);
+    let optimal = case.optimal.map_or_else(
+        || "no path".to_string(),
+        |o| format!("optimum {}", short(o)),
+    );
+    for (i, line) in [case.label.clone(), optimal].into_iter().enumerate() {
+        root.draw(&Text::new(
+            line,
+            (10, y + PANEL_CAPTION + 10 + 16 * i as i32),
+            (FONT, 12).into_font(),
+        ))
+        .map_err(plot_error)?;
+    }
+    let cells = view_cells(&case.map);
+    for (k, panel) in case.panels.iter().enumerate() {
+        let admissible = f.admissible.get(k).copied().unwrap_or(true);
+        let color = PALETTE[k % PALETTE.len()];
+        let x = PANEL_LEFT + k as i32 * col;
+        let caption = panel_caption(&f.heuristics[k], admissible, panel.cost, case.optimal);
+        for (i, line) in caption.into_iter().enumerate() {
+            root.draw(&Text::new(
+                line,
+                (x - 44 * i32::from(k == 0), y + 12 * i as i32),
+                (FONT, 10).into_font(),
+            ))
+            .map_err(plot_error)?;
+        }
+        let (left, w) = if k == 0 {
+            (x - 44, PANEL_W as i32 + 44)
+        } else {
+            (x, PANEL_W as i32)
+        };
+        let area = root
+            .clone()
+            .shrink((left, y + PANEL_CAPTION), (w, ph + PANEL_BOTTOM));
+        draw_path_panel(&area, case, &cells, panel, (color, admissible, k == 0))?;
+    }
+    Ok(())
+}
+
+/// The heuristic paths figure's legend: a row across its foot, `height`
+/// px being the figure's.
+fn draw_path_keys(root: &Area<'_>, height: i32) -> Result<()> {
+    let keys = [
+        key("inflated", Swatch::Fill(INFLATED.to_rgba())),
+        key("occupied", Swatch::Fill(OCCUPIED.to_rgba())),
+        key("start", Swatch::Dot(START)),
+        key("goal", Swatch::Cross(GOAL)),
+        key(
+            "path: solid admissible, dashed not",
+            Swatch::Line(PLANNED, 2),
+        ),
+    ];
+    for (i, k) in keys.iter().enumerate() {
+        let area = root
+            .clone()
+            .shrink((10 + 200 * i as i32, height - 30), (200, 30));
+        draw_keys(&area, std::slice::from_ref(k), 12)?;
+    }
+    Ok(())
+}
+
 /// Each heuristic's path per case, as small multiples: a row per case
 /// (its panels cropped to all its heuristics' paths, axes in metres), a
 /// column per heuristic; an inadmissible heuristic's panel is outlined in
@@ -1299,61 +1451,10 @@ pub fn heuristic_paths_svg(f: &crate::output::figures::HeuristicPathsFigure) -> 
         .map_err(plot_error)?;
         let mut y = 70;
         for (case, &row_h) in f.cases.iter().zip(&rows) {
-            let ph = panel_height(&case.map.view);
-            let optimal = case.optimal.map_or_else(
-                || "no path".to_string(),
-                |o| format!("optimum {}", short(o)),
-            );
-            for (i, line) in [case.label.clone(), optimal].into_iter().enumerate() {
-                root.draw(&Text::new(
-                    line,
-                    (10, y + PANEL_CAPTION + 10 + 16 * i as i32),
-                    (FONT, 12).into_font(),
-                ))
-                .map_err(plot_error)?;
-            }
-            let cells = view_cells(&case.map);
-            for (k, panel) in case.panels.iter().enumerate() {
-                let admissible = f.admissible.get(k).copied().unwrap_or(true);
-                let color = PALETTE[k % PALETTE.len()];
-                let x = PANEL_LEFT + k as i32 * col;
-                let caption = panel_caption(&f.heuristics[k], admissible, panel.cost, case.optimal);
-                for (i, line) in caption.into_iter().enumerate() {
-                    root.draw(&Text::new(
-                        line,
-                        (x - 44 * i32::from(k == 0), y + 12 * i as i32),
-                        (FONT, 10).into_font(),
-                    ))
-                    .map_err(plot_error)?;
-                }
-                let (left, w) = if k == 0 {
-                    (x - 44, PANEL_W as i32 + 44)
-                } else {
-                    (x, PANEL_W as i32)
-                };
-                let area = root
-                    .clone()
-                    .shrink((left, y + PANEL_CAPTION), (w, ph + PANEL_BOTTOM));
-                draw_path_panel(&area, case, &cells, panel, (color, admissible, k == 0))?;
-            }
+            draw_case_row(&root, f, case, y)?;
             y += row_h;
         }
-        let keys = [
-            key("inflated", Swatch::Fill(INFLATED.to_rgba())),
-            key("occupied", Swatch::Fill(OCCUPIED.to_rgba())),
-            key("start", Swatch::Dot(START)),
-            key("goal", Swatch::Cross(GOAL)),
-            key(
-                "path: solid admissible, dashed not",
-                Swatch::Line(PLANNED, 2),
-            ),
-        ];
-        for (i, k) in keys.iter().enumerate() {
-            let area = root
-                .clone()
-                .shrink((10 + 200 * i as i32, height - 30), (200, 30));
-            draw_keys(&area, std::slice::from_ref(k), 12)?;
-        }
+        draw_path_keys(&root, height)?;
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
@@ -1573,6 +1674,63 @@ fn color_of(labels: &[&str], label: &str) -> RGBColor {
     PALETTE[labels.iter().position(|l| *l == label).unwrap_or(0) % PALETTE.len()]
 }
 
+/// The legend column's width for `keys`, px (see [`key_column`]).
+fn keys_column(keys: &[Key]) -> u32 {
+    key_column(
+        keys.iter()
+            .map(|k| k.label.chars().count())
+            .max()
+            .unwrap_or(0),
+    )
+}
+
+/// The band figure's y range when it sets none: every band and value,
+/// padded by 8 % of their span.
+fn band_range(f: &crate::output::figures::BandFigure) -> (f64, f64) {
+    let pts = f
+        .panels
+        .iter()
+        .flat_map(|p| &p.series)
+        .flat_map(|s| &s.points);
+    let [_, _, y0, y1] = extent(
+        pts.flat_map(|p| [p.low, p.value, p.high].map(|y| (0.0, y))),
+        [0.0, 0.0, 0.0, 1.0],
+    );
+    let pad = ((y1 - y0) * 0.08).max(1e-6);
+    (y0 - pad, y1 + pad)
+}
+
+/// Draws one series of a band panel in `color`, its resolutions scaled by
+/// `shift` (dodged beside the others): a bar from each band's low to its
+/// high end, the line through the values, a dot at each.
+fn draw_band_series(
+    chart: &mut SweepChart<'_, '_>,
+    s: &crate::output::figures::BandSeries,
+    color: RGBColor,
+    shift: f64,
+) -> Result<()> {
+    let at = |p: &crate::output::figures::BandPoint| p.resolution * shift;
+    chart
+        .draw_series(s.points.iter().map(|p| {
+            PathElement::new(vec![(at(p), p.low), (at(p), p.high)], color.stroke_width(2))
+        }))
+        .map_err(plot_error)?;
+    chart
+        .draw_series(LineSeries::new(
+            s.points.iter().map(|p| (at(p), p.value)),
+            color.stroke_width(2),
+        ))
+        .map_err(plot_error)?;
+    chart
+        .draw_series(
+            s.points
+                .iter()
+                .map(|p| Circle::new((at(p), p.value), 4, color.filled())),
+        )
+        .map_err(plot_error)?;
+    Ok(())
+}
+
 /// Values against the planning resolution, small multiples: a panel per
 /// case (or planner, or group) on the same axes; in each, a line a series
 /// through its values with a bar from the band's low to its high end at
@@ -1595,25 +1753,8 @@ pub fn band_svg(f: &crate::output::figures::BandFigure) -> Result<String> {
         .map(|l| key(*l, Swatch::Line(color_of(&labels, l), 2)))
         .collect();
     keys.push(key(f.band_label.clone(), Swatch::Whisker(PALETTE[0])));
-    let key_w = key_column(
-        keys.iter()
-            .map(|k| k.label.chars().count())
-            .max()
-            .unwrap_or(0),
-    );
-    let y = f.y_range.unwrap_or_else(|| {
-        let pts = f
-            .panels
-            .iter()
-            .flat_map(|p| &p.series)
-            .flat_map(|s| &s.points);
-        let [_, _, y0, y1] = extent(
-            pts.flat_map(|p| [p.low, p.value, p.high].map(|y| (0.0, y))),
-            [0.0, 0.0, 0.0, 1.0],
-        );
-        let pad = ((y1 - y0) * 0.08).max(1e-6);
-        (y0 - pad, y1 + pad)
-    });
+    let key_w = keys_column(&keys);
+    let y = f.y_range.unwrap_or_else(|| band_range(f));
     let gap = resolution_gap(&f.resolutions);
     let n = f.panels.len();
     let mut svg = String::new();
@@ -1642,35 +1783,79 @@ pub fn band_svg(f: &crate::output::figures::BandFigure) -> Result<String> {
             let m = panel.series.len();
             for (j, s) in panel.series.iter().enumerate() {
                 let color = color_of(&labels, &s.label);
-                let shift = dodge(j, m, gap);
-                let at = |p: &crate::output::figures::BandPoint| p.resolution * shift;
-                chart
-                    .draw_series(s.points.iter().map(|p| {
-                        PathElement::new(
-                            vec![(at(p), p.low), (at(p), p.high)],
-                            color.stroke_width(2),
-                        )
-                    }))
-                    .map_err(plot_error)?;
-                chart
-                    .draw_series(LineSeries::new(
-                        s.points.iter().map(|p| (at(p), p.value)),
-                        color.stroke_width(2),
-                    ))
-                    .map_err(plot_error)?;
-                chart
-                    .draw_series(
-                        s.points
-                            .iter()
-                            .map(|p| Circle::new((at(p), p.value), 4, color.filled())),
-                    )
-                    .map_err(plot_error)?;
+                draw_band_series(&mut chart, s, color, dodge(j, m, gap))?;
             }
         }
         draw_keys(&key_area, &keys, 40)?;
         root.present().map_err(plot_error)?;
     }
     Ok(svg)
+}
+
+/// The outcome figure's legend: the outcomes, top of the stack first, then
+/// the series' `labels` in their bars' order (when they have any).
+fn outcome_keys(labels: &[&str]) -> Vec<Key> {
+    use crate::output::figures::OUTCOME_NAMES;
+    let mut keys: Vec<Key> = (0..OUTCOME_NAMES.len())
+        .rev()
+        .map(|i| key(OUTCOME_NAMES[i], Swatch::Fill(OUTCOME_COLORS[i].to_rgba())))
+        .collect();
+    if labels.iter().any(|l| !l.is_empty()) {
+        keys.push(key("bars, left to right:", Swatch::Blank));
+        keys.extend(
+            labels
+                .iter()
+                .map(|l| key(*l, Swatch::Outline(color_of(labels, l)))),
+        );
+    }
+    keys
+}
+
+/// The most runs at one resolution of one series of the outcome figure (at
+/// least 1).
+fn most_runs(f: &crate::output::figures::OutcomeFigure) -> f64 {
+    f.panels
+        .iter()
+        .flat_map(|p| &p.series)
+        .flat_map(|s| &s.points)
+        .map(|p| p.counts.iter().sum::<usize>())
+        .max()
+        .unwrap_or(1)
+        .max(1) as f64
+}
+
+/// Draws one stacked bar of the outcome figure from `x0` to `x1` (in
+/// resolution, m): the outcomes' counts from `reached` up, outlined in
+/// `outline` (a series' colour, when there are several).
+fn draw_outcome_bar(
+    chart: &mut SweepChart<'_, '_>,
+    p: &crate::output::figures::OutcomePoint,
+    (x0, x1): (f64, f64),
+    outline: Option<RGBColor>,
+) -> Result<()> {
+    let mut base = 0.0;
+    for (i, &c) in p.counts.iter().enumerate() {
+        if c == 0 {
+            continue;
+        }
+        let top = base + c as f64;
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(x0, base), (x1, top)],
+                OUTCOME_COLORS[i].filled(),
+            )))
+            .map_err(plot_error)?;
+        base = top;
+    }
+    if let Some(color) = outline {
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(x0, 0.0), (x1, base)],
+                color.stroke_width(2),
+            )))
+            .map_err(plot_error)?;
+    }
+    Ok(())
 }
 
 /// Runs by outcome against the planning resolution as stacked bars, small
@@ -1681,40 +1866,15 @@ pub fn band_svg(f: &crate::output::figures::BandFigure) -> Result<String> {
 /// # Errors
 /// Drawing errors.
 pub fn outcome_svg(f: &crate::output::figures::OutcomeFigure) -> Result<String> {
-    use crate::output::figures::OUTCOME_NAMES;
     let labels = series_labels(
         f.panels
             .iter()
             .flat_map(|p| &p.series)
             .map(|s| s.label.as_str()),
     );
-    let mut keys: Vec<Key> = (0..OUTCOME_NAMES.len())
-        .rev()
-        .map(|i| key(OUTCOME_NAMES[i], Swatch::Fill(OUTCOME_COLORS[i].to_rgba())))
-        .collect();
-    if labels.iter().any(|l| !l.is_empty()) {
-        keys.push(key("bars, left to right:", Swatch::Blank));
-        keys.extend(
-            labels
-                .iter()
-                .map(|l| key(*l, Swatch::Outline(color_of(&labels, l)))),
-        );
-    }
-    let key_w = key_column(
-        keys.iter()
-            .map(|k| k.label.chars().count())
-            .max()
-            .unwrap_or(0),
-    );
-    let most = f
-        .panels
-        .iter()
-        .flat_map(|p| &p.series)
-        .flat_map(|s| &s.points)
-        .map(|p| p.counts.iter().sum::<usize>())
-        .max()
-        .unwrap_or(1)
-        .max(1) as f64;
+    let keys = outcome_keys(&labels);
+    let key_w = keys_column(&keys);
+    let most = most_runs(f);
     let gap = resolution_gap(&f.resolutions);
     let n = f.panels.len();
     let mut svg = String::new();
@@ -1742,28 +1902,12 @@ pub fn outcome_svg(f: &crate::output::figures::OutcomeFigure) -> Result<String> 
                 let shift = dodge(j, m, gap);
                 for p in &s.points {
                     let x = p.resolution * shift;
-                    let mut base = 0.0;
-                    for (i, &c) in p.counts.iter().enumerate() {
-                        if c == 0 {
-                            continue;
-                        }
-                        let top = base + c as f64;
-                        chart
-                            .draw_series(std::iter::once(Rectangle::new(
-                                [(x / half, base), (x * half, top)],
-                                OUTCOME_COLORS[i].filled(),
-                            )))
-                            .map_err(plot_error)?;
-                        base = top;
-                    }
-                    if m > 1 {
-                        chart
-                            .draw_series(std::iter::once(Rectangle::new(
-                                [(x / half, 0.0), (x * half, base)],
-                                color.stroke_width(2),
-                            )))
-                            .map_err(plot_error)?;
-                    }
+                    draw_outcome_bar(
+                        &mut chart,
+                        p,
+                        (x / half, x * half),
+                        (m > 1).then_some(color),
+                    )?;
                 }
             }
         }
