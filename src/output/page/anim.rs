@@ -129,7 +129,6 @@ fn array(s: &mut String, key: &str, values: impl Iterator<Item = f64>, decimals:
 /// The JSON of one drive.
 fn drive_json(d: &Drive) -> String {
     let f = d.files;
-    let m = &f.map;
     let sm = &f.summary;
     let truth = &f.trajectory[..sm.steps.min(f.trajectory.len())];
     let mut s = String::from("{");
@@ -139,71 +138,12 @@ fn drive_json(d: &Drive) -> String {
         json_str(&sm.mode),
         json_str(&sm.outcome)
     );
-    array(
-        &mut s,
-        "map",
-        [
-            m.x_min,
-            m.y_min,
-            m.resolution,
-            f64::from(m.width),
-            f64::from(m.height),
-        ]
-        .into_iter(),
-        9,
-    );
-    for (key, state) in [("occ", "occupied"), ("inf", "inflated")] {
-        array(
-            &mut s,
-            key,
-            d.cells
-                .unwrap_or(&f.cells)
-                .iter()
-                .filter(|c| c.state == state)
-                .flat_map(|c| [f64::from(c.ix), f64::from(c.iy)]),
-            0,
-        );
-    }
+    map_arrays(&mut s, d);
     phys_array(&mut s, f);
     array(&mut s, "wp", f.waypoints.iter().flat_map(|w| [w.x, w.y]), 4);
-    array(&mut s, "t", truth.iter().map(|r| r.t), 3);
-    array(&mut s, "x", truth.iter().map(|r| r.x), 4);
-    array(&mut s, "y", truth.iter().map(|r| r.y), 4);
-    array(&mut s, "th", truth.iter().map(|r| r.theta), 3);
-    array(&mut s, "w", truth.iter().map(|r| r.waypoint as f64), 0);
-    array(
-        &mut s,
-        "c",
-        truth
-            .iter()
-            .map(|r| f64::from(u8::from(r.contact == Some(true)))),
-        0,
-    );
-    let reference: Vec<_> = f
-        .trajectory
-        .iter()
-        .filter_map(|r| Some((r.ref_x?, r.ref_y?, r.ref_theta?)))
-        .collect();
-    array(&mut s, "rx", reference.iter().map(|r| r.0), 4);
-    array(&mut s, "ry", reference.iter().map(|r| r.1), 4);
-    array(&mut s, "rth", reference.iter().map(|r| r.2), 3);
+    pose_arrays(&mut s, f, truth);
     let planning = sm.drive_mode() == Some(DriveMode::PlanWhileDrive);
-    let decided = if planning { decisions(f) } else { Vec::new() };
-    array(
-        &mut s,
-        "dec",
-        decided.iter().flat_map(|d| {
-            let (jx, jy) = d.intended.unwrap_or(d.at);
-            [
-                d.row as f64,
-                d.at.0 as f64,
-                d.at.1 as f64,
-                jx as f64,
-                jy as f64,
-            ]
-        }),
-        0,
-    );
+    decision_array(&mut s, f, planning);
     array(
         &mut s,
         "col",
@@ -225,6 +165,89 @@ fn drive_json(d: &Drive) -> String {
         if planning { d.sensed } else { 0 }
     );
     s
+}
+
+/// The drive's map: its frame (origin, m, cell side, m, columns, rows),
+/// then its occupied and its inflated cells.
+fn map_arrays(s: &mut String, d: &Drive) {
+    let f = d.files;
+    let m = &f.map;
+    array(
+        s,
+        "map",
+        [
+            m.x_min,
+            m.y_min,
+            m.resolution,
+            f64::from(m.width),
+            f64::from(m.height),
+        ]
+        .into_iter(),
+        9,
+    );
+    for (key, state) in [("occ", "occupied"), ("inf", "inflated")] {
+        array(
+            s,
+            key,
+            d.cells
+                .unwrap_or(&f.cells)
+                .iter()
+                .filter(|c| c.state == state)
+                .flat_map(|c| [f64::from(c.ix), f64::from(c.iy)]),
+            0,
+        );
+    }
+}
+
+/// The truth's rows (time, s, pose, waypoint, contact) and the kinematic
+/// reference's poses.
+fn pose_arrays(
+    s: &mut String,
+    f: &crate::output::bundles::RunFiles,
+    truth: &[crate::output::rows::TrajectoryRow],
+) {
+    array(s, "t", truth.iter().map(|r| r.t), 3);
+    array(s, "x", truth.iter().map(|r| r.x), 4);
+    array(s, "y", truth.iter().map(|r| r.y), 4);
+    array(s, "th", truth.iter().map(|r| r.theta), 3);
+    array(s, "w", truth.iter().map(|r| r.waypoint as f64), 0);
+    array(
+        s,
+        "c",
+        truth
+            .iter()
+            .map(|r| f64::from(u8::from(r.contact == Some(true)))),
+        0,
+    );
+    let reference: Vec<_> = f
+        .trajectory
+        .iter()
+        .filter_map(|r| Some((r.ref_x?, r.ref_y?, r.ref_theta?)))
+        .collect();
+    array(s, "rx", reference.iter().map(|r| r.0), 4);
+    array(s, "ry", reference.iter().map(|r| r.1), 4);
+    array(s, "rth", reference.iter().map(|r| r.2), 3);
+}
+
+/// The decisions of a drive `planning` while driving (none otherwise): the
+/// row, the cell it was in and the cell it was sent to, five numbers each.
+fn decision_array(s: &mut String, f: &crate::output::bundles::RunFiles, planning: bool) {
+    let decided = if planning { decisions(f) } else { Vec::new() };
+    array(
+        s,
+        "dec",
+        decided.iter().flat_map(|d| {
+            let (jx, jy) = d.intended.unwrap_or(d.at);
+            [
+                d.row as f64,
+                d.at.0 as f64,
+                d.at.1 as f64,
+                jx as f64,
+                jy as f64,
+            ]
+        }),
+        0,
+    );
 }
 
 /// The physical obstacles' pieces as the player draws them: shape (0 a

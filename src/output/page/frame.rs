@@ -182,8 +182,27 @@ pub fn html(title: &str, intro: &str, summary: Option<Summary>, sections: &[Sect
         escape(intro)
     );
     let summary = summary.filter(|m| !m.rows.is_empty());
+    nav_html(&mut s, summary.is_some(), sections);
+    if let Some(summary) = summary {
+        summary_html(&mut s, &summary);
+    }
+    for (i, sec) in sections.iter().enumerate() {
+        section_html(&mut s, i, sec);
+    }
+    let _ = writeln!(s, "</main>");
+    if sections.iter().any(|sec| !sec.players.is_empty()) {
+        let _ = writeln!(s, "<script>{}</script>", crate::output::page::anim::SCRIPT);
+    }
+    let _ = writeln!(s, "</body>");
+    let _ = writeln!(s, "</html>");
+    s
+}
+
+/// The navigation bar (a link to the summary when `with_summary`, then one
+/// a section), and the main part's opening.
+fn nav_html(s: &mut String, with_summary: bool, sections: &[Section]) {
     let _ = write!(s, "<nav>");
-    if summary.is_some() {
+    if with_summary {
         let _ = write!(s, "<a href=\"#summary\">Summary</a>");
     }
     for (i, sec) in sections.iter().enumerate() {
@@ -199,65 +218,63 @@ pub fn html(title: &str, intro: &str, summary: Option<Summary>, sections: &[Sect
         );
     }
     let _ = writeln!(s, "</nav><main>");
-    if let Some(summary) = summary {
+}
+
+/// The summary's section: a table of each finding, its topic linked to its
+/// section.
+fn summary_html(s: &mut String, summary: &Summary) {
+    let _ = writeln!(
+        s,
+        "<section id=\"summary\"><h2>{}</h2><div class=\"wide\"><table><tr><th class=\"l\">{}</th><th class=\"l\">{}</th></tr>",
+        escape(summary.heading),
+        escape(summary.columns[0]),
+        escape(summary.columns[1])
+    );
+    for a in summary.rows {
         let _ = writeln!(
             s,
-            "<section id=\"summary\"><h2>{}</h2><div class=\"wide\"><table><tr><th class=\"l\">{}</th><th class=\"l\">{}</th></tr>",
-            escape(summary.heading),
-            escape(summary.columns[0]),
-            escape(summary.columns[1])
+            "<tr><td class=\"l\"><a href=\"#{}\">{}</a></td><td class=\"l\">{}</td></tr>",
+            a.id,
+            escape(&a.topic),
+            escape(&a.answer)
         );
-        for a in summary.rows {
+    }
+    let _ = writeln!(s, "</table></div></section>");
+}
+
+/// The `i`th section: its title, paragraphs, players, figures and tables.
+fn section_html(s: &mut String, i: usize, sec: &Section) {
+    let _ = writeln!(s, "<section id=\"{}\">", anchor(i, sec));
+    let _ = writeln!(s, "<h2>{}</h2>", escape(&sec.title));
+    for p in &sec.text {
+        let _ = writeln!(s, "<p>{}</p>", escape(p));
+    }
+    for p in &sec.players {
+        let _ = writeln!(s, "{p}");
+    }
+    if !sec.figures.is_empty() {
+        let _ = writeln!(s, "<div class=\"grid\">");
+        for f in &sec.figures {
+            let svg = if f.href.is_empty() {
+                f.svg.trim().to_string()
+            } else {
+                format!("<a href=\"{}\">{}</a>", escape(&f.href), f.svg.trim())
+            };
             let _ = writeln!(
                 s,
-                "<tr><td class=\"l\"><a href=\"#{}\">{}</a></td><td class=\"l\">{}</td></tr>",
-                a.id,
-                escape(&a.topic),
-                escape(&a.answer)
+                "<figure{}>{svg}<figcaption>{}</figcaption></figure>",
+                if svg_width(&f.svg) >= WIDE || !f.href.is_empty() {
+                    " class=\"wide\""
+                } else {
+                    ""
+                },
+                escape(&f.caption)
             );
         }
-        let _ = writeln!(s, "</table></div></section>");
+        let _ = writeln!(s, "</div>");
     }
-    for (i, sec) in sections.iter().enumerate() {
-        let _ = writeln!(s, "<section id=\"{}\">", anchor(i, sec));
-        let _ = writeln!(s, "<h2>{}</h2>", escape(&sec.title));
-        for p in &sec.text {
-            let _ = writeln!(s, "<p>{}</p>", escape(p));
-        }
-        for p in &sec.players {
-            let _ = writeln!(s, "{p}");
-        }
-        if !sec.figures.is_empty() {
-            let _ = writeln!(s, "<div class=\"grid\">");
-            for f in &sec.figures {
-                let svg = if f.href.is_empty() {
-                    f.svg.trim().to_string()
-                } else {
-                    format!("<a href=\"{}\">{}</a>", escape(&f.href), f.svg.trim())
-                };
-                let _ = writeln!(
-                    s,
-                    "<figure{}>{svg}<figcaption>{}</figcaption></figure>",
-                    if svg_width(&f.svg) >= WIDE || !f.href.is_empty() {
-                        " class=\"wide\""
-                    } else {
-                        ""
-                    },
-                    escape(&f.caption)
-                );
-            }
-            let _ = writeln!(s, "</div>");
-        }
-        for t in &sec.tables {
-            table_html(&mut s, t);
-        }
-        let _ = writeln!(s, "</section>");
+    for t in &sec.tables {
+        table_html(s, t);
     }
-    let _ = writeln!(s, "</main>");
-    if sections.iter().any(|sec| !sec.players.is_empty()) {
-        let _ = writeln!(s, "<script>{}</script>", crate::output::page::anim::SCRIPT);
-    }
-    let _ = writeln!(s, "</body>");
-    let _ = writeln!(s, "</html>");
-    s
+    let _ = writeln!(s, "</section>");
 }
