@@ -278,17 +278,7 @@ fn map(r: &Record<'_>) -> Result<Map> {
     let resolution = r.number_where("resolution", |v| v > 0.0, "a cell side > 0 m")?;
     let width = cells_across(r, "width", ("x", "columns"), x_max - x_min, resolution)?;
     let height = cells_across(r, "height", ("y", "rows"), y_max - y_min, resolution)?;
-    let cells = u128::from(width) * u128::from(height);
-    let padded = (u128::from(width) + 2) * (u128::from(height) + 2);
-    if cells > u128::from(HARD_MAX_CELLS) || padded > u128::from(u32::MAX) {
-        return Err(Error::Line {
-            file: r.file().to_string(),
-            line: r.line(),
-            message: format!(
-                "a grid of {width} x {height} = {cells} cells, more than the {HARD_MAX_CELLS} cells gridnav builds (HARD_MAX_CELLS, with a one-cell border in 32-bit indices)"
-            ),
-        });
-    }
+    check_cells(r, width, height)?;
     let cap = |column: &str, most: f64, unit: &str| {
         r.number_where(
             column,
@@ -316,8 +306,33 @@ fn map(r: &Record<'_>) -> Result<Map> {
             &format!("a radius > 0 and <= {MAX_ROBOT_RADIUS} m"),
         )?,
     };
+    Ok(map_of(row))
+}
+
+/// Refuses a grid of `width` x `height` cells larger than gridnav builds
+/// (with a one-cell border in 32-bit indices).
+fn check_cells(r: &Record<'_>, width: u64, height: u64) -> Result<()> {
+    let cells = u128::from(width) * u128::from(height);
+    let padded = (u128::from(width) + 2) * (u128::from(height) + 2);
+    if cells > u128::from(HARD_MAX_CELLS) || padded > u128::from(u32::MAX) {
+        return Err(Error::Line {
+            file: r.file().to_string(),
+            line: r.line(),
+            message: format!(
+                "a grid of {width} x {height} = {cells} cells, more than the {HARD_MAX_CELLS} cells gridnav builds (HARD_MAX_CELLS, with a one-cell border in 32-bit indices)"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The map of a checked `row`: its grid's extent and the box, m, a point
+/// near the map lies in (the bounds grown by their size each way).
+fn map_of(row: MapRow) -> Map {
+    let (x_min, y_min, x_max, y_max) = (row.x_min, row.y_min, row.x_max, row.y_max);
+    let resolution = row.resolution;
     let (w, h) = (x_max - x_min, y_max - y_min);
-    Ok(Map {
+    Map {
         grid: [
             x_min,
             x_min + f64::from(row.width) * resolution,
@@ -328,7 +343,7 @@ fn map(r: &Record<'_>) -> Result<Map> {
         // scales it.
         near: [x_min - w, x_max + w, y_min - h, y_max + h].map(|v| v.clamp(-1e300, 1e300)),
         row,
-    })
+    }
 }
 
 /// The width (height) field: the cells `extent` makes at `resolution`,

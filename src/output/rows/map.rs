@@ -1,6 +1,6 @@
 //! The map, obstacle, truth and collision rows of a plan's or run's files.
 
-use crate::grid::OccupancyGrid;
+use crate::grid::{Cell, OccupancyGrid};
 use crate::output::write::round_m;
 use crate::sim::Touched;
 use crate::study::RunReport;
@@ -107,6 +107,42 @@ pub struct TruthRow {
 /// the most cells has fewer rows than cells).
 pub const MAX_TRUTH_ROWS: usize = 1 << 20;
 
+/// The runs along rows of `cells` (sorted by row, then column): the first
+/// and the last cell of each; at most `most`.
+fn row_runs(cells: &[Cell], most: usize) -> Vec<(Cell, Cell)> {
+    let mut runs = Vec::new();
+    let mut k = 0;
+    while k < cells.len() && runs.len() < most {
+        let first = cells[k];
+        let mut last = first;
+        while k + 1 < cells.len() && cells[k + 1].iy == first.iy && cells[k + 1].ix == last.ix + 1 {
+            k += 1;
+            last = cells[k];
+        }
+        k += 1;
+        runs.push((first, last));
+    }
+    runs
+}
+
+/// A shape as the truth's shapes draw it: "rect" or "circle" (a point as
+/// a post of `post_radius` m), with its box's corners, m.
+fn shape_box(shape: &Shape, post_radius: f64) -> (&'static str, (f64, f64), (f64, f64)) {
+    match *shape {
+        Shape::Rect { min, max } => ("rect", (min.x, min.y), (max.x, max.y)),
+        Shape::Circle { center: c, radius } => (
+            "circle",
+            (c.x - radius, c.y - radius),
+            (c.x + radius, c.y + radius),
+        ),
+        Shape::Point { at } => (
+            "circle",
+            (at.x - post_radius, at.y - post_radius),
+            (at.x + post_radius, at.y + post_radius),
+        ),
+    }
+}
+
 /// `truth.csv`'s rows of run `r` (none without physics).
 pub fn truth_rows(world: &World, r: &RunReport) -> Vec<TruthRow> {
     use crate::world::TruthGeometry;
@@ -143,18 +179,7 @@ pub fn truth_rows(world: &World, r: &RunReport) -> Vec<TruthRow> {
             for (i, o) in fixed {
                 let mut cells = grid.shape_cells(&o.shape);
                 cells.sort_by_key(|c| (c.iy, c.ix));
-                let mut k = 0;
-                while k < cells.len() && out.len() < MAX_TRUTH_ROWS {
-                    let first = cells[k];
-                    let mut last = first;
-                    while k + 1 < cells.len()
-                        && cells[k + 1].iy == first.iy
-                        && cells[k + 1].ix == last.ix + 1
-                    {
-                        k += 1;
-                        last = cells[k];
-                    }
-                    k += 1;
+                for (first, last) in row_runs(&cells, MAX_TRUTH_ROWS - out.len()) {
                     let (a, b) = (grid.center_of(first), grid.center_of(last));
                     let h = resolution / 2.0;
                     out.push(row(i, "cells", (a.x - h, a.y - h), (b.x + h, b.y + h)));
@@ -163,21 +188,8 @@ pub fn truth_rows(world: &World, r: &RunReport) -> Vec<TruthRow> {
         }
         TruthGeometry::Shapes { post_radius } => {
             for (i, o) in fixed {
-                out.push(match o.shape {
-                    Shape::Rect { min, max } => row(i, "rect", (min.x, min.y), (max.x, max.y)),
-                    Shape::Circle { center: c, radius } => row(
-                        i,
-                        "circle",
-                        (c.x - radius, c.y - radius),
-                        (c.x + radius, c.y + radius),
-                    ),
-                    Shape::Point { at } => row(
-                        i,
-                        "circle",
-                        (at.x - post_radius, at.y - post_radius),
-                        (at.x + post_radius, at.y + post_radius),
-                    ),
-                });
+                let (shape, lo, hi) = shape_box(&o.shape, post_radius);
+                out.push(row(i, shape, lo, hi));
             }
         }
     }
