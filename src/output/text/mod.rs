@@ -11,6 +11,28 @@ pub use self::columns::yes_no;
 use crate::study::{HeuristicComparison, PlanReport, RunReport};
 use crate::world::World;
 
+/// A plan's outcome line: with a path, its cost, steps, length and the
+/// blocked cells it entered.
+fn plan_outcome(s: &mut String, r: &PlanReport) {
+    match &r.path {
+        Some(path) => {
+            let blocked = r.blocked_cells().unwrap_or(0);
+            let _ = writeln!(
+                s,
+                "outcome {}: cost {}, {} steps, {:.3} m, {} occupied/inflated cells entered",
+                r.outcome.as_str(),
+                path.cost,
+                path.steps(),
+                path.length_m(r.grid.resolution()),
+                blocked
+            );
+        }
+        None => {
+            let _ = writeln!(s, "outcome {}", r.outcome.as_str());
+        }
+    }
+}
+
 /// A plan in a few lines: the query, the outcome, cost, steps, length,
 /// blocked cells entered, planning effort, and (for a small grid) a map.
 pub fn describe_plan(world: &World, r: &PlanReport, timing: bool) -> String {
@@ -42,23 +64,7 @@ pub fn describe_plan(world: &World, r: &PlanReport, timing: bool) -> String {
         "start {} cell {} -> goal {} cell {}",
         q.start, r.start, q.goal, r.goal
     );
-    match &r.path {
-        Some(path) => {
-            let blocked = r.blocked_cells().unwrap_or(0);
-            let _ = writeln!(
-                s,
-                "outcome {}: cost {}, {} steps, {:.3} m, {} occupied/inflated cells entered",
-                r.outcome.as_str(),
-                path.cost,
-                path.steps(),
-                path.length_m(r.grid.resolution()),
-                blocked
-            );
-        }
-        None => {
-            let _ = writeln!(s, "outcome {}", r.outcome.as_str());
-        }
-    }
+    plan_outcome(&mut s, r);
     let _ = write!(
         s,
         "expanded {} cells, {} pushes",
@@ -131,53 +137,70 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
     }
     s.push('\n');
     if let Some(c) = &r.contacts {
-        let _ = write!(
-            s,
-            "physics ({}, {} colliders, dt {} s, noise {}): {} collisions, {:.2} s in contact, max penetration {:.4} m, min clearance {}",
-            q.physics.truth,
-            c.colliders,
-            q.physics.dt,
-            q.physics.noise,
-            c.episodes.len(),
-            c.contact_time,
-            c.max_penetration,
-            if c.min_clearance.is_finite() {
-                // A clearance is >= 0 (contact is the penetration's story).
-                format!("{:.4} m", c.min_clearance.max(0.0))
-            } else {
-                "- (no obstacle in range)".to_string()
-            }
-        );
-        if let Some(e) = c.episodes.first() {
-            let _ = write!(
-                s,
-                "; first at t {:.2} s at ({:.3}, {:.3}) with {} ({:.3} m/s at impact)",
-                e.start,
-                e.at.x,
-                e.at.y,
-                crate::output::rows::touched_name(world, e.with),
-                e.impact_speed
-            );
-        }
-        s.push('\n');
+        run_contacts(&mut s, world, r, c);
     }
     if let (Some(reference), Some(v)) = (&r.reference, &r.divergence) {
-        let (d, m) = (&reference.drive, &reference.metrics);
-        say!(
-            s,
-            "kinematic reference: {} in {}, driven {:.3} m; divergence final {:.4} m, from its path mean {:.4} m, max {:.4} m; lag mean {:.2} s, max {:.2} s",
-            d.outcome.as_str(),
-            m.time_to_goal
-                .map_or_else(|| "-".to_string(), |t| format!("{t:.1} s")),
-            m.path_length,
-            v.final_distance,
-            v.spatial_mean,
-            v.spatial_max,
-            v.lag_mean,
-            v.lag_max
-        );
+        run_reference(&mut s, reference, v);
     }
     s
+}
+
+/// A run's kinematic reference line: its outcome, time and length, and
+/// how far the truth diverged from it (m, and lag, s).
+fn run_reference(
+    s: &mut String,
+    reference: &crate::study::ReferenceDrive,
+    v: &crate::metrics::Divergence,
+) {
+    let (d, m) = (&reference.drive, &reference.metrics);
+    say!(
+        s,
+        "kinematic reference: {} in {}, driven {:.3} m; divergence final {:.4} m, from its path mean {:.4} m, max {:.4} m; lag mean {:.2} s, max {:.2} s",
+        d.outcome.as_str(),
+        m.time_to_goal
+            .map_or_else(|| "-".to_string(), |t| format!("{t:.1} s")),
+        m.path_length,
+        v.final_distance,
+        v.spatial_mean,
+        v.spatial_max,
+        v.lag_mean,
+        v.lag_max
+    );
+}
+
+/// A run's physics line: the physical world, its collisions, time in
+/// contact, s, penetration and clearance, m, and the first collision.
+fn run_contacts(s: &mut String, world: &World, r: &RunReport, c: &crate::sim::ContactReport) {
+    let q = &r.query;
+    let _ = write!(
+        s,
+        "physics ({}, {} colliders, dt {} s, noise {}): {} collisions, {:.2} s in contact, max penetration {:.4} m, min clearance {}",
+        q.physics.truth,
+        c.colliders,
+        q.physics.dt,
+        q.physics.noise,
+        c.episodes.len(),
+        c.contact_time,
+        c.max_penetration,
+        if c.min_clearance.is_finite() {
+            // A clearance is >= 0 (contact is the penetration's story).
+            format!("{:.4} m", c.min_clearance.max(0.0))
+        } else {
+            "- (no obstacle in range)".to_string()
+        }
+    );
+    if let Some(e) = c.episodes.first() {
+        let _ = write!(
+            s,
+            "; first at t {:.2} s at ({:.3}, {:.3}) with {} ({:.3} m/s at impact)",
+            e.start,
+            e.at.x,
+            e.at.y,
+            crate::output::rows::touched_name(world, e.with),
+            e.impact_speed
+        );
+    }
+    s.push('\n');
 }
 
 /// One row per plan: case, grid, planner, outcome, cost, steps, length,
