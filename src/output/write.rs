@@ -127,29 +127,7 @@ impl Outputs {
     /// # Errors
     /// [`Error::Io`] naming the file or folder that could not be written.
     pub fn write(&self) -> Result<()> {
-        let blocked = |path: &Path, what: &str| Error::Io {
-            path: path.to_path_buf(),
-            source: std::io::Error::other(what.to_string()),
-        };
-        for (path, _) in &self.files {
-            if path.is_dir() {
-                return Err(blocked(path, "is a folder, expected a file to write"));
-            }
-            for dir in path.ancestors().skip(1) {
-                if dir.as_os_str().is_empty() {
-                    break;
-                }
-                if dir.exists() && !dir.is_dir() {
-                    return Err(blocked(dir, "is a file, expected a folder for the outputs"));
-                }
-                if dangling(dir) {
-                    return Err(blocked(
-                        dir,
-                        "is a link to something that does not exist, expected a folder for the outputs",
-                    ));
-                }
-            }
-        }
+        self.check_targets()?;
         let mut made_dirs: Vec<PathBuf> = Vec::new();
         let mut temps: Vec<PathBuf> = Vec::new();
         // Targets that existed, moved aside (target, where it is now), and
@@ -196,6 +174,35 @@ impl Outputs {
             }
         }
         result
+    }
+
+    /// Checks every target before anything is written: no target may be a
+    /// folder, no folder on the way a file or a dangling link.
+    fn check_targets(&self) -> Result<()> {
+        let blocked = |path: &Path, what: &str| Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::other(what.to_string()),
+        };
+        for (path, _) in &self.files {
+            if path.is_dir() {
+                return Err(blocked(path, "is a folder, expected a file to write"));
+            }
+            for dir in path.ancestors().skip(1) {
+                if dir.as_os_str().is_empty() {
+                    break;
+                }
+                if dir.exists() && !dir.is_dir() {
+                    return Err(blocked(dir, "is a file, expected a folder for the outputs"));
+                }
+                if dangling(dir) {
+                    return Err(blocked(
+                        dir,
+                        "is a link to something that does not exist, expected a folder for the outputs",
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Writes every file's temporary copy, recording the folders made and
