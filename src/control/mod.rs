@@ -104,8 +104,6 @@ impl Controller {
     /// target is final and within the goal tolerance the robot brakes.
     pub fn command(&mut self, pose: Pose, target: &Target) -> ControlStep {
         let p = &self.params;
-        let l = &self.limits;
-        let dt = p.period;
         let (dx, dy) = (target.point.x - pose.x, target.point.y - pose.y);
         let d = dx.hypot(dy);
         let e = if d > 1e-12 {
@@ -113,7 +111,6 @@ impl Controller {
         } else {
             0.0
         };
-        let pi = p.kind == ControllerKind::Pi;
         let (v_des, w_des) = if target.is_final && d <= p.goal_tolerance {
             (0.0, 0.0)
         } else if p.kind == ControllerKind::CoursePi {
@@ -126,44 +123,7 @@ impl Controller {
                 p.kp_omega * e + p.ki_omega * self.int_e,
             )
         } else {
-            // Linear: PI on distance under the caps and braking profiles.
-            let cap = l
-                .max_speed
-                .min(braking_speed(d, target.end_speed, l.max_accel, dt))
-                .min(braking_speed(d + target.remaining, 0.0, l.max_accel, dt));
-            let turning = e.abs() > p.turn_in_place;
-            // The distance term is the distance left to stop at: to the
-            // target and on to the goal, so that passing through a waypoint
-            // does not slow the robot to Kp·d; the caps slow it at corners.
-            let to_stop = d + target.remaining;
-            let v_pi = p.kp_v * to_stop + if pi { p.ki_v * self.int_d } else { 0.0 };
-            let v = if turning {
-                0.0
-            } else {
-                v_pi.min(cap) * e.cos()
-            };
-            if pi && !turning && v_pi < cap {
-                self.int_d = (self.int_d + to_stop * dt).min(p.integral_limit_v);
-            }
-            // Angular: PI on heading error, braking to zero error.
-            let w_cap = l
-                .max_omega
-                .min(braking_speed(e.abs(), 0.0, l.max_alpha, dt));
-            let w_pi = p.kp_omega * e + if pi { p.ki_omega * self.int_e } else { 0.0 };
-            if pi && w_pi.abs() < w_cap {
-                self.int_e =
-                    (self.int_e + e * dt).clamp(-p.integral_limit_omega, p.integral_limit_omega);
-            }
-            // A target behind means stopping first: a robot still rolling
-            // brakes along its line (the way it was sent, known free)
-            // before it turns round, rather than sweeping a wide arc.
-            let behind = e.abs() > std::f64::consts::FRAC_PI_2;
-            let w = if behind && self.last.v > l.max_accel * dt {
-                0.0
-            } else {
-                w_pi.clamp(-w_cap, w_cap)
-            };
-            (v.max(0.0), w)
+            self.track(target, d, e)
         };
         let command = self.actuate(Twist::new(v_des, w_des));
         ControlStep {
@@ -171,6 +131,57 @@ impl Controller {
             distance: d,
             heading_error: e,
         }
+    }
+
+    /// The desired (v, omega) of gridnav's P and PI controllers toward
+    /// `target`, `d` m away at heading error `e` rad, before the actuator
+    /// layer: PI on the distance left to stop at, under the caps and the
+    /// braking profiles, and PI on the heading error, braking to zero
+    /// error; the integrals (PI only) held by anti-windup.
+    #[inline]
+    fn track(&mut self, target: &Target, d: f64, e: f64) -> (f64, f64) {
+        let p = &self.params;
+        let l = &self.limits;
+        let dt = p.period;
+        let pi = p.kind == ControllerKind::Pi;
+        // Linear: PI on distance under the caps and braking profiles.
+        let cap = l
+            .max_speed
+            .min(braking_speed(d, target.end_speed, l.max_accel, dt))
+            .min(braking_speed(d + target.remaining, 0.0, l.max_accel, dt));
+        let turning = e.abs() > p.turn_in_place;
+        // The distance term is the distance left to stop at: to the
+        // target and on to the goal, so that passing through a waypoint
+        // does not slow the robot to Kp·d; the caps slow it at corners.
+        let to_stop = d + target.remaining;
+        let v_pi = p.kp_v * to_stop + if pi { p.ki_v * self.int_d } else { 0.0 };
+        let v = if turning {
+            0.0
+        } else {
+            v_pi.min(cap) * e.cos()
+        };
+        if pi && !turning && v_pi < cap {
+            self.int_d = (self.int_d + to_stop * dt).min(p.integral_limit_v);
+        }
+        // Angular: PI on heading error, braking to zero error.
+        let w_cap = l
+            .max_omega
+            .min(braking_speed(e.abs(), 0.0, l.max_alpha, dt));
+        let w_pi = p.kp_omega * e + if pi { p.ki_omega * self.int_e } else { 0.0 };
+        if pi && w_pi.abs() < w_cap {
+            self.int_e =
+                (self.int_e + e * dt).clamp(-p.integral_limit_omega, p.integral_limit_omega);
+        }
+        // A target behind means stopping first: a robot still rolling
+        // brakes along its line (the way it was sent, known free)
+        // before it turns round, rather than sweeping a wide arc.
+        let behind = e.abs() > std::f64::consts::FRAC_PI_2;
+        let w = if behind && self.last.v > l.max_accel * dt {
+            0.0
+        } else {
+            w_pi.clamp(-w_cap, w_cap)
+        };
+        (v.max(0.0), w)
     }
 
     /// The actuator layer: at most `max_accel·dt` and `max_alpha·dt` from

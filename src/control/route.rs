@@ -214,29 +214,7 @@ pub fn route_points(
     goal: Point2,
     radius: f64,
 ) -> Vec<Point2> {
-    let mut dense: Vec<Cell> = cells.first().copied().into_iter().collect();
-    for w in cells.windows(2) {
-        if let Some(side) = bend(grid, w[0], w[1]) {
-            dense.push(side);
-        }
-        dense.push(w[1]);
-    }
-    let step = |a: Cell, b: Cell| {
-        (
-            i64::from(b.ix) - i64::from(a.ix),
-            i64::from(b.iy) - i64::from(a.iy),
-        )
-    };
-    // The centres of the first and last cells and of every cell where the
-    // path turns.
-    let mut mid: Vec<Point2> = Vec::new();
-    for (i, &c) in dense.iter().enumerate() {
-        let turns =
-            i == 0 || i + 1 == dense.len() || step(dense[i - 1], c) != step(c, dense[i + 1]);
-        if turns {
-            push_distinct(&mut mid, grid.center_of(c));
-        }
-    }
+    let mut mid = turning_centres(grid, cells);
     // The joins: the first cell's centre goes where the leg from the start
     // past it is as clear, then the last cell's where the leg into the goal
     // is.
@@ -267,6 +245,34 @@ pub fn route_points(
         points.push(goal);
     }
     points
+}
+
+/// The centres of the first and last cells of `cells` and of every cell
+/// where the path turns, the path first bent through the side cell of each
+/// diagonal move past an occupied corner ([`bend`]).
+fn turning_centres(grid: &OccupancyGrid, cells: &[Cell]) -> Vec<Point2> {
+    let mut dense: Vec<Cell> = cells.first().copied().into_iter().collect();
+    for w in cells.windows(2) {
+        if let Some(side) = bend(grid, w[0], w[1]) {
+            dense.push(side);
+        }
+        dense.push(w[1]);
+    }
+    let step = |a: Cell, b: Cell| {
+        (
+            i64::from(b.ix) - i64::from(a.ix),
+            i64::from(b.iy) - i64::from(a.iy),
+        )
+    };
+    let mut mid: Vec<Point2> = Vec::new();
+    for (i, &c) in dense.iter().enumerate() {
+        let turns =
+            i == 0 || i + 1 == dense.len() || step(dense[i - 1], c) != step(c, dense[i + 1]);
+        if turns {
+            push_distinct(&mut mid, grid.center_of(c));
+        }
+    }
+    mid
 }
 
 /// The side cell a diagonal move `a -> b` bends through: the free one of
