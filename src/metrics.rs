@@ -48,11 +48,11 @@ pub struct DriveMetrics {
     pub localization_error_max: f64,
 }
 
-/// Measures `drive`, whose goal point is `goal`, at a control period of
-/// `period` s.
-pub fn drive_metrics(drive: &Drive, goal: Point2, period: f64) -> DriveMetrics {
+/// The metrics of `drive` that its ends give (time to goal, duration, s,
+/// final distance to `goal`, m), every sum and maximum at 0.
+fn ends_of(drive: &Drive, goal: Point2) -> DriveMetrics {
     let s = &drive.samples;
-    let mut m = DriveMetrics {
+    DriveMetrics {
         time_to_goal: drive.time_to_goal,
         duration: s.last().map_or(0.0, |x| x.t),
         path_length: 0.0,
@@ -74,7 +74,14 @@ pub fn drive_metrics(drive: &Drive, goal: Point2, period: f64) -> DriveMetrics {
         max_omega_cmd: 0.0,
         localization_error_final: 0.0,
         localization_error_max: 0.0,
-    };
+    }
+}
+
+/// Measures `drive`, whose goal point is `goal`, at a control period of
+/// `period` s.
+pub fn drive_metrics(drive: &Drive, goal: Point2, period: f64) -> DriveMetrics {
+    let s = &drive.samples;
+    let mut m = ends_of(drive, goal);
     let mut sq = 0.0;
     let (mut v0, mut w0) = (0.0, 0.0);
     // The length is measured between samples NOISE_PERIOD apart (every
