@@ -43,40 +43,44 @@ fn snippet_key(message: &str) -> Option<String> {
     })
 }
 
+/// The phrases of the parsers' messages put in plain words (or removed),
+/// each replaced in turn.
+const PLAIN_WORDS: [(&str, &str); 15] = [
+    ("CSV deserialize error: ", ""),
+    ("CSV parse error: ", ""),
+    ("deserialize error: ", ""),
+    ("invalid digit found in string", "expected a whole number"),
+    (
+        "cannot parse integer from empty string",
+        "expected a whole number, found nothing",
+    ),
+    (
+        "number too large to fit in target type",
+        "a whole number too large",
+    ),
+    (
+        "number too small to fit in target type",
+        "a whole number too small",
+    ),
+    ("invalid float literal", "expected a number"),
+    (
+        "cannot parse float from empty string",
+        "expected a number, found nothing",
+    ),
+    (
+        "provided string was not `true` or `false`",
+        "expected true or false",
+    ),
+    ("unknown variant", "unknown value"),
+    ("` as i128", "`"),
+    ("` as u128", "`"),
+    ("` as i64", "`"),
+    ("` as u64", "`"),
+];
+
 fn plain_line(line: &str, key: Option<&str>) -> String {
     let mut l = line.to_string();
-    for (from, to) in [
-        ("CSV deserialize error: ", ""),
-        ("CSV parse error: ", ""),
-        ("deserialize error: ", ""),
-        ("invalid digit found in string", "expected a whole number"),
-        (
-            "cannot parse integer from empty string",
-            "expected a whole number, found nothing",
-        ),
-        (
-            "number too large to fit in target type",
-            "a whole number too large",
-        ),
-        (
-            "number too small to fit in target type",
-            "a whole number too small",
-        ),
-        ("invalid float literal", "expected a number"),
-        (
-            "cannot parse float from empty string",
-            "expected a number, found nothing",
-        ),
-        (
-            "provided string was not `true` or `false`",
-            "expected true or false",
-        ),
-        ("unknown variant", "unknown value"),
-        ("` as i128", "`"),
-        ("` as u128", "`"),
-        ("` as i64", "`"),
-        ("` as u64", "`"),
-    ] {
+    for (from, to) in PLAIN_WORDS {
         l = l.replace(from, to);
     }
     if let Some(at) = l.find("data did not match any variant of untagged enum") {
