@@ -75,55 +75,7 @@ pub fn parse_scenarios(text: &str, file: &str) -> Result<Vec<Scenario>> {
             continue;
         }
         let f: Vec<&str> = line.split_whitespace().collect();
-        if f.len() != fields_per_line {
-            return Err(err(
-                n,
-                format!(
-                    "{} fields, expected {fields_per_line} (bucket, map,{} start x, start y, goal x, goal y, optimal length)",
-                    f.len(),
-                    if fields_per_line == 9 {
-                        " width, height,"
-                    } else {
-                        ""
-                    }
-                ),
-            ));
-        }
-        let int = |k: usize, name: &str| -> Result<u32> {
-            f[k].parse().map_err(|_| {
-                err(
-                    n,
-                    format!("{name} is {:?}, expected a whole number >= 0", f[k]),
-                )
-            })
-        };
-        let (w, h, c) = if fields_per_line == 9 {
-            (Some(int(2, "map width")?), Some(int(3, "map height")?), 4)
-        } else {
-            (None, None, 2)
-        };
-        let optimal: f64 = f[c + 4]
-            .parse()
-            .ok()
-            .filter(|v: &f64| v.is_finite() && *v >= 0.0)
-            .ok_or_else(|| {
-                err(
-                    n,
-                    format!("optimal length is {:?}, expected a number >= 0", f[c + 4]),
-                )
-            })?;
-        out.push(Scenario {
-            line: n,
-            bucket: int(0, "bucket")?,
-            map: f[1].to_string(),
-            map_width: w,
-            map_height: h,
-            start_x: int(c, "start x")?,
-            start_y: int(c + 1, "start y")?,
-            goal_x: int(c + 2, "goal x")?,
-            goal_y: int(c + 3, "goal y")?,
-            optimal,
-        });
+        out.push(scenario_line(&f, n, fields_per_line, file)?);
     }
     if out.is_empty() {
         return Err(err(
@@ -132,6 +84,66 @@ pub fn parse_scenarios(text: &str, file: &str) -> Result<Vec<Scenario>> {
         ));
     }
     Ok(out)
+}
+
+/// One query line of a `.scen` file, its fields `f` (split at white
+/// space), `n` its line number: the bucket, the map (and its size in a
+/// version 1 file's 9 fields), start, goal and optimal length.
+fn scenario_line(f: &[&str], n: usize, fields_per_line: usize, file: &str) -> Result<Scenario> {
+    let err = |line: usize, message: String| Error::Line {
+        file: file.to_string(),
+        line,
+        message,
+    };
+    if f.len() != fields_per_line {
+        return Err(err(
+            n,
+            format!(
+                "{} fields, expected {fields_per_line} (bucket, map,{} start x, start y, goal x, goal y, optimal length)",
+                f.len(),
+                if fields_per_line == 9 {
+                    " width, height,"
+                } else {
+                    ""
+                }
+            ),
+        ));
+    }
+    let int = |k: usize, name: &str| -> Result<u32> {
+        f[k].parse().map_err(|_| {
+            err(
+                n,
+                format!("{name} is {:?}, expected a whole number >= 0", f[k]),
+            )
+        })
+    };
+    let (w, h, c) = if fields_per_line == 9 {
+        (Some(int(2, "map width")?), Some(int(3, "map height")?), 4)
+    } else {
+        (None, None, 2)
+    };
+    let optimal: f64 = f[c + 4]
+        .parse()
+        .ok()
+        .filter(|v: &f64| v.is_finite() && *v >= 0.0)
+        .ok_or_else(|| {
+            err(
+                n,
+                format!("optimal length is {:?}, expected a number >= 0", f[c + 4]),
+            )
+        })?;
+    Ok(Scenario {
+        line: n,
+        bucket: int(0, "bucket")?,
+        map: f[1].to_string(),
+        map_width: w,
+        map_height: h,
+        start_x: int(c, "start x")?,
+        start_y: int(c + 1, "start y")?,
+        goal_x: int(c + 2, "goal x")?,
+        goal_y: int(c + 3, "goal y")?,
+        optimal,
+    })
 }
 
 /// Whether a computed cost (`None`: no path) agrees with a stored optimal
