@@ -20,6 +20,36 @@ use crate::sim::{DriveMode, DriveOutcome, StuckCause};
 use crate::study::{Bodies, CollisionPolicy, MAX_OBSTACLE_ROWS, MAX_PERIODS};
 use crate::world::{ControllerKind, MAX_EVENTS, Noise, PhysicsNoise, TruthKind};
 
+/// Reads `trajectory.csv`: a row a control period (at least one, at most
+/// a run's periods and one), each as [`trajectory_row`] checks it.
+fn read_trajectory(
+    dir: &Path,
+    map: &Map,
+    (last, bounds): (usize, &Bounds),
+) -> Result<Vec<TrajectoryRow>> {
+    let mut t = Table::open::<TrajectoryRow>(&dir.join("trajectory.csv"))?;
+    let mut time = Rising::new(false);
+    let mut rows = 0.0;
+    let trajectory = t.rows(|r| {
+        rows += 1.0;
+        if rows > MAX_PERIODS + 1.0 {
+            return Err(Error::Line {
+                file: r.file().to_string(),
+                line: r.line(),
+                message: format!(
+                    "more than {} rows, expected at most one a control period of a run ({MAX_PERIODS} periods)",
+                    MAX_PERIODS + 1.0
+                ),
+            });
+        }
+        trajectory_row(r, map, (last, bounds), &mut time)
+    })?;
+    if trajectory.is_empty() {
+        return Err(t.no_rows("a row per control period"));
+    }
+    Ok(trajectory)
+}
+
 /// Reads a run folder's files (the map already read).
 ///
 /// # Errors
@@ -41,27 +71,8 @@ pub fn read_run(dir: &Path, map: &Map) -> Result<RunFiles> {
     let Some(last) = waypoints.last().map(|w| w.waypoint) else {
         return Err(t.no_rows("the start point and the waypoints driven to"));
     };
-    let mut t = Table::open::<TrajectoryRow>(&dir.join("trajectory.csv"))?;
-    let mut time = Rising::new(false);
     let bounds = Bounds::of(&summary, map);
-    let mut rows = 0.0;
-    let trajectory = t.rows(|r| {
-        rows += 1.0;
-        if rows > MAX_PERIODS + 1.0 {
-            return Err(Error::Line {
-                file: r.file().to_string(),
-                line: r.line(),
-                message: format!(
-                    "more than {} rows, expected at most one a control period of a run ({MAX_PERIODS} periods)",
-                    MAX_PERIODS + 1.0
-                ),
-            });
-        }
-        trajectory_row(r, map, (last, &bounds), &mut time)
-    })?;
-    if trajectory.is_empty() {
-        return Err(t.no_rows("a row per control period"));
-    }
+    let trajectory = read_trajectory(dir, map, (last, &bounds))?;
     let obstacles = match Table::open_optional::<ObstacleRow>(&dir.join("obstacles.csv"))? {
         Some(mut t) => {
             let mut time = Rising::new(false);
@@ -175,6 +186,23 @@ fn command(r: &Record<'_>, column: &str, (lo, hi): (f64, f64), name: &str) -> Re
     )
 }
 
+/// A trajectory row's clearance, m: at least summary.csv's smallest.
+fn clearance(r: &Record<'_>, bounds: &Bounds) -> Result<Option<f64>> {
+    let clearance = r.optional("clearance", Record::number)?;
+    if let (Some(c), Some(least)) = (clearance, bounds.min_clearance)
+        && c < least - 1e-9
+    {
+        return Err(r.bad(
+            "clearance",
+            format!(
+                "a clearance of at least summary.csv's min_clearance, {} m",
+                shown_m(least)
+            ),
+        ));
+    }
+    Ok(clearance)
+}
+
 fn trajectory_row(
     r: &Record<'_>,
     map: &Map,
@@ -188,18 +216,7 @@ fn trajectory_row(
         // The robot's cell: the one its centre is in.
         map.check_in_cell(r, ["x", "y"], (x, y), c)?;
     }
-    let clearance = r.optional("clearance", Record::number)?;
-    if let (Some(c), Some(least)) = (clearance, bounds.min_clearance)
-        && c < least - 1e-9
-    {
-        return Err(r.bad(
-            "clearance",
-            format!(
-                "a clearance of at least summary.csv's min_clearance, {} m",
-                shown_m(least)
-            ),
-        ));
-    }
+    let clearance = clearance(r, bounds)?;
     let reference = map.optional_near(r, "ref_x", "ref_y")?;
     let waypoint = r.whole("waypoint")?;
     if waypoint > last_waypoint {
@@ -404,7 +421,6 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
     let (world, resolution) = same_as_map(r, map)?;
     let nn = |c: &str| r.non_negative(c);
     let opt_nn = |c: &str| r.optional(c, Record::non_negative);
-    let opt_num = |c: &str| r.optional(c, Record::number);
     let outcome = r.parsed("outcome", str::parse::<DriveOutcome>)?;
     if r.is_empty("stuck_cause") == (outcome == DriveOutcome::Stuck.as_str()) {
         return Err(r.bad(
@@ -412,7 +428,7 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
             format!("a cause (contact, free or planner) exactly when the outcome is stuck; the outcome is {outcome}"),
         ));
     }
-    Ok(RunSummaryRow {
+    let mut row = RunSummaryRow {
         world,
         case: name(r, "case")?,
         grid: name(r, "grid")?,
@@ -448,52 +464,72 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
         off_cell: r.whole("off_cell")?,
         steps: r.whole("steps")?,
         model: r.parsed("model", str::parse::<Bodies>)?,
-        physics_dt: r.optional("physics_dt", Record::positive)?,
-        truth: r.optional("truth", |r, c| r.parsed(c, truth))?,
-        truth_resolution: r.optional("truth_resolution", Record::positive)?,
-        physics_noise: r.optional("physics_noise", |r, c| {
-            r.parsed(c, |s| PhysicsNoise::parse(s, "physics_noise"))
-        })?,
-        colliders: r.optional("colliders", |r, c| r.parsed(c, colliders))?,
-        collision_policy: r.parsed("collision_policy", str::parse::<CollisionPolicy>)?,
-        collisions: r.optional("collisions", Record::whole)?,
-        contact_time: opt_nn("contact_time")?,
-        max_penetration: opt_nn("max_penetration")?,
-        min_clearance: r.optional("min_clearance", |r, c| {
-            // At worst the robot's centre is inside an obstacle: -radius,
-            // and a robot's radius is below half the world's smaller side.
-            let [x0, x1, y0, y1] = [map.row.x_min, map.row.x_max, map.row.y_min, map.row.y_max];
-            let half = 0.5 * (x1 - x0).min(y1 - y0);
-            r.number_where(
-                c,
-                |v| v >= -half,
-                &format!(
-                    "a clearance of at least -{} m (minus the largest robot radius map.csv's bounds hold)",
-                    shown_m(half)
-                ),
-            )
-        })?,
-        first_collision_t: opt_nn("first_collision_t")?,
-        localization: r.optional("localization", |r, c| {
-            r.parsed(c, str::parse::<crate::world::Localization>)
-                .map(|l| l.as_str().to_string())
-        })?,
-        localization_error_final: opt_nn("localization_error_final")?,
-        localization_error_max: opt_nn("localization_error_max")?,
-        ref_outcome: r.optional("ref_outcome", |r, c| {
-            r.parsed(c, str::parse::<DriveOutcome>)
-        })?,
-        ref_time_to_goal: opt_nn("ref_time_to_goal")?,
-        ref_path_length: opt_nn("ref_path_length")?,
-        divergence_final: opt_nn("divergence_final")?,
-        divergence_spatial_mean: opt_nn("divergence_spatial_mean")?,
-        divergence_spatial_max: opt_nn("divergence_spatial_max")?,
-        divergence_lag_mean: opt_num("divergence_lag_mean")?,
-        divergence_lag_max: opt_num("divergence_lag_max")?,
-        mismatch_final: opt_nn("mismatch_final")?,
-        mismatch_max: opt_nn("mismatch_max")?,
-        time_to_goal_diff: opt_num("time_to_goal_diff")?,
-        path_length_diff: opt_num("path_length_diff")?,
-        run_ms: opt_nn("run_ms")?,
-    })
+        ..RunSummaryRow::default()
+    };
+    read_physics_columns(r, map, &mut row)?;
+    read_reference_columns(r, &mut row)?;
+    row.run_ms = opt_nn("run_ms")?;
+    Ok(row)
+}
+
+/// Reads the summary row's physics columns (the physical world, its
+/// contacts, the odometry's error) into `row`, in the file's order.
+fn read_physics_columns(r: &Record<'_>, map: &Map, row: &mut RunSummaryRow) -> Result<()> {
+    let opt_nn = |c: &str| r.optional(c, Record::non_negative);
+    row.physics_dt = r.optional("physics_dt", Record::positive)?;
+    row.truth = r.optional("truth", |r, c| r.parsed(c, truth))?;
+    row.truth_resolution = r.optional("truth_resolution", Record::positive)?;
+    row.physics_noise = r.optional("physics_noise", |r, c| {
+        r.parsed(c, |s| PhysicsNoise::parse(s, "physics_noise"))
+    })?;
+    row.colliders = r.optional("colliders", |r, c| r.parsed(c, colliders))?;
+    row.collision_policy = r.parsed("collision_policy", str::parse::<CollisionPolicy>)?;
+    row.collisions = r.optional("collisions", Record::whole)?;
+    row.contact_time = opt_nn("contact_time")?;
+    row.max_penetration = opt_nn("max_penetration")?;
+    row.min_clearance = r.optional("min_clearance", |r, c| {
+        // At worst the robot's centre is inside an obstacle: -radius,
+        // and a robot's radius is below half the world's smaller side.
+        let [x0, x1, y0, y1] = [map.row.x_min, map.row.x_max, map.row.y_min, map.row.y_max];
+        let half = 0.5 * (x1 - x0).min(y1 - y0);
+        r.number_where(
+            c,
+            |v| v >= -half,
+            &format!(
+                "a clearance of at least -{} m (minus the largest robot radius map.csv's bounds hold)",
+                shown_m(half)
+            ),
+        )
+    })?;
+    row.first_collision_t = opt_nn("first_collision_t")?;
+    row.localization = r.optional("localization", |r, c| {
+        r.parsed(c, str::parse::<crate::world::Localization>)
+            .map(|l| l.as_str().to_string())
+    })?;
+    row.localization_error_final = opt_nn("localization_error_final")?;
+    row.localization_error_max = opt_nn("localization_error_max")?;
+    Ok(())
+}
+
+/// Reads the summary row's columns of the kinematic reference, the
+/// divergence from it and the model mismatch into `row`, in the file's
+/// order.
+fn read_reference_columns(r: &Record<'_>, row: &mut RunSummaryRow) -> Result<()> {
+    let opt_nn = |c: &str| r.optional(c, Record::non_negative);
+    let opt_num = |c: &str| r.optional(c, Record::number);
+    row.ref_outcome = r.optional("ref_outcome", |r, c| {
+        r.parsed(c, str::parse::<DriveOutcome>)
+    })?;
+    row.ref_time_to_goal = opt_nn("ref_time_to_goal")?;
+    row.ref_path_length = opt_nn("ref_path_length")?;
+    row.divergence_final = opt_nn("divergence_final")?;
+    row.divergence_spatial_mean = opt_nn("divergence_spatial_mean")?;
+    row.divergence_spatial_max = opt_nn("divergence_spatial_max")?;
+    row.divergence_lag_mean = opt_num("divergence_lag_mean")?;
+    row.divergence_lag_max = opt_num("divergence_lag_max")?;
+    row.mismatch_final = opt_nn("mismatch_final")?;
+    row.mismatch_max = opt_nn("mismatch_max")?;
+    row.time_to_goal_diff = opt_num("time_to_goal_diff")?;
+    row.path_length_diff = opt_num("path_length_diff")?;
+    Ok(())
 }
