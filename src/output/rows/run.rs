@@ -302,7 +302,7 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
     let q = &r.query;
     let m = &r.metrics;
     let planned_length = r.drive.planned_length();
-    RunSummaryRow {
+    let mut row = RunSummaryRow {
         world: world.name.clone(),
         case: q.plan.case.clone(),
         grid: q.plan.grid.clone(),
@@ -338,61 +338,63 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
         off_cell: r.drive.off_cell,
         steps: r.drive.samples.len(),
         model: q.model.as_str().into(),
-        physics_dt: r.contacts.as_ref().map(|_| q.physics.dt),
-        truth: r.contacts.as_ref().map(|_| q.physics.truth.to_string()),
-        truth_resolution: match q.physics.truth {
-            TruthGeometry::Cells { resolution } if r.contacts.is_some() => Some(resolution),
-            _ => None,
-        },
-        physics_noise: r.contacts.as_ref().map(|_| q.physics.noise.to_string()),
-        colliders: r.contacts.as_ref().map(|c| c.colliders.to_string()),
         collision_policy: q.collision.as_str().into(),
-        collisions: r.contacts.as_ref().map(|c| c.episodes.len()),
-        contact_time: r.contacts.as_ref().map(|c| round_m(c.contact_time)),
-        max_penetration: r.contacts.as_ref().map(|c| round_m(c.max_penetration)),
-        min_clearance: r.contacts.as_ref().and_then(|c| {
-            c.min_clearance
-                .is_finite()
-                .then(|| round_m(c.min_clearance))
-        }),
-        localization: r
-            .contacts
-            .as_ref()
-            .map(|_| q.physics.localization.as_str().into()),
-        localization_error_final: r
-            .contacts
-            .as_ref()
-            .map(|_| round_m(m.localization_error_final)),
-        localization_error_max: r
-            .contacts
-            .as_ref()
-            .map(|_| round_m(m.localization_error_max)),
-        first_collision_t: r
-            .contacts
-            .as_ref()
-            .and_then(|c| c.episodes.first().map(|e| round_m(e.start))),
-        ref_outcome: r
-            .reference
-            .as_ref()
-            .map(|rd| rd.drive.outcome.as_str().into()),
-        ref_time_to_goal: r
-            .reference
-            .as_ref()
-            .and_then(|rd| rd.metrics.time_to_goal.map(round_m)),
-        ref_path_length: r
-            .reference
-            .as_ref()
-            .map(|rd| round_m(rd.metrics.path_length)),
-        divergence_final: r.divergence.map(|d| round_m(d.final_distance)),
-        divergence_spatial_mean: r.divergence.map(|d| round_m(d.spatial_mean)),
-        divergence_spatial_max: r.divergence.map(|d| round_m(d.spatial_max)),
-        divergence_lag_mean: r.divergence.map(|d| round_m(d.lag_mean)),
-        divergence_lag_max: r.divergence.map(|d| round_m(d.lag_max)),
-        mismatch_final: r.mismatch.map(|m| round_m(m.final_distance)),
-        mismatch_max: r.mismatch.map(|m| round_m(m.max_distance)),
-        time_to_goal_diff: r.divergence.and_then(|d| d.time_to_goal_diff.map(round_m)),
-        path_length_diff: r.divergence.map(|d| round_m(d.path_length_diff)),
         run_ms: timing.then_some(crate::output::write::millis(r.elapsed)),
+        ..RunSummaryRow::default()
+    };
+    physics_columns(&mut row, r);
+    reference_columns(&mut row, r);
+    row
+}
+
+/// The summary row's physics columns: the physical world, its contacts and
+/// the odometry's error (all empty without physics).
+fn physics_columns(row: &mut RunSummaryRow, r: &RunReport) {
+    let (q, m) = (&r.query, &r.metrics);
+    let Some(c) = r.contacts.as_ref() else {
+        return;
+    };
+    row.physics_dt = Some(q.physics.dt);
+    row.truth = Some(q.physics.truth.to_string());
+    row.truth_resolution = match q.physics.truth {
+        TruthGeometry::Cells { resolution } => Some(resolution),
+        TruthGeometry::Shapes { .. } => None,
+    };
+    row.physics_noise = Some(q.physics.noise.to_string());
+    row.colliders = Some(c.colliders.to_string());
+    row.collisions = Some(c.episodes.len());
+    row.contact_time = Some(round_m(c.contact_time));
+    row.max_penetration = Some(round_m(c.max_penetration));
+    row.min_clearance = c
+        .min_clearance
+        .is_finite()
+        .then(|| round_m(c.min_clearance));
+    row.localization = Some(q.physics.localization.as_str().into());
+    row.localization_error_final = Some(round_m(m.localization_error_final));
+    row.localization_error_max = Some(round_m(m.localization_error_max));
+    row.first_collision_t = c.episodes.first().map(|e| round_m(e.start));
+}
+
+/// The summary row's columns of the kinematic reference, the divergence
+/// from it and the model mismatch (each empty without it).
+fn reference_columns(row: &mut RunSummaryRow, r: &RunReport) {
+    if let Some(rd) = r.reference.as_ref() {
+        row.ref_outcome = Some(rd.drive.outcome.as_str().into());
+        row.ref_time_to_goal = rd.metrics.time_to_goal.map(round_m);
+        row.ref_path_length = Some(round_m(rd.metrics.path_length));
+    }
+    if let Some(d) = r.divergence {
+        row.divergence_final = Some(round_m(d.final_distance));
+        row.divergence_spatial_mean = Some(round_m(d.spatial_mean));
+        row.divergence_spatial_max = Some(round_m(d.spatial_max));
+        row.divergence_lag_mean = Some(round_m(d.lag_mean));
+        row.divergence_lag_max = Some(round_m(d.lag_max));
+        row.time_to_goal_diff = d.time_to_goal_diff.map(round_m);
+        row.path_length_diff = Some(round_m(d.path_length_diff));
+    }
+    if let Some(mm) = r.mismatch {
+        row.mismatch_final = Some(round_m(mm.final_distance));
+        row.mismatch_max = Some(round_m(mm.max_distance));
     }
 }
 
