@@ -100,7 +100,7 @@ fn read_header<'t>(
         let mut words = line.split_whitespace();
         match (words.next(), words.next(), words.next()) {
             (Some("map"), None, None) => break,
-            (Some("type"), Some(t), None) => kind = Some(t.to_string()),
+            (Some("type"), Some(t), None) => kind = Some((t.to_string(), n)),
             (Some(key @ ("height" | "width")), Some(v), None) => {
                 let v: u32 = v.parse().ok().filter(|&v| v > 0).ok_or_else(|| {
                     err(n, format!("`{key}` is {v:?}, expected a whole number > 0"))
@@ -121,12 +121,18 @@ fn read_header<'t>(
             }
         }
     }
-    match kind.as_deref() {
-        Some("octile") => {}
-        other => {
+    match kind {
+        Some((t, _)) if t == "octile" => {}
+        Some((t, line)) => {
             return Err(err(
-                1,
-                format!("map type is {other:?}, expected `octile` (the only benchmark type)"),
+                line,
+                format!("map type is {t:?}, expected `octile` (the only benchmark type)"),
+            ));
+        }
+        None => {
+            return Err(err(
+                n,
+                "the header lacks `type octile` before the line `map`".into(),
             ));
         }
     }
@@ -200,6 +206,18 @@ fn read_rows<'t>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_wrong_or_missing_type_names_its_line() {
+        let e = parse_movingai_map("height 1\ntype tile\nwidth 1\nmap\n.\n", "m")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("m:2: map type is \"tile\""), "{e}");
+        let e = parse_movingai_map("height 1\nwidth 1\nmap\n.\n", "m")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("m:3: the header lacks `type octile`"), "{e}");
+    }
 
     #[test]
     fn parse_map_flips_rows_and_strips_crlf() {

@@ -657,7 +657,12 @@ fn heuristics_section(page: &MainPage) -> (Section, Finding) {
         title: "2. Heuristics".into(),
         text: vec![
             format!(
-                "A heuristic is admissible when it never over-estimates the cost to go. Under the {model} cost model a diagonal move costs what a straight one does, so the Chebyshev distance is the tight admissible heuristic; {} over-estimate on diagonals and may cost optimality. Cells expanded over every case: {totals}. {}",
+                "A heuristic is admissible when it never over-estimates the cost to go. Under the {model} cost model {}; {} over-estimate on diagonals and may cost optimality. Cells expanded over every case: {totals}. {}",
+                if model == "octile" {
+                    "a diagonal move costs sqrt(2) times a straight one, so the octile distance is the tight admissible heuristic"
+                } else {
+                    "a diagonal move costs what a straight one does, so the Chebyshev distance is the tight admissible heuristic"
+                },
                 list(false),
                 if worse.is_empty() {
                     "On these cases every heuristic still found an optimal path.".to_string()
@@ -748,13 +753,30 @@ pub fn seeds_table(rows: &[&RunSummaryRow], caption: &str, mismatch: bool) -> Ta
             r.truth_quiet(),
         )
     });
-    let rows = groups.iter().map(|g| seeds_row(g, mismatch)).collect();
+    let table_rows = groups.iter().map(|g| seeds_row(g, mismatch)).collect();
+    let mut seeds: Vec<u64> = rows.iter().map(|r| r.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    let n = seeds.len();
+    let k = crate::output::page::spread::median_rank(n);
+    let over = match (seeds.first(), seeds.last()) {
+        (Some(a), Some(b)) if n > 2 && b - a + 1 == n as u64 => format!("seeds {a} to {b}"),
+        _ => format!(
+            "seeds {}",
+            seeds
+                .iter()
+                .map(u64::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
     Table {
         caption: format!(
-            "{caption} Over seeds 1 to 20 with the noise on (the reference's and the truth's): the first seed's drive (the one played, 1st) beside the medians over every seed with their distribution-free 95 % intervals (order statistics 6 and 15 of 20; time over the reached drives); max_v_cmd is the largest commanded speed, m/s (planning while driving, the speed at which the robot can still stop within the cells it knows); success counts reached without a collision, collided the drives with one (seeds.csv has every drive)."
+            "{caption} Over {over} with the noise on (the reference's and the truth's): the first seed's drive (the one played, 1st) beside the medians over every seed with their distribution-free 95 % intervals (order statistics {k} and {} of {n}; time over the reached drives); max_v_cmd is the largest commanded speed, m/s (planning while driving, the speed at which the robot can still stop within the cells it knows); success counts reached without a collision, collided the drives with one (seeds.csv has every drive).",
+            n + 1 - k
         ),
         head: seeds_head(mismatch),
-        rows,
+        rows: table_rows,
     }
 }
 
@@ -946,7 +968,7 @@ fn controllers_text(rows: &[RunSummaryRow]) -> String {
     let wound = course_pi_windup(&groups, &cases);
     if !wound.is_empty() {
         parts.push(format!(
-            "the course's PI, whose sums grow every period with no bound, winds up: its distance sum keeps v at the cap after the waypoint is close, and a robot at 0.5 m/s that cannot turn tighter than v/omega_max circles the waypoint until the noise or a pass lets it on, so the driven length grows (noise on: {})",
+            "the course's PI, whose sums grow every period with no bound, winds up: its distance sum keeps v at the cap after the waypoint is close, and a robot at its speed cap that cannot turn tighter than v/omega_max circles the waypoint until the noise or a pass lets it on, so the driven length grows (noise on: {})",
             wound.join("; ")
         ));
     }
@@ -1768,4 +1790,29 @@ pub fn main_job_page(page: &MainPage) -> Result<String> {
         }),
         &sections,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_seeds_caption_says_the_seeds_and_ranks_it_was_given() {
+        let rows: Vec<RunSummaryRow> = (3..=12)
+            .map(|seed| RunSummaryRow {
+                seed,
+                case: "fine-A".into(),
+                ..RunSummaryRow::default()
+            })
+            .collect();
+        let refs: Vec<&RunSummaryRow> = rows.iter().collect();
+        let t = seeds_table(&refs, "", false);
+        // 10 seeds: the 95 % median interval is order statistics 2 and 9.
+        assert!(t.caption.contains("Over seeds 3 to 12 "), "{}", t.caption);
+        assert!(
+            t.caption.contains("order statistics 2 and 9 of 10"),
+            "{}",
+            t.caption
+        );
+    }
 }

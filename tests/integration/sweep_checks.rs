@@ -51,43 +51,28 @@ fn a_custom_world_sweep_is_merged_and_resumed_from_another_folder() {
     assert_eq!(std::fs::read(lab.join("p1/world.toml")).unwrap(), source);
     // The world file goes; the folders carry it.
     std::fs::rename(lab.join("lab.toml"), lab.join("gone.toml")).unwrap();
-    ok(&["merge", "m", "../lab/p1", "../lab/p2"], &elsewhere);
+    // The shard folders by absolute path (as a scheduler names them).
+    let (p1, p2) = (lab.join("p1"), lab.join("p2"));
+    let (p1, p2) = (p1.to_str().unwrap(), p2.to_str().unwrap());
+    ok(&["merge", "m", p1, p2], &elsewhere);
     assert_eq!(files(&lab.join("all")), files(&elsewhere.join("m")));
     // A killed shard (its last row cut) resumes from here on its world.
     let runs = lab.join("p2/runs.csv");
     let text = std::fs::read_to_string(&runs).unwrap();
     let cut: Vec<&str> = text.lines().collect();
     std::fs::write(&runs, cut[..cut.len() - 1].join("\n") + "\n").unwrap();
-    let p2 = lab.join("p2");
-    ok(&["sweep", "--resume", p2.to_str().unwrap()], &elsewhere);
+    ok(&["sweep", "--resume", p2], &elsewhere);
     assert_eq!(std::fs::read_to_string(&runs).unwrap(), text);
     // --world only overrides with the same bytes.
     std::fs::copy(lab.join("gone.toml"), elsewhere.join("same.toml")).unwrap();
-    ok(
-        &[
-            "--world",
-            "same.toml",
-            "merge",
-            "m2",
-            "../lab/p1",
-            "../lab/p2",
-        ],
-        &elsewhere,
-    );
+    ok(&["--world", "same.toml", "merge", "m2", p1, p2], &elsewhere);
     assert_eq!(files(&lab.join("all")), files(&elsewhere.join("m2")));
     let mut other = source.clone();
     other.extend_from_slice(b"\n# an edit\n");
     std::fs::write(elsewhere.join("other.toml"), &other).unwrap();
     for args in [
-        vec![
-            "--world",
-            "other.toml",
-            "merge",
-            "m3",
-            "../lab/p1",
-            "../lab/p2",
-        ],
-        vec!["--world", "other.toml", "sweep", "--resume", "../lab/p1"],
+        vec!["--world", "other.toml", "merge", "m3", p1, p2],
+        vec!["--world", "other.toml", "sweep", "--resume", p1],
     ] {
         let err = refused(&args, &elsewhere);
         assert!(
@@ -102,12 +87,13 @@ fn a_custom_world_sweep_is_merged_and_resumed_from_another_folder() {
         "world = \"gone.toml\"\nseeds = \"1..3\"\nmodel = \"physics\"\n",
     )
     .unwrap();
+    let spec_path = lab.join("spec.toml");
     ok(
         &[
             "--no-timing",
             "sweep",
             "--spec",
-            "../lab/spec.toml",
+            spec_path.to_str().unwrap(),
             "--jobs=1",
             "--out",
             "s",
@@ -123,7 +109,8 @@ fn a_custom_world_sweep_is_merged_and_resumed_from_another_folder() {
             .collect()
     };
     assert_eq!(strip(&all), strip(&spec));
-    assert!(spec.contains("--world ../lab/gone.toml run"), "{spec}");
+    let gone = format!("--world {} run", lab.join("gone.toml").display());
+    assert!(spec.contains(&gone), "{spec}");
 }
 
 #[test]
