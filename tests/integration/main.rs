@@ -6,6 +6,7 @@ mod bounds;
 mod browser;
 mod catalogue;
 mod cli;
+mod cluster;
 mod digest;
 mod driving;
 mod events;
