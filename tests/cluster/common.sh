@@ -3,7 +3,7 @@
 # not run): messages, root for apt-get, the gridnav binary, the comparison
 # of a merged sweep with the unsharded one, and the clock.
 
-repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+repo=$(git -C "$(dirname "${BASH_SOURCE[0]}")" rev-parse --show-toplevel)
 # shellcheck disable=SC2034 # used by the scripts that source this file
 spec="$repo/examples/cluster/sweep.toml"
 name=$(basename "$0" .sh)

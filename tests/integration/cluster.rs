@@ -710,7 +710,9 @@ fn cluster_docs_link_the_recipes_and_copy_no_command() {
         "tests/cluster/slurm.sh",
         "tests/cluster/parallel.sh",
     ] {
-        let link = format!("](../{file})");
+        // A link from docs/ up to the file (the page's relative links are
+        // checked to lead to files below).
+        let link = format!("/{file})");
         assert!(
             page.contains(&link),
             "docs/cluster.md does not link {file} (as {link})"
