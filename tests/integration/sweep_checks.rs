@@ -224,3 +224,77 @@ fn two_sweeps_racing_for_one_folder_end_as_one_solo_sweep() {
     assert!(outs.iter().any(|o| o.status.success()));
     assert_eq!(files(&dir.join("solo")), files(&dir.join("race")));
 }
+
+#[test]
+fn what_a_reviewer_broke_is_refused_or_mended() {
+    let dir = scratch("sweep-review");
+    let mut args = vec!["sweep", "--out", "s", "--cases", "fine-A"];
+    args.extend(AXES);
+    ok(&args, &dir);
+    let folder = dir.join("s");
+    let keep = files(&folder);
+    let put_back = || {
+        for (name, bytes) in &keep {
+            std::fs::write(folder.join(name), bytes).unwrap();
+        }
+    };
+    // A merge of a shard of two million: refused, not a panic.
+    let mut huge = vec!["sweep", "--out", "h", "--cases", "fine-A", "--no-timing"];
+    huge.extend(["--seeds", "1..2000000", "--shard", "1999999/2000000"]);
+    ok(&huge, &dir);
+    let err = refused(&["merge", "hm", "h"], &dir);
+    assert!(err.contains("shard 1/2000000"), "{err}");
+    // Fields not in the axes are named too.
+    let manifest = std::fs::read_to_string(folder.join("sweep.toml")).unwrap();
+    for (from, to, named) in [
+        ("world_arg = \"\"", "world_arg = \"w.toml\"", "world_arg"),
+        ("shard = \"1/1\"", "shard = \"1/2\"", "shard"),
+        ("world = \"ds1\"", "world = \"door\"", "world"),
+        ("format = 2", "format = 3", "format"),
+    ] {
+        assert!(manifest.contains(from), "{manifest}");
+        std::fs::write(folder.join("sweep.toml"), manifest.replace(from, to)).unwrap();
+        let err = refused(&["sweep", "--resume", "s"], &dir);
+        assert!(
+            err.contains(&format!("sweep.toml: {named}")),
+            "{named}: {err}"
+        );
+        put_back();
+    }
+    // A row's bytes changed but not its fields: refused, naming the line.
+    let runs = folder.join("runs.csv");
+    let text = std::fs::read_to_string(&runs).unwrap();
+    for edit in [
+        text.replacen(",fine-A,", ",\"fine-A\",", 2),
+        text.replacen('\n', "\r\n", 2),
+        text.clone() + "\n",
+    ] {
+        std::fs::write(&runs, &edit).unwrap();
+        let err = refused(&["sweep", "--resume", "s"], &dir);
+        assert!(err.contains("runs.csv:"), "{err}");
+        put_back();
+    }
+    // The world's copy gone: a resume with the same world puts it back.
+    std::fs::remove_file(folder.join("world.toml")).unwrap();
+    std::fs::write(dir.join("ds1.toml"), gridnav::world::DS1_TOML).unwrap();
+    ok(&["--world", "ds1.toml", "sweep", "--resume", "s"], &dir);
+    assert_eq!(files(&folder), keep);
+    // A stale leftover of an earlier killed --force goes with the next one.
+    std::fs::write(folder.join("aggregate.csv.replaced.stale"), "old").unwrap();
+    let mut again = args.clone();
+    again.push("--force");
+    ok(&again, &dir);
+    assert!(!folder.join("aggregate.csv.replaced.stale").exists());
+    // A lock file that is a link is refused; what it points to is kept.
+    std::fs::create_dir_all(dir.join("lk")).unwrap();
+    std::fs::write(dir.join("victim.txt"), "precious").unwrap();
+    std::os::unix::fs::symlink(dir.join("victim.txt"), dir.join("lk/sweep.lock")).unwrap();
+    let mut into = vec!["sweep", "--out", "lk", "--cases", "fine-A"];
+    into.extend(AXES);
+    let err = refused(&into, &dir);
+    assert!(err.contains("sweep.lock") && err.contains("link"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("victim.txt")).unwrap(),
+        "precious"
+    );
+}

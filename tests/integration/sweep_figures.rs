@@ -339,9 +339,10 @@ fn sweep_png_writes_a_png_beside_every_figure_and_merge_and_plot_redraw_them() {
     }
     ok(&["merge", "merged", "part1", "part2", "--png"], &dir);
     assert_eq!(figure_files(&dir.join("merged")), all);
-    // Without --png a merge writes no PNG, and leaves none behind.
-    ok(&["merge", "merged", "part1", "part2", "--force"], &dir);
-    assert_eq!(figure_files(&dir.join("merged")).len(), svgs.len());
+    // A merge (a retry) without --png writes the PNGs the shards'
+    // manifests record.
+    ok(&["merge", "merged", "part1", "part2"], &dir);
+    assert_eq!(figure_files(&dir.join("merged")), all);
     // plot redraws a sweep folder's figures, byte for byte, and their PNGs.
     std::fs::remove_file(dir.join("merged/figure-2.svg")).unwrap();
     let printed = ok(&["plot", "merged", "--png"], &dir);

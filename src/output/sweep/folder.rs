@@ -10,6 +10,7 @@ use crate::study::sweep::SweepSpec;
 use crate::world::World;
 use std::fs::OpenOptions;
 use std::io::{Seek, SeekFrom, Write as _};
+use std::os::unix::fs::FileExt as _;
 use std::path::{Path, PathBuf};
 
 /// How [`SweepFolder::open`] treats a folder that holds the same sweep.
@@ -103,8 +104,13 @@ impl FolderLock {
             path: path.clone(),
             source,
         };
+        if std::fs::symlink_metadata(&path).is_ok_and(|m| !m.is_file()) {
+            return Err(io(std::io::Error::other(
+                "is a link or a folder, expected a sweep folder's lock file",
+            )));
+        }
         let had_lock = path.exists();
-        let mut file = OpenOptions::new()
+        let file = OpenOptions::new()
             .read(true)
             .write(true)
             .create(true)
@@ -149,14 +155,15 @@ impl FolderLock {
             .or_else(|_| std::fs::read_to_string("/etc/hostname"))
             .map_or_else(|_| "an unknown host".to_string(), |h| h.trim().to_string());
         let command: Vec<String> = std::env::args().collect();
-        file.set_len(0).map_err(io)?;
-        writeln!(
-            file,
-            "host {host}, pid {}, command: {}",
+        // One write of the whole line, at the start: a refused writer
+        // reads the holder whole (or the previous holder's line).
+        let line = format!(
+            "host {host}, pid {}, command: {}\n",
             std::process::id(),
             command.join(" ")
-        )
-        .map_err(io)?;
+        );
+        file.write_all_at(line.as_bytes(), 0).map_err(io)?;
+        file.set_len(line.len() as u64).map_err(io)?;
         Ok(FolderLock {
             _file: file,
             path,
@@ -200,9 +207,13 @@ impl Undo {
         let moved = (|| {
             for f in FOLDER_FILES {
                 let left = crate::output::write::side_path(&dir.join(f), "replaced");
+                let stale = crate::output::write::side_path(&left, "stale");
                 if left.exists() {
-                    let stale = crate::output::write::side_path(&left, "stale");
                     std::fs::rename(&left, &stale).map_err(io(&left))?;
+                    undo.stale.push((left, stale));
+                } else if stale.exists() {
+                    // An earlier killed --force's, alone: this sweep's to
+                    // remove once done.
                     undo.stale.push((left, stale));
                 }
             }
@@ -289,6 +300,8 @@ fn complete_rows(path: &Path, sweep_hash: &str, (i, n): (u64, u64)) -> Result<(u
         .clone();
     let mut record = csv::ByteRecord::new();
     let mut k = 0u64;
+    // Where the last row gridnav wrote ends: nothing but rows after it.
+    let mut written = header.len();
     loop {
         let line = k + 2;
         let syntax = |e: csv::Error| Error::Syntax {
@@ -308,6 +321,27 @@ fn complete_rows(path: &Path, sweep_hash: &str, (i, n): (u64, u64)) -> Result<(u
             ));
         }
         let row: SweepRow = record.deserialize(Some(&headers)).map_err(syntax)?;
+        // The line as gridnav writes it, byte for byte (a field quoted, a
+        // line ending or a blank line changed by hand would outlive the
+        // resume otherwise).
+        let at =
+            usize::try_from(record.position().map_or(0, csv::Position::byte)).unwrap_or(usize::MAX);
+        let mut again = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(Vec::new());
+        again.serialize(&row).map_err(syntax)?;
+        let again = again.into_inner().map_err(|e| Error::Syntax {
+            file: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        if bytes.get(at..at + again.len()) != Some(&again[..]) {
+            return Err(Error::argument(
+                format!("{}:{line}", path.display()),
+                "a line gridnav did not write so (quoting, line ending or a blank line changed)",
+                "the row as gridnav writes it: rerun the sweep with --force",
+            ));
+        }
+        written = at + again.len();
         let want = (i - 1) + k * n;
         if row.run != want {
             return Err(Error::argument(
@@ -319,6 +353,13 @@ fn complete_rows(path: &Path, sweep_hash: &str, (i, n): (u64, u64)) -> Result<(u
             ));
         }
         k += 1;
+    }
+    if written != end {
+        return Err(Error::argument(
+            format!("{}:{}", path.display(), k + 2),
+            "a line gridnav did not write (a blank line or text after the rows)",
+            "the rows as gridnav writes them: rerun the sweep with --force",
+        ));
     }
     Ok((k, end as u64))
 }
@@ -412,6 +453,11 @@ impl SweepFolder {
                 file.seek(SeekFrom::End(0)).map_err(io(&runs))?;
                 if end == 0 {
                     file.write_all(&runs_header()).map_err(io(&runs))?;
+                }
+                // The world's copy, checked against the manifest's hash by
+                // the caller: put back as the sweep began it.
+                if std::fs::read(dir.join(WORLD_FILE)).ok().as_deref() != Some(world_bytes) {
+                    write_atomic(&dir.join(WORLD_FILE), world_bytes)?;
                 }
                 let _ = std::fs::remove_file(dir.join("aggregate.csv"));
                 let _ = std::fs::remove_file(dir.join("sweep.html"));
@@ -609,13 +655,22 @@ fn shards_in_order(
     first: &Manifest,
 ) -> Result<Vec<PathBuf>> {
     let (_, n) = first.shard()?;
-    let mut seen = vec![None; usize::try_from(n).unwrap_or(usize::MAX).min(1 << 20)];
+    // Every slice once: as many folders as slices, each its own.
+    let mut seen: std::collections::BTreeMap<u64, PathBuf> = std::collections::BTreeMap::new();
     for (m, d) in manifests.iter().zip(dirs) {
         if m.sweep_hash != first.sweep_hash {
+            let differs = first
+                .checks
+                .iter()
+                .find(|(k, v)| m.checks.get(*k) != Some(v))
+                .map_or_else(|| "sweep_hash".to_string(), |(k, _)| k.clone());
             return Err(Error::argument(
                 "shard folder",
                 d.display(),
-                format!("a shard of the same sweep as {}", dirs[0].display()),
+                format!(
+                    "a shard of the same sweep as {} (its {differs} differs)",
+                    dirs[0].display()
+                ),
             ));
         }
         let (i, ni) = m.shard()?;
@@ -626,8 +681,7 @@ fn shards_in_order(
                 format!("a shard of {n}"),
             ));
         }
-        let slot = &mut seen[(i - 1) as usize];
-        if let Some(other) = slot.replace(d.clone()) {
+        if let Some(other) = seen.insert(i, d.clone()) {
             return Err(Error::argument(
                 "shard folder",
                 d.display(),
@@ -638,14 +692,14 @@ fn shards_in_order(
             ));
         }
     }
-    if let Some(i) = seen.iter().position(Option::is_none) {
+    if let Some(i) = (1..=n).find(|i| !seen.contains_key(i)) {
         return Err(Error::argument(
             "merge",
-            format!("shard {}/{n}", i + 1),
+            format!("shard {i}/{n}"),
             "every shard's folder",
         ));
     }
-    Ok(seen.into_iter().flatten().collect())
+    Ok(seen.into_values().collect())
 }
 
 /// Merges shard folders `dirs` of one sweep into `out`: exactly the files
@@ -678,6 +732,10 @@ pub fn merge(
     let (_, n) = first.shard()?;
     let seen = shards_in_order(dirs, &manifests, first)?;
     let (world, world_bytes) = first.world_of(&seen[0], given)?;
+    for (m, d) in manifests.iter().zip(dirs).skip(1) {
+        // Each shard's own copy is its sweep's world too.
+        m.world_of(d, None)?;
+    }
     let spec = first.spec.resolve(&world)?;
     let mut files: Vec<(
         PathBuf,
@@ -716,10 +774,9 @@ pub fn merge(
             ),
         ));
     }
-    let manifest = Manifest {
-        shard: "1/1".into(),
-        ..first.clone()
-    };
+    // The PNGs as the shards' manifest records them (or asked for now).
+    let png = png || first.png;
+    let manifest = first.for_shard((1, 1), png);
     let mut folder = SweepFolder::open(out, (&manifest, &world_bytes), force, Start::Rewrite)?;
     for index in 0..first.runs {
         let (path, rows) = &mut files[(index % n) as usize];

@@ -27,8 +27,9 @@ pub struct Manifest {
     /// [`fnv`] of the world file's bytes (the folder's copy,
     /// [`WORLD_FILE`]).
     pub world_hash: String,
-    /// The sweep's identity: [`fnv`] of its `checks`. Every row's
-    /// `row_check` includes it; the shards of one sweep share it.
+    /// The sweep's identity: [`fnv`] of its `checks` but the shard's and
+    /// `png`'s. Every row's `row_check` includes it; the shards of one
+    /// sweep share it.
     pub sweep_hash: String,
     /// Runs of the whole sweep.
     pub runs: u64,
@@ -36,11 +37,15 @@ pub struct Manifest {
     pub shard: String,
     /// Whether timing columns are left empty.
     pub no_timing: bool,
-    /// The `--world` argument as given (empty: the embedded ds1).
+    /// Whether each figure gets a PNG beside its SVG (`--png`): a resume
+    /// and a merge write them again.
+    pub png: bool,
+    /// The `--world` argument as given (empty: the embedded ds1); every
+    /// row's `command` names it.
     pub world_arg: String,
-    /// [`fnv`] of each field of the sweep's identity as it began
-    /// (`world_hash`, `runs`, `no_timing` and every key of `spec`), so
-    /// that a field changed since is named.
+    /// [`fnv`] of each field as the sweep began (every field above but
+    /// `sweep_hash`, and every key of `spec`), so that a field changed
+    /// since is named.
     pub checks: std::collections::BTreeMap<String, String>,
     /// The axes, as a spec file writes them.
     pub spec: SweepFile,
@@ -54,7 +59,7 @@ impl Manifest {
         world_bytes: &[u8],
         (spec, file): (&SweepSpec, &SweepFile),
         shard: (u64, u64),
-        timing: bool,
+        (timing, png): (bool, bool),
         world_arg: Option<&str>,
     ) -> Manifest {
         let mut m = Manifest {
@@ -65,21 +70,48 @@ impl Manifest {
             runs: spec.len(),
             shard: format!("{}/{}", shard.0, shard.1),
             no_timing: !timing,
+            png,
             world_arg: world_arg.unwrap_or_default().to_string(),
             checks: std::collections::BTreeMap::new(),
-            spec: file.clone(),
+            // The folder carries the world: its spec names none.
+            spec: SweepFile {
+                world: None,
+                ..file.clone()
+            },
         };
         m.checks = m.identity();
         m.sweep_hash = Manifest::hash_of(&m.checks);
         m
     }
 
-    /// The fields of the sweep's identity, each with its [`fnv`].
+    /// This sweep's manifest for shard `shard` with `png` (a merge's:
+    /// `(1, 1)`), its checks made again; the sweep hash is the same.
+    #[must_use]
+    pub fn for_shard(&self, shard: (u64, u64), png: bool) -> Manifest {
+        let mut m = Manifest {
+            shard: format!("{}/{}", shard.0, shard.1),
+            png,
+            ..self.clone()
+        };
+        m.checks = m.identity();
+        m
+    }
+
+    /// The fields checked, each with its [`fnv`].
     fn identity(&self) -> std::collections::BTreeMap<String, String> {
         let mut fields = vec![
+            ("format".to_string(), self.format.to_string()),
+            ("world".to_string(), self.world.clone()),
             ("world_hash".to_string(), self.world_hash.clone()),
             ("runs".to_string(), self.runs.to_string()),
+            ("shard".to_string(), self.shard.clone()),
             ("no_timing".to_string(), self.no_timing.to_string()),
+            ("png".to_string(), self.png.to_string()),
+            ("world_arg".to_string(), self.world_arg.clone()),
+            (
+                "spec.world".to_string(),
+                self.spec.world.clone().unwrap_or_default(),
+            ),
         ];
         for k in &crate::study::sweep::KEYS {
             let v = (k.get)(&self.spec).map_or_else(|| "\0absent".into(), |w| format!("{w:?}"));
@@ -91,10 +123,12 @@ impl Manifest {
             .collect()
     }
 
-    /// The sweep hash of `checks`.
+    /// The sweep hash of `checks`: all but the shard's and `png`'s (the
+    /// shards of one sweep share it).
     fn hash_of(checks: &std::collections::BTreeMap<String, String>) -> String {
         fnv(checks
             .iter()
+            .filter(|(k, _)| *k != "shard" && *k != "png")
             .flat_map(|(k, v)| [k.as_bytes(), b"=", v.as_bytes(), b";"])
             .flatten()
             .copied())
@@ -110,10 +144,10 @@ impl Manifest {
         let now = self.identity();
         for (field, check) in &now {
             if self.checks.get(field) != Some(check) {
-                let shown = if field == "world_hash" || field == "runs" || field == "no_timing" {
-                    field.clone()
-                } else {
+                let shown = if crate::study::sweep::KEYS.iter().any(|k| k.key == field) {
                     format!("spec.{field}")
+                } else {
+                    field.clone()
                 };
                 return Err(Error::argument(
                     format!("{}: {shown}", path.display()),
@@ -202,13 +236,20 @@ impl Manifest {
             message: e.to_string().trim_end().to_string(),
         };
         let table: toml::Table = toml::from_str(&text).map_err(syntax)?;
-        let format = table.get("format").and_then(toml::Value::as_integer);
-        if format != Some(i64::from(FORMAT)) {
+        let format = table.get("format");
+        if format.and_then(toml::Value::as_integer) != Some(i64::from(FORMAT)) {
+            let (value, whose) = match format {
+                None => (
+                    "none (format 1)".to_string(),
+                    "an earlier gridnav, whose folders carry no world and no row checks",
+                ),
+                Some(f) => (f.to_string(), "another gridnav, or edited"),
+            };
             return Err(Error::argument(
                 format!("{}: format", path.display()),
-                format.map_or_else(|| "none (format 1)".to_string(), |f| f.to_string()),
+                value,
                 format!(
-                    "format {FORMAT}, which carries its world and checks its rows: this folder was written by an earlier gridnav; finish or merge it with that gridnav, or run the sweep again with this one into a new folder (or over this one with --force)"
+                    "format {FORMAT} (this folder was written by {whose}): finish or merge it with the gridnav that wrote it, or run the sweep again with this one into a new folder (or over this one with --force)"
                 ),
             ));
         }

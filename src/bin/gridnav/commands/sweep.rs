@@ -100,7 +100,7 @@ pub(super) fn sweep(
             &bytes,
             (&spec, &file),
             shard,
-            timing,
+            (timing, a.png),
             world_arg.as_deref(),
         );
         (a.out.clone(), m, world, bytes)
@@ -133,9 +133,11 @@ pub(super) fn sweep(
         |row| {
             let row = row?;
             folder.push(&row)?;
-            // The run counted done before its failure: failed <= done.
+            // The run counted done before its failure: failed <= done. A
+            // kinematic-only run has no success (no contacts): it failed
+            // when it did not reach.
             bar.inc(1);
-            if row.success != Some(true) {
+            if row.success == Some(false) || (row.success.is_none() && row.outcome != "reached") {
                 failed += 1;
                 bar.set_message(failed.to_string());
             }
@@ -144,7 +146,8 @@ pub(super) fn sweep(
     )?;
     bar.finish_and_clear();
     let done = folder.done;
-    let table = folder.finish(&spec, world, a.png)?;
+    // The PNGs as the manifest records them (or asked for now).
+    let table = folder.finish(&spec, world, a.png || manifest.png)?;
     say!(
         text,
         "sweep of {} runs on world {} (shard {i}/{n}: {todo} runs, {} run now{}); wrote {}",
