@@ -5,7 +5,7 @@ use std::time::{Duration, Instant};
 
 use super::{PlanQuery, PlanReport, endpoint, in_case, plan_on, sensor_range_of};
 use crate::error::{Error, Result};
-use crate::geometry::Pose;
+use crate::geometry::{Point2, Pose};
 use crate::grid::{Cell, OccupancyGrid, Truth};
 use crate::metrics::{Divergence, DriveMetrics, divergence, drive_metrics};
 use crate::named::named_enum;
@@ -14,7 +14,7 @@ use crate::sim::{
     Body, ContactReport, Drive, DriveConfig, DriveMode, DriveOutcome, Kinematic, Physics,
     PhysicsSetup, Sensing, Trip, plan_then_drive, plan_while_drive,
 };
-use crate::world::{ControlParams, Noise, PhysicsParams};
+use crate::world::{ControlParams, GridParams, Noise, PhysicsParams};
 use crate::world::{Scene, World};
 
 /// A run's time limit when none is given, s.
@@ -99,6 +99,28 @@ impl RunQuery {
             collision: CollisionPolicy::Record,
             sensing: Sensing::Grid,
         })
+    }
+
+    /// The run from `start` to `goal` (case `custom`) on the grid `grid`
+    /// (a preset's name, or `custom`) of `params`, otherwise as
+    /// [`RunQuery::for_case`].
+    pub fn between(
+        world: &World,
+        (start, goal): (Point2, Point2),
+        (grid, params): (&str, GridParams),
+    ) -> Self {
+        RunQuery {
+            plan: PlanQuery::between(start, goal, grid, params, crate::plan::CostModel::Course),
+            mode: DriveMode::PlanThenDrive,
+            control: world.control,
+            noise: world.noise,
+            seed: 1,
+            substeps: 1,
+            model: Bodies::Both,
+            physics: world.physics,
+            collision: CollisionPolicy::Record,
+            sensing: Sensing::Grid,
+        }
     }
 
     /// A label for folder names: the plan's label and the mode.

@@ -7,6 +7,7 @@
 //! validated into [`World`], and trusted from then on.
 
 mod file;
+pub mod map;
 mod params;
 mod physics;
 mod scene;
@@ -442,11 +443,16 @@ impl World {
         file::parse(text, source)
     }
 
-    /// Reads and validates a world file.
+    /// Reads and validates a world file: TOML, or a ROS `map_server` map's
+    /// YAML (`.yaml`, `.yml`; see [`map`]).
     ///
     /// # Errors
-    /// [`Error::Io`] when the file cannot be read, else as [`World::from_toml_str`].
+    /// [`Error::Io`] when the file cannot be read, else as
+    /// [`World::from_toml_str`] or [`map::RosMap::load`].
     pub fn load(path: &Path) -> Result<World> {
+        if map::is_map_yaml(path) {
+            return map::load_world(path, map::Unknown::default());
+        }
         let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
             path: path.to_path_buf(),
             source,

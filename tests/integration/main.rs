@@ -22,6 +22,7 @@ mod physics_validation;
 mod png;
 mod progress;
 mod replanning;
+mod ros_maps;
 mod routes;
 mod standalone;
 mod support;

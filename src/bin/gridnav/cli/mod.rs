@@ -37,9 +37,13 @@ pub struct Cli {
     reason = "command-line switches, each its own flag"
 )]
 pub struct MainArgs {
-    /// World file (TOML); default: the embedded ds1 world.
+    /// World file (TOML), or a ROS `map_server` map's YAML (`.yaml`, `.yml`);
+    /// default: the embedded ds1 world.
     #[arg(long, global = true, value_name = "FILE")]
     pub world: Option<PathBuf>,
+    /// What a ROS map's unknown pixels are: `occupied` (default) or `free`.
+    #[arg(long, global = true, value_name = "WHAT")]
+    pub unknown: Option<gridnav::world::map::Unknown>,
 
     /// Folder for the main job's files [default: out]. A subcommand takes
     /// its own `--out` after its name.

@@ -26,6 +26,9 @@ mod sweep;
 use self::query::{grid_params, plan, run_case, warn_if_inadmissible};
 use self::sweep::{merge, sweep, tune};
 
+/// Whether `--unknown free` was given: a ROS map's unknown pixels free.
+static UNKNOWN_FREE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 /// Whether `--quiet` was given: no progress bars.
 static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
@@ -47,6 +50,22 @@ pub(super) fn progress(len: u64, template: &str) -> Result<indicatif::ProgressBa
 /// Runs the parsed command line; returns the exit status and the text to print.
 pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
     QUIET.store(cli.main.quiet, std::sync::atomic::Ordering::Relaxed);
+    if let Some(u) = cli.main.unknown {
+        if !cli
+            .main
+            .world
+            .as_deref()
+            .is_some_and(gridnav::world::map::is_map_yaml)
+        {
+            bail!(
+                "--unknown {u} says what a ROS map's unknown pixels are: give it with --world MAP.yaml, or drop it"
+            );
+        }
+        UNKNOWN_FREE.store(
+            u == gridnav::world::map::Unknown::Free,
+            std::sync::atomic::Ordering::Relaxed,
+        );
+    }
     let timing = !cli.main.no_timing;
     // Only the subcommands that use a world load one.
     let world = || load_world(cli.main.world.as_deref());
@@ -171,6 +190,19 @@ fn world_file(p: Option<&Path>) -> Result<(World, Vec<u8>)> {
         path: p.to_path_buf(),
         source,
     })?;
+    if gridnav::world::map::is_map_yaml(p) {
+        // A ROS map: its YAML and its image.
+        let unknown = if UNKNOWN_FREE.load(std::sync::atomic::Ordering::Relaxed) {
+            gridnav::world::map::Unknown::Free
+        } else {
+            gridnav::world::map::Unknown::Occupied
+        };
+        let world = gridnav::world::map::load_world(p, unknown)?;
+        for w in &world.warnings {
+            eprintln!("warning: {w}");
+        }
+        return Ok((world, bytes));
+    }
     let text = std::str::from_utf8(&bytes).map_err(|_| gridnav::Error::Io {
         path: p.to_path_buf(),
         source: std::io::Error::new(

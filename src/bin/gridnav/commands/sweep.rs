@@ -57,6 +57,18 @@ pub(super) fn progress_bar(todo: u64, already: u64) -> Result<indicatif::Progres
 /// Most threads a sweep or tuning runs on.
 pub(super) const MAX_JOBS: usize = 256;
 
+/// Refuses a ROS map as a sweep's world: a sweep folder carries its world
+/// as one file, which a map (a YAML and an image) is not yet.
+fn refuse_map(path: Option<&Path>) -> Result<()> {
+    if let Some(p) = path.filter(|p| gridnav::world::map::is_map_yaml(p)) {
+        bail!(
+            "{} is a ROS map: a sweep folder carries its world as one file, and a map's image is not carried yet; plan and run take the map, sweep and merge take world files (TOML) for now",
+            p.display()
+        );
+    }
+    Ok(())
+}
+
 pub(super) fn sweep(
     world_path: Option<&Path>,
     a: &SweepArgs,
@@ -88,6 +100,7 @@ pub(super) fn sweep(
         let (file, spec_world) = sweep_file(a)?;
         // --world names the world, else the spec's `world`, else ds1.
         let path = world_path.map(Path::to_path_buf).or(spec_world);
+        refuse_map(path.as_deref())?;
         let (world, bytes) = world_file(path.as_deref())?;
         let spec = file.resolve(&world)?;
         let shard = match &a.shard {
