@@ -271,3 +271,61 @@ fn a_map_is_a_world_on_the_command_line_and_bad_maps_are_named() {
         refuse(&["--world", "bad.yaml", "grid", "--grid", "map"], needle);
     }
 }
+
+/// A 4000 x 4000-pixel map (200 m at 0.05 m: a border, 3 000 random
+/// blocks, a clear corridor along its middle) loads, plans and drives
+/// across, in release from `.ci/run` (`--ignored`): it prints its
+/// colliders and times.
+#[test]
+#[ignore = "a 16-megapixel map: release only, from .ci/run"]
+fn a_four_thousand_pixel_map_loads_and_drives() {
+    use rand::{RngExt, SeedableRng};
+    let dir = crate::support::scratch("ros-big");
+    let (w, h) = (4000usize, 4000usize);
+    let mut img = vec![254u8; w * h];
+    for t in 0..5 {
+        for x in 0..w {
+            img[t * w + x] = 0;
+            img[(h - 1 - t) * w + x] = 0;
+        }
+        for y in 0..h {
+            img[y * w + t] = 0;
+            img[y * w + w - 1 - t] = 0;
+        }
+    }
+    let mut rng = rand::rngs::StdRng::seed_from_u64(1);
+    for _ in 0..3000 {
+        let (bx, by) = (rng.random_range(50..w - 100), rng.random_range(50..h - 100));
+        if by.abs_diff(h / 2) < 150 {
+            continue;
+        }
+        let s = rng.random_range(5..60);
+        for y in by..by + s {
+            img[y * w + bx..y * w + bx + s].fill(0);
+        }
+    }
+    let mut pgm = format!("P5\n{w} {h}\n255\n").into_bytes();
+    pgm.extend_from_slice(&img);
+    std::fs::write(dir.join("big.pgm"), pgm).unwrap();
+    std::fs::write(
+        dir.join("big.yaml"),
+        "image: big.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n",
+    )
+    .unwrap();
+    let t0 = std::time::Instant::now();
+    let o = gridnav(
+        &[
+            "--world", "big.yaml", "run", "--grid", "map", "--start", "10,100", "--goal", "190,100",
+        ],
+        &dir,
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.contains("outcome reached (success: yes)"), "{out}");
+    let physics = out.lines().find(|l| l.starts_with("physics")).unwrap_or("");
+    println!(
+        "4000 x 4000 map: whole run {:.2} s; {physics}",
+        t0.elapsed().as_secs_f64()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
