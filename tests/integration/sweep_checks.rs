@@ -298,3 +298,33 @@ fn what_a_reviewer_broke_is_refused_or_mended() {
         "precious"
     );
 }
+
+#[test]
+fn flags_a_folder_cannot_honour_are_refused_and_missing_files_named() {
+    let dir = scratch("sweep-flags");
+    let axes = ["--cases", "fine-A", "--seeds", "1..2", "--model", "physics"];
+    let mut timed = vec!["sweep", "--out", "t"];
+    timed.extend(axes);
+    ok(&timed, &dir);
+    // A timed sweep resumed or merged with --no-timing: refused, not
+    // silently kept timed.
+    for args in [
+        vec!["--no-timing", "sweep", "--resume", "t"],
+        vec!["--no-timing", "merge", "m", "t"],
+    ] {
+        let err = refused(&args, &dir);
+        assert!(
+            err.contains("--no-timing") && err.contains("no_timing = false"),
+            "{err}"
+        );
+    }
+    assert!(!dir.join("m").exists());
+    // runs.csv gone: named.
+    std::fs::remove_file(dir.join("t/runs.csv")).unwrap();
+    let err = refused(&["sweep", "--resume", "t"], &dir);
+    assert!(err.contains("runs.csv") && err.contains("missing"), "{err}");
+    // A spec's world that is no file: the spec's key named.
+    std::fs::write(dir.join("spec.toml"), "world = \"nope.toml\"\n").unwrap();
+    let err = refused(&["sweep", "--spec", "spec.toml", "--out", "s"], &dir);
+    assert!(err.contains("spec.toml: world is \"nope.toml\""), "{err}");
+}

@@ -424,6 +424,60 @@ impl SweepFolder {
         Self::open_locked(dir, (manifest, world_bytes), (force, start), lock)
     }
 
+    /// The same sweep's folder continued (a resume, or the same sweep run
+    /// again): its finished rows kept, a torn last line cut, the world's
+    /// copy put back, the files made at the end removed.
+    fn continued(
+        dir: &Path,
+        (manifest, world_bytes): (&Manifest, &[u8]),
+        lock: FolderLock,
+    ) -> Result<SweepFolder> {
+        let io = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| Error::Io { path, source }
+        };
+        let runs = dir.join("runs.csv");
+        let (done, end) = complete_rows(&runs, &manifest.sweep_hash, manifest.shard()?)?;
+        let mut file = OpenOptions::new()
+            .append(false)
+            .write(true)
+            .open(&runs)
+            .map_err(io(&runs))?;
+        file.set_len(end).map_err(io(&runs))?;
+        file.seek(SeekFrom::End(0)).map_err(io(&runs))?;
+        if end == 0 {
+            file.write_all(&runs_header()).map_err(io(&runs))?;
+        }
+        // The world's copy, checked against the manifest's hash by
+        // the caller: put back as the sweep began it.
+        if std::fs::read(dir.join(WORLD_FILE)).ok().as_deref() != Some(world_bytes) {
+            write_atomic(&dir.join(WORLD_FILE), world_bytes)?;
+        }
+        let _ = std::fs::remove_file(dir.join("aggregate.csv"));
+        let _ = std::fs::remove_file(dir.join("sweep.html"));
+        for f in figure_files(dir) {
+            let _ = std::fs::remove_file(f);
+        }
+        // A killed --force sweep's replaced files: resuming it
+        // keeps the new sweep.
+        for f in FOLDER_FILES {
+            let left = crate::output::write::side_path(&dir.join(f), "replaced");
+            let _ = std::fs::remove_file(crate::output::write::side_path(&left, "stale"));
+            let _ = std::fs::remove_file(left);
+        }
+        let writer = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(file);
+        Ok(SweepFolder {
+            dir: dir.to_path_buf(),
+            manifest: manifest.clone(),
+            writer,
+            done,
+            undo: None,
+            lock,
+        })
+    }
+
     /// [`SweepFolder::open`] once the folder's lock is held.
     fn open_locked(
         dir: &Path,
@@ -443,44 +497,14 @@ impl SweepFolder {
             // files kept aside until it is done (put back if it fails).
             Some(m) if m == *manifest && start == Start::Rewrite => {}
             Some(m) if m == *manifest && (resume || !force) && runs.exists() => {
-                let (done, end) = complete_rows(&runs, &manifest.sweep_hash, manifest.shard()?)?;
-                let mut file = OpenOptions::new()
-                    .append(false)
-                    .write(true)
-                    .open(&runs)
-                    .map_err(io(&runs))?;
-                file.set_len(end).map_err(io(&runs))?;
-                file.seek(SeekFrom::End(0)).map_err(io(&runs))?;
-                if end == 0 {
-                    file.write_all(&runs_header()).map_err(io(&runs))?;
-                }
-                // The world's copy, checked against the manifest's hash by
-                // the caller: put back as the sweep began it.
-                if std::fs::read(dir.join(WORLD_FILE)).ok().as_deref() != Some(world_bytes) {
-                    write_atomic(&dir.join(WORLD_FILE), world_bytes)?;
-                }
-                let _ = std::fs::remove_file(dir.join("aggregate.csv"));
-                let _ = std::fs::remove_file(dir.join("sweep.html"));
-                for f in figure_files(dir) {
-                    let _ = std::fs::remove_file(f);
-                }
-                // A killed --force sweep's replaced files: resuming it
-                // keeps the new sweep.
-                for f in FOLDER_FILES {
-                    let left = crate::output::write::side_path(&dir.join(f), "replaced");
-                    let _ = std::fs::remove_file(crate::output::write::side_path(&left, "stale"));
-                    let _ = std::fs::remove_file(left);
-                }
-                let writer = csv::WriterBuilder::new()
-                    .has_headers(false)
-                    .from_writer(file);
-                return Ok(SweepFolder {
-                    dir: dir.to_path_buf(),
-                    manifest: manifest.clone(),
-                    writer,
-                    done,
-                    undo: None,
-                    lock,
+                return Self::continued(dir, (manifest, world_bytes), lock);
+            }
+            Some(m) if m == *manifest && resume && !runs.exists() => {
+                return Err(Error::Io {
+                    path: runs,
+                    source: std::io::Error::other(
+                        "missing: a sweep folder holds its rows there (run the sweep again with --force)",
+                    ),
                 });
             }
             Some(_) if !force => {

@@ -38,7 +38,8 @@ pub struct Cli {
 )]
 pub struct MainArgs {
     /// World file (TOML), or a ROS `map_server` map's YAML (`.yaml`, `.yml`);
-    /// default: the embedded ds1 world.
+    /// default: the embedded ds1 world. A sweep folder carries its own:
+    /// `--resume` and `merge` need none (one given must be the same bytes).
     #[arg(long, global = true, value_name = "FILE")]
     pub world: Option<PathBuf>,
     /// What a ROS map's unknown pixels are: `occupied` (default) or `free`.

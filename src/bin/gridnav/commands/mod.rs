@@ -141,7 +141,7 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
         Some(Command::Grid(a)) => grid(&world()?, a, text_ref),
         Some(Command::Plot(a)) => plot(a, text_ref),
         Some(Command::Sweep(a)) => sweep(cli.main.world.as_deref(), a, timing, text_ref),
-        Some(Command::Merge(a)) => merge(cli.main.world.as_deref(), a, text_ref),
+        Some(Command::Merge(a)) => merge(cli.main.world.as_deref(), a, timing, text_ref),
         Some(Command::Tune(a)) => tune(&world()?, a, text_ref),
     }?;
     Ok((code, text))

@@ -28,6 +28,14 @@ pub(super) fn sweep_file(
                     .filter(|d| !d.as_os_str().is_empty())
                     .map_or_else(|| Path::new(w).to_path_buf(), |d| d.join(w))
             });
+            if let (Some(w), Some(path)) = (&f.world, &world)
+                && !path.is_file()
+            {
+                bail!(
+                    "{label}: world is {w:?}, expected a world file relative to the spec file ({} is no file)",
+                    path.display()
+                );
+            }
             (f, world)
         }
         None => (SweepFile::default(), None),
@@ -69,22 +77,21 @@ fn refuse_map(path: Option<&Path>) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn sweep(
+/// The folder a sweep writes, its manifest, world and world file's bytes:
+/// `--resume`'s (from its sweep.toml and world copy) or a new sweep's
+/// (from the spec and flags).
+fn folder_of(
     world_path: Option<&Path>,
     a: &SweepArgs,
     timing: bool,
-    text: &mut String,
-) -> Result<ExitCode> {
-    use gridnav::output::rows::sweep_row;
-    use gridnav::output::sweep::{Manifest, Start, SweepFolder, parse_shard};
-    use gridnav::study::sweep::{run_sweep, shard_indices};
-    let jobs = a
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
-    if !(1..=MAX_JOBS).contains(&jobs) {
-        bail!("--jobs is {jobs}, expected a thread count from 1 to {MAX_JOBS}");
-    }
-    let (dir, manifest, world, world_bytes) = if let Some(dir) = &a.resume {
+) -> Result<(
+    std::path::PathBuf,
+    gridnav::output::sweep::Manifest,
+    World,
+    Vec<u8>,
+)> {
+    use gridnav::output::sweep::{Manifest, parse_shard};
+    Ok(if let Some(dir) = &a.resume {
         if axis_flags_given(a) {
             bail!(
                 "--resume takes the sweep from {}/sweep.toml: give no --spec, axis or --shard flags with it",
@@ -92,6 +99,12 @@ pub(super) fn sweep(
             );
         }
         let m = Manifest::read(dir)?;
+        if !timing && !m.no_timing {
+            bail!(
+                "--no-timing: {}/sweep.toml says the sweep began with timing (no_timing = false), and a resume keeps it: drop --no-timing, or run the sweep again with it into another folder",
+                dir.display()
+            );
+        }
         // The world the folder carries; a --world given must be it.
         let given = world_path.map(|p| world_file(Some(p))).transpose()?;
         let (world, bytes) = m.world_of(dir, given.as_ref().map(|(w, b)| (w, &b[..])))?;
@@ -117,7 +130,25 @@ pub(super) fn sweep(
             world_arg.as_deref(),
         );
         (a.out.clone(), m, world, bytes)
-    };
+    })
+}
+
+pub(super) fn sweep(
+    world_path: Option<&Path>,
+    a: &SweepArgs,
+    timing: bool,
+    text: &mut String,
+) -> Result<ExitCode> {
+    use gridnav::output::rows::sweep_row;
+    use gridnav::output::sweep::{Start, SweepFolder};
+    use gridnav::study::sweep::{run_sweep, shard_indices};
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, std::num::NonZero::get));
+    if !(1..=MAX_JOBS).contains(&jobs) {
+        bail!("--jobs is {jobs}, expected a thread count from 1 to {MAX_JOBS}");
+    }
+    let (dir, manifest, world, world_bytes) = folder_of(world_path, a, timing)?;
     let world = &world;
     let spec = manifest.spec.resolve(world)?;
     for w in spec.margin_warnings(world) {
@@ -181,8 +212,21 @@ pub(super) fn sweep(
 pub(super) fn merge(
     world_path: Option<&Path>,
     a: &MergeArgs,
+    timing: bool,
     text: &mut String,
 ) -> Result<ExitCode> {
+    if !timing {
+        // The rows are the shards' as they ran: timed or not.
+        for d in &a.dirs {
+            let m = gridnav::output::sweep::Manifest::read(d)?;
+            if !m.no_timing {
+                bail!(
+                    "--no-timing: {}/sweep.toml says its rows are timed (no_timing = false), and a merge keeps the shards' rows: drop --no-timing",
+                    d.display()
+                );
+            }
+        }
+    }
     // The shards carry their world; a --world given must be it.
     let given = world_path.map(|p| world_file(Some(p))).transpose()?;
     let table = gridnav::output::sweep::merge(
