@@ -100,6 +100,27 @@ impl Outputs {
         Ok(())
     }
 
+    /// Adds `NAME.json` beside the set's `NAME.csv` at `csv`: the same rows
+    /// as an array of objects, keys the CSV's columns in order; a column
+    /// whose every value is a number (or empty) holds numbers, `true`/
+    /// `false` columns booleans, the others strings; an empty field is
+    /// `null`. Written with `serde_json`.
+    ///
+    /// # Errors
+    /// [`Error::Render`] when the set has no such CSV or it does not read.
+    pub fn add_json_beside(&mut self, csv: &Path) -> Result<()> {
+        let render = |message: String| Error::Render {
+            what: csv.with_extension("json").display().to_string(),
+            message,
+        };
+        let bytes = self
+            .bytes(csv)
+            .ok_or_else(|| render("no such CSV in the files written".into()))?;
+        let json = csv_to_json(bytes).map_err(render)?;
+        self.add(csv.with_extension("json"), json);
+        Ok(())
+    }
+
     /// Adds every file of `other`, in its order.
     pub fn extend(&mut self, other: Outputs) {
         self.files.extend(other.files);
@@ -370,4 +391,67 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
             source,
         }
     })
+}
+
+/// A CSV file's rows as pretty JSON (see [`Outputs::add_json_beside`]).
+///
+/// # Errors
+/// The CSV's or the JSON writer's message.
+pub fn csv_to_json(bytes: &[u8]) -> std::result::Result<Vec<u8>, String> {
+    use serde_json::{Map, Value};
+    let mut r = csv::Reader::from_reader(bytes);
+    let head: Vec<String> = r
+        .headers()
+        .map_err(|e| e.to_string())?
+        .iter()
+        .map(String::from)
+        .collect();
+    let rows: Vec<csv::StringRecord> = r
+        .records()
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|e| e.to_string())?;
+    // Each column's kind from all its values: numbers, booleans or text.
+    let all = |k: usize, f: &dyn Fn(&str) -> bool| {
+        rows.iter()
+            .map(|row| row.get(k).unwrap_or(""))
+            .all(|v| v.is_empty() || f(v))
+    };
+    let kinds: Vec<u8> = (0..head.len())
+        .map(|k| {
+            if all(k, &|v| v.parse::<f64>().is_ok_and(f64::is_finite)) {
+                b'n'
+            } else if all(k, &|v| v == "true" || v == "false") {
+                b'b'
+            } else {
+                b's'
+            }
+        })
+        .collect();
+    let out: Vec<Value> = rows
+        .iter()
+        .map(|row| {
+            let mut m = Map::new();
+            for (k, name) in head.iter().enumerate() {
+                let v = row.get(k).unwrap_or("");
+                let value = match (v.is_empty(), kinds[k]) {
+                    (true, _) => Value::Null,
+                    // Whole numbers as integers (counts), the rest as
+                    // floats.
+                    (false, b'n') => v
+                        .parse::<i64>()
+                        .ok()
+                        .map(serde_json::Number::from)
+                        .or_else(|| v.parse::<f64>().ok().and_then(serde_json::Number::from_f64))
+                        .map_or(Value::Null, Value::Number),
+                    (false, b'b') => Value::Bool(v == "true"),
+                    _ => Value::String(v.to_string()),
+                };
+                m.insert(name.clone(), value);
+            }
+            Value::Object(m)
+        })
+        .collect();
+    let mut text = serde_json::to_vec_pretty(&out).map_err(|e| e.to_string())?;
+    text.push(b'\n');
+    Ok(text)
 }

@@ -15,6 +15,7 @@ mod figures;
 mod fuzz;
 mod grids;
 mod heuristics;
+mod json;
 mod layers;
 mod movingai;
 mod physics;

@@ -48,9 +48,10 @@ pub struct SweepFolder {
 }
 
 /// The files of a sweep folder.
-const FOLDER_FILES: [&str; 5] = [
+const FOLDER_FILES: [&str; 6] = [
     "runs.csv",
     "aggregate.csv",
+    "aggregate.json",
     "sweep.html",
     "sweep.toml",
     WORLD_FILE,
@@ -454,6 +455,7 @@ impl SweepFolder {
             write_atomic(&dir.join(WORLD_FILE), world_bytes)?;
         }
         let _ = std::fs::remove_file(dir.join("aggregate.csv"));
+        let _ = std::fs::remove_file(dir.join("aggregate.json"));
         let _ = std::fs::remove_file(dir.join("sweep.html"));
         for f in figure_files(dir) {
             let _ = std::fs::remove_file(f);
@@ -652,6 +654,11 @@ pub fn write_aggregate(
     let agg = aggregate(rows, info.spec)?;
     let mut out = crate::output::write::Outputs::new();
     out.add(dir.join("aggregate.csv"), aggregate_csv(&agg)?);
+    if info.manifest.json {
+        out.add_json_beside(&dir.join("aggregate.csv"))?;
+    } else {
+        let _ = std::fs::remove_file(dir.join("aggregate.json"));
+    }
     crate::output::sweep::page::add_page(&mut out, info, &agg)?;
     if png {
         out.add_pngs()?;
@@ -740,7 +747,7 @@ pub fn merge(
     dirs: &[PathBuf],
     given: Option<(&World, &[u8])>,
     force: bool,
-    png: bool,
+    (png, json): (bool, bool),
 ) -> Result<String> {
     let manifests = dirs
         .iter()
@@ -800,7 +807,7 @@ pub fn merge(
     }
     // The PNGs as the shards' manifest records them (or asked for now).
     let png = png || first.png;
-    let manifest = first.for_shard((1, 1), png);
+    let manifest = first.for_shard((1, 1), (png, first.json || json));
     let mut folder = SweepFolder::open(out, (&manifest, &world_bytes), force, Start::Rewrite)?;
     for index in 0..first.runs {
         let (path, rows) = &mut files[(index % n) as usize];

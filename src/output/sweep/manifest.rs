@@ -40,6 +40,9 @@ pub struct Manifest {
     /// Whether each figure gets a PNG beside its SVG (`--png`): a resume
     /// and a merge write them again.
     pub png: bool,
+    /// Whether `aggregate.json` is written beside `aggregate.csv`
+    /// (`--json`): a resume and a merge write it again.
+    pub json: bool,
     /// The `--world` argument as given (empty: the embedded ds1); every
     /// row's `command` names it.
     pub world_arg: String,
@@ -59,7 +62,7 @@ impl Manifest {
         world_bytes: &[u8],
         (spec, file): (&SweepSpec, &SweepFile),
         shard: (u64, u64),
-        (timing, png): (bool, bool),
+        (timing, png, json): (bool, bool, bool),
         world_arg: Option<&str>,
     ) -> Manifest {
         let mut m = Manifest {
@@ -71,6 +74,7 @@ impl Manifest {
             shard: format!("{}/{}", shard.0, shard.1),
             no_timing: !timing,
             png,
+            json,
             world_arg: world_arg.unwrap_or_default().to_string(),
             checks: std::collections::BTreeMap::new(),
             // The folder carries the world: its spec names none.
@@ -84,13 +88,15 @@ impl Manifest {
         m
     }
 
-    /// This sweep's manifest for shard `shard` with `png` (a merge's:
-    /// `(1, 1)`), its checks made again; the sweep hash is the same.
+    /// This sweep's manifest for shard `shard` with `png` and `json` (a
+    /// merge's: `(1, 1)`), its checks made again; the sweep hash is the
+    /// same.
     #[must_use]
-    pub fn for_shard(&self, shard: (u64, u64), png: bool) -> Manifest {
+    pub fn for_shard(&self, shard: (u64, u64), (png, json): (bool, bool)) -> Manifest {
         let mut m = Manifest {
             shard: format!("{}/{}", shard.0, shard.1),
             png,
+            json,
             ..self.clone()
         };
         m.checks = m.identity();
@@ -107,6 +113,7 @@ impl Manifest {
             ("shard".to_string(), self.shard.clone()),
             ("no_timing".to_string(), self.no_timing.to_string()),
             ("png".to_string(), self.png.to_string()),
+            ("json".to_string(), self.json.to_string()),
             ("world_arg".to_string(), self.world_arg.clone()),
             (
                 "spec.world".to_string(),
@@ -123,12 +130,12 @@ impl Manifest {
             .collect()
     }
 
-    /// The sweep hash of `checks`: all but the shard's and `png`'s (the
-    /// shards of one sweep share it).
+    /// The sweep hash of `checks`: all but the shard's, `png`'s and
+    /// `json`'s (the shards of one sweep share it).
     fn hash_of(checks: &std::collections::BTreeMap<String, String>) -> String {
         fnv(checks
             .iter()
-            .filter(|(k, _)| *k != "shard" && *k != "png")
+            .filter(|(k, _)| !matches!(k.as_str(), "shard" | "png" | "json"))
             .flat_map(|(k, v)| [k.as_bytes(), b"=", v.as_bytes(), b";"])
             .flatten()
             .copied())

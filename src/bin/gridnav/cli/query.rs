@@ -92,6 +92,10 @@ pub struct QueryArgs {
 
 /// `gridnav plan`.
 #[derive(Debug, Args)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "command-line switches, each its own flag"
+)]
 pub struct PlanArgs {
     /// What to plan.
     #[command(flatten)]
@@ -111,6 +115,11 @@ pub struct PlanArgs {
     #[arg(long)]
     pub png: bool,
 
+    /// Also write summary.json beside summary.csv (the same row; needs
+    /// --out).
+    #[arg(long)]
+    pub json: bool,
+
     /// Folder for summary.csv, path.csv and expanded.csv.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -118,6 +127,10 @@ pub struct PlanArgs {
 
 /// `gridnav run`.
 #[derive(Debug, Args)]
+#[expect(
+    clippy::struct_excessive_bools,
+    reason = "command-line switches, each its own flag"
+)]
 pub struct RunArgs {
     /// What to plan.
     #[command(flatten)]
@@ -249,6 +262,11 @@ pub struct RunArgs {
     /// the SVG's size with the embedded DejaVu Sans; implies --svg.
     #[arg(long)]
     pub png: bool,
+
+    /// Also write summary.json beside summary.csv (the same row; needs
+    /// --out).
+    #[arg(long)]
+    pub json: bool,
 
     /// Folder for trajectory.csv and summary.csv (and the plan's path.csv).
     #[arg(long, value_name = "DIR")]

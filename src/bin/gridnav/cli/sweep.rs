@@ -42,6 +42,10 @@ pub struct SweepArgs {
     /// the SVG's size with the embedded DejaVu Sans.
     #[arg(long)]
     pub png: bool,
+    /// Also write aggregate.json beside aggregate.csv (the same rows; the
+    /// folder's sweep.toml records it).
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `gridnav tune`.
@@ -104,6 +108,10 @@ pub struct MergeArgs {
     /// the SVG's size with the embedded DejaVu Sans.
     #[arg(long)]
     pub png: bool,
+    /// Also write aggregate.json beside aggregate.csv (the same rows; the
+    /// folder's sweep.toml records it).
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `gridnav plot`.

@@ -158,6 +158,15 @@ fn figures_wanted(out: Option<&Path>, svg: bool, png: bool) -> Result<bool> {
     Ok(svg || png)
 }
 
+/// Refuses `--json` without `--out` (summary.json goes beside
+/// summary.csv).
+fn json_wanted(out: Option<&Path>, json: bool) -> Result<()> {
+    if json && out.is_none() {
+        bail!("--json writes summary.json beside the CSV files: give --out DIR too");
+    }
+    Ok(())
+}
+
 /// Writes `out`, with a PNG beside each SVG when `png`.
 fn write_outputs(mut out: Outputs, png: bool) -> Result<Outputs> {
     if png {

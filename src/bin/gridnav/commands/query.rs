@@ -10,7 +10,7 @@ use gridnav::world::{GridParams, Noise, PhysicsNoise, PhysicsOverrides, PhysicsP
 use std::fmt::Write as _;
 use std::process::ExitCode;
 
-use super::{figures_wanted, write_outputs};
+use super::{figures_wanted, json_wanted, write_outputs};
 
 /// Applies `--grid`, `--resolution`, `--inflation`, ... to `params`
 /// (starting from a preset, or from defaults); returns the grid's label.
@@ -126,6 +126,7 @@ pub(super) fn plan(
     }
     q.record_expanded = a.out.is_some() || a.ascii;
     let svg = figures_wanted(a.out.as_deref(), a.svg, a.png)?;
+    json_wanted(a.out.as_deref(), a.json)?;
     warn_if_inadmissible(q.heuristic, q.model);
     let report = study::plan_query(world, &q)?;
     text.push_str(&output::text::describe_plan(world, &report, timing));
@@ -133,7 +134,10 @@ pub(super) fn plan(
         text.push_str(&output::text::plan_ascii(&report));
     }
     if let Some(dir) = &a.out {
-        let out = output::bundles::plan_outputs(world, &report, dir, svg, timing)?;
+        let mut out = output::bundles::plan_outputs(world, &report, dir, svg, timing)?;
+        if a.json {
+            out.add_json_beside(&dir.join("summary.csv"))?;
+        }
         write_outputs(out, a.png)?;
         say!(text, "wrote {}", dir.display());
     }
@@ -236,11 +240,15 @@ pub(super) fn run_case(
     // The plan's expanded.csv is written with the run's files.
     q.plan.record_expanded = a.out.is_some();
     let svg = figures_wanted(a.out.as_deref(), a.svg, a.png)?;
+    json_wanted(a.out.as_deref(), a.json)?;
     warn_if_inadmissible(q.plan.heuristic, q.plan.model);
     let report = study::run_query(world, &q)?;
     text.push_str(&output::text::describe_run(world, &report, timing));
     if let Some(dir) = &a.out {
-        let out = output::bundles::run_outputs(world, &report, dir, svg, timing)?;
+        let mut out = output::bundles::run_outputs(world, &report, dir, svg, timing)?;
+        if a.json {
+            out.add_json_beside(&dir.join("summary.csv"))?;
+        }
         write_outputs(out, a.png)?;
         say!(text, "wrote {}", dir.display());
     }

@@ -126,7 +126,7 @@ fn folder_of(
             &bytes,
             (&spec, &file),
             shard,
-            (timing, a.png),
+            (timing, a.png, a.json),
             world_arg.as_deref(),
         );
         (a.out.clone(), m, world, bytes)
@@ -234,7 +234,7 @@ pub(super) fn merge(
         &a.dirs,
         given.as_ref().map(|(w, b)| (w, &b[..])),
         a.force,
-        a.png,
+        (a.png, a.json),
     )?;
     say!(
         text,
