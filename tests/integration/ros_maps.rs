@@ -329,3 +329,44 @@ fn a_four_thousand_pixel_map_loads_and_drives() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn grid_draws_a_grid_at_any_resolution_with_the_cases() {
+    let dir = crate::support::scratch("grid-svg");
+    let o = gridnav(&["grid", "--grid", "fine", "--out", "g", "--png"], &dir);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(dir.join("g/grid.svg")).unwrap();
+    assert!(svg.starts_with("<svg"), "{}", &svg[..40.min(svg.len())]);
+    for case in gridnav::World::ds1().cases {
+        // Each case labelled (plotters writes a text's content on a line
+        // of its own).
+        assert!(
+            svg.lines()
+                .any(|l| l.trim() == case.name || l.contains(&format!(">{}<", case.name))),
+            "{}",
+            case.name
+        );
+    }
+    let png = std::fs::read(dir.join("g/grid.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    assert!(dir.join("g/grid.csv").is_file());
+    // A map world at a resolution of its own; --svg needs --out.
+    let map = data().join("ros/depot.yaml");
+    let o = gridnav(
+        &[
+            "--world",
+            map.to_str().unwrap(),
+            "grid",
+            "--resolution",
+            "0.25",
+            "--out",
+            "d",
+            "--svg",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(dir.join("d/grid.svg").is_file());
+    let o = gridnav(&["grid", "--grid", "fine", "--svg"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -8,8 +8,8 @@ pub mod png;
 
 pub use self::ascii::ascii_map;
 pub use self::plot::{
-    band_svg, heuristic_paths_svg, heuristics_svg, outcome_svg, plan_svg, run_svg, scatter_svg,
-    series_svg, side_by_side_svg,
+    band_svg, grid_svg, heuristic_paths_svg, heuristics_svg, outcome_svg, plan_svg, run_svg,
+    scatter_svg, series_svg, side_by_side_svg,
 };
 
 /// A drawn figure with its caption, as a page shows it.

@@ -453,6 +453,40 @@ pub fn plan_svg(f: &PlanFigure) -> Result<String> {
     })
 }
 
+/// A case as a grid figure marks it: its name, start and goal, m.
+pub type CaseMarks = (String, (f64, f64), (f64, f64));
+
+/// A planning grid alone: its occupied and inflated cells over the map,
+/// and each case's start and goal (both labelled by the case's name), the
+/// legend beside it.
+///
+/// # Errors
+/// Only if plotters fails to draw into a string, which it does not.
+pub fn grid_svg(title: &str, map: &MapData, cases: &[CaseMarks]) -> Result<String> {
+    map_figure(title, map, |area, keys| {
+        let mut chart = draw_map(area, map, &[], keys)?;
+        for (name, start, goal) in cases {
+            chart
+                .draw_series(std::iter::once(Circle::new(*start, 5, START.filled())))
+                .map_err(plot_error)?;
+            chart
+                .draw_series(std::iter::once(Cross::new(*goal, 6, GOAL.stroke_width(3))))
+                .map_err(plot_error)?;
+            // Both ends named, so that each goal pairs with its start.
+            chart
+                .draw_series(
+                    [*start, *goal].map(|at| Text::new(name.clone(), at, (FONT, 11).into_font())),
+                )
+                .map_err(plot_error)?;
+        }
+        if !cases.is_empty() {
+            keys.push(key("start", Swatch::Dot(START)));
+            keys.push(key("goal", Swatch::Cross(GOAL)));
+        }
+        Ok(())
+    })
+}
+
 fn endpoints(
     chart: &mut MapChart<'_, '_>,
     start: (f64, f64),

@@ -339,4 +339,14 @@ pub struct GridArgs {
     /// Folder for grid.csv (the occupied and inflated cells).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+
+    /// Also draw grid.svg: the occupied and inflated cells over the map
+    /// and each case's start and goal (needs --out).
+    #[arg(long)]
+    pub svg: bool,
+
+    /// Also write grid.png beside grid.svg, rendered at twice the SVG's
+    /// size with the embedded DejaVu Sans; implies --svg.
+    #[arg(long)]
+    pub png: bool,
 }

@@ -299,13 +299,29 @@ fn scen(a: &ScenArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
 
 fn grid(world: &World, a: &GridArgs, text: &mut String) -> Result<ExitCode> {
     let (name, params) = grid_params(world, &a.grid, None)?;
+    let svg = figures_wanted(a.out.as_deref(), a.svg, a.png)?;
     let g = OccupancyGrid::from_world(world, &params)?;
     text.push_str(&output::text::describe_grid(world, &name, &params, &g));
     if let Some(dir) = &a.out {
         let mut out = Outputs::new();
-        out.add_csv(dir.join("grid.csv"), &output::rows::grid_rows(&g))?;
-        out.write()?;
-        say!(text, "wrote {}", dir.join("grid.csv").display());
+        let cells = output::rows::grid_rows(&g);
+        out.add_csv(dir.join("grid.csv"), &cells)?;
+        if svg {
+            let map = output::figures::MapData::new(&output::rows::map_row(world, &g), &cells);
+            let cases: Vec<_> = world
+                .cases
+                .iter()
+                .map(|c| (c.name.clone(), (c.start.x, c.start.y), (c.goal.x, c.goal.y)))
+                .collect();
+            let title = format!(
+                "{}: grid {name} ({} m cells, inflated {} m {})",
+                world.name, params.resolution, params.inflation, params.inflation_shape
+            );
+            let drawn = output::draw::grid_svg(&title, &map, &cases)?;
+            out.add(dir.join("grid.svg"), drawn.into_bytes());
+        }
+        write_outputs(out, a.png)?;
+        say!(text, "wrote {}", dir.display());
     }
     Ok(ExitCode::SUCCESS)
 }
