@@ -87,18 +87,8 @@ impl RunQuery {
     /// # Errors
     /// As [`PlanQuery::for_case`].
     pub fn for_case(world: &World, case: &str, grid: Option<&str>) -> Result<Self> {
-        Ok(RunQuery {
-            plan: PlanQuery::for_case(world, case, grid, crate::plan::CostModel::Course)?,
-            mode: DriveMode::PlanThenDrive,
-            control: world.control,
-            noise: world.noise,
-            seed: 1,
-            substeps: 1,
-            model: Bodies::Both,
-            physics: world.physics,
-            collision: CollisionPolicy::Record,
-            sensing: Sensing::Grid,
-        })
+        let plan = PlanQuery::for_case(world, case, grid, crate::plan::CostModel::Course)?;
+        Ok(RunQuery::of_plan(world, plan))
     }
 
     /// The run from `start` to `goal` (case `custom`) on the grid `grid`
@@ -109,8 +99,16 @@ impl RunQuery {
         (start, goal): (Point2, Point2),
         (grid, params): (&str, GridParams),
     ) -> Self {
+        let plan = PlanQuery::between(start, goal, grid, params, crate::plan::CostModel::Course);
+        RunQuery::of_plan(world, plan)
+    }
+
+    /// The run of `plan`: offline then drive, on physics with the
+    /// kinematic reference, with the world's controller, noise and
+    /// physics, seed 1.
+    fn of_plan(world: &World, plan: PlanQuery) -> Self {
         RunQuery {
-            plan: PlanQuery::between(start, goal, grid, params, crate::plan::CostModel::Course),
+            plan,
             mode: DriveMode::PlanThenDrive,
             control: world.control,
             noise: world.noise,

@@ -453,11 +453,28 @@ impl World {
         if map::is_map_yaml(path) {
             return map::load_world(path, map::Unknown::default());
         }
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        let bytes = std::fs::read(path).map_err(|source| Error::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        World::from_toml_str(&text, &path.display().to_string())
+        World::from_file_bytes(&bytes, path)
+    }
+
+    /// A world file's bytes read from `path` (named in errors), parsed
+    /// and validated.
+    ///
+    /// # Errors
+    /// [`Error::Io`] for bytes that are not UTF-8, else as
+    /// [`World::from_toml_str`].
+    pub fn from_file_bytes(bytes: &[u8], path: &Path) -> Result<World> {
+        let text = std::str::from_utf8(bytes).map_err(|_| Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(
+                std::io::ErrorKind::InvalidData,
+                "stream did not contain valid UTF-8",
+            ),
+        })?;
+        World::from_toml_str(text, &path.display().to_string())
     }
 
     /// The embedded reference world (the ds1 landmarks).

@@ -66,3 +66,15 @@ same_sweep() {
   done
   say "merged shards = unsharded sweep, byte for byte ($files files, $(($(wc -l <"$2/runs.csv") - 1)) runs; sweep.lock aside)"
 }
+
+# Says whether the script passed, and in how long, then exits with $1 (the
+# EXIT trap's status).
+report_and_exit() {
+  local rc=$1
+  if [ "$rc" -eq 0 ]; then
+    say "passed in $(elapsed) s"
+  else
+    echo "$name: FAILED after $(elapsed) s" >&2
+  fi
+  exit "$rc"
+}

@@ -14,12 +14,7 @@ tmp=$(mktemp -d "${TMPDIR:-/tmp}/gridnav-parallel.XXXXXX")
 finish() {
   local rc=$?
   rm -rf "$tmp"
-  if [ "$rc" -eq 0 ]; then
-    say "passed in $(elapsed) s"
-  else
-    echo "$name: FAILED after $(elapsed) s" >&2
-  fi
-  exit "$rc"
+  report_and_exit "$rc"
 }
 trap finish EXIT
 trap 'exit 130' INT TERM

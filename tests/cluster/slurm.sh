@@ -63,12 +63,7 @@ stop() {
     wait "${pids[i]}" 2>/dev/null
   done
   rm -rf "$tmp"
-  if [ "$rc" -eq 0 ]; then
-    say "passed in $(elapsed) s"
-  else
-    echo "$name: FAILED after $(elapsed) s" >&2
-  fi
-  exit "$rc"
+  report_and_exit "$rc"
 }
 trap stop EXIT
 trap 'exit 130' INT TERM

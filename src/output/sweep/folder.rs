@@ -765,7 +765,7 @@ pub fn merge(
     let (world, world_bytes) = first.world_of(&seen[0], given)?;
     for (m, d) in manifests.iter().zip(dirs).skip(1) {
         // Each shard's own copy is its sweep's world too.
-        m.world_of(d, None)?;
+        m.world_copy(d)?;
     }
     let spec = first.spec.resolve(&world)?;
     let mut files: Vec<(

@@ -197,6 +197,19 @@ impl Manifest {
             }
             return Ok((world.clone(), bytes.to_vec()));
         }
+        let bytes = self.world_copy(dir)?;
+        let world = World::from_file_bytes(&bytes, &path)?;
+        Ok((world, bytes))
+    }
+
+    /// The bytes of the world copy in `dir` ([`WORLD_FILE`]), checked
+    /// against `world_hash`.
+    ///
+    /// # Errors
+    /// [`Error::Io`] for a copy that cannot be read, [`Error::Argument`]
+    /// for one changed since the sweep began.
+    pub fn world_copy(&self, dir: &Path) -> Result<Vec<u8>> {
+        let path = dir.join(WORLD_FILE);
         let bytes = std::fs::read(&path).map_err(|source| Error::Io {
             path: path.clone(),
             source,
@@ -211,10 +224,7 @@ impl Manifest {
                 ),
             ));
         }
-        let text = String::from_utf8_lossy(&bytes);
-        // The copy's hash is the sweep's: its bytes are the world file's.
-        let world = World::from_toml_str(&text, &path.display().to_string())?;
-        Ok((world, bytes))
+        Ok(bytes)
     }
 
     /// The shard as `(I, N)`.

@@ -169,9 +169,7 @@ pub enum Group {
 
 /// A run query being built from a point's values, the case first.
 #[derive(Debug)]
-pub struct Draft<'a> {
-    /// The world the runs are in.
-    pub world: &'a World,
+pub struct Draft {
     /// The query so far.
     pub query: RunQuery,
     /// The case's own grid preset's parameters (a query on other
@@ -190,7 +188,7 @@ pub struct AxisPart {
     /// Value `i` as an error names it.
     pub text: fn(&SweepSpec, usize) -> String,
     /// Applies value `i` to the draft.
-    pub apply: fn(&SweepSpec, usize, &mut Draft<'_>) -> Result<()>,
+    pub apply: fn(&SweepSpec, usize, &mut Draft) -> Result<()>,
     /// How the aggregate groups by it.
     pub group: Group,
     /// The words around a value in a figure's series label (`inflation`,
@@ -923,18 +921,17 @@ pub struct SweepPoint {
     pub digits: [usize; AXIS_COUNT],
 }
 
-impl<'a> Draft<'a> {
+impl Draft {
     /// The query of `case` on its own grid preset under `model`, before the
     /// axes apply.
     ///
     /// # Errors
     /// As [`RunQuery::for_case`].
-    fn new(world: &'a World, case: &str, model: CostModel) -> Result<Draft<'a>> {
+    fn new(world: &World, case: &str, model: CostModel) -> Result<Draft> {
         let mut query = RunQuery::for_case(world, case, None)?;
         query.plan.model = model;
         query.plan.heuristic = model.default_heuristic();
         Ok(Draft {
-            world,
             preset: query.plan.params,
             query,
         })
@@ -1172,6 +1169,14 @@ impl SweepSpec {
             }
         }
         s
+    }
+}
+
+impl SweepPoint {
+    /// The index of its value on the axis whose column is `column` (0 for
+    /// no such axis).
+    pub fn digit(&self, column: &str) -> usize {
+        axis_index(column).map_or(0, |k| self.digits[k])
     }
 }
 

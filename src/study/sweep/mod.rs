@@ -209,12 +209,7 @@ impl SweepSpec {
     /// cell).
     pub fn cost_estimate(&self, world: &World, index: u64) -> f64 {
         let p = self.point(index);
-        let at = |column| {
-            axes()
-                .position(|a| a.column == column)
-                .map_or(0, |k| p.digits[k])
-        };
-        let res = self.resolutions[at("resolution")].unwrap_or_else(|| {
+        let res = self.resolutions[p.digit("resolution")].unwrap_or_else(|| {
             world
                 .case(self.case_of(&p))
                 .ok()
@@ -222,7 +217,7 @@ impl SweepSpec {
                 .map_or(1.0, |g| g.params.resolution)
         });
         let cells = world.bounds.width() * world.bounds.height() / (res * res);
-        match self.modes[at("mode")] {
+        match self.modes[p.digit("mode")] {
             DriveMode::PlanWhileDrive => 2.0 * cells,
             DriveMode::PlanThenDrive => cells,
         }

@@ -199,27 +199,17 @@ fn world_file(p: Option<&Path>) -> Result<(World, Vec<u8>)> {
         path: p.to_path_buf(),
         source,
     })?;
-    if gridnav::world::map::is_map_yaml(p) {
+    let world = if gridnav::world::map::is_map_yaml(p) {
         // A ROS map: its YAML and its image.
         let unknown = if UNKNOWN_FREE.load(std::sync::atomic::Ordering::Relaxed) {
             gridnav::world::map::Unknown::Free
         } else {
             gridnav::world::map::Unknown::Occupied
         };
-        let world = gridnav::world::map::load_world(p, unknown)?;
-        for w in &world.warnings {
-            eprintln!("warning: {w}");
-        }
-        return Ok((world, bytes));
-    }
-    let text = std::str::from_utf8(&bytes).map_err(|_| gridnav::Error::Io {
-        path: p.to_path_buf(),
-        source: std::io::Error::new(
-            std::io::ErrorKind::InvalidData,
-            "stream did not contain valid UTF-8",
-        ),
-    })?;
-    let world = World::from_toml_str(text, &p.display().to_string())?;
+        gridnav::world::map::load_world(p, unknown)?
+    } else {
+        World::from_file_bytes(&bytes, p)?
+    };
     for w in &world.warnings {
         eprintln!("warning: {w}");
     }
