@@ -415,8 +415,11 @@ impl OccupancyGrid {
         for shape in shapes {
             raster::fill_shape(&mut grid, shape);
         }
+        // A grid whose obstacles fill every cell is planned on (each plan
+        // an outcome: blocked); one the inflation alone fills is refused.
+        let free_before = grid.count(CellState::Free);
         grid.inflate(params);
-        if params.inflation > 0.0 && grid.count(CellState::Free) == 0 {
+        if params.inflation > 0.0 && free_before > 0 && grid.count(CellState::Free) == 0 {
             return Err(Error::argument(
                 "inflation",
                 crate::error::shown(params.inflation),

@@ -13,6 +13,7 @@ use std::path::Path;
 use super::{Cell, CellState, OccupancyGrid};
 use crate::error::{Error, Result};
 use crate::geometry::Point2;
+use crate::world::map::{Pixel, PixelMap};
 
 /// A MovingAI map: the grid and its size as the file states it.
 #[derive(Debug, Clone)]
@@ -66,141 +67,19 @@ impl MovingAiMap {
 /// assert_eq!(m.grid.state(wall), gridnav::grid::CellState::Occupied);
 /// ```
 pub fn parse_movingai_map(text: &str, file: &str) -> Result<MovingAiMap> {
-    let mut lines = text.lines().map(|l| l.strip_suffix('\r').unwrap_or(l));
-    let (w, h, n) = read_header(&mut lines, file)?;
-    let mut grid = OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, w, h, super::DEFAULT_MAX_CELLS)
-        .map_err(|e| line_error(file, n, e.to_string()))?;
-    read_rows(&mut grid, (w, h), lines, n, file)?;
+    let map = PixelMap::movingai(text, file, 1.0, Point2::new(0.0, 0.0))?;
+    let (w, h) = (map.width, map.height);
+    // The map's pixels are within the grid's cap (its header is refused
+    // past it).
+    let mut grid = OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, w, h, super::DEFAULT_MAX_CELLS)?;
+    for y in 0..h {
+        for x in 0..w {
+            if map.pixel(x, y) == Pixel::Occupied {
+                grid.set(Cell::new(x, y), CellState::Occupied);
+            }
+        }
+    }
     Ok(MovingAiMap { grid })
-}
-
-/// An error at line `line` of `file`.
-fn line_error(file: &str, line: usize, message: String) -> Error {
-    Error::Line {
-        file: file.to_string(),
-        line,
-        message,
-    }
-}
-
-/// Reads the header through the line `map`: the map's width and height
-/// (an octile map of at most the cells gridnav reads), and the lines read.
-fn read_header<'t>(
-    lines: &mut impl Iterator<Item = &'t str>,
-    file: &str,
-) -> Result<(u32, u32, usize)> {
-    let err = |line: usize, message: String| line_error(file, line, message);
-    let (mut width, mut height, mut kind) = (None, None, None);
-    let mut n = 0;
-    loop {
-        n += 1;
-        let Some(line) = lines.next() else {
-            return Err(err(n, "the header ends before the line `map`".into()));
-        };
-        let mut words = line.split_whitespace();
-        match (words.next(), words.next(), words.next()) {
-            (Some("map"), None, None) => break,
-            (Some("type"), Some(t), None) => kind = Some((t.to_string(), n)),
-            (Some(key @ ("height" | "width")), Some(v), None) => {
-                let v: u32 = v.parse().ok().filter(|&v| v > 0).ok_or_else(|| {
-                    err(n, format!("`{key}` is {v:?}, expected a whole number > 0"))
-                })?;
-                if key == "height" {
-                    height = Some(v);
-                } else {
-                    width = Some(v);
-                }
-            }
-            _ => {
-                return Err(err(
-                    n,
-                    format!(
-                        "header line {line:?}, expected `type octile`, `height H`, `width W` or `map`"
-                    ),
-                ));
-            }
-        }
-    }
-    match kind {
-        Some((t, _)) if t == "octile" => {}
-        Some((t, line)) => {
-            return Err(err(
-                line,
-                format!("map type is {t:?}, expected `octile` (the only benchmark type)"),
-            ));
-        }
-        None => {
-            return Err(err(
-                n,
-                "the header lacks `type octile` before the line `map`".into(),
-            ));
-        }
-    }
-    let (Some(w), Some(h)) = (width, height) else {
-        return Err(err(n, "the header lacks `height` or `width`".into()));
-    };
-    let cells = u64::from(w) * u64::from(h);
-    if cells > super::DEFAULT_MAX_CELLS {
-        return Err(err(
-            n,
-            format!(
-                "the header's map is {w} x {h} = {cells} cells, more than the {} cells gridnav reads from a MovingAI map",
-                super::DEFAULT_MAX_CELLS
-            ),
-        ));
-    }
-    Ok((w, h, n))
-}
-
-/// Reads the map's `h` rows of `w` characters each into `grid`, the top
-/// row first, after the header's `n` lines; blank lines may follow.
-fn read_rows<'t>(
-    grid: &mut OccupancyGrid,
-    (w, h): (u32, u32),
-    lines: impl Iterator<Item = &'t str>,
-    mut n: usize,
-    file: &str,
-) -> Result<()> {
-    let err = |line: usize, message: String| line_error(file, line, message);
-    let mut rows = 0u32;
-    for line in lines {
-        n += 1;
-        if rows == h {
-            if line.trim().is_empty() {
-                continue;
-            }
-            return Err(err(n, format!("more than the header's {h} rows")));
-        }
-        // Characters, not bytes: a non-ASCII character is named whole.
-        let chars = line.chars().count();
-        if chars != w as usize {
-            return Err(err(
-                n,
-                format!("row {rows} has {chars} characters, expected the header's width {w}"),
-            ));
-        }
-        for (x, ch) in line.chars().enumerate() {
-            let state = match ch {
-                '.' | 'G' | 'S' => CellState::Free,
-                '@' | 'O' | 'T' | 'W' => CellState::Occupied,
-                _ => {
-                    return Err(err(
-                        n,
-                        format!("column {x} is {ch:?}, expected one of . G S @ O T W"),
-                    ));
-                }
-            };
-            grid.set(Cell::new(x as u32, h - 1 - rows), state);
-        }
-        rows += 1;
-    }
-    if rows != h {
-        return Err(err(
-            n,
-            format!("the map has {rows} rows, expected the header's height {h}"),
-        ));
-    }
-    Ok(())
 }
 
 #[cfg(test)]

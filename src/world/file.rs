@@ -122,6 +122,7 @@ impl<'de> Deserialize<'de> for Xy {
     }
 }
 
+use super::map::{MapInfo, MapKind, MapReader, PixelMap, Unknown};
 use super::{
     Bounds, Case, DriveTrain, Event, EventAction, EventTrigger, GridPreset, Obstacle, PhysicsNoise,
     PhysicsParams, Point2, Robot, RobotLimits, Shape, TruthGeometry, World,
@@ -135,7 +136,8 @@ struct RawWorld {
     name: Spanned<String>,
     #[serde(default)]
     description: String,
-    bounds: RawBounds,
+    bounds: Option<RawBounds>,
+    map: Option<RawMap>,
     #[serde(default)]
     robot: RawRobot,
     #[serde(default)]
@@ -222,6 +224,15 @@ struct RawEvent {
 struct RawRegion {
     min: Xy,
     max: Xy,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMap {
+    file: Spanned<String>,
+    resolution: Option<Spanned<f64>>,
+    origin: Option<Spanned<Xy>>,
+    unknown: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -564,7 +575,16 @@ fn check_texts(ctx: &Ctx, raw: &RawWorld) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn parse(text: &str, file: &str) -> Result<World> {
+/// How a world file's map is read: its files, and what its unknown
+/// pixels are when the command line says (over the file's `unknown`).
+pub(super) struct Load<'a> {
+    /// The reader of the map's files (and what it read).
+    pub reader: MapReader<'a>,
+    /// `--unknown`, over the file's `[map] unknown`.
+    pub unknown: Option<Unknown>,
+}
+
+pub(super) fn parse(text: &str, file: &str, load: &mut Load) -> Result<World> {
     let raw: RawWorld = toml::from_str(text).map_err(|e| {
         table_form(text, file).unwrap_or_else(|| Error::Syntax {
             file: file.to_string(),
@@ -572,17 +592,43 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         })
     })?;
     let ctx = Ctx::new(text, file);
-    let bounds = bounds(&ctx, &raw.bounds)?;
+    let map = match (&raw.map, &raw.bounds) {
+        (Some(_), Some(_)) => {
+            return Err(Error::Field {
+                file: file.to_string(),
+                line: ctx.line_of(&["bounds"]),
+                field: "bounds".into(),
+                value: "a [bounds] table".into(),
+                expected: "no [bounds] beside [map]: the map gives the world's bounds".into(),
+            });
+        }
+        (None, None) => {
+            return Err(Error::Syntax {
+                file: file.to_string(),
+                message: "missing table `bounds` (the world's rectangle), or a [map] table (a map file that gives it)".into(),
+            });
+        }
+        (Some(m), None) => Some(read_map(&ctx, m, load)?),
+        (None, Some(_)) => None,
+    };
+    let bounds = match (&map, &raw.bounds) {
+        (Some((info, _)), _) => map_bounds(info),
+        (None, Some(b)) => bounds(&ctx, b)?,
+        (None, None) => unreachable!("refused above"),
+    };
     let robot = robot(&ctx, &raw.robot, &bounds)?;
-    let obstacles = obstacles(&ctx, &raw.obstacles, &bounds)?;
+    let mut obstacles = obstacles(&ctx, &raw.obstacles, &bounds)?;
     let mut names = HashSet::new();
     let mut warnings = Vec::new();
-    let grids = raw
+    let mut grids = raw
         .grids
         .iter()
         .enumerate()
         .map(|ig| grid(&ctx, ig, &bounds, &mut names, &mut warnings))
         .collect::<Result<Vec<_>>>()?;
+    if let (Some((info, pixels)), true) = (&map, grids.is_empty()) {
+        grids.push(map_grid(info, pixels, &robot, &bounds)?);
+    }
     let cases = cases(&ctx, &raw.cases, &grids, &bounds)?;
     check_event_counts(&ctx, &raw.events)?;
     let events = raw
@@ -594,24 +640,34 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
     let control = control(&ctx, &raw.control, &bounds)?;
     check_corner_speed(&ctx, &raw.control, &control, &robot)?;
     let noise = noise(&ctx, &raw.noise)?;
+    let truth_res = map.as_ref().map(|(info, _)| info.resolution);
     let mut physics = physics(
         &ctx,
-        &raw.physics,
-        &raw.physics_noise,
-        &grids,
+        (&raw.physics, &raw.physics_noise),
+        (&grids, truth_res),
         &control,
         &bounds,
     )?;
     // The robot's localization belongs to the physics run.
     physics.localization = localization(&ctx, &raw.robot)?;
     check_texts(&ctx, &raw)?;
+    let description = match &map {
+        Some((info, _)) if raw.description.is_empty() => map_description(info),
+        _ => raw.description,
+    };
+    // The map's blocked pixels after the file's own obstacles, so that
+    // the file's are named (`#i`) and evented as written.
+    let info = map.map(|(info, pixels)| {
+        obstacles.extend(map_obstacles(&info, &pixels));
+        info
+    });
     Ok(World {
         control,
         noise,
         physics,
         events,
         name: raw.name.into_inner(),
-        description: raw.description,
+        description,
         source: file.to_string(),
         bounds,
         obstacles,
@@ -619,7 +675,198 @@ pub(super) fn parse(text: &str, file: &str) -> Result<World> {
         grids,
         cases,
         warnings,
+        map: info,
     })
+}
+
+/// Reads the `[map]` table's map: its frame (`resolution` and `origin`
+/// from the table unless the file carries them) and its pixels.
+fn read_map(ctx: &Ctx, m: &RawMap, load: &mut Load) -> Result<(MapInfo, PixelMap)> {
+    let name = m.file.get_ref();
+    let kind = MapKind::of(std::path::Path::new(name))
+        .ok_or_else(|| ctx.err(&m.file, "map.file", format!("{name:?}"), MapKind::EXPECTED))?;
+    let unknown = match (&m.unknown, load.unknown) {
+        (_, Some(u)) => u,
+        (Some(s), None) => s.get_ref().parse::<Unknown>().map_err(|_| {
+            ctx.err(
+                s,
+                "map.unknown",
+                format!("{:?}", s.get_ref()),
+                &Unknown::names(),
+            )
+        })?,
+        (None, None) => Unknown::default(),
+    };
+    let frame = map_frame(ctx, m, kind)?;
+    let by = std::path::Path::new(ctx.file);
+    let (path, bytes) = load.reader.read(name, by, "map.file")?;
+    let pixels = match (kind, frame) {
+        (MapKind::Ros, _) => PixelMap::ros(&bytes, &path, &mut load.reader)?,
+        (MapKind::Image, Some((res, origin))) => PixelMap::image(&bytes, &path, res, origin)?,
+        (MapKind::MovingAi, Some((res, origin))) => {
+            let text = std::str::from_utf8(&bytes).map_err(|_| Error::Line {
+                file: path.display().to_string(),
+                line: 1,
+                message: "the file is not UTF-8 text (a MovingAI map is)".into(),
+            })?;
+            PixelMap::movingai(text, &path.display().to_string(), res, origin)?
+        }
+        (_, None) => unreachable!("map_frame gives the frame of a file without one"),
+    };
+    let far = pixels.corner(pixels.width, pixels.height);
+    let (w, h) = (far.x - pixels.origin.x, far.y - pixels.origin.y);
+    let inside = |v: f64| v.is_finite() && v.abs() <= MAX_COORDINATE;
+    if !(w <= MAX_SIDE && h <= MAX_SIDE && inside(far.x) && inside(far.y)) {
+        return Err(ctx.err(
+            &m.file,
+            "map.file",
+            format!("a map {w} m x {h} m from {}", pixels.origin),
+            &format!("a map at most {MAX_SIDE:e} m a side, within +-{MAX_COORDINATE:e} m"),
+        ));
+    }
+    let info = MapInfo {
+        file: name.clone(),
+        kind,
+        width: pixels.width,
+        height: pixels.height,
+        resolution: pixels.resolution,
+        origin: pixels.origin,
+        unknown,
+    };
+    Ok((info, pixels))
+}
+
+/// The `[map]` table's `resolution` and `origin` (default `[0, 0]`) for a
+/// file that carries none; `None` for a ROS YAML, which carries both (the
+/// table's are refused).
+fn map_frame(ctx: &Ctx, m: &RawMap, kind: MapKind) -> Result<Option<(f64, Point2)>> {
+    if kind.carries_frame() {
+        if let Some(r) = &m.resolution {
+            return Err(ctx.err(
+                r,
+                "map.resolution",
+                r.get_ref(),
+                "no resolution: the ROS YAML gives the pixel side (its own `resolution`)",
+            ));
+        }
+        if let Some(o) = &m.origin {
+            return Err(ctx.err(
+                o,
+                "map.origin",
+                format!("{:?}", o.get_ref().0),
+                "no origin: the ROS YAML gives it (its own `origin`)",
+            ));
+        }
+        return Ok(None);
+    }
+    let Some(r) = &m.resolution else {
+        return Err(Error::Field {
+            file: ctx.file.to_string(),
+            line: ctx.line_of(&["map"]),
+            field: "map.resolution".into(),
+            value: "nothing".into(),
+            expected:
+                "the side of the map's pixels (cells) in m: a MovingAI map or an image carries none"
+                    .into(),
+        });
+    };
+    let res = ctx.number(
+        r,
+        "map.resolution",
+        "a pixel side > 0 m, at most 1000 m",
+        |v| v > 0.0 && v <= 1000.0,
+    )?;
+    let origin = match &m.origin {
+        Some(o) => {
+            let p = ctx.point(o, "map.origin")?;
+            if p.x.abs() > MAX_COORDINATE || p.y.abs() > MAX_COORDINATE {
+                return Err(ctx.err(
+                    o,
+                    "map.origin",
+                    p,
+                    &format!("[x, y] within +-{MAX_COORDINATE:e} m"),
+                ));
+            }
+            p
+        }
+        None => Point2::new(0.0, 0.0),
+    };
+    Ok(Some((res, origin)))
+}
+
+/// The map's rectangle, m.
+fn map_bounds(info: &MapInfo) -> Bounds {
+    let side = |n: u32| f64::from(n) * info.resolution;
+    Bounds {
+        min: info.origin,
+        max: Point2::new(
+            info.origin.x + side(info.width),
+            info.origin.y + side(info.height),
+        ),
+    }
+}
+
+/// The grid preset `map` of a map world without `[[grids]]`: the map's
+/// resolution, inflated by the robot's radius in whole pixels.
+fn map_grid(
+    info: &MapInfo,
+    pixels: &PixelMap,
+    robot: &Robot,
+    bounds: &Bounds,
+) -> Result<GridPreset> {
+    let params = GridParams {
+        resolution: info.resolution,
+        inflation: pixels.inflation_for(robot.radius),
+        ..GridParams::default()
+    };
+    params.validate()?;
+    let (nx, ny) = bounds.grid_size(params.resolution);
+    if nx * ny > params.max_cells as f64 {
+        return Err(Error::argument(
+            "map",
+            format!("{nx} x {ny} pixels"),
+            format!("at most {} cells for its grid", params.max_cells),
+        ));
+    }
+    Ok(GridPreset {
+        name: "map".into(),
+        params,
+    })
+}
+
+/// A map world's description when its file gives none.
+fn map_description(info: &MapInfo) -> String {
+    let what = match info.kind {
+        MapKind::Ros => "ROS map_server map",
+        MapKind::MovingAi => "MovingAI map",
+        MapKind::Image => "image map",
+    };
+    format!(
+        "{what} {}: {} x {} pixels of {} m, unknown pixels {}",
+        info.file,
+        info.width,
+        info.height,
+        crate::error::shown(info.resolution),
+        info.unknown
+    )
+}
+
+/// The map's blocked pixels as rectangle obstacles, exactly on the pixels.
+fn map_obstacles<'a>(
+    info: &'a MapInfo,
+    pixels: &'a PixelMap,
+) -> impl Iterator<Item = Obstacle> + 'a {
+    pixels
+        .rectangles(info.unknown)
+        .into_iter()
+        .map(|(x0, y0, x1, y1)| Obstacle {
+            id: None,
+            shape: Shape::Rect {
+                min: pixels.corner(x0, y0),
+                max: pixels.corner(x1, y1),
+            },
+            present: true,
+        })
 }
 
 /// The cases, each on a grid preset of `grids`, its name unique, its start
@@ -768,11 +1015,12 @@ fn truth_geometry(ctx: &Ctx, r: &RawPhysics, default_res: f64) -> Result<TruthGe
     })
 }
 
+/// The physics: its truth at the file's resolution, else the map's
+/// (`map_res`), else the finest grid's.
 fn physics(
     ctx: &Ctx,
-    r: &RawPhysics,
-    n: &RawPhysicsNoise,
-    grids: &[GridPreset],
+    (r, n): (&RawPhysics, &RawPhysicsNoise),
+    (grids, map_res): (&[GridPreset], Option<f64>),
     control: &ControlParams,
     bounds: &Bounds,
 ) -> Result<PhysicsParams> {
@@ -781,7 +1029,11 @@ fn physics(
         .iter()
         .map(|g| g.params.resolution)
         .fold(f64::INFINITY, f64::min);
-    let default_res = if finest.is_finite() { finest } else { 0.1 };
+    let default_res = match map_res {
+        Some(res) => res,
+        None if finest.is_finite() => finest,
+        None => 0.1,
+    };
     let truth = truth_geometry(ctx, r, default_res)?;
     let dc = super::ContactParams::DEFAULT;
     let dn = PhysicsNoise::DEFAULT;

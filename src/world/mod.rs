@@ -373,6 +373,30 @@ pub struct World {
     /// file, line and field, which the binary prints once as `warning: ...`
     /// on stderr. Empty for the embedded ds1.
     pub warnings: Vec<String>,
+    /// The map the world wraps (`[map]`, or a map file given as the
+    /// world), whose blocked pixels are the last of [`World::obstacles`].
+    pub map: Option<map::MapInfo>,
+}
+
+/// The files a world was read from: the world file's bytes (for a map
+/// given as the world, the `[map]` table that stands for it) and the map
+/// files it read, each by its base name. A sweep folder carries them.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct WorldFiles {
+    /// The world file's bytes.
+    pub world: Vec<u8>,
+    /// The map files read, in the order read (none without `[map]`).
+    pub maps: Vec<map::MapFile>,
+}
+
+impl WorldFiles {
+    /// The embedded ds1 world's.
+    pub fn ds1() -> WorldFiles {
+        WorldFiles {
+            world: DS1_TOML.as_bytes().to_vec(),
+            maps: Vec::new(),
+        }
+    }
 }
 
 /// How the output names the world's bounds when the robot touches them:
@@ -427,7 +451,8 @@ impl World {
         })
     }
 
-    /// Parses and validates a world from TOML text; `source` names it in errors.
+    /// Parses and validates a world from TOML text; `source` names it in
+    /// errors, and a `[map]`'s file is read relative to its folder.
     ///
     /// # Errors
     /// [`Error::Syntax`] for malformed TOML or fields that do not fit the
@@ -440,41 +465,93 @@ impl World {
     /// assert_eq!(w.cases.len(), 6);
     /// ```
     pub fn from_toml_str(text: &str, source: &str) -> Result<World> {
-        file::parse(text, source)
+        let mut load = file::Load {
+            reader: map::MapReader::new(map::MapFiles::Disk),
+            unknown: None,
+        };
+        file::parse(text, source, &mut load)
     }
 
-    /// Reads and validates a world file: TOML, or a ROS `map_server` map's
-    /// YAML (`.yaml`, `.yml`; see [`map`]).
+    /// Reads and validates a world file (TOML), or a map file given as
+    /// the world (a ROS `map_server` YAML or a MovingAI `.map`; see
+    /// [`map`]).
     ///
     /// # Errors
     /// [`Error::Io`] when the file cannot be read, else as
-    /// [`World::from_toml_str`] or [`map::RosMap::load`].
+    /// [`World::from_toml_str`] or [`map::wrapper`].
     pub fn load(path: &Path) -> Result<World> {
-        if map::is_map_yaml(path) {
-            return map::load_world(path, map::Unknown::default());
+        Ok(World::load_files(path, None)?.0)
+    }
+
+    /// [`World::load`], with the files read; `unknown` (`--unknown`) says
+    /// what a map's unknown pixels are, over the world file's `[map]
+    /// unknown`.
+    ///
+    /// # Errors
+    /// As [`World::load`]; [`Error::Argument`] naming `unknown` for a
+    /// world without a map.
+    pub fn load_files(path: &Path, unknown: Option<map::Unknown>) -> Result<(World, WorldFiles)> {
+        let (bytes, unknown) = if map::is_map_file(path) {
+            let text = map::wrapper(path, unknown.unwrap_or_default())?;
+            (text.into_bytes(), None)
+        } else {
+            let bytes = std::fs::read(path).map_err(|source| Error::Io {
+                path: path.to_path_buf(),
+                source,
+            })?;
+            (bytes, unknown)
+        };
+        let mut load = file::Load {
+            reader: map::MapReader::new(map::MapFiles::Disk),
+            unknown,
+        };
+        let world = file::parse(utf8(&bytes, path)?, &path.display().to_string(), &mut load)?;
+        if let (Some(u), None) = (unknown, &world.map) {
+            return Err(Error::argument(
+                "unknown",
+                u,
+                format!(
+                    "a world with a map ({} has no [map] table): drop it",
+                    path.display()
+                ),
+            ));
         }
-        let bytes = std::fs::read(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        World::from_file_bytes(&bytes, path)
+        let files = WorldFiles {
+            world: bytes,
+            maps: load.reader.read,
+        };
+        Ok((world, files))
+    }
+
+    /// The world of a folder's copies `files` of a world file and its
+    /// maps: the world file named as `path` in messages, its map files
+    /// read from the copies by their base names (named as in `dir`).
+    ///
+    /// # Errors
+    /// As [`World::load`], the copies' missing files as [`Error::Io`].
+    pub fn from_files(files: &WorldFiles, path: &Path, dir: &Path) -> Result<World> {
+        let mut load = file::Load {
+            reader: map::MapReader::new(map::MapFiles::Carried {
+                dir,
+                files: &files.maps,
+            }),
+            unknown: None,
+        };
+        file::parse(
+            utf8(&files.world, path)?,
+            &path.display().to_string(),
+            &mut load,
+        )
     }
 
     /// A world file's bytes read from `path` (named in errors), parsed
-    /// and validated.
+    /// and validated, its map files read beside it.
     ///
     /// # Errors
     /// [`Error::Io`] for bytes that are not UTF-8, else as
     /// [`World::from_toml_str`].
     pub fn from_file_bytes(bytes: &[u8], path: &Path) -> Result<World> {
-        let text = std::str::from_utf8(bytes).map_err(|_| Error::Io {
-            path: path.to_path_buf(),
-            source: std::io::Error::new(
-                std::io::ErrorKind::InvalidData,
-                "stream did not contain valid UTF-8",
-            ),
-        })?;
-        World::from_toml_str(text, &path.display().to_string())
+        World::from_toml_str(utf8(bytes, path)?, &path.display().to_string())
     }
 
     /// The embedded reference world (the ds1 landmarks).
@@ -556,6 +633,17 @@ impl World {
             ))
         }
     }
+}
+
+/// `bytes` (read from `path`) as text.
+fn utf8<'b>(bytes: &'b [u8], path: &Path) -> Result<&'b str> {
+    std::str::from_utf8(bytes).map_err(|_| Error::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "stream did not contain valid UTF-8",
+        ),
+    })
 }
 
 fn join_names<'a>(names: impl Iterator<Item = &'a str>) -> String {

@@ -17,6 +17,7 @@ mod grids;
 mod heuristics;
 mod json;
 mod layers;
+mod map_worlds;
 mod movingai;
 mod physics;
 mod physics_validation;

@@ -258,7 +258,7 @@ fn a_map_is_a_world_on_the_command_line_and_bad_maps_are_named() {
         &["--unknown", "free", "grid", "--grid", "fine"],
         "--unknown",
     );
-    refuse(&["--world", map, "sweep", "--out", "s"], "ROS map");
+    refuse(&["--world", map, "sweep", "--out", "s"], "no cases");
     let yaml = std::fs::read_to_string(dir.join(map)).unwrap();
     for (from, to, needle) in [
         ("0.000000]", "0.5]", "origin"),

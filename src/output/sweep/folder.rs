@@ -2,12 +2,12 @@
 //! written when the runs end, and the merge of shards.
 
 use super::aggregate::{aggregate, aggregate_csv, aggregate_table};
-use super::manifest::{Manifest, WORLD_FILE, shard_len};
+use super::manifest::{MAPS_FILE, Manifest, WORLD_FILE, pack, shard_len};
 use crate::error::{Error, Result};
 use crate::output::rows::{SweepRow, row_check};
 use crate::output::write::write_atomic;
 use crate::study::sweep::SweepSpec;
-use crate::world::World;
+use crate::world::{World, WorldFiles};
 use std::fs::OpenOptions;
 use std::io::{Seek, SeekFrom, Write as _};
 use std::os::unix::fs::FileExt as _;
@@ -48,14 +48,34 @@ pub struct SweepFolder {
 }
 
 /// The files of a sweep folder.
-const FOLDER_FILES: [&str; 6] = [
+const FOLDER_FILES: [&str; 7] = [
     "runs.csv",
     "aggregate.csv",
     "aggregate.json",
     "sweep.html",
     "sweep.toml",
     WORLD_FILE,
+    MAPS_FILE,
 ];
+
+/// Writes the world's copies into `dir` where they differ: [`WORLD_FILE`],
+/// and [`MAPS_FILE`] for a map world (none else).
+fn write_world(dir: &Path, world: &WorldFiles) -> Result<()> {
+    let put = |name: &str, bytes: &[u8]| -> Result<()> {
+        let path = dir.join(name);
+        if std::fs::read(&path).ok().as_deref() != Some(bytes) {
+            write_atomic(&path, bytes)?;
+        }
+        Ok(())
+    };
+    put(WORLD_FILE, &world.world)?;
+    if world.maps.is_empty() {
+        let _ = std::fs::remove_file(dir.join(MAPS_FILE));
+        Ok(())
+    } else {
+        put(MAPS_FILE, &pack(&world.maps))
+    }
+}
 
 /// The lock file of a sweep folder: whoever writes the folder (a sweep, a
 /// resume, a merge) holds an advisory lock on it, and it records who that
@@ -396,7 +416,7 @@ impl SweepFolder {
     /// no manifest; I/O errors.
     pub fn open(
         dir: &Path,
-        (manifest, world_bytes): (&Manifest, &[u8]),
+        (manifest, world): (&Manifest, &WorldFiles),
         force: bool,
         start: Start,
     ) -> Result<SweepFolder> {
@@ -422,7 +442,7 @@ impl SweepFolder {
         // Refused or failed, dropping the lock removes what this writer
         // made (see FolderLock).
         let lock = FolderLock::take(dir, made)?;
-        Self::open_locked(dir, (manifest, world_bytes), (force, start), lock)
+        Self::open_locked(dir, (manifest, world), (force, start), lock)
     }
 
     /// The same sweep's folder continued (a resume, or the same sweep run
@@ -430,7 +450,7 @@ impl SweepFolder {
     /// copy put back, the files made at the end removed.
     fn continued(
         dir: &Path,
-        (manifest, world_bytes): (&Manifest, &[u8]),
+        (manifest, world): (&Manifest, &WorldFiles),
         lock: FolderLock,
     ) -> Result<SweepFolder> {
         let io = |path: &Path| {
@@ -451,9 +471,7 @@ impl SweepFolder {
         }
         // The world's copy, checked against the manifest's hash by
         // the caller: put back as the sweep began it.
-        if std::fs::read(dir.join(WORLD_FILE)).ok().as_deref() != Some(world_bytes) {
-            write_atomic(&dir.join(WORLD_FILE), world_bytes)?;
-        }
+        write_world(dir, world)?;
         let _ = std::fs::remove_file(dir.join("aggregate.csv"));
         let _ = std::fs::remove_file(dir.join("aggregate.json"));
         let _ = std::fs::remove_file(dir.join("sweep.html"));
@@ -483,7 +501,7 @@ impl SweepFolder {
     /// [`SweepFolder::open`] once the folder's lock is held.
     fn open_locked(
         dir: &Path,
-        (manifest, world_bytes): (&Manifest, &[u8]),
+        (manifest, world): (&Manifest, &WorldFiles),
         (force, start): (bool, Start),
         lock: FolderLock,
     ) -> Result<SweepFolder> {
@@ -499,7 +517,7 @@ impl SweepFolder {
             // files kept aside until it is done (put back if it fails).
             Some(m) if m == *manifest && start == Start::Rewrite => {}
             Some(m) if m == *manifest && (resume || !force) && runs.exists() => {
-                return Self::continued(dir, (manifest, world_bytes), lock);
+                return Self::continued(dir, (manifest, world), lock);
             }
             Some(m) if m == *manifest && resume && !runs.exists() => {
                 return Err(Error::Io {
@@ -538,7 +556,7 @@ impl SweepFolder {
         }
         let text = manifest.text()?;
         let undo = Undo::start(dir)?;
-        let started = write_atomic(&dir.join(WORLD_FILE), world_bytes)
+        let started = write_world(dir, world)
             .and_then(|()| write_atomic(&dir.join("sweep.toml"), text.as_bytes()))
             .and_then(|()| {
                 let mut file = std::fs::File::create(&runs).map_err(io(&runs))?;
@@ -735,7 +753,7 @@ fn shards_in_order(
 
 /// Merges shard folders `dirs` of one sweep into `out`: exactly the files
 /// the unsharded sweep writes (with `png`, its figures' PNGs too), on the
-/// world the shards carry (`given`, a world and its file's bytes, when the
+/// world the shards carry (`given`, a world and its files, when the
 /// same). Returns the printed aggregate.
 ///
 /// # Errors
@@ -745,7 +763,7 @@ fn shards_in_order(
 pub fn merge(
     out: &Path,
     dirs: &[PathBuf],
-    given: Option<(&World, &[u8])>,
+    given: Option<(&World, &WorldFiles)>,
     force: bool,
     (png, json): (bool, bool),
 ) -> Result<String> {
@@ -762,7 +780,7 @@ pub fn merge(
     };
     let (_, n) = first.shard()?;
     let seen = shards_in_order(dirs, &manifests, first)?;
-    let (world, world_bytes) = first.world_of(&seen[0], given)?;
+    let (world, world_files) = first.world_of(&seen[0], given)?;
     for (m, d) in manifests.iter().zip(dirs).skip(1) {
         // Each shard's own copy is its sweep's world too.
         m.world_copy(d)?;
@@ -808,7 +826,7 @@ pub fn merge(
     // The PNGs as the shards' manifest records them (or asked for now).
     let png = png || first.png;
     let manifest = first.for_shard((1, 1), (png, first.json || json));
-    let mut folder = SweepFolder::open(out, (&manifest, &world_bytes), force, Start::Rewrite)?;
+    let mut folder = SweepFolder::open(out, (&manifest, &world_files), force, Start::Rewrite)?;
     for index in 0..first.runs {
         let (path, rows) = &mut files[(index % n) as usize];
         let row = rows

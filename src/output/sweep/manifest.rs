@@ -3,7 +3,8 @@
 use crate::error::{Error, Result};
 use crate::output::rows::fnv;
 use crate::study::sweep::{SweepFile, SweepSpec};
-use crate::world::World;
+use crate::world::map::MapFile;
+use crate::world::{World, WorldFiles};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -16,6 +17,77 @@ pub const FORMAT: u32 = 2;
 /// The copy of the world a sweep folder carries, beside `sweep.toml`.
 pub const WORLD_FILE: &str = "world.toml";
 
+/// The copies of the map files a map world reads, beside [`WORLD_FILE`]
+/// (absent for a world without a map): for each file, a line
+/// `gridnav-map-file NAME LENGTH`, its LENGTH bytes and a newline.
+pub const MAPS_FILE: &str = "world-maps.pack";
+
+/// The first word of each file's line in [`MAPS_FILE`].
+const PACK_WORD: &str = "gridnav-map-file";
+
+/// The bytes of [`MAPS_FILE`] for `maps` (empty for none).
+pub fn pack(maps: &[MapFile]) -> Vec<u8> {
+    let mut out = Vec::new();
+    for m in maps {
+        out.extend_from_slice(format!("{PACK_WORD} {} {}\n", m.name, m.bytes.len()).as_bytes());
+        out.extend_from_slice(&m.bytes);
+        out.push(b'\n');
+    }
+    out
+}
+
+/// The map files of [`MAPS_FILE`]'s `bytes` (read from `path`).
+///
+/// # Errors
+/// [`Error::Line`] naming the byte's line where the pack is not as
+/// [`pack`] writes it.
+pub fn unpack(bytes: &[u8], path: &Path) -> Result<Vec<MapFile>> {
+    let mut out = Vec::new();
+    let mut at = 0;
+    let bad = |at: usize, message: &str| Error::Line {
+        file: path.display().to_string(),
+        line: String::from_utf8_lossy(&bytes[..at.min(bytes.len())])
+            .matches('\n')
+            .count()
+            + 1,
+        message: message.to_string(),
+    };
+    while at < bytes.len() {
+        let end = bytes[at..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map(|n| at + n)
+            .ok_or_else(|| bad(at, "a file's line without its newline"))?;
+        let line = std::str::from_utf8(&bytes[at..end]).unwrap_or("");
+        let mut words = line.rsplitn(3, ' ');
+        let (len, name, word) = (words.next(), words.next(), words.next());
+        let len: usize = match (word, name, len.and_then(|l| l.parse().ok())) {
+            (Some(PACK_WORD), Some(n), Some(len)) if !n.is_empty() => len,
+            _ => return Err(bad(at, "expected `gridnav-map-file NAME LENGTH`")),
+        };
+        let start = end + 1;
+        if bytes.len() < start + len + 1 || bytes[start + len] != b'\n' {
+            return Err(bad(
+                at,
+                "a file shorter than its LENGTH, or not ended by a newline",
+            ));
+        }
+        out.push(MapFile {
+            name: name.unwrap_or_default().to_string(),
+            bytes: bytes[start..start + len].to_vec(),
+        });
+        at = start + len + 1;
+    }
+    Ok(out)
+}
+
+/// The hash of a world's files: [`fnv`] of the world file's bytes, then
+/// (for a map world) of [`MAPS_FILE`]'s.
+pub fn world_hash(files: &WorldFiles) -> String {
+    let maps = pack(&files.maps);
+    fnv(files.world.iter().chain(&maps).copied())
+}
+
 /// What a sweep folder is: `sweep.toml`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -24,8 +96,8 @@ pub struct Manifest {
     pub format: u32,
     /// The world's name.
     pub world: String,
-    /// [`fnv`] of the world file's bytes (the folder's copy,
-    /// [`WORLD_FILE`]).
+    /// [`world_hash`] of the world's files (the folder's copies,
+    /// [`WORLD_FILE`] and [`MAPS_FILE`]).
     pub world_hash: String,
     /// The sweep's identity: [`fnv`] of its `checks` but the shard's and
     /// `png`'s. Every row's `row_check` includes it; the shards of one
@@ -56,10 +128,10 @@ pub struct Manifest {
 
 impl Manifest {
     /// The manifest of `spec` (`file`: the axes as written) on the world
-    /// whose file's bytes are `world_bytes`.
+    /// read from `files`.
     pub fn new(
         world: &World,
-        world_bytes: &[u8],
+        files: &WorldFiles,
         (spec, file): (&SweepSpec, &SweepFile),
         shard: (u64, u64),
         (timing, png, json): (bool, bool, bool),
@@ -68,7 +140,7 @@ impl Manifest {
         let mut m = Manifest {
             format: FORMAT,
             world: world.name.clone(),
-            world_hash: fnv(world_bytes.iter().copied()),
+            world_hash: world_hash(files),
             sweep_hash: String::new(),
             runs: spec.len(),
             shard: format!("{}/{}", shard.0, shard.1),
@@ -173,58 +245,69 @@ impl Manifest {
         Ok(())
     }
 
-    /// The world the folder `dir` carries ([`WORLD_FILE`]), or `given`
-    /// (a world and its file's bytes) when its bytes are the same; with
-    /// those bytes.
+    /// The world the folder `dir` carries ([`WORLD_FILE`], [`MAPS_FILE`]),
+    /// or `given` (a world and its files) when its files are the same;
+    /// with those files.
     ///
     /// # Errors
     /// [`Error::Argument`] for a copy changed since the sweep began, or a
-    /// given world of other bytes; the world file's own errors.
-    pub fn world_of(&self, dir: &Path, given: Option<(&World, &[u8])>) -> Result<(World, Vec<u8>)> {
+    /// given world of other files; the world file's own errors.
+    pub fn world_of(
+        &self,
+        dir: &Path,
+        given: Option<(&World, &WorldFiles)>,
+    ) -> Result<(World, WorldFiles)> {
         let path = dir.join(WORLD_FILE);
-        if let Some((world, bytes)) = given {
-            if fnv(bytes.iter().copied()) != self.world_hash {
+        if let Some((world, files)) = given {
+            if world_hash(files) != self.world_hash {
                 return Err(Error::argument(
                     "--world",
                     &world.source,
                     format!(
-                        "the world the sweep in {} ran on (world_hash {}; this file's bytes differ): give no --world, the folder carries its world in {}",
+                        "the world the sweep in {} ran on (world_hash {}; this world's files differ): give no --world, the folder carries its world in {}",
                         dir.display(),
                         self.world_hash,
                         path.display()
                     ),
                 ));
             }
-            return Ok((world.clone(), bytes.to_vec()));
+            return Ok((world.clone(), files.clone()));
         }
-        let bytes = self.world_copy(dir)?;
-        let world = World::from_file_bytes(&bytes, &path)?;
-        Ok((world, bytes))
+        let files = self.world_copy(dir)?;
+        let world = World::from_files(&files, &path, &dir.join(MAPS_FILE))?;
+        Ok((world, files))
     }
 
-    /// The bytes of the world copy in `dir` ([`WORLD_FILE`]), checked
-    /// against `world_hash`.
+    /// The world's files copied in `dir` ([`WORLD_FILE`], [`MAPS_FILE`]),
+    /// checked against `world_hash`.
     ///
     /// # Errors
     /// [`Error::Io`] for a copy that cannot be read, [`Error::Argument`]
     /// for one changed since the sweep began.
-    pub fn world_copy(&self, dir: &Path) -> Result<Vec<u8>> {
-        let path = dir.join(WORLD_FILE);
-        let bytes = std::fs::read(&path).map_err(|source| Error::Io {
-            path: path.clone(),
-            source,
-        })?;
-        if fnv(bytes.iter().copied()) != self.world_hash {
+    pub fn world_copy(&self, dir: &Path) -> Result<WorldFiles> {
+        let read = |name: &str| {
+            let path = dir.join(name);
+            std::fs::read(&path).map_err(|source| Error::Io { path, source })
+        };
+        let world = read(WORLD_FILE)?;
+        let maps_path = dir.join(MAPS_FILE);
+        let maps = if maps_path.exists() {
+            unpack(&read(MAPS_FILE)?, &maps_path)?
+        } else {
+            Vec::new()
+        };
+        let files = WorldFiles { world, maps };
+        if world_hash(&files) != self.world_hash {
             return Err(Error::argument(
-                path.display().to_string(),
-                "changed since the sweep began",
+                dir.join(WORLD_FILE).display().to_string(),
+                format!("changed since the sweep began (or {MAPS_FILE} beside it)"),
                 format!(
                     "the world the sweep ran on (world_hash {})",
                     self.world_hash
                 ),
             ));
         }
-        Ok(bytes)
+        Ok(files)
     }
 
     /// The shard as `(I, N)`.

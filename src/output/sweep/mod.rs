@@ -15,5 +15,7 @@ mod page;
 
 pub use self::aggregate::{aggregate, aggregate_csv, aggregate_table, tune_table, wilson};
 pub use self::folder::{Start, SweepFolder, merge, write_aggregate};
-pub use self::manifest::{FORMAT, Manifest, WORLD_FILE, parse_shard, shard_len};
+pub use self::manifest::{
+    FORMAT, MAPS_FILE, Manifest, WORLD_FILE, pack, parse_shard, shard_len, unpack, world_hash,
+};
 pub use self::page::{SweepInfo, add_page, sweep_page};

@@ -338,8 +338,8 @@ pub static KEYS: [Key; 17] = [
             put,
             resolve: |f, w, s| {
                 s.cases = match &f.cases {
-                    Some(list) if list.len() == 1 && list[0] == "all" => all_cases(w),
-                    None => all_cases(w),
+                    Some(list) if list.len() == 1 && list[0] == "all" => all_cases(w)?,
+                    None => all_cases(w)?,
                     Some(_) => each("cases", f.cases.as_deref(), Vec::new(), |c| {
                         w.case(c).map(|c| c.name.clone())
                     })?,
@@ -818,8 +818,20 @@ fn axis_index(column: &str) -> Option<usize> {
 }
 
 /// Every case of `world`, in order.
-fn all_cases(world: &World) -> Vec<String> {
-    world.cases.iter().map(|c| c.name.clone()).collect()
+/// The world's cases, all of them.
+///
+/// # Errors
+/// [`Error::Argument`] for a world without cases (a map given as the
+/// world has none): a sweep runs cases.
+fn all_cases(world: &World) -> Result<Vec<String>> {
+    if world.cases.is_empty() {
+        return Err(Error::argument(
+            "sweep cases",
+            format!("world {} with no cases", world.name),
+            "a world with [[cases]] (a sweep runs a world's cases: wrap a map in a world file with [map] and [[cases]])",
+        ));
+    }
+    Ok(world.cases.iter().map(|c| c.name.clone()).collect())
 }
 
 /// The grid preset of `world` with the largest inflation (the default

@@ -37,12 +37,14 @@ pub struct Cli {
     reason = "command-line switches, each its own flag"
 )]
 pub struct MainArgs {
-    /// World file (TOML), or a ROS `map_server` map's YAML (`.yaml`, `.yml`);
+    /// World file (TOML), or a map file as the world: a ROS `map_server`
+    /// YAML (`.yaml`, `.yml`) or a MovingAI `.map` (1 m cells);
     /// default: the embedded ds1 world. A sweep folder carries its own:
     /// `--resume` and `merge` need none (one given must be the same bytes).
     #[arg(long, global = true, value_name = "FILE")]
     pub world: Option<PathBuf>,
-    /// What a ROS map's unknown pixels are: `occupied` (default) or `free`.
+    /// What a map's unknown pixels are: `occupied` (default) or `free`
+    /// (over a world file's `[map] unknown`).
     #[arg(long, global = true, value_name = "WHAT")]
     pub unknown: Option<gridnav::world::map::Unknown>,
 

@@ -9,6 +9,8 @@ use anyhow::{Result, bail};
 use gridnav::output::{self, Outputs};
 use gridnav::plan::CostModel;
 use gridnav::study::{self, PlanQuery};
+use gridnav::world::WorldFiles;
+use gridnav::world::map::Unknown;
 use gridnav::{OccupancyGrid, World};
 
 use crate::cli::{Cli, Command, GridArgs, HeuristicsArgs, PlotArgs, ScenArgs};
@@ -26,8 +28,17 @@ mod sweep;
 use self::query::{grid_params, plan, run_case, warn_if_inadmissible};
 use self::sweep::{merge, sweep, tune};
 
-/// Whether `--unknown free` was given: a ROS map's unknown pixels free.
-static UNKNOWN_FREE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+/// `--unknown` as given: 0 none, 1 occupied, 2 free.
+static UNKNOWN: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
+
+/// `--unknown` as given.
+fn unknown_flag() -> Option<Unknown> {
+    match UNKNOWN.load(std::sync::atomic::Ordering::Relaxed) {
+        1 => Some(Unknown::Occupied),
+        2 => Some(Unknown::Free),
+        _ => None,
+    }
+}
 
 /// Whether `--quiet` was given: no progress bars.
 static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
@@ -51,18 +62,13 @@ pub(super) fn progress(len: u64, template: &str) -> Result<indicatif::ProgressBa
 pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
     QUIET.store(cli.main.quiet, std::sync::atomic::Ordering::Relaxed);
     if let Some(u) = cli.main.unknown {
-        if !cli
-            .main
-            .world
-            .as_deref()
-            .is_some_and(gridnav::world::map::is_map_yaml)
-        {
+        if cli.main.world.is_none() {
             bail!(
-                "--unknown {u} says what a ROS map's unknown pixels are: give it with --world MAP.yaml, or drop it"
+                "--unknown {u} says what a map's unknown pixels are: give it with --world MAP.yaml (or a world file with [map]), or drop it"
             );
         }
-        UNKNOWN_FREE.store(
-            u == gridnav::world::map::Unknown::Free,
+        UNKNOWN.store(
+            if u == Unknown::Free { 2 } else { 1 },
             std::sync::atomic::Ordering::Relaxed,
         );
     }
@@ -189,31 +195,23 @@ fn loaded_world(p: &Path) -> Result<World> {
     Ok(world_file(Some(p))?.0)
 }
 
-/// The world at `p` (`None`: the embedded ds1) with its file's bytes, its
-/// warnings printed on stderr.
-fn world_file(p: Option<&Path>) -> Result<(World, Vec<u8>)> {
+/// The world at `p` (`None`: the embedded ds1) with the files it was
+/// read from, its warnings printed on stderr.
+fn world_file(p: Option<&Path>) -> Result<(World, WorldFiles)> {
     let Some(p) = p else {
-        return Ok((World::ds1(), gridnav::world::DS1_TOML.as_bytes().to_vec()));
+        return Ok((World::ds1(), WorldFiles::ds1()));
     };
-    let bytes = std::fs::read(p).map_err(|source| gridnav::Error::Io {
-        path: p.to_path_buf(),
-        source,
+    let (world, files) = World::load_files(p, unknown_flag()).map_err(|e| match e {
+        gridnav::Error::Argument { name, .. } if name == "unknown" => anyhow::anyhow!(
+            "--unknown says what a map's unknown pixels are, and {} has no map ([map] table): drop --unknown",
+            p.display()
+        ),
+        e => e.into(),
     })?;
-    let world = if gridnav::world::map::is_map_yaml(p) {
-        // A ROS map: its YAML and its image.
-        let unknown = if UNKNOWN_FREE.load(std::sync::atomic::Ordering::Relaxed) {
-            gridnav::world::map::Unknown::Free
-        } else {
-            gridnav::world::map::Unknown::Occupied
-        };
-        gridnav::world::map::load_world(p, unknown)?
-    } else {
-        World::from_file_bytes(&bytes, p)?
-    };
     for w in &world.warnings {
         eprintln!("warning: {w}");
     }
-    Ok((world, bytes))
+    Ok((world, files))
 }
 
 fn heuristics(

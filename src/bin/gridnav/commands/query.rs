@@ -35,6 +35,11 @@ pub(super) fn grid_params(
             let p = world.grid(g)?;
             (p.name.clone(), p.params)
         }
+        // A world of one grid preset (a map world's `map`) plans on it.
+        (None, None, None) if world.grids.len() == 1 => {
+            let p = &world.grids[0];
+            (p.name.clone(), p.params)
+        }
         (None, None, None) => {
             let known: Vec<&str> = world.grids.iter().map(|g| g.name.as_str()).collect();
             bail!(

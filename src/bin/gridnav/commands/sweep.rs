@@ -65,19 +65,22 @@ pub(super) fn progress_bar(todo: u64, already: u64) -> Result<indicatif::Progres
 /// Most threads a sweep or tuning runs on.
 pub(super) const MAX_JOBS: usize = 256;
 
-/// Refuses a ROS map as a sweep's world: a sweep folder carries its world
-/// as one file, which a map (a YAML and an image) is not yet.
-fn refuse_map(path: Option<&Path>) -> Result<()> {
-    if let Some(p) = path.filter(|p| gridnav::world::map::is_map_yaml(p)) {
+/// Refuses `--unknown` over a world file's `[map]` in a sweep: the
+/// folder carries the world's files, and the flag is none of them (a map
+/// given as the world carries it in the `[map]` that stands for it).
+fn refuse_unknown(path: Option<&Path>) -> Result<()> {
+    if let (Some(p), Some(u)) = (path, super::unknown_flag())
+        && !gridnav::world::map::is_map_file(p)
+    {
         bail!(
-            "{} is a ROS map: a sweep folder carries its world as one file, and a map's image is not carried yet; plan and run take the map, sweep and merge take world files (TOML) for now",
+            "--unknown {u}: a sweep folder carries its world's files, and a flag over {} is none of them: write unknown = \"{u}\" in its [map] table, or drop --unknown",
             p.display()
         );
     }
     Ok(())
 }
 
-/// The folder a sweep writes, its manifest, world and world file's bytes:
+/// The folder a sweep writes, its manifest, world and world's files:
 /// `--resume`'s (from its sweep.toml and world copy) or a new sweep's
 /// (from the spec and flags).
 fn folder_of(
@@ -88,7 +91,7 @@ fn folder_of(
     std::path::PathBuf,
     gridnav::output::sweep::Manifest,
     World,
-    Vec<u8>,
+    gridnav::world::WorldFiles,
 )> {
     use gridnav::output::sweep::{Manifest, parse_shard};
     Ok(if let Some(dir) = &a.resume {
@@ -106,15 +109,16 @@ fn folder_of(
             );
         }
         // The world the folder carries; a --world given must be it.
+        refuse_unknown(world_path)?;
         let given = world_path.map(|p| world_file(Some(p))).transpose()?;
-        let (world, bytes) = m.world_of(dir, given.as_ref().map(|(w, b)| (w, &b[..])))?;
-        (dir.clone(), m, world, bytes)
+        let (world, files) = m.world_of(dir, given.as_ref().map(|(w, f)| (w, f)))?;
+        (dir.clone(), m, world, files)
     } else {
         let (file, spec_world) = sweep_file(a)?;
         // --world names the world, else the spec's `world`, else ds1.
         let path = world_path.map(Path::to_path_buf).or(spec_world);
-        refuse_map(path.as_deref())?;
-        let (world, bytes) = world_file(path.as_deref())?;
+        refuse_unknown(path.as_deref())?;
+        let (world, files) = world_file(path.as_deref())?;
         let spec = file.resolve(&world)?;
         let shard = match &a.shard {
             Some(s) => parse_shard(s)?,
@@ -123,13 +127,13 @@ fn folder_of(
         let world_arg = path.map(|p| p.display().to_string());
         let m = Manifest::new(
             &world,
-            &bytes,
+            &files,
             (&spec, &file),
             shard,
             (timing, a.png, a.json),
             world_arg.as_deref(),
         );
-        (a.out.clone(), m, world, bytes)
+        (a.out.clone(), m, world, files)
     })
 }
 
@@ -148,7 +152,7 @@ pub(super) fn sweep(
     if !(1..=MAX_JOBS).contains(&jobs) {
         bail!("--jobs is {jobs}, expected a thread count from 1 to {MAX_JOBS}");
     }
-    let (dir, manifest, world, world_bytes) = folder_of(world_path, a, timing)?;
+    let (dir, manifest, world, world_files) = folder_of(world_path, a, timing)?;
     let world = &world;
     let spec = manifest.spec.resolve(world)?;
     for w in spec.margin_warnings(world) {
@@ -162,7 +166,7 @@ pub(super) fn sweep(
     } else {
         Start::Sweep
     };
-    let mut folder = SweepFolder::open(&dir, (&manifest, &world_bytes), a.force, start)?;
+    let mut folder = SweepFolder::open(&dir, (&manifest, &world_files), a.force, start)?;
     let already = folder.done;
     let todo = gridnav::output::sweep::shard_len(spec.len(), (i, n));
     let bar = progress_bar(todo, already)?;
@@ -228,11 +232,12 @@ pub(super) fn merge(
         }
     }
     // The shards carry their world; a --world given must be it.
+    refuse_unknown(world_path)?;
     let given = world_path.map(|p| world_file(Some(p))).transpose()?;
     let table = gridnav::output::sweep::merge(
         &a.out,
         &a.dirs,
-        given.as_ref().map(|(w, b)| (w, &b[..])),
+        given.as_ref().map(|(w, f)| (w, f)),
         a.force,
         (a.png, a.json),
     )?;
