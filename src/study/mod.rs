@@ -31,4 +31,4 @@ pub use self::main_job::{
 };
 pub use self::plan::{ExpandedCell, PlanQuery, PlanReport, plan_query};
 use self::plan::{endpoint, in_case, plan_on, sensor_range_of};
-pub use self::scen::{ScenJob, scen_job};
+pub use self::scen::{ScenDriveSetup, ScenJob, scen_drives, scen_job, scen_point};

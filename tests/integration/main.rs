@@ -26,6 +26,7 @@ mod progress;
 mod replanning;
 mod ros_maps;
 mod routes;
+mod scen_drive;
 mod standalone;
 mod support;
 pub mod sweep;

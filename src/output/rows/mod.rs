@@ -15,7 +15,8 @@ pub use self::plan::{
     expanded_rows, grid_rows, heuristic_row, path_rows, replan_rows, scenario_row, summary_row,
 };
 pub use self::run::{
-    RunSummaryRow, TrajectoryRow, WaypointRow, run_summary_row, trajectory_rows, waypoint_rows,
+    RunSummaryRow, ScenDriveRow, TrajectoryRow, WaypointRow, run_summary_row, scen_drive_row,
+    trajectory_rows, waypoint_rows,
 };
 pub use self::sweep::{
     AggregateRow, METRICS, Metric, OUTCOME_COLUMNS, SweepRow, TuneRow, aggregate_columns, fnv,

@@ -422,3 +422,91 @@ pub fn waypoint_rows(r: &RunReport) -> Vec<WaypointRow> {
         })
         .collect()
 }
+
+/// `scen-drives.csv`: one row per MovingAI query driven (`scen --drive`).
+#[derive(Debug, Clone, Serialize, Deserialize, Default, PartialEq)]
+pub struct ScenDriveRow {
+    /// Line of the query in the `.scen` file.
+    pub line: usize,
+    /// Start column (MovingAI coordinates, y down).
+    pub start_x: u32,
+    /// Start row, from the top.
+    pub start_y: u32,
+    /// Goal column.
+    pub goal_x: u32,
+    /// Goal row, from the top.
+    pub goal_y: u32,
+    /// The start, m (the start cell's centre in the world's frame).
+    pub start_m: String,
+    /// The goal, m.
+    pub goal_m: String,
+    /// Stored optimal length, cells.
+    pub optimal: f64,
+    /// Octile cost of the planned cells, in steps (1 straight, √2
+    /// diagonal): the stored optimal length when the plan is optimal.
+    pub planned_cost: f64,
+    /// `reached`, `timeout`, `stuck` or `no-path`.
+    pub outcome: String,
+    /// Reached without a collision of the physics body.
+    pub success: Option<bool>,
+    /// Collision episodes of the physics body.
+    pub collisions: Option<usize>,
+    /// Time in contact, s.
+    pub contact_time: Option<f64>,
+    /// Smallest distance from the body to an obstacle or wall, m.
+    pub min_clearance: Option<f64>,
+    /// When the robot came within the goal tolerance, s (empty: never).
+    pub time_to_goal: Option<f64>,
+    /// Length driven, m.
+    pub path_length: f64,
+    /// Length of the planned waypoints, m.
+    pub planned_length: f64,
+    /// RMS distance to the planned path, m.
+    pub cross_track_rms: f64,
+    /// Largest distance to the planned path, m.
+    pub cross_track_max: f64,
+    /// The kinematic reference's outcome.
+    pub ref_outcome: Option<String>,
+    /// The reference's time to goal, s.
+    pub ref_time_to_goal: Option<f64>,
+    /// Largest distance from the body's samples to the reference's path, m.
+    pub divergence_spatial_max: Option<f64>,
+    /// Wall time of the run, ms (empty with `--no-timing`).
+    pub run_ms: Option<f64>,
+}
+
+/// The row of query `q` driven as `r` on `world`.
+pub fn scen_drive_row(
+    world: &World,
+    q: &crate::plan::Scenario,
+    r: &RunReport,
+    timing: bool,
+) -> ScenDriveRow {
+    let s = run_summary_row(world, r, timing);
+    let p = |p: crate::geometry::Point2| format!("{},{}", round_m(p.x), round_m(p.y));
+    ScenDriveRow {
+        line: q.line,
+        start_x: q.start_x,
+        start_y: q.start_y,
+        goal_x: q.goal_x,
+        goal_y: q.goal_y,
+        start_m: p(r.query.plan.start),
+        goal_m: p(r.query.plan.goal),
+        optimal: q.optimal,
+        planned_cost: round_m(s.planned_cost),
+        outcome: s.outcome,
+        success: s.success,
+        collisions: s.collisions,
+        contact_time: s.contact_time,
+        min_clearance: s.min_clearance,
+        time_to_goal: s.time_to_goal,
+        path_length: s.path_length,
+        planned_length: s.planned_length,
+        cross_track_rms: s.cross_track_rms,
+        cross_track_max: s.cross_track_max,
+        ref_outcome: s.ref_outcome,
+        ref_time_to_goal: s.ref_time_to_goal,
+        divergence_spatial_max: s.divergence_spatial_max,
+        run_ms: s.run_ms,
+    }
+}

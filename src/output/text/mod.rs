@@ -405,3 +405,35 @@ pub fn scen_summary(job: &crate::study::ScenJob, timing: bool) -> String {
         }
     )
 }
+
+/// The lines of `scen --drive`: how the queries were driven, and what
+/// happened (`rows`, one a query).
+pub fn scen_drive_summary(
+    world: &crate::world::World,
+    (grid, params): &(String, crate::world::GridParams),
+    rows: &[crate::output::rows::ScenDriveRow],
+) -> String {
+    let n = rows.len();
+    let reached = rows.iter().filter(|r| r.outcome == "reached").count();
+    let success = rows.iter().filter(|r| r.success == Some(true)).count();
+    let collided = rows
+        .iter()
+        .filter(|r| r.collisions.is_some_and(|c| c > 0))
+        .count();
+    let mut times: Vec<f64> = rows.iter().filter_map(|r| r.time_to_goal).collect();
+    times.sort_by(f64::total_cmp);
+    let median = times
+        .get(times.len() / 2)
+        .map_or("-".to_string(), |t| format!("{t:.1} s"));
+    let total: f64 = times.iter().sum();
+    let mut s = String::new();
+    say!(
+        s,
+        "drives on {} (grid {grid}: {} m cells, inflated {} m; robot radius {} m, physics with the kinematic reference): {n} queries, {reached} reached, {success} successes, {collided} with collisions; time to goal median {median}, total {total:.1} s driven to goals",
+        world.name,
+        crate::error::shown(params.resolution),
+        crate::error::shown(params.inflation),
+        crate::error::shown(world.robot.radius)
+    );
+    s
+}

@@ -324,9 +324,27 @@ pub struct ScenArgs {
     #[arg(long, value_name = "H", default_value = "octile")]
     pub heuristic: Heuristic,
 
-    /// Folder for scen.csv.
+    /// Folder for scen.csv (and scen-drives.csv with --drive).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+
+    /// Also drive each query checked on the physics body (with the
+    /// kinematic reference beside it): planned on the map's cells under
+    /// octile, from the start cell's centre to the goal's; reports
+    /// success, collisions and times beside the check. The robot and
+    /// physics are --world's (a world file whose [map] is MAP) or the
+    /// documented defaults.
+    #[arg(long)]
+    pub drive: bool,
+
+    /// The side of a map cell for --drive without --world, m (a world
+    /// file's [map] gives its own).
+    #[arg(long, value_name = "M", requires = "drive")]
+    pub cell: Option<f64>,
+
+    /// Seed of every drive (--drive).
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "drive")]
+    pub seed: u64,
 }
 
 /// `gridnav grid`.

@@ -106,11 +106,16 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
             ),
         }
     }
-    if let (Some(w), Some(Command::Scen(_) | Command::Plot(_))) = (&cli.main.world, &cli.command) {
-        bail!(
-            "--world {} is not read by this subcommand (scen reads MovingAI files, plot the CSV files of a folder): drop it",
+    match (&cli.main.world, &cli.command) {
+        (Some(w), Some(Command::Plot(_))) => bail!(
+            "--world {} is not read by plot (it reads the CSV files of a folder): drop it",
             w.display()
-        );
+        ),
+        (Some(w), Some(Command::Scen(a))) if !a.drive => bail!(
+            "--world {} is not read by scen without --drive (it gives the robot and physics that drive the map; the check reads the MovingAI files alone): drop it, or add --drive",
+            w.display()
+        ),
+        _ => {}
     }
     if cli.main.force && cli.command.is_some() {
         bail!(
@@ -143,7 +148,7 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
         Some(Command::Plan(a)) => plan(&world()?, a, timing, text_ref),
         Some(Command::Run(a)) => run_case(&world()?, a, timing, text_ref),
         Some(Command::Heuristics(a)) => heuristics(&world()?, a, timing, text_ref),
-        Some(Command::Scen(a)) => scen(a, timing, text_ref),
+        Some(Command::Scen(a)) => scen(cli.main.world.as_deref(), a, timing, text_ref),
         Some(Command::Grid(a)) => grid(&world()?, a, text_ref),
         Some(Command::Plot(a)) => plot(a, text_ref),
         Some(Command::Sweep(a)) => sweep(cli.main.world.as_deref(), a, timing, text_ref),
@@ -261,9 +266,15 @@ fn plot(a: &PlotArgs, text: &mut String) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn scen(a: &ScenArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
+fn scen(world: Option<&Path>, a: &ScenArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
     warn_if_inadmissible(a.heuristic, CostModel::Octile);
     let every = usize::try_from(a.every).unwrap_or(usize::MAX);
+    // The drives' world first: a bad one is refused before the check runs.
+    let drive_world = if a.drive {
+        Some(scen_world(world, a)?)
+    } else {
+        None
+    };
     let bar = progress(
         0,
         "scen: {pos}/{len} queries, {per_sec}, {eta} left {wide_bar}",
@@ -274,15 +285,104 @@ fn scen(a: &ScenArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
     })?;
     bar.finish_and_clear();
     eprint!("{}", output::text::scen_mismatches(&job, 20));
+    let mut out = Outputs::new();
     if let Some(dir) = &a.out {
-        output::bundles::scen_outputs(&job, dir, timing)?.write()?;
+        out = output::bundles::scen_outputs(&job, dir, timing)?;
     }
+    if let Some(w) = &drive_world {
+        let grid = scen_grid(w, world.is_some());
+        let setup = study::ScenDriveSetup {
+            world: w,
+            grid: (grid.0.as_str(), grid.1),
+            heuristic: a.heuristic,
+            seed: a.seed,
+        };
+        let bar = progress(
+            job.outcomes.len() as u64,
+            "drives: {pos}/{len} queries, {per_sec}, {eta} left {wide_bar}",
+        )?;
+        let rows = study::scen_drives(
+            &job,
+            &setup,
+            &|q, r| output::rows::scen_drive_row(w, q, &r, timing),
+            &|done, _| bar.set_position(done),
+        )?;
+        bar.finish_and_clear();
+        text.push_str(&output::text::scen_drive_summary(w, &grid, &rows));
+        if let Some(dir) = &a.out {
+            out.add_csv(dir.join("scen-drives.csv"), &rows)?;
+        }
+    }
+    out.write()?;
+    // The check's line last, as scripts read it.
     text.push_str(&output::text::scen_summary(&job, timing));
     Ok(if job.mismatched() == 0 {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The world `scen --drive` drives on: `--world`'s, whose `[map]` must be
+/// the checked map (the same bytes), or the map itself in cells of
+/// `--cell` m (default 1).
+fn scen_world(world: Option<&Path>, a: &ScenArgs) -> Result<World> {
+    let map_bytes = std::fs::read(&a.map).map_err(|source| gridnav::Error::Io {
+        path: a.map.clone(),
+        source,
+    })?;
+    if let Some(p) = world {
+        if let Some(c) = a.cell {
+            bail!(
+                "--cell {c}: the world {} gives its map's cell side ([map] resolution): drop --cell",
+                p.display()
+            );
+        }
+        let (w, files) = world_file(Some(p))?;
+        let same = matches!(&w.map, Some(m) if m.kind == gridnav::world::map::MapKind::MovingAi)
+            && files.maps.first().is_some_and(|f| f.bytes == map_bytes);
+        if !same {
+            bail!(
+                "--world {}: scen --drive drives the map it checks, and this world's [map] is not {} (a world file whose [map] file is that .map, with its resolution)",
+                p.display(),
+                a.map.display()
+            );
+        }
+        return Ok(w);
+    }
+    let cell = a.cell.unwrap_or(1.0);
+    if !(cell.is_finite() && cell > 0.0 && cell <= 1000.0) {
+        bail!("--cell is {cell}, expected a cell side > 0 m, at most 1000 m");
+    }
+    let name = a
+        .map
+        .file_stem()
+        .map_or_else(|| "map".into(), |s| s.to_string_lossy().into_owned());
+    let file = a
+        .map
+        .file_name()
+        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    let text = format!("name = {name:?}\n[map]\nfile = {file:?}\nresolution = {cell:?}\n");
+    Ok(World::from_toml_str(&text, &a.map.display().to_string())?)
+}
+
+/// The grid `scen --drive` plans on: the first preset of `--world`'s file
+/// (`from_file`), else the
+/// map's cells inflated by the robot's radius held in metres (not rounded
+/// up to whole cells: at 1 m cells no free cell is inflated, so the plan
+/// is one of the check's optimal paths).
+fn scen_grid(world: &World, from_file: bool) -> (String, gridnav::world::GridParams) {
+    match world.grids.first() {
+        Some(g) if from_file => (g.name.clone(), g.params),
+        _ => (
+            "map".into(),
+            gridnav::world::GridParams {
+                resolution: world.map.as_ref().map_or(1.0, |m| m.resolution),
+                inflation: world.robot.radius,
+                ..gridnav::world::GridParams::default()
+            },
+        ),
+    }
 }
 
 fn grid(world: &World, a: &GridArgs, text: &mut String) -> Result<ExitCode> {
