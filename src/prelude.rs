@@ -6,6 +6,6 @@ pub use crate::error::{Error, Result};
 pub use crate::geometry::{Point2, Pose, Twist};
 pub use crate::grid::{Cell, CellState, OccupancyGrid};
 pub use crate::plan::{CostModel, PlannerKind};
-pub use crate::sim::{DriveMode, DriveOutcome};
+pub use crate::sim::{DriveMode, DriveOutcome, Waypoints};
 pub use crate::study::{PlanQuery, PlanReport, RunQuery, RunReport};
 pub use crate::world::World;

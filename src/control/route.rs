@@ -67,8 +67,9 @@ impl Route {
         )
     }
 
-    /// The route through `points`, start first: at least two points (the
-    /// only caller, [`Route::from_cells`], makes sure of it).
+    /// The route through `points`, start first: at least two points (its
+    /// callers, [`Route::from_cells`] and the sim's given routes, which
+    /// are validated, make sure of it).
     pub(crate) fn through(
         points: Vec<Point2>,
         params: &ControlParams,

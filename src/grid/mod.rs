@@ -15,6 +15,7 @@
 mod clearance;
 mod movingai;
 mod raster;
+mod traverse;
 mod truth;
 
 use std::fmt;

@@ -1,18 +1,22 @@
 //! Driving a plan: the control loop (sense, decide, control, step, record)
 //! on a [`Body`], at a fixed control period.
 //!
-//! Two ways to drive (the assignment's questions 9 to 11):
+//! Two ways to drive a plan (the assignment's questions 9 to 11), and one
+//! to drive a route given from outside:
 //! - [`DriveMode::PlanThenDrive`]: the whole path is planned first, then its
 //!   waypoints are followed ([`plan_then_drive`]);
 //! - [`DriveMode::PlanWhileDrive`]: a [`Pilot`](crate::plan::Pilot) chooses the next cell from
 //!   the robot's cell, the robot drives to it, and the pilot decides again
 //!   from the cell the robot ended in, which may not be the one it was sent
-//!   to ([`plan_while_drive`]).
+//!   to ([`plan_while_drive`]);
+//! - [`drive_route`]: [`Waypoints`] given (a file, a program), followed as
+//!   given by plan-then-drive's loop; nothing is planned.
 //!
 //! The world's clock advances with the control loop, so timed events happen
 //! at their times and triggers fire when the robot's cell enters them.
 
 mod control_loop;
+mod drive_route;
 mod kinematic;
 mod physics;
 mod plan_then_drive;
@@ -26,6 +30,9 @@ use crate::plan::{CostModel, Outcome};
 use crate::world::{ControlParams, GridParams};
 use crate::world::{RobotLimits, Scene};
 
+pub use self::drive_route::{
+    MAX_ROUTE_CELLS, MAX_ROUTE_WAYPOINTS, SAME_POINT, WaypointProblem, Waypoints, drive_route,
+};
 pub use self::kinematic::Kinematic;
 pub use self::physics::{
     BodyDraw, Colliders, ContactReport, Episode, MAX_RECTANGLES, MAX_SUBSTEPS, MAX_TRAVEL, Physics,

@@ -10,7 +10,12 @@ use crate::plan::Outcome;
 /// The drive of the plan `cells` before it starts: the cells, their cost on
 /// `grid`, the plan's outcome `end`, and the trip's start as its only
 /// waypoint (a drive with no plan stays there).
-fn planned_drive(grid: &OccupancyGrid, trip: &Trip, cells: &[Cell], end: Outcome) -> Drive {
+pub(super) fn planned_drive(
+    grid: &OccupancyGrid,
+    trip: &Trip,
+    cells: &[Cell],
+    end: Outcome,
+) -> Drive {
     let planned_cost: f64 = cells
         .windows(2)
         .filter_map(|w| trip.model.step_cost(grid, w[0], w[1]))
@@ -63,6 +68,23 @@ pub fn plan_then_drive<B: Body + ?Sized>(
     );
     drive.waypoints = route.points().to_vec();
     drive.route_clearance = grid.route_clearance(&drive.waypoints);
+    follow(body, truth, route, end, config, &mut drive);
+    drive
+}
+
+/// Follows `route` on `body` from its first waypoint until the robot comes
+/// within the goal tolerance of its last (the drive then ends `end`, with
+/// its time to goal when `end` is `reached`) or the control loop ends the
+/// drive; records the samples and the outcome into `drive`. The loop
+/// [`plan_then_drive`] and [`super::drive_route`] share.
+pub(super) fn follow<B: Body + ?Sized>(
+    body: &mut B,
+    truth: &mut Truth,
+    route: Route,
+    end: Outcome,
+    config: &DriveConfig,
+    drive: &mut Drive,
+) {
     let mut follower = Follower::new(route);
     let mut lp = ControlLoop::new(body, truth, config);
     let tolerance = config.control.waypoint_tolerance;
@@ -86,5 +108,4 @@ pub fn plan_then_drive<B: Body + ?Sized>(
     let stalled = lp.stalled;
     drive.samples = lp.samples;
     drive.end(outcome, stalled);
-    drive
 }

@@ -17,7 +17,7 @@ pub mod sweep;
 
 pub use self::run::{
     Bodies, CollisionPolicy, DEFAULT_RUN_TIME_LIMIT, MAX_OBSTACLE_ROWS, MAX_PERIODS, Mismatch,
-    ReferenceDrive, RunQuery, RunReport, model_mismatch, run_query,
+    ROUTE_PLANNER, ReferenceDrive, RunQuery, RunReport, model_mismatch, run_query,
 };
 
 pub use self::heuristics::{

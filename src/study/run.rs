@@ -11,14 +11,19 @@ use crate::metrics::{Divergence, DriveMetrics, divergence, drive_metrics};
 use crate::named::named_enum;
 use crate::plan::{AStar, Pilot, Strategy};
 use crate::sim::{
-    Body, ContactReport, Drive, DriveConfig, DriveMode, DriveOutcome, Kinematic, Physics,
-    PhysicsSetup, Sensing, Trip, plan_then_drive, plan_while_drive,
+    Body, ContactReport, Drive, DriveConfig, DriveMode, DriveOutcome, Kinematic, MAX_ROUTE_CELLS,
+    Physics, PhysicsSetup, Sensing, Trip, Waypoints, drive_route, plan_then_drive,
+    plan_while_drive,
 };
 use crate::world::{ControlParams, GridParams, Noise, PhysicsParams};
 use crate::world::{Scene, World};
 
 /// A run's time limit when none is given, s.
 pub const DEFAULT_RUN_TIME_LIMIT: f64 = 600.0;
+
+/// The `planner` a run of a given route names in its rows and text:
+/// nothing was planned.
+pub const ROUTE_PLANNER: &str = "route";
 
 /// The most integration steps per period of the kinematic model.
 pub const MAX_SUBSTEPS: u32 = 1000;
@@ -77,6 +82,13 @@ pub struct RunQuery {
     /// How plan-while-drive's sensing planners sense (the kinematic
     /// reference always senses from the grid).
     pub sensing: Sensing,
+    /// A route to drive as given instead of a plan (`None`: plan one). Its
+    /// first waypoint is the start and its last the goal (they replace the
+    /// planning half's); nothing is planned: the planning half gives only
+    /// the grid (the route's cells and clearance), the cost model (their
+    /// cost) and the time limit, and its planner must be the default
+    /// offline one, the mode plan-then-drive.
+    pub route: Option<Waypoints>,
 }
 
 impl RunQuery {
@@ -103,6 +115,31 @@ impl RunQuery {
         RunQuery::of_plan(world, plan)
     }
 
+    /// The run of `route` as given (case `custom`) on the grid `grid` (a
+    /// preset's name, or `custom`) of `params`, which its clearance and
+    /// cells are measured on, otherwise as [`RunQuery::for_case`].
+    ///
+    /// ```
+    /// use gridnav::sim::Waypoints;
+    /// use gridnav::study::{RunQuery, run_query};
+    /// use gridnav::{Point2, World};
+    /// let world = World::ds1();
+    /// let points = vec![Point2::new(2.4, -5.5), Point2::new(2.4, -4.5)];
+    /// let route = Waypoints::new(points, &world.bounds).unwrap();
+    /// let fine = world.grid("fine").unwrap().params;
+    /// let r = run_query(&world, &RunQuery::along(&world, route, ("fine", fine))).unwrap();
+    /// assert_eq!(r.success(), Some(true));
+    /// assert_eq!(r.contacts.unwrap().episodes.len(), 0);
+    /// ```
+    pub fn along(world: &World, route: Waypoints, (grid, params): (&str, GridParams)) -> Self {
+        let (start, goal) = (route.start(), route.goal());
+        let plan = PlanQuery::between(start, goal, grid, params, crate::plan::CostModel::Course);
+        RunQuery {
+            route: Some(route),
+            ..RunQuery::of_plan(world, plan)
+        }
+    }
+
     /// The run of `plan`: offline then drive, on physics with the
     /// kinematic reference, with the world's controller, noise and
     /// physics, seed 1.
@@ -118,12 +155,25 @@ impl RunQuery {
             physics: world.physics,
             collision: CollisionPolicy::Record,
             sensing: Sensing::Grid,
+            route: None,
         }
     }
 
-    /// A label for folder names: the plan's label and the mode.
+    /// A label for folder names: the plan's label (`+route` for a given
+    /// route) and the mode.
     pub fn label(&self, world: &World) -> String {
-        format!("{}~{}", self.plan.label(world), self.mode.as_str())
+        let route = if self.route.is_some() { "+route" } else { "" };
+        format!("{}{route}~{}", self.plan.label(world), self.mode.as_str())
+    }
+
+    /// The planner's name as rows and text show it: [`ROUTE_PLANNER`] for
+    /// a given route.
+    pub fn planner_name(&self) -> &'static str {
+        if self.route.is_some() {
+            ROUTE_PLANNER
+        } else {
+            self.plan.planner.as_str()
+        }
     }
 }
 
@@ -138,7 +188,7 @@ pub struct RunReport {
     pub start: Cell,
     /// Goal cell.
     pub goal: Cell,
-    /// The plan (plan-then-drive only).
+    /// The plan (plan-then-drive only; none for a given route).
     pub plan: Option<PlanReport>,
     /// The drive of the truth: the physics body, or the kinematic model
     /// when it runs alone.
@@ -156,9 +206,11 @@ pub struct RunReport {
     pub mismatch: Option<Mismatch>,
     /// Plans made: 1 for an offline plan, the replans of a replanning
     /// planner, the searches of plan-while-drive's offline pilot, 0 for the
-    /// online A* (it never plans ahead). Of the truth's drive.
+    /// online A* (it never plans ahead) and a given route (nothing was
+    /// planned). Of the truth's drive.
     pub plans: usize,
-    /// Planning effort: cells expanded, or neighbours evaluated by online A*.
+    /// Planning effort: cells expanded, or neighbours evaluated by online
+    /// A*; 0 for a given route.
     pub effort: u64,
     /// Bytes of the planner's search buffers, from their sizes (offline A*
     /// planning then driving, and every pilot planning while driving).
@@ -235,13 +287,18 @@ struct ClosedLoop {
 /// [`super::plan_query`] for the endpoints and the grid.
 pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     let t0 = Instant::now();
+    let routed;
+    let query = match &query.route {
+        Some(route) => {
+            routed = checked_route(world, query, route)?;
+            &routed
+        }
+        None => query,
+    };
     let time_limit = checked_run(world, query)?;
     let q = &query.plan;
     let grid = OccupancyGrid::from_world(world, &q.params)?;
-    let start = endpoint(world, &grid, q.model, "start", q.start)
-        .map_err(|e| in_case(world, &q.case, e))?;
-    let goal =
-        endpoint(world, &grid, q.model, "goal", q.goal).map_err(|e| in_case(world, &q.case, e))?;
+    let (start, goal) = endpoints(world, &grid, query)?;
     let config = drive_config(world, query, &grid, time_limit);
     let pose = Pose::new(q.start.x, q.start.y, world.robot.start_heading);
     let (plan, search_bytes) = plan_first(world, &grid, query)?;
@@ -291,6 +348,75 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
     })
 }
 
+/// The start and goal cells of `query` on `grid`: a plan's endpoints
+/// (refused where the cost model cannot start or end), or a given route's
+/// first and last waypoints wherever they lie.
+fn endpoints(world: &World, grid: &OccupancyGrid, query: &RunQuery) -> Result<(Cell, Cell)> {
+    let q = &query.plan;
+    let cell = |what: &str, p: Point2| match query.route {
+        Some(_) => grid
+            .nearest_cell(p)
+            .ok_or_else(|| Error::argument(what, p, "a point on the grid")),
+        None => endpoint(world, grid, q.model, what, p).map_err(|e| in_case(world, &q.case, e)),
+    };
+    Ok((cell("start", q.start)?, cell("goal", q.goal)?))
+}
+
+/// The query of a given `route` with the route's ends as its start and
+/// goal, once the route is checked against the world's bounds and the
+/// query asks for nothing a given route cannot do (a planner other than
+/// the default, plan-while-drive, a planner's loop guard or sensor).
+fn checked_route(world: &World, query: &RunQuery, route: &Waypoints) -> Result<RunQuery> {
+    if let Some(p) = Waypoints::check(route.points(), &world.bounds) {
+        return Err(p.into_error());
+    }
+    let q = &query.plan;
+    let refuse = |what: &str, value: String| {
+        Err(Error::argument(
+            what,
+            value,
+            "none with a given route: it replaces the planner (plan then drive, nothing planned)",
+        ))
+    };
+    if q.planner != crate::plan::PlannerKind::Offline {
+        return refuse("planner", q.planner.to_string());
+    }
+    if query.mode != DriveMode::PlanThenDrive {
+        return refuse("mode", query.mode.to_string());
+    }
+    if let Some(n) = q.max_steps {
+        return refuse("max steps", n.to_string());
+    }
+    if let Some(r) = q.sensor_range {
+        return refuse("sensor range", format!("{r} m"));
+    }
+    let mut routed = query.clone();
+    routed.plan.start = route.start();
+    routed.plan.goal = route.goal();
+    Ok(routed)
+}
+
+/// Refuses a route through more than [`MAX_ROUTE_CELLS`] cells of `grid`
+/// (the drive keeps them), before any is made.
+fn check_route_cells(grid: &OccupancyGrid, route: &Waypoints) -> Result<()> {
+    let cells = grid.route_cells_bound(route.points());
+    if cells <= MAX_ROUTE_CELLS {
+        return Ok(());
+    }
+    Err(Error::argument(
+        "waypoints",
+        format!(
+            "a route through up to {} cells of {} m",
+            crate::error::count(cells),
+            crate::error::shown(grid.resolution())
+        ),
+        format!(
+            "a route through at most {} cells of the planning grid (fewer or shorter segments, or a coarser grid)",
+            crate::error::count(MAX_ROUTE_CELLS)
+        ),
+    ))
+}
+
 /// The kinematic reference's closed loop `r` as a drive with its metrics
 /// toward `goal`, over control periods of `period` s.
 fn reference_drive(r: ClosedLoop, goal: crate::geometry::Point2, period: f64) -> ReferenceDrive {
@@ -333,6 +459,10 @@ fn plan_first(
     query: &RunQuery,
 ) -> Result<(Option<PlanReport>, Option<u64>)> {
     let q = &query.plan;
+    if let Some(route) = &query.route {
+        check_route_cells(grid, route)?;
+        return Ok((None, None));
+    }
     match query.mode {
         DriveMode::PlanThenDrive => {
             let mut astar = AStar::new(grid, q.model);
@@ -357,9 +487,32 @@ fn physics_body(world: &World, query: &RunQuery, pose: Pose) -> Result<Option<Ph
                 start: pose,
                 seed: query.seed,
             })
-            .map_err(|e| in_case(world, &query.plan.case, e))?,
+            .map_err(|e| match query.route {
+                Some(_) => at_route_start(e),
+                None => in_case(world, &query.plan.case, e),
+            })?,
         )),
         Bodies::Kinematic => Ok(None),
+    }
+}
+
+/// `e`, a refusal of the start pose, as the refusal of a given route's
+/// first waypoint (a route may run through obstacles; it cannot start in
+/// one).
+fn at_route_start(e: Error) -> Error {
+    match e {
+        Error::Argument {
+            name,
+            value,
+            expected,
+        } => Error::Argument {
+            name: format!("waypoints[0] ({name})"),
+            value,
+            expected: format!(
+                "{expected}; a route may run through obstacles, but the robot starts clear of them"
+            ),
+        },
+        e => e,
     }
 }
 
@@ -553,7 +706,14 @@ fn drive_on(setup: &Setup, body: &mut dyn Body) -> Result<ClosedLoop> {
         start: q.start,
         goal: q.goal,
     };
-    Ok(if let Some(plan) = plan {
+    Ok(if let Some(route) = &query.route {
+        ClosedLoop {
+            drive: drive_route(body, &mut truth, route, q.model, config),
+            plans: 0,
+            effort: 0,
+            search_bytes: None,
+        }
+    } else if let Some(plan) = plan {
         let cells = plan.path.as_ref().map_or(&[][..], |p| &p.cells[..]);
         let drive = plan_then_drive(body, &mut truth, &trip, cells, plan.outcome, config);
         let plans = plan.plans();

@@ -1,5 +1,6 @@
 //! Figures redrawn from a folder's CSV files (`gridnav plot DIR`), every
-//! row read checked (file, line, column).
+//! row read checked (file, line, column); and a route to drive read from
+//! a CSV file ([`read_route`]), checked the same way.
 
 use crate::error::{Error, Result};
 use crate::output::draw;
@@ -10,12 +11,14 @@ mod read_aggregate;
 mod read_heuristic_paths;
 mod read_map;
 mod read_plan;
+mod read_route;
 mod read_run;
 mod table;
 
 pub use self::read_aggregate::{MAX_AGGREGATE_ROWS, read_aggregate};
 pub use self::read_heuristic_paths::MAX_PATH_MAP_CELLS;
 pub use self::read_plan::MAX_HEURISTIC_BARS;
+pub use self::read_route::{MAX_ROUTE_FILE_BYTES, read_route};
 
 /// The figures of one folder written by `plan --svg`, `run --svg`,
 /// `heuristics --svg` or the main job, redrawn from its CSV files: the

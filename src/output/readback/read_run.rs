@@ -17,7 +17,7 @@ use crate::output::rows::{CollisionRow, ObstacleRow, TruthRow};
 use crate::output::rows::{RunSummaryRow, TrajectoryRow, WaypointRow};
 use crate::plan::PlannerKind;
 use crate::sim::{DriveMode, DriveOutcome, StuckCause};
-use crate::study::{Bodies, CollisionPolicy, MAX_OBSTACLE_ROWS, MAX_PERIODS};
+use crate::study::{Bodies, CollisionPolicy, MAX_OBSTACLE_ROWS, MAX_PERIODS, ROUTE_PLANNER};
 use crate::world::{ControllerKind, MAX_EVENTS, Noise, PhysicsNoise, TruthKind};
 
 /// Reads `trajectory.csv`: a row a control period (at least one, at most
@@ -417,6 +417,20 @@ fn colliders(s: &str) -> Result<()> {
     }
 }
 
+/// A planner's name, or `route` (a given route, nothing planned).
+fn planner(r: &Record<'_>) -> Result<String> {
+    if r.raw("planner") == ROUTE_PLANNER {
+        return Ok(ROUTE_PLANNER.into());
+    }
+    r.parsed("planner", |s| {
+        s.parse::<PlannerKind>().map_err(|_| {
+            let mut names: Vec<&str> = PlannerKind::ALL.iter().map(|p| p.as_str()).collect();
+            names.push(ROUTE_PLANNER);
+            Error::argument("planner", s, crate::named::one_of(&names))
+        })
+    })
+}
+
 fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
     let (world, resolution) = same_as_map(r, map)?;
     let nn = |c: &str| r.non_negative(c);
@@ -433,7 +447,7 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
         case: name(r, "case")?,
         grid: name(r, "grid")?,
         resolution,
-        planner: r.parsed("planner", str::parse::<PlannerKind>)?,
+        planner: planner(r)?,
         cost_model: r.parsed("cost_model", str::parse::<crate::plan::CostModel>)?,
         mode: r.parsed("mode", str::parse::<DriveMode>)?,
         controller: r.parsed("controller", str::parse::<ControllerKind>)?,

@@ -76,6 +76,29 @@ impl Table {
         })
     }
 
+    /// Opens `path`, a file written by hand or by another tool, whose
+    /// header must name each of the columns `required` (names trimmed of
+    /// spaces, none twice), beside any others.
+    ///
+    /// # Errors
+    /// As [`Table::open`]; [`Error::Line`] at line 1 for a header without
+    /// one of `required` or with a name twice.
+    pub fn open_requiring(path: &Path, required: &[&str]) -> Result<Table> {
+        let file = path.display().to_string();
+        let mut reader = reader(path)?;
+        let head = match reader.headers() {
+            Ok(head) => head.clone(),
+            Err(e) => return Err(csv_error(&file, reader.get_ref().get_ref(), &e)),
+        };
+        let columns = required_columns(&file, &head, required)?;
+        Ok(Table {
+            file,
+            reader,
+            columns,
+            record: StringRecord::new(),
+        })
+    }
+
     /// Opens `path` as [`Table::open`] does, or `None` when there is no
     /// such file.
     ///
@@ -286,6 +309,45 @@ fn check_header(
     if let Some(missing) = expected.iter().find(|e| !columns.contains_key(*e)) {
         return Err(bad(format!(
             "no column `{missing}`, expected the columns {list}"
+        )));
+    }
+    Ok(columns)
+}
+
+/// Maps each column of `head` (its name trimmed of spaces) to its field
+/// index, checking that it names each of `required` and no name twice.
+fn required_columns(
+    file: &str,
+    head: &StringRecord,
+    required: &[&str],
+) -> Result<HashMap<String, usize>> {
+    let bad = |message: String| Error::Line {
+        file: file.to_string(),
+        line: 1,
+        message,
+    };
+    let list = crate::named::one_of(required).replace(" or ", " and ");
+    if head.iter().all(|c| c.trim().is_empty()) {
+        return Err(bad(format!(
+            "empty, expected a header line naming the columns {list}"
+        )));
+    }
+    let mut columns = HashMap::new();
+    for (k, name) in head.iter().enumerate() {
+        if let Some(first) = columns.insert(name.trim().to_string(), k) {
+            return Err(bad(format!(
+                "column {} repeats column {} (`{}`), expected each column once",
+                k + 1,
+                first + 1,
+                shown(name.trim())
+            )));
+        }
+    }
+    if let Some(missing) = required.iter().find(|c| !columns.contains_key(**c)) {
+        let found: Vec<&str> = head.iter().take(8).collect();
+        return Err(bad(format!(
+            "no column `{missing}` in the header `{}`, expected a header line naming the columns {list}",
+            shown(&found.join(","))
         )));
     }
     Ok(columns)

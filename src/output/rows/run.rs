@@ -307,7 +307,7 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
         case: q.plan.case.clone(),
         grid: q.plan.grid.clone(),
         resolution: q.plan.params.resolution,
-        planner: q.plan.planner.as_str().into(),
+        planner: q.planner_name().into(),
         cost_model: q.plan.model.as_str().into(),
         mode: q.mode.as_str().into(),
         controller: q.control.kind.as_str().into(),

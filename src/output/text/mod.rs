@@ -101,12 +101,15 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
         q.plan.case,
         q.plan.grid,
         q.plan.params.resolution,
-        q.plan.planner,
+        q.planner_name(),
         q.mode,
         q.control.kind,
         q.noise,
         q.seed
     );
+    if let Some(route) = &q.route {
+        run_route(&mut s, world, r, route);
+    }
     let time = m
         .time_to_goal
         .map_or_else(|| "-".to_string(), |t| format!("{t:.1} s"));
@@ -143,6 +146,26 @@ pub fn describe_run(world: &World, r: &RunReport, timing: bool) -> String {
         run_reference(&mut s, reference, v);
     }
     s
+}
+
+/// A given route's line: its waypoints, length, the planning grid's
+/// cells it passes through and their cost, and its clearance from the
+/// grid's occupied cells against the robot's radius.
+fn run_route(s: &mut String, world: &World, r: &RunReport, route: &crate::sim::Waypoints) {
+    let radius = world.robot.radius;
+    let clearance = match r.drive.route_clearance {
+        Some(c) if c < radius => format!("{c:.4} m, closer than the robot's radius {radius} m"),
+        Some(c) => format!("{c:.4} m (robot radius {radius} m)"),
+        None => "- (no occupied cell)".into(),
+    };
+    say!(
+        s,
+        "route given: {} waypoints, {:.3} m through {} cells of the grid (cost {}); clearance from its occupied cells {clearance}",
+        route.points().len(),
+        route.length(),
+        r.drive.cells.len(),
+        crate::output::write::round_m(r.drive.planned_cost)
+    );
 }
 
 /// A run's kinematic reference line: its outcome, time and length, and

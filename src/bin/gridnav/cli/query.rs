@@ -136,6 +136,20 @@ pub struct RunArgs {
     #[command(flatten)]
     pub query: QueryArgs,
 
+    /// Drive a route as given instead of planning one: a CSV file whose
+    /// header names the columns x and y (m, the world's frame; other
+    /// columns are ignored, so `plan`'s path.csv is one), a waypoint a row,
+    /// the start first and the goal last (2 to 100000, inside the world's
+    /// bounds, no row repeating the point before it). It replaces the
+    /// planner: --grid or --resolution gives the grid its cells and
+    /// clearance are measured on, --cost-model their cost.
+    #[arg(
+        long,
+        value_name = "FILE",
+        conflicts_with_all = ["case", "start", "goal", "planner", "heuristic", "max_steps", "sensor_range", "mode", "sensing"]
+    )]
+    pub path: Option<PathBuf>,
+
     /// plan-then-drive (plan the whole path, then follow it) or
     /// plan-while-drive (decide a cell, drive to it, decide again from the
     /// cell the robot is in).

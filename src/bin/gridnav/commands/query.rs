@@ -5,6 +5,7 @@ use anyhow::{Result, bail};
 use gridnav::World;
 use gridnav::output::{self};
 use gridnav::plan::{CostModel, Heuristic};
+use gridnav::sim::Waypoints;
 use gridnav::study::{self, PlanQuery, RunQuery};
 use gridnav::world::{GridParams, Noise, PhysicsNoise, PhysicsOverrides, PhysicsParams};
 use std::fmt::Write as _;
@@ -144,8 +145,25 @@ pub(super) fn plan(
     Ok(ExitCode::SUCCESS)
 }
 
+/// The planning half of a run of `route` given by `--path`: its ends, the
+/// grid (`--grid` or `--resolution`, as for `--start`/`--goal`), the cost
+/// model and the time limit; nothing else of planning applies (clap
+/// refuses the flags that would).
+fn route_plan_query(world: &World, a: &QueryArgs, route: &Waypoints) -> Result<PlanQuery> {
+    let (name, params) = grid_params(world, &a.grid, None)?;
+    let mut q = PlanQuery::between(route.start(), route.goal(), &name, params, a.cost_model);
+    q.time_limit = a.time_limit;
+    Ok(q)
+}
+
 pub(super) fn run_query_from(world: &World, a: &RunArgs) -> Result<RunQuery> {
-    let plan = plan_query_from(world, &a.query)?;
+    let (plan, route) = match &a.path {
+        Some(file) => {
+            let route = output::readback::read_route(file, &world.bounds)?;
+            (route_plan_query(world, &a.query, &route)?, Some(route))
+        }
+        None => (plan_query_from(world, &a.query)?, None),
+    };
     let mut control = world.control;
     if let Some(k) = a.controller {
         control.kind = k;
@@ -178,6 +196,7 @@ pub(super) fn run_query_from(world: &World, a: &RunArgs) -> Result<RunQuery> {
         physics: physics_params(world, a, control.period)?,
         collision: a.collisions,
         sensing: a.sensing,
+        route,
     })
 }
 
@@ -228,6 +247,17 @@ pub(super) fn with_limits(world: &World, a: &RunArgs) -> Result<World> {
     Ok(w)
 }
 
+/// A run's refusal `e` with the `--path` file named when it is about the
+/// route's waypoints (the library names them `waypoints[INDEX]`).
+fn of_route_file(e: gridnav::Error, a: &RunArgs) -> anyhow::Error {
+    match (&a.path, &e) {
+        (Some(file), gridnav::Error::Argument { name, .. }) if name.starts_with("waypoints") => {
+            anyhow::Error::new(e).context(format!("--path {}", file.display()))
+        }
+        _ => e.into(),
+    }
+}
+
 pub(super) fn run_case(
     world: &World,
     a: &RunArgs,
@@ -242,7 +272,7 @@ pub(super) fn run_case(
     let svg = figures_wanted(a.out.as_deref(), a.svg, a.png)?;
     json_wanted(a.out.as_deref(), a.json)?;
     warn_if_inadmissible(q.plan.heuristic, q.plan.model);
-    let report = study::run_query(world, &q)?;
+    let report = study::run_query(world, &q).map_err(|e| of_route_file(e, a))?;
     text.push_str(&output::text::describe_run(world, &report, timing));
     if let Some(dir) = &a.out {
         let mut out = output::bundles::run_outputs(world, &report, dir, svg, timing)?;
