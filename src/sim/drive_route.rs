@@ -8,7 +8,7 @@ use super::plan_then_drive::{follow, planned_drive};
 use super::{Body, Drive, DriveConfig, Trip};
 use crate::control::Route;
 use crate::error::{Error, Result};
-use crate::geometry::Point2;
+use crate::geometry::{Point2, segment_distance};
 use crate::grid::Truth;
 use crate::plan::{CostModel, Outcome};
 use crate::world::Bounds;
@@ -170,7 +170,10 @@ impl WaypointProblem {
 /// Drives `route` as given on `body` (which starts at its first waypoint:
 /// placing the body is the caller's), with the world following `truth`'s
 /// events, by the loop [`super::plan_then_drive`] follows its waypoints
-/// with: the waypoints are the drive's, its cells the planning grid's
+/// with, aiming at the route's corners (a waypoint on the straight segment
+/// between its neighbours is passed through, not steered for; each
+/// sample's `waypoint` is its target's index among the route's): the
+/// waypoints are the drive's, its cells the planning grid's
 /// cells the route passes through
 /// ([`crate::grid::OccupancyGrid::route_cells`]) and its planned cost their
 /// cost under `model` (a move `model` forbids, such as into an occupied
@@ -199,9 +202,33 @@ pub fn drive_route<B: Body + ?Sized>(
     let mut drive = planned_drive(grid, &trip, &cells, Outcome::Reached);
     drive.waypoints = route.points().to_vec();
     drive.route_clearance = grid.route_clearance(&drive.waypoints);
-    let path = Route::through(drive.waypoints.clone(), &config.control, &config.limits);
+    let corners = corners(route.points());
+    let aims = corners.iter().map(|&i| route.points()[i]).collect();
+    let path = Route::through(aims, &config.control, &config.limits);
     follow(body, truth, path, Outcome::Reached, config, &mut drive);
+    // Each sample's target as an index among the route's own waypoints.
+    for sample in &mut drive.samples {
+        sample.waypoint = corners[sample.waypoint.min(corners.len() - 1)];
+    }
     drive
+}
+
+/// The indices of the waypoints of `points` the controller aims at: the
+/// first, the last, and every one not within [`SAME_POINT`] of the
+/// straight segment from the last one kept to the next (a point on a
+/// straight run, such as the cell centres of a plan's `path.csv`, is passed
+/// through at speed, as a planned route's straight runs are, instead of
+/// being steered for from a cell away). The polyline is the same.
+fn corners(points: &[Point2]) -> Vec<usize> {
+    let mut kept = vec![0];
+    for i in 1..points.len().saturating_sub(1) {
+        let from = points[kept[kept.len() - 1]];
+        if segment_distance(points[i], from, points[i + 1]) > SAME_POINT {
+            kept.push(i);
+        }
+    }
+    kept.push(points.len() - 1);
+    kept
 }
 
 #[cfg(test)]
@@ -213,6 +240,23 @@ mod tests {
             min: Point2::new(-2.0, -6.0),
             max: Point2::new(5.0, 6.0),
         }
+    }
+
+    #[test]
+    fn a_straight_run_of_waypoints_is_aimed_at_its_ends() {
+        let p = |x, y| Point2::new(x, y);
+        let run = [
+            p(0.0, 0.0),
+            p(0.1, 0.0),
+            p(0.2, 0.0),
+            p(0.3, 0.1),
+            p(0.4, 0.2),
+        ];
+        assert_eq!(corners(&run), [0, 2, 4]);
+        // Back along the same line: the turn is a corner.
+        let back = [p(0.0, 0.0), p(1.0, 0.0), p(0.5, 0.0)];
+        assert_eq!(corners(&back), [0, 1, 2]);
+        assert_eq!(corners(&[p(0.0, 0.0), p(1.0, 0.0)]), [0, 1]);
     }
 
     #[test]

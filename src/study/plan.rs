@@ -557,16 +557,27 @@ fn walk_online(
 /// `e` with the world file and the case it is about in front of its name:
 /// a start or goal refused deep in a run says where it came from.
 pub(super) fn in_case(world: &World, case: &str, e: Error) -> Error {
+    reworded(e, |name, expected| {
+        (format!("{}: case {case}: {name}", world.source), expected)
+    })
+}
+
+/// `e`, an [`Error::Argument`], with its name and expectation as `words`
+/// makes them of the old ones (any other error as it is).
+pub(super) fn reworded(e: Error, words: impl FnOnce(String, String) -> (String, String)) -> Error {
     match e {
         Error::Argument {
             name,
             value,
             expected,
-        } => Error::Argument {
-            name: format!("{}: case {case}: {name}", world.source),
-            value,
-            expected,
-        },
+        } => {
+            let (name, expected) = words(name, expected);
+            Error::Argument {
+                name,
+                value,
+                expected,
+            }
+        }
         e => e,
     }
 }

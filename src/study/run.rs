@@ -500,20 +500,14 @@ fn physics_body(world: &World, query: &RunQuery, pose: Pose) -> Result<Option<Ph
 /// first waypoint (a route may run through obstacles; it cannot start in
 /// one).
 fn at_route_start(e: Error) -> Error {
-    match e {
-        Error::Argument {
-            name,
-            value,
-            expected,
-        } => Error::Argument {
-            name: format!("waypoints[0] ({name})"),
-            value,
-            expected: format!(
+    super::plan::reworded(e, |name, expected| {
+        (
+            format!("waypoints[0] ({name})"),
+            format!(
                 "{expected}; a route may run through obstacles, but the robot starts clear of them"
             ),
-        },
-        e => e,
-    }
+        )
+    })
 }
 
 /// What the bodies of a run drove.

@@ -25,6 +25,7 @@ mod progress;
 mod replanning;
 mod ros_maps;
 mod routes;
+mod run_path;
 mod standalone;
 mod support;
 pub mod sweep;

@@ -19,6 +19,15 @@ pub fn data() -> PathBuf {
     root().join("tests/data")
 }
 
+/// `gridnav ARGS` run in `dir`, waited for.
+pub fn gridnav(args: &[&str], dir: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_gridnav"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
 /// A fresh, empty scratch folder for one test.
 pub fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("gridnav-test-{}-{name}", std::process::id()));

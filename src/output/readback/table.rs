@@ -61,13 +61,23 @@ impl Table {
     /// # Errors
     /// As [`Table::open`].
     pub fn open_columns(path: &Path, expected: &[String]) -> Result<Table> {
+        Table::open_with(path, |file, head| check_header(file, head, expected))
+    }
+
+    /// Opens `path`, its header's columns mapped to field indices by
+    /// `columns` (given the file's name and the header), which refuses a
+    /// header it does not take.
+    fn open_with(
+        path: &Path,
+        columns: impl FnOnce(&str, &StringRecord) -> Result<HashMap<String, usize>>,
+    ) -> Result<Table> {
         let file = path.display().to_string();
         let mut reader = reader(path)?;
         let head = match reader.headers() {
             Ok(head) => head.clone(),
             Err(e) => return Err(csv_error(&file, reader.get_ref().get_ref(), &e)),
         };
-        let columns = check_header(&file, &head, expected)?;
+        let columns = columns(&file, &head)?;
         Ok(Table {
             file,
             reader,
@@ -84,19 +94,7 @@ impl Table {
     /// As [`Table::open`]; [`Error::Line`] at line 1 for a header without
     /// one of `required` or with a name twice.
     pub fn open_requiring(path: &Path, required: &[&str]) -> Result<Table> {
-        let file = path.display().to_string();
-        let mut reader = reader(path)?;
-        let head = match reader.headers() {
-            Ok(head) => head.clone(),
-            Err(e) => return Err(csv_error(&file, reader.get_ref().get_ref(), &e)),
-        };
-        let columns = required_columns(&file, &head, required)?;
-        Ok(Table {
-            file,
-            reader,
-            columns,
-            record: StringRecord::new(),
-        })
+        Table::open_with(path, |file, head| required_columns(file, head, required))
     }
 
     /// Opens `path` as [`Table::open`] does, or `None` when there is no
