@@ -91,8 +91,9 @@ pub enum Command {
     Plan(PlanArgs),
     /// Plan and drive one case with the world's controller (P, PI or the course's plain PI) under
     /// the robot's velocity and acceleration limits, on the rapier2d body
-    /// and the noisy kinematic unicycle side by side; with --out, writes
-    /// summary.csv, trajectory.csv, waypoints.csv and the plan's files.
+    /// and the noisy kinematic unicycle side by side (or, with --path, drive
+    /// a given route as given); with --out, writes summary.csv,
+    /// trajectory.csv, waypoints.csv and the plan's files.
     Run(Box<RunArgs>),
     /// Compare heuristics on the world's cases: admissibility, cost, steps,
     /// expanded cells, and whether the path is optimal.

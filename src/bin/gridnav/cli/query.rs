@@ -141,8 +141,10 @@ pub struct RunArgs {
     /// columns are ignored, so `plan`'s path.csv is one), a waypoint a row,
     /// the start first and the goal last (2 to 100000, inside the world's
     /// bounds, no row repeating the point before it). It replaces the
-    /// planner: --grid or --resolution gives the grid its cells and
-    /// clearance are measured on, --cost-model their cost.
+    /// planner (--case, --start, --goal, --planner, --heuristic,
+    /// --max-steps, --sensor-range, --mode and --sensing are refused beside
+    /// it): --grid or --resolution gives the grid its cells and clearance
+    /// are measured on, --cost-model their cost.
     #[arg(
         long,
         value_name = "FILE",
