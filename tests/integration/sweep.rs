@@ -712,3 +712,42 @@ fn a_sweep_or_merge_that_fails_late_leaves_the_folder_as_it_was() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("is a folder"));
     assert_eq!(everything(&dir.join("s")), listing);
 }
+
+#[test]
+fn a_kinematic_sweep_reports_no_success_rate_rather_than_zero() {
+    // The kinematic model alone cannot tell a collision: its runs' success
+    // is empty, and so is their group's rate (not 0 %).
+    let dir = scratch("sweep-kinematic-rate");
+    let out = ok(
+        &[
+            "sweep",
+            "--cases",
+            "fine-A",
+            "--seeds",
+            "1..3",
+            "--model",
+            "kinematic",
+            "--out",
+            "k",
+        ],
+        &dir,
+    );
+    assert!(out.contains("n/a (no physics)"), "{out}");
+    let agg = csv_rows(&dir.join("k/aggregate.csv"));
+    assert_eq!(agg.len(), 1);
+    assert_eq!(agg[0]["reached"], "3");
+    for c in ["success_rate", "success_low", "success_high"] {
+        assert_eq!(agg[0][c], "", "{c}");
+    }
+    // Read back: plot redraws the folder.
+    ok(&["plot", "k"], &dir);
+    // With physics, judged: a rate.
+    ok(
+        &[
+            "sweep", "--cases", "fine-A", "--seeds", "1..2", "--out", "p",
+        ],
+        &dir,
+    );
+    let agg = csv_rows(&dir.join("p/aggregate.csv"));
+    assert_eq!(agg[0]["success_rate"], "1");
+}

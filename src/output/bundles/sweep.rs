@@ -201,9 +201,9 @@ pub fn sweep_figures(agg: &[AggregateRow]) -> Result<Vec<Figure>> {
         &|a| {
             Some(BandPoint {
                 resolution: a.resolution,
-                value: a.success_rate,
-                low: a.success_low,
-                high: a.success_high,
+                value: a.success_rate?,
+                low: a.success_low?,
+                high: a.success_high?,
             })
         },
     );

@@ -26,7 +26,9 @@ fn stat_columns() -> Vec<String> {
 
 /// One row of `aggregate.csv`.
 fn row(r: &Record<'_>, stats: &[String]) -> Result<AggregateRow> {
-    let rate = |c: &str| r.number_where(c, |v| (0.0..=1.0).contains(&v), "a rate from 0 to 1");
+    let rate = |r: &Record<'_>, c: &str| {
+        r.number_where(c, |v| (0.0..=1.0).contains(&v), "a rate from 0 to 1")
+    };
     let mut a = AggregateRow {
         resolution: r.positive("resolution")?,
         groups: group_columns()
@@ -35,9 +37,9 @@ fn row(r: &Record<'_>, stats: &[String]) -> Result<AggregateRow> {
             .collect::<Result<_>>()?,
         runs: r.whole("runs")?,
         successes: r.whole("successes")?,
-        success_rate: rate("success_rate")?,
-        success_low: rate("success_low")?,
-        success_high: rate("success_high")?,
+        success_rate: r.optional("success_rate", |r, c| rate(r, c))?,
+        success_low: r.optional("success_low", |r, c| rate(r, c))?,
+        success_high: r.optional("success_high", |r, c| rate(r, c))?,
         ..AggregateRow::default()
     };
     // Not drawn; a group's inflation when it is one number.

@@ -263,12 +263,13 @@ pub struct AggregateRow {
     /// The smallest inflation of the group's runs, m (not a column: the
     /// page marks a group planned with a margin below the robot's radius).
     pub inflation_min: f64,
-    /// Success rate.
-    pub success_rate: f64,
+    /// Success rate over the runs that a physics body judged (`None`
+    /// when none did: the kinematic model alone cannot tell a collision).
+    pub success_rate: Option<f64>,
     /// 95 % Wilson interval of the success rate.
-    pub success_low: f64,
+    pub success_low: Option<f64>,
     /// Its upper end.
-    pub success_high: f64,
+    pub success_high: Option<f64>,
     /// Median, p10 and p90 of each metric, as `metric_median`, ... (in
     /// the order of the CSV columns).
     pub stats: Vec<(String, Option<f64>)>,

@@ -47,6 +47,8 @@ pub fn aggregate(
     struct Acc {
         head: AggregateRow,
         values: Vec<Vec<f64>>,
+        /// Runs with a success judged (a physics body ran).
+        judged: usize,
     }
     use crate::study::sweep::Group;
     // Each group column with the axes joined to it, and whether any of
@@ -98,11 +100,13 @@ pub fn aggregate(
                 ..head
             },
             values: vec![Vec::new(); METRICS.len()],
+            judged: 0,
         });
         g.head.runs += 1;
         g.head.count(outcome);
         g.head.inflation_min = g.head.inflation_min.min(r.inflation);
         g.head.successes += usize::from(r.success == Some(true));
+        g.judged += usize::from(r.success.is_some());
         for (k, (_, get)) in METRICS.iter().enumerate() {
             if let Some(x) = get(&r).filter(|x| x.is_finite()) {
                 g.values[k].push(x);
@@ -112,11 +116,15 @@ pub fn aggregate(
     let mut out: Vec<AggregateRow> = groups
         .into_values()
         .map(|mut g| {
-            let (n, k) = (g.head.runs, g.head.successes);
-            let (lo, hi) = wilson(k, n);
-            g.head.success_rate = round_m(k as f64 / n as f64);
-            g.head.success_low = round_m(lo);
-            g.head.success_high = round_m(hi);
+            // Over the runs a physics body judged: none with the
+            // kinematic model alone.
+            let (n, k) = (g.judged, g.head.successes);
+            if n > 0 {
+                let (lo, hi) = wilson(k, n);
+                g.head.success_rate = Some(round_m(k as f64 / n as f64));
+                g.head.success_low = Some(round_m(lo));
+                g.head.success_high = Some(round_m(hi));
+            }
             for ((name, _), v) in METRICS.iter().zip(&mut g.values) {
                 v.sort_by(f64::total_cmp);
                 for (q, label) in [(0.5, "median"), (0.1, "p10"), (0.9, "p90")] {
@@ -151,11 +159,10 @@ pub fn aggregate_csv(agg: &[AggregateRow]) -> Result<Vec<u8>> {
         rec.extend(a.groups.iter().cloned());
         rec.extend([a.runs.to_string(), a.successes.to_string()]);
         rec.extend(a.outcomes().map(|n| n.to_string()));
-        rec.extend([
-            a.success_rate.to_string(),
-            a.success_low.to_string(),
-            a.success_high.to_string(),
-        ]);
+        rec.extend(
+            [a.success_rate, a.success_low, a.success_high]
+                .map(|v| v.map_or_else(String::new, |x| x.to_string())),
+        );
         rec.extend(
             a.stats
                 .iter()
@@ -210,16 +217,14 @@ pub fn aggregate_table(agg: &[AggregateRow], robot_radius: f64) -> String {
         s += &ctrl(a.group("controller"));
         let _ = writeln!(
             s,
-            "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>5.1}% [{:>4.1}, {:>5.1}] {:>14} {:>9} {:>9} {:>10}",
+            "{:>11} {:<10} {:>9} {:<10} {:<16} {:>5} {:>19} {:>14} {:>9} {:>9} {:>10}",
             format!("{}{}", a.resolution, if mark { "*" } else { " " }),
             a.group("case"),
             a.group("inflation"),
             a.group("planner"),
             a.group("mode"),
             a.runs,
-            100.0 * a.success_rate,
-            100.0 * a.success_low,
-            100.0 * a.success_high,
+            success_text(a),
             a.outcomes().map(|n| n.to_string()).join("/"),
             f(a, "time_to_goal_median", 1),
             f(a, "expanded_median", 0),
@@ -233,6 +238,20 @@ pub fn aggregate_table(agg: &[AggregateRow], robot_radius: f64) -> String {
         );
     }
     s
+}
+
+/// A group's success rate and interval as the table shows them (`n/a`
+/// when no physics body judged a run).
+fn success_text(a: &AggregateRow) -> String {
+    match (a.success_rate, a.success_low, a.success_high) {
+        (Some(r), Some(lo), Some(hi)) => format!(
+            "{:>5.1}% [{:>4.1}, {:>5.1}]",
+            100.0 * r,
+            100.0 * lo,
+            100.0 * hi
+        ),
+        _ => "n/a (no physics)".to_string(),
+    }
 }
 
 /// The ranking as text, the first `most` rows.

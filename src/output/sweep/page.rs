@@ -138,6 +138,7 @@ pub fn add_page(out: &mut Outputs, info: &SweepInfo<'_>, agg: &[AggregateRow]) -
 /// below `radius` is marked `*` (the footnote `note` is its caption).
 fn aggregate_html(agg: &[AggregateRow], radius: f64, note: Option<String>) -> Table {
     let f = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |x| format!("{x:.4}"));
+    let rate = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |x| format!("{x:.3}"));
     Table {
         caption: note.unwrap_or_default(),
         head: [
@@ -170,9 +171,9 @@ fn aggregate_html(agg: &[AggregateRow], radius: f64, note: Option<String>) -> Ta
                         if a.inflation_min < radius { " *" } else { "" }
                     ),
                     a.runs.to_string(),
-                    format!("{:.3}", a.success_rate),
-                    format!("{:.3}", a.success_low),
-                    format!("{:.3}", a.success_high),
+                    rate(a.success_rate),
+                    rate(a.success_low),
+                    rate(a.success_high),
                 ];
                 row.extend(a.outcomes().map(|n| n.to_string()));
                 row.extend([
