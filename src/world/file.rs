@@ -783,7 +783,7 @@ fn map_frame(ctx: &Ctx, m: &RawMap, kind: MapKind) -> Result<Option<(f64, Point2
                 return Err(ctx.err(
                     o,
                     "map.origin",
-                    p,
+                    format!("{:?}", o.get_ref().0),
                     &format!("[x, y] within +-{MAX_COORDINATE:e} m"),
                 ));
             }
