@@ -102,19 +102,18 @@ pub fn scen_point(world: &World, (x, y): (u32, u32)) -> Result<Point2> {
     ))
 }
 
-/// Drives every query of `job` as `setup` says, each run's report turned
-/// into `T` by `keep` as it ends (a report holds its grid: keep only what
-/// is needed), in the order of `job.outcomes`, whatever the number of
+/// Drives every query of `job` as `setup` says, each run's report (or
+/// the error that refused the run: a start the robot's disk cannot stand
+/// on, say; an outcome of its query, not of the whole check) turned into
+/// `T` by `keep` as it ends (a report holds its grid: keep only what is
+/// needed), in the order of `job.outcomes`, whatever the number of
 /// threads; `tick(done, total)` after each.
-///
-/// # Errors
-/// As [`super::run_query`] for the world and its grid.
 pub fn scen_drives<T: Send>(
     job: &ScenJob,
     setup: &ScenDriveSetup,
-    keep: &(dyn Fn(&Scenario, RunReport) -> T + Sync),
+    keep: &(dyn Fn(&Scenario, Result<RunReport>) -> T + Sync),
     tick: &(dyn Fn(u64, u64) + Sync),
-) -> Result<Vec<T>> {
+) -> Vec<T> {
     use rayon::prelude::*;
     use std::sync::atomic::{AtomicU64, Ordering};
     let total = job.outcomes.len() as u64;
@@ -124,16 +123,18 @@ pub fn scen_drives<T: Send>(
         .par_iter()
         .map(|o| {
             let q = &o.scenario;
-            let start = scen_point(world, (q.start_x, q.start_y))?;
-            let goal = scen_point(world, (q.goal_x, q.goal_y))?;
-            let mut query = RunQuery::between(world, (start, goal), setup.grid);
-            query.plan.model = CostModel::Octile;
-            query.plan.heuristic = setup.heuristic;
-            query.seed = setup.seed;
-            let report = run_query(world, &query)?;
+            let report = (|| {
+                let start = scen_point(world, (q.start_x, q.start_y))?;
+                let goal = scen_point(world, (q.goal_x, q.goal_y))?;
+                let mut query = RunQuery::between(world, (start, goal), setup.grid);
+                query.plan.model = CostModel::Octile;
+                query.plan.heuristic = setup.heuristic;
+                query.seed = setup.seed;
+                run_query(world, &query)
+            })();
             let kept = keep(q, report);
             tick(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            Ok(kept)
+            kept
         })
         .collect()
 }

@@ -582,6 +582,8 @@ pub(super) struct Load<'a> {
     pub reader: MapReader<'a>,
     /// `--unknown`, over the file's `[map] unknown`.
     pub unknown: Option<Unknown>,
+    /// The world file's path, the folder its `[map]` file is read from.
+    pub by: std::path::PathBuf,
 }
 
 pub(super) fn parse(text: &str, file: &str, load: &mut Load) -> Result<World> {
@@ -698,8 +700,21 @@ fn read_map(ctx: &Ctx, m: &RawMap, load: &mut Load) -> Result<(MapInfo, PixelMap
         (None, None) => Unknown::default(),
     };
     let frame = map_frame(ctx, m, kind)?;
-    let by = std::path::Path::new(ctx.file);
-    let (path, bytes) = load.reader.read(name, by, "map.file")?;
+    let (path, bytes) = load
+        .reader
+        .read(name, &load.by, "map.file")
+        .map_err(|e| match e {
+            Error::Io { path, source } => ctx.err(
+                &m.file,
+                "map.file",
+                path.display(),
+                &format!(
+                    "a map file gridnav can read (it {})",
+                    crate::error::io_words(&source)
+                ),
+            ),
+            e => e,
+        })?;
     let pixels = match (kind, frame) {
         (MapKind::Ros, _) => PixelMap::ros(&bytes, &path, &mut load.reader)?,
         (MapKind::Image, Some((res, origin))) => PixelMap::image(&bytes, &path, res, origin)?,
@@ -720,7 +735,10 @@ fn read_map(ctx: &Ctx, m: &RawMap, load: &mut Load) -> Result<(MapInfo, PixelMap
         return Err(ctx.err(
             &m.file,
             "map.file",
-            format!("a map {w} m x {h} m from {}", pixels.origin),
+            format!(
+                "a map {w} m x {h} m from [{:?}, {:?}]",
+                pixels.origin.x, pixels.origin.y
+            ),
             &format!("a map at most {MAX_SIDE:e} m a side, within +-{MAX_COORDINATE:e} m"),
         ));
     }

@@ -141,6 +141,55 @@ pub struct PixelMap {
     pub pixels: Vec<Pixel>,
 }
 
+/// The largest map file read, bytes: an image of [`MAX_MAP_PIXELS`] at 4
+/// bytes a pixel, and some (a `.map` is a byte a cell and a line break a
+/// row).
+pub const MAX_MAP_FILE_BYTES: u64 = 4 * MAX_MAP_PIXELS + (1 << 20);
+
+/// The largest world file read, bytes.
+pub const MAX_WORLD_FILE_BYTES: u64 = 64 << 20;
+
+/// The bytes of the regular file `path`, at most `cap` of them.
+///
+/// # Errors
+/// [`Error::Io`] for a file that cannot be read, is not a regular file (a
+/// folder, a pipe, a device: reading one could block or never end), or is
+/// larger than `cap`.
+pub fn read_file(path: &Path, cap: u64) -> Result<Vec<u8>> {
+    use std::io::Read as _;
+    let io = |source: std::io::Error| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if meta.is_dir() {
+        return Err(io(std::io::Error::other("is a folder, expected a file")));
+    }
+    if !meta.is_file() {
+        return Err(io(std::io::Error::other(
+            "is not a regular file (a pipe or a device), expected a file",
+        )));
+    }
+    if meta.len() > cap {
+        return Err(io(std::io::Error::other(format!(
+            "is {} bytes, more than the {cap} bytes gridnav reads from such a file",
+            meta.len()
+        ))));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(cap + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > cap {
+        return Err(io(std::io::Error::other(format!(
+            "grew past the {cap} bytes gridnav reads from such a file"
+        ))));
+    }
+    Ok(bytes)
+}
+
 /// A file a world reads beside it: its name as a sweep folder keeps it
 /// (the file's base name) and its bytes.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -207,10 +256,7 @@ impl<'a> MapReader<'a> {
         let (path, bytes) = match self.from {
             MapFiles::Disk => {
                 let path = by.parent().unwrap_or(Path::new("")).join(name);
-                let bytes = std::fs::read(&path).map_err(|source| Error::Io {
-                    path: path.clone(),
-                    source,
-                })?;
+                let bytes = read_file(&path, MAX_MAP_FILE_BYTES)?;
                 (path, bytes)
             }
             MapFiles::Carried { dir, files } => {
@@ -768,6 +814,13 @@ impl PixelMap {
 /// [`Error::Argument`] for a path that is no map file, or an image (its
 /// pixels' size is the world file's to give).
 pub fn wrapper(path: &Path, unknown: Unknown) -> Result<String> {
+    if path.file_name().and_then(|s| s.to_str()).is_none() {
+        return Err(Error::argument(
+            "world",
+            path.display(),
+            "a map file whose name is UTF-8 text (it is written into the world's [map] table): rename it, or wrap it in a world file",
+        ));
+    }
     let resolution = match MapKind::of(path) {
         Some(MapKind::Ros) => "",
         Some(MapKind::MovingAi) => "resolution = 1.0\n",

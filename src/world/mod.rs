@@ -468,6 +468,7 @@ impl World {
         let mut load = file::Load {
             reader: map::MapReader::new(map::MapFiles::Disk),
             unknown: None,
+            by: Path::new(source).to_path_buf(),
         };
         file::parse(text, source, &mut load)
     }
@@ -495,15 +496,12 @@ impl World {
             let text = map::wrapper(path, unknown.unwrap_or_default())?;
             (text.into_bytes(), None)
         } else {
-            let bytes = std::fs::read(path).map_err(|source| Error::Io {
-                path: path.to_path_buf(),
-                source,
-            })?;
-            (bytes, unknown)
+            (map::read_file(path, map::MAX_WORLD_FILE_BYTES)?, unknown)
         };
         let mut load = file::Load {
             reader: map::MapReader::new(map::MapFiles::Disk),
             unknown,
+            by: path.to_path_buf(),
         };
         let world = file::parse(utf8(&bytes, path)?, &path.display().to_string(), &mut load)?;
         if let (Some(u), None) = (unknown, &world.map) {
@@ -536,6 +534,7 @@ impl World {
                 files: &files.maps,
             }),
             unknown: None,
+            by: path.to_path_buf(),
         };
         file::parse(
             utf8(&files.world, path)?,
@@ -551,7 +550,12 @@ impl World {
     /// [`Error::Io`] for bytes that are not UTF-8, else as
     /// [`World::from_toml_str`].
     pub fn from_file_bytes(bytes: &[u8], path: &Path) -> Result<World> {
-        World::from_toml_str(utf8(bytes, path)?, &path.display().to_string())
+        let mut load = file::Load {
+            reader: map::MapReader::new(map::MapFiles::Disk),
+            unknown: None,
+            by: path.to_path_buf(),
+        };
+        file::parse(utf8(bytes, path)?, &path.display().to_string(), &mut load)
     }
 
     /// The embedded reference world (the ds1 landmarks).

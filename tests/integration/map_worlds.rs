@@ -168,6 +168,18 @@ fn a_world_files_map_table_refuses_what_does_not_fit() {
         &["--unknown", "[map]"],
     );
     assert!(!dir.join("s").exists());
+    // A map's image that is a device (endless) or a pipe (blocking) is
+    // refused before it is read.
+    std::fs::write(
+        dir.join("dev.yaml"),
+        "image: /dev/zero\nresolution: 0.05\norigin: [0, 0, 0]\n",
+    )
+    .unwrap();
+    refused(
+        &["--world", "dev.yaml", "grid"],
+        &dir,
+        &["/dev/zero", "not a regular file"],
+    );
     // A bare image has no pixel size: wrapped, it needs one.
     refused(
         &["--world", "maps/turtlebot3_world.pgm", "grid"],

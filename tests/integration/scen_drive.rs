@@ -46,7 +46,7 @@ fn a_movingai_map_drives_its_first_20_queries() {
     );
     assert!(text.contains("queries=20 mismatched=0"), "{text}");
     assert!(
-        text.contains("20 queries, 20 reached, 20 successes, 0 with collisions"),
+        text.contains("20 queries, 20 reached, 20 successes, 0 with collisions, 0 refused"),
         "{text}"
     );
     let rows = csv_rows(&dir.join("d/scen-drives.csv"));
@@ -114,7 +114,7 @@ fn scen_drives_on_a_world_file_around_the_map_and_refuses_what_does_not_fit() {
     );
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    assert!(text.contains("grid half: 0.5 m cells"), "{text}");
+    assert!(text.contains("grid map: 0.5 m cells"), "{text}");
     let rows = csv_rows(&dir.join("w/scen-drives.csv"));
     assert_eq!(rows.len(), 5);
     for r in &rows {

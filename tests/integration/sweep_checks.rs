@@ -217,7 +217,12 @@ fn two_sweeps_racing_for_one_folder_end_as_one_solo_sweep() {
         let err = String::from_utf8_lossy(&o.stderr);
         match o.status.code() {
             Some(0) => {}
-            Some(2) => assert!(err.contains("held by host"), "{err}"),
+            // The holder named, or (refused in the moment between the
+            // lock and the holder's line, under load) "another process".
+            Some(2) => assert!(
+                err.contains("held by host") || err.contains("held by another process"),
+                "{err}"
+            ),
             other => panic!("{other:?}: {err}"),
         }
     }

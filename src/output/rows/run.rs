@@ -473,15 +473,34 @@ pub struct ScenDriveRow {
     pub divergence_spatial_max: Option<f64>,
     /// Wall time of the run, ms (empty with `--no-timing`).
     pub run_ms: Option<f64>,
+    /// Why the run was refused before it drove (outcome `refused`: a
+    /// start the robot's disk cannot stand on, say); empty otherwise.
+    pub refused: Option<String>,
 }
 
-/// The row of query `q` driven as `r` on `world`.
+/// The row of query `q` driven as `r` on `world` (or refused: its error).
 pub fn scen_drive_row(
     world: &World,
     q: &crate::plan::Scenario,
-    r: &RunReport,
+    r: &crate::error::Result<RunReport>,
     timing: bool,
 ) -> ScenDriveRow {
+    let r = match r {
+        Ok(r) => r,
+        Err(e) => {
+            return ScenDriveRow {
+                line: q.line,
+                start_x: q.start_x,
+                start_y: q.start_y,
+                goal_x: q.goal_x,
+                goal_y: q.goal_y,
+                optimal: q.optimal,
+                outcome: "refused".into(),
+                refused: Some(e.to_string()),
+                ..ScenDriveRow::default()
+            };
+        }
+    };
     let s = run_summary_row(world, r, timing);
     let p = |p: crate::geometry::Point2| format!("{},{}", round_m(p.x), round_m(p.y));
     ScenDriveRow {
@@ -508,5 +527,6 @@ pub fn scen_drive_row(
         ref_time_to_goal: s.ref_time_to_goal,
         divergence_spatial_max: s.divergence_spatial_max,
         run_ms: s.run_ms,
+        refused: None,
     }
 }

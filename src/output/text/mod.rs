@@ -448,11 +448,12 @@ pub fn scen_drive_summary(
     let median = times
         .get(times.len() / 2)
         .map_or("-".to_string(), |t| format!("{t:.1} s"));
-    let total: f64 = times.iter().sum();
+    let total = times.iter().fold(0.0, |a, t| a + t);
+    let refused = rows.iter().filter(|r| r.refused.is_some()).count();
     let mut s = String::new();
     say!(
         s,
-        "drives on {} (grid {grid}: {} m cells, inflated {} m; robot radius {} m, physics with the kinematic reference): {n} queries, {reached} reached, {success} successes, {collided} with collisions; time to goal median {median}, total {total:.1} s driven to goals",
+        "drives on {} (grid {grid}: {} m cells, inflated {} m; robot radius {} m, physics with the kinematic reference): {n} queries, {reached} reached, {success} successes, {collided} with collisions, {refused} refused before driving; time to goal median {median}, total {total:.1} s driven to goals",
         world.name,
         crate::error::shown(params.resolution),
         crate::error::shown(params.inflation),

@@ -290,7 +290,7 @@ fn scen(world: Option<&Path>, a: &ScenArgs, timing: bool, text: &mut String) -> 
         out = output::bundles::scen_outputs(&job, dir, timing)?;
     }
     if let Some(w) = &drive_world {
-        let grid = scen_grid(w, world.is_some());
+        let grid = scen_grid(w);
         let setup = study::ScenDriveSetup {
             world: w,
             grid: (grid.0.as_str(), grid.1),
@@ -306,7 +306,7 @@ fn scen(world: Option<&Path>, a: &ScenArgs, timing: bool, text: &mut String) -> 
             &setup,
             &|q, r| output::rows::scen_drive_row(w, q, &r, timing),
             &|done, _| bar.set_position(done),
-        )?;
+        );
         bar.finish_and_clear();
         text.push_str(&output::text::scen_drive_summary(w, &grid, &rows));
         if let Some(dir) = &a.out {
@@ -366,23 +366,19 @@ fn scen_world(world: Option<&Path>, a: &ScenArgs) -> Result<World> {
     Ok(World::from_toml_str(&text, &a.map.display().to_string())?)
 }
 
-/// The grid `scen --drive` plans on: the first preset of `--world`'s file
-/// (`from_file`), else the
-/// map's cells inflated by the robot's radius held in metres (not rounded
-/// up to whole cells: at 1 m cells no free cell is inflated, so the plan
-/// is one of the check's optimal paths).
-fn scen_grid(world: &World, from_file: bool) -> (String, gridnav::world::GridParams) {
-    match world.grids.first() {
-        Some(g) if from_file => (g.name.clone(), g.params),
-        _ => (
-            "map".into(),
-            gridnav::world::GridParams {
-                resolution: world.map.as_ref().map_or(1.0, |m| m.resolution),
-                inflation: world.robot.radius,
-                ..gridnav::world::GridParams::default()
-            },
-        ),
-    }
+/// The grid `scen --drive` plans on: the map's cells inflated by the
+/// world's robot radius held in metres (not rounded up to whole cells: at
+/// 1 m cells no free cell is inflated, so the plan is one of the check's
+/// optimal paths).
+fn scen_grid(world: &World) -> (String, gridnav::world::GridParams) {
+    (
+        "map".into(),
+        gridnav::world::GridParams {
+            resolution: world.map.as_ref().map_or(1.0, |m| m.resolution),
+            inflation: world.robot.radius,
+            ..gridnav::world::GridParams::default()
+        },
+    )
 }
 
 fn grid(world: &World, a: &GridArgs, text: &mut String) -> Result<ExitCode> {
