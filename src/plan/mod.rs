@@ -26,7 +26,7 @@ pub use self::scenario::{
     Scenario, ScenarioOutcome, length_matches, parse_scenarios, solve_scenarios,
     solve_scenarios_with,
 };
-pub use self::search::{AStar, DStarLite, Heuristic, HeuristicKind};
+pub use self::search::{AStar, DStarLite, Heuristic, HeuristicKind, Jps, OfflinePlanner};
 pub use self::walk::{
     Decision, MAX_WALK_STEPS, Navigation, OnlineVariant, Pilot, ReplanEvent, Replanner, RunLimits,
     Walk, default_max_steps, follow_path, navigate, online_astar, visible_cells, walk_pilot,
@@ -144,6 +144,10 @@ named_enum! {
         DStarLite = "dstar-lite",
         /// Sensing-limited navigation replanned from scratch with A*.
         ReplanAStar = "replan-astar",
+        /// Jump point search once, with full knowledge of the grid: A*'s
+        /// optimal costs with far fewer expansions, under `octile` only
+        /// (its pruning rules assume √2 diagonals and no corner cutting).
+        Jps = "jps",
     }
 }
 
@@ -152,11 +156,14 @@ impl PlannerKind {
     /// its grids and buffers, measured on a 23-million-cell ds1 grid (peak
     /// RSS of `plan` and `run`, with a margin): offline and online A* 14
     /// and 14, online-revisit 21 (its learned costs), replan-astar 25 (the
-    /// known map and a second A*), D* Lite 116 (g, rhs, the queued keys).
+    /// known map and a second A*), D* Lite 116 (g, rhs, the queued keys);
+    /// jps 24 by its buffers (g 8, parent 4, the bits of the grid and of
+    /// its transposed copy 0.25, the touched list and the open list up to
+    /// 4 and more a jump point) over the grid and the report's copies.
     pub fn bytes_per_cell(self) -> u64 {
         match self {
             PlannerKind::Offline | PlannerKind::Online => 16,
-            PlannerKind::OnlineRevisit => 24,
+            PlannerKind::OnlineRevisit | PlannerKind::Jps => 24,
             PlannerKind::ReplanAStar => 32,
             PlannerKind::DStarLite => 128,
         }
@@ -166,7 +173,8 @@ impl PlannerKind {
     /// algorithm (a run's pilot, a plan's walk, what it reports).
     pub fn strategy(self) -> Strategy {
         match self {
-            PlannerKind::Offline => Strategy::Offline,
+            PlannerKind::Offline => Strategy::Offline(Algorithm::AStar),
+            PlannerKind::Jps => Strategy::Offline(Algorithm::Jps),
             PlannerKind::Online => Strategy::Online(OnlineVariant::NoRevisit),
             PlannerKind::OnlineRevisit => Strategy::Online(OnlineVariant::Revisit),
             PlannerKind::DStarLite => Strategy::Sensing(Replanner::DStarLite),
@@ -179,13 +187,36 @@ impl PlannerKind {
     pub fn senses(self) -> bool {
         matches!(self.strategy(), Strategy::Sensing(_))
     }
+
+    /// Whether the planner searches with the cost model's tight heuristic
+    /// whatever the query's (the replanners: D* Lite's exact keys need it;
+    /// jps: its jumps assume octile's).
+    pub fn fixes_heuristic(self) -> bool {
+        self.senses() || self == PlannerKind::Jps
+    }
+
+    /// The cost models the planner searches under: all, or `octile` only
+    /// (jps).
+    pub fn supports(self, model: CostModel) -> bool {
+        self != PlannerKind::Jps || model == CostModel::Octile
+    }
+}
+
+/// The search an offline planner runs once on the whole grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Algorithm {
+    /// A* on flat arrays ([`AStar`]).
+    AStar,
+    /// Jump point search on bit rows ([`Jps`]), `octile` only.
+    Jps,
 }
 
 /// How a planner goes from start to goal: what it knows, how it moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Strategy {
-    /// A* once, with full knowledge of the grid; the path is then driven.
-    Offline,
+    /// One search with full knowledge of the grid (A* or jump point
+    /// search); the path is then driven.
+    Offline(Algorithm),
     /// The course's online A*: one step at a time from where the robot is.
     Online(OnlineVariant),
     /// Sensing-limited navigation: moves on what it has sensed and
@@ -241,6 +272,9 @@ pub struct SearchStats {
     pub expanded: u64,
     /// Entries pushed onto the open list (including the start).
     pub pushes: u64,
+    /// Cells the jumps of a jump point search looked at (0 for the other
+    /// searches, whose `expanded` counts every cell they look at from).
+    pub scanned: u64,
     /// Wall time of the search.
     pub elapsed: Duration,
 }

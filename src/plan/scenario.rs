@@ -1,5 +1,5 @@
-//! MovingAI `.scen` scenario files, and checking A* against their optimal
-//! lengths (format in `shared/benchmarks/movingai/FORMAT.md`).
+//! MovingAI `.scen` scenario files, and checking A* (or jump point search)
+//! against their optimal lengths (format in `shared/benchmarks/movingai/FORMAT.md`).
 //!
 //! A version-1 line has 9 whitespace-separated fields: bucket, map, map
 //! width, map height, start x, start y, goal x, goal y, optimal length; a
@@ -9,7 +9,7 @@
 
 use std::time::Instant;
 
-use super::{AStar, CostModel, Heuristic, SearchStats};
+use super::{Algorithm, CostModel, Heuristic, OfflinePlanner, SearchStats};
 use crate::error::{Error, Result};
 use crate::grid::MovingAiMap;
 
@@ -160,7 +160,7 @@ pub fn length_matches(computed: Option<f64>, expected: f64) -> bool {
 pub struct ScenarioOutcome {
     /// The query.
     pub scenario: Scenario,
-    /// The cost A* found (`None`: no path).
+    /// The cost the search found (`None`: no path).
     pub cost: Option<f64>,
     /// Whether it agrees with the stored length.
     pub matched: bool,
@@ -181,18 +181,20 @@ pub fn solve_scenarios(
     heuristic: Heuristic,
     file: &str,
 ) -> Result<Vec<ScenarioOutcome>> {
-    solve_scenarios_with(map, scenarios, (every, heuristic), file, &|_, _| ())
+    let how = (every, heuristic, Algorithm::AStar);
+    solve_scenarios_with(map, scenarios, how, file, &|_, _| ())
 }
 
-/// [`solve_scenarios`], calling `tick(done, total)` after each query
-/// solved (a progress bar's door).
+/// [`solve_scenarios`] with `algorithm` (jump point search ignores the
+/// heuristic: it searches with octile's), calling `tick(done, total)`
+/// after each query solved (a progress bar's door).
 ///
 /// # Errors
 /// As [`solve_scenarios`].
 pub fn solve_scenarios_with(
     map: &MovingAiMap,
     scenarios: &[Scenario],
-    (every, heuristic): (usize, Heuristic),
+    (every, heuristic, algorithm): (usize, Heuristic, Algorithm),
     file: &str,
     tick: &dyn Fn(u64, u64),
 ) -> Result<Vec<ScenarioOutcome>> {
@@ -202,7 +204,7 @@ pub fn solve_scenarios_with(
         line,
         message,
     };
-    let mut astar = AStar::new(&map.grid, CostModel::Octile);
+    let mut planner = OfflinePlanner::new(&map.grid, CostModel::Octile, algorithm)?;
     let mut out = Vec::with_capacity(scenarios.len() / every.max(1) + 1);
     for s in scenarios.iter().step_by(every.max(1)) {
         if let (Some(w), Some(h)) = (s.map_width, s.map_height)
@@ -233,7 +235,7 @@ pub fn solve_scenarios_with(
         let start = cell("start", s.start_x, s.start_y)?;
         let goal = cell("goal", s.goal_x, s.goal_y)?;
         let t0 = Instant::now();
-        let (cost, mut stats) = astar.search(start, goal, heuristic);
+        let (cost, mut stats) = planner.search(start, goal, heuristic);
         stats.elapsed = t0.elapsed();
         out.push(ScenarioOutcome {
             matched: length_matches(cost, s.optimal),

@@ -324,7 +324,7 @@ struct PageDrives<'a> {
 fn drive_of<'a>(world: &World, files: &'a bundles::RunFiles, r: &RunReport) -> Drive<'a> {
     let res = r.grid.resolution();
     let sensed = match r.query.plan.planner.strategy() {
-        Strategy::Offline => 0,
+        Strategy::Offline(_) => 0,
         Strategy::Online(_) => 1,
         Strategy::Sensing(_) => {
             let range = r.query.plan.sensor_range.unwrap_or(res);

@@ -4,7 +4,9 @@
 use super::{PlanQuery, PlanReport, plan_on, plan_query};
 use crate::error::Result;
 use crate::grid::OccupancyGrid;
-use crate::plan::{AStar, CostModel, Heuristic, HeuristicKind, Outcome, PlannerKind};
+use crate::plan::{
+    AStar, CostModel, Heuristic, HeuristicKind, OfflinePlanner, Outcome, PlannerKind,
+};
 use crate::world::World;
 
 /// One row of the heuristic comparison.
@@ -109,7 +111,7 @@ pub fn compare_heuristics(
     let mut rows = Vec::with_capacity(queries.len() * heuristics.len());
     for q in queries {
         let grid = OccupancyGrid::from_world(world, &q.params)?;
-        let mut astar = AStar::new(&grid, q.model);
+        let mut astar = OfflinePlanner::AStar(Box::new(AStar::new(&grid, q.model)));
         let reference = plan_on(
             world,
             &grid,

@@ -30,5 +30,5 @@ pub use self::main_job::{
     SWEEP_RESOLUTIONS, SWEEP_SEEDS, TRAP_CASE, TRAP_DRIVES, main_job, sweep_runs,
 };
 pub use self::plan::{ExpandedCell, PlanQuery, PlanReport, plan_query};
-use self::plan::{endpoint, in_case, plan_on, sensor_range_of};
+use self::plan::{endpoint, in_case, offline_planner, plan_on, sensor_range_of};
 pub use self::scen::{ScenJob, scen_job};

@@ -7,8 +7,9 @@ use crate::geometry::Point2;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::grid::{CellState, Truth};
 use crate::plan::{
-    AStar, CostModel, Heuristic, OnlineVariant, Outcome, Path, PlannerKind, ReplanEvent, Replanner,
-    RunLimits, SearchStats, Strategy, Walk, follow_path, navigate, online_astar,
+    Algorithm, CostModel, Heuristic, OfflinePlanner, OnlineVariant, Outcome, Path, PlannerKind,
+    ReplanEvent, Replanner, RunLimits, SearchStats, Strategy, Walk, follow_path, navigate,
+    online_astar,
 };
 use crate::world::{GridParams, World};
 
@@ -64,13 +65,13 @@ pub struct PlanQuery {
 
 impl PlanQuery {
     /// Sets the planner. The replanning planners (D* Lite, repeated A*)
-    /// plan with the cost model's tight heuristic (D* Lite's exact keys
-    /// need it): for them the heuristic is replaced, and the one replaced
-    /// is returned when it differed.
+    /// and jps plan with the cost model's tight heuristic (D* Lite's exact
+    /// keys need it, jps's jumps assume it): for them the heuristic is
+    /// replaced, and the one replaced is returned when it differed.
     pub fn set_planner(&mut self, planner: PlannerKind) -> Option<Heuristic> {
         self.planner = planner;
         let tight = self.model.default_heuristic();
-        if planner.senses() && self.heuristic != tight {
+        if planner.fixes_heuristic() && self.heuristic != tight {
             return Some(std::mem::replace(&mut self.heuristic, tight));
         }
         None
@@ -120,12 +121,22 @@ impl PlanQuery {
         }
     }
 
-    /// Checks the grid parameters, the sensor range and the time limit
-    /// (each finite and > 0 when given).
+    /// Checks the planner against the cost model, the grid parameters, the
+    /// sensor range and the time limit (each finite and > 0 when given).
     ///
     /// # Errors
-    /// [`Error::Argument`] naming the parameter.
+    /// [`Error::Argument`] naming the parameter (the planner by its flag).
     pub fn validate(&self) -> Result<()> {
+        if !self.planner.supports(self.model) {
+            return Err(Error::argument(
+                "--planner",
+                format!("{} with --cost-model {}", self.planner, self.model),
+                format!(
+                    "a planner for the {} cost model, or --cost-model octile: {}'s pruning rules assume octile costs (diagonals √2, no corner cutting)",
+                    self.model, self.planner
+                ),
+            ));
+        }
         self.params.validate()?;
         if let Some(r) = self.sensor_range {
             if !(r.is_finite() && r > 0.0) {
@@ -222,7 +233,7 @@ impl PlanReport {
     /// is a one-step search); the replans of a replanning planner.
     pub fn plans(&self) -> usize {
         match self.query.planner.strategy() {
-            Strategy::Offline => 1,
+            Strategy::Offline(_) => 1,
             Strategy::Online(_) => self.stats.expanded as usize,
             Strategy::Sensing(_) => self.replans.len(),
         }
@@ -259,8 +270,22 @@ pub fn plan_query(world: &World, query: &PlanQuery) -> Result<PlanReport> {
         query.params.resolution / world.robot.limits.max_speed,
     )?;
     let grid = OccupancyGrid::from_world(world, &query.params)?;
-    let mut astar = AStar::new(&grid, query.model);
-    plan_on(world, &grid, &mut astar, query)
+    let mut planner = offline_planner(&grid, query)?;
+    plan_on(world, &grid, &mut planner, query)
+}
+
+/// The offline planner `query` plans with on `grid`: its planner's
+/// algorithm when it is offline, else A* (the walks run their own
+/// searches).
+///
+/// # Errors
+/// As [`OfflinePlanner::new`].
+pub(super) fn offline_planner(grid: &OccupancyGrid, query: &PlanQuery) -> Result<OfflinePlanner> {
+    let algorithm = match query.planner.strategy() {
+        Strategy::Offline(algorithm) => algorithm,
+        Strategy::Online(_) | Strategy::Sensing(_) => Algorithm::AStar,
+    };
+    OfflinePlanner::new(grid, query.model, algorithm)
 }
 
 /// Refuses a query whose grid and planner need more than the memory cap,
@@ -338,7 +363,7 @@ pub(super) fn check_events(world: &World, query: &PlanQuery, interval: f64) -> R
 pub(super) fn plan_on(
     world: &World,
     grid: &OccupancyGrid,
-    astar: &mut AStar,
+    astar: &mut OfflinePlanner,
     query: &PlanQuery,
 ) -> Result<PlanReport> {
     let start = endpoint(world, grid, query.model, "start", query.start)
@@ -353,7 +378,7 @@ pub(super) fn plan_on(
         time_limit: query.time_limit,
     };
     match query.planner.strategy() {
-        Strategy::Offline => {}
+        Strategy::Offline(_) => {}
         Strategy::Online(variant) => {
             return walk_online(world, grid, query, (start, goal), variant, &limits);
         }
@@ -375,10 +400,7 @@ pub(super) fn plan_on(
         },
         path,
         stats,
-        expanded: astar
-            .expanded()
-            .map(|(cell, g)| ExpandedCell { cell, g })
-            .collect(),
+        expanded: expanded_cells(astar.expanded()),
         replans: Vec::new(),
         sensor_range: None,
         times: Vec::new(),
@@ -464,6 +486,7 @@ fn replanning(
         expanded: run.expanded(),
         pushes: run.pushes(),
         elapsed: t0.elapsed(),
+        ..SearchStats::default()
     };
     let expanded = if query.record_expanded {
         expanded_cells(run.walk.cumulative())
@@ -539,6 +562,7 @@ fn walk_online(
         expanded: expanded.len() as u64,
         pushes: walk.evaluated,
         elapsed,
+        ..SearchStats::default()
     };
     if !query.record_expanded {
         expanded.clear();

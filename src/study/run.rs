@@ -3,13 +3,13 @@
 
 use std::time::{Duration, Instant};
 
-use super::{PlanQuery, PlanReport, endpoint, in_case, plan_on, sensor_range_of};
+use super::{PlanQuery, PlanReport, endpoint, in_case, offline_planner, plan_on, sensor_range_of};
 use crate::error::{Error, Result};
 use crate::geometry::{Point2, Pose};
 use crate::grid::{Cell, OccupancyGrid, Truth};
 use crate::metrics::{Divergence, DriveMetrics, divergence, drive_metrics};
 use crate::named::named_enum;
-use crate::plan::{AStar, Pilot, Strategy};
+use crate::plan::{OfflinePlanner, Pilot, Strategy};
 use crate::sim::{
     Body, ContactReport, Drive, DriveConfig, DriveMode, DriveOutcome, Kinematic, Physics,
     PhysicsSetup, Sensing, Trip, plan_then_drive, plan_while_drive,
@@ -335,10 +335,10 @@ fn plan_first(
     let q = &query.plan;
     match query.mode {
         DriveMode::PlanThenDrive => {
-            let mut astar = AStar::new(grid, q.model);
-            let plan = plan_on(world, grid, &mut astar, q)?;
-            let bytes = (q.planner == crate::plan::PlannerKind::Offline)
-                .then(|| astar.buffer_bytes() as u64);
+            let mut planner = offline_planner(grid, q)?;
+            let plan = plan_on(world, grid, &mut planner, q)?;
+            let bytes = matches!(q.planner.strategy(), Strategy::Offline(_))
+                .then(|| planner.buffer_bytes() as u64);
             Ok((Some(plan), bytes))
         }
         DriveMode::PlanWhileDrive => Ok((None, None)),
@@ -579,7 +579,10 @@ fn drive_on(setup: &Setup, body: &mut dyn Body) -> Result<ClosedLoop> {
 fn pilot(grid: &OccupancyGrid, q: &PlanQuery, start: Cell, goal: Cell) -> Result<Pilot> {
     let res = grid.resolution();
     Ok(match q.planner.strategy() {
-        Strategy::Offline => Pilot::offline(grid, q.model, q.heuristic, goal),
+        Strategy::Offline(algorithm) => {
+            let planner = OfflinePlanner::new(grid, q.model, algorithm)?;
+            Pilot::searching(planner, q.model, q.heuristic, goal)
+        }
         Strategy::Online(variant) => Pilot::online(grid, q.model, q.heuristic, goal, variant),
         Strategy::Sensing(replanner) => {
             let range = sensor_range_of(q, res)?;

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use crate::error::{Error, Result};
 use crate::grid::MovingAiMap;
-use crate::plan::{Heuristic, ScenarioOutcome, parse_scenarios, solve_scenarios_with};
+use crate::plan::{Algorithm, Heuristic, ScenarioOutcome, parse_scenarios, solve_scenarios_with};
 
 /// What a scenario check found.
 #[derive(Debug, Clone)]
@@ -15,6 +15,8 @@ pub struct ScenJob {
     pub label: String,
     /// Every query solved, in file order.
     pub outcomes: Vec<ScenarioOutcome>,
+    /// The search that solved them.
+    pub algorithm: Algorithm,
     /// Wall time of the solving.
     pub elapsed: Duration,
 }
@@ -26,16 +28,16 @@ impl ScenJob {
     }
 }
 
-/// Solves every `every`-th query of `scen` on `map` with `heuristic`,
-/// calling `tick(done, total)` after each query.
+/// Solves every `every`-th query of `scen` on `map` with `algorithm` (A*
+/// with `heuristic`, or jump point search), calling `tick(done, total)`
+/// after each query.
 ///
 /// # Errors
 /// [`Error::Io`] for files that cannot be read; the map's and the scenario
 /// file's own errors (line and field).
 pub fn scen_job(
     (map, scen): (&Path, &Path),
-    every: usize,
-    heuristic: Heuristic,
+    (every, heuristic, algorithm): (usize, Heuristic, Algorithm),
     tick: &dyn Fn(u64, u64),
 ) -> Result<ScenJob> {
     let grid = MovingAiMap::load(map)?;
@@ -46,10 +48,17 @@ pub fn scen_job(
     })?;
     let scenarios = parse_scenarios(&text, &label)?;
     let t0 = Instant::now();
-    let outcomes = solve_scenarios_with(&grid, &scenarios, (every, heuristic), &label, tick)?;
+    let outcomes = solve_scenarios_with(
+        &grid,
+        &scenarios,
+        (every, heuristic, algorithm),
+        &label,
+        tick,
+    )?;
     Ok(ScenJob {
         label,
         outcomes,
+        algorithm,
         elapsed: t0.elapsed(),
     })
 }

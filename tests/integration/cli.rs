@@ -885,7 +885,7 @@ fn cli_bad_sensor_range_and_planner_exit_two() {
     assert_bad_input(
         &["plan", "--case", "fine-A", "--planner", "bug2"],
         &[],
-        "planner is bug2, expected offline, online, online-revisit, dstar-lite or replan-astar",
+        "planner is bug2, expected offline, online, online-revisit, dstar-lite, replan-astar or jps",
     );
 }
 

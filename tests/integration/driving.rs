@@ -4,7 +4,7 @@
 //! runs reproducible, and dynamic worlds are driven through their events.
 
 use gridnav::grid::Truth;
-use gridnav::plan::{Outcome, PlannerKind};
+use gridnav::plan::{CostModel, Outcome, PlannerKind};
 use gridnav::sim::{DriveMode, DriveOutcome};
 use gridnav::study::{Bodies, RunQuery, RunReport, run_query};
 use gridnav::world::Noise;
@@ -170,6 +170,11 @@ fn every_planner_drives_in_both_modes_on_the_fine_cases() {
     for planner in PlannerKind::ALL {
         for mode in DriveMode::ALL {
             let mut q = RunQuery::for_case(&world, "fine-B", None).unwrap();
+            if !planner.supports(q.plan.model) {
+                // jps: octile only.
+                q.plan.model = CostModel::Octile;
+                q.plan.heuristic = CostModel::Octile.default_heuristic();
+            }
             q.plan.planner = planner;
             q.mode = mode;
             let r = run_query(&world, &q).unwrap();

@@ -1430,6 +1430,7 @@ impl Case {
                         let job = ScenJob {
                             label: self.inputs[1].0.clone(),
                             outcomes,
+                            algorithm: gridnav::plan::Algorithm::AStar,
                             elapsed: t0.elapsed(),
                         };
                         let _ = text::scen_summary(&job, false);

@@ -15,6 +15,7 @@ mod figures;
 mod fuzz;
 mod grids;
 mod heuristics;
+mod jps;
 mod json;
 mod layers;
 mod movingai;

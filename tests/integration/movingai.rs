@@ -61,16 +61,22 @@ fn movingai_sample_of_every_pair_matches_optimal_lengths() {
         )
         .unwrap();
         assert!(!out.is_empty());
-        for o in &out {
-            assert!(
-                o.matched,
-                "{label}:{}: expected {}, got {:?}",
-                o.scenario.line, o.scenario.optimal, o.cost
-            );
-        }
+        assert_all_matched(&label, &out);
         total += out.len();
     }
     assert!(total > 200, "{total}");
+}
+
+/// Fails naming the first query of `label` whose cost missed its optimal
+/// length.
+pub fn assert_all_matched(label: &str, out: &[gridnav::plan::ScenarioOutcome]) {
+    for o in out {
+        assert!(
+            o.matched,
+            "{label}:{}: expected {}, got {:?}",
+            o.scenario.line, o.scenario.optimal, o.cost
+        );
+    }
 }
 
 #[test]

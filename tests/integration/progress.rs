@@ -17,8 +17,11 @@ fn scen_calls_back_once_a_query_up_to_the_total() {
             &m.join("maps/dao/arena.map"),
             &m.join("scenarios/dao/arena.map.scen"),
         ),
-        7,
-        gridnav::plan::CostModel::Octile.default_heuristic(),
+        (
+            7,
+            gridnav::plan::CostModel::Octile.default_heuristic(),
+            gridnav::plan::Algorithm::AStar,
+        ),
         &|done, total| ticks.lock().unwrap().push((done, total)),
     )
     .unwrap();

@@ -32,7 +32,8 @@ pub struct SummaryRow {
     pub heuristic: String,
     /// Whether the heuristic is admissible under the cost model.
     pub admissible: bool,
-    /// `offline`, `online`, `online-revisit`, `dstar-lite` or `replan-astar`.
+    /// `offline`, `online`, `online-revisit`, `dstar-lite`, `replan-astar`
+    /// or `jps`.
     pub planner: String,
     /// `reached`, `no-path` or `stuck`.
     pub outcome: String,
@@ -382,6 +383,8 @@ pub struct ScenarioRow {
     pub expanded: u64,
     /// Open-list pushes.
     pub pushes: u64,
+    /// Cells the jumps looked at (jps; 0 for A*).
+    pub scanned: u64,
     /// Search wall time, µs (empty with `--no-timing`).
     pub search_us: Option<f64>,
 }
@@ -401,6 +404,7 @@ pub fn scenario_row(o: &ScenarioOutcome, timing: bool) -> ScenarioRow {
         matched: o.matched,
         expanded: o.stats.expanded,
         pushes: o.stats.pushes,
+        scanned: o.stats.scanned,
         search_us: timing.then_some(crate::output::write::millis(o.stats.elapsed) * 1e3),
     }
 }

@@ -8,6 +8,7 @@ use std::fmt::Write as _;
 pub mod columns;
 
 pub use self::columns::yes_no;
+use crate::plan::PlannerKind;
 use crate::study::{HeuristicComparison, PlanReport, RunReport};
 use crate::world::World;
 
@@ -65,11 +66,19 @@ pub fn describe_plan(world: &World, r: &PlanReport, timing: bool) -> String {
         q.start, r.start, q.goal, r.goal
     );
     plan_outcome(&mut s, r);
-    let _ = write!(
-        s,
-        "expanded {} cells, {} pushes",
-        r.stats.expanded, r.stats.pushes
-    );
+    if q.planner == PlannerKind::Jps {
+        let _ = write!(
+            s,
+            "expanded {} jump points, scanned {} cells, {} pushes",
+            r.stats.expanded, r.stats.scanned, r.stats.pushes
+        );
+    } else {
+        let _ = write!(
+            s,
+            "expanded {} cells, {} pushes",
+            r.stats.expanded, r.stats.pushes
+        );
+    }
     if !r.replans.is_empty() {
         let switches = r.replans.iter().filter(|p| p.switched).count();
         let _ = write!(
@@ -390,11 +399,19 @@ pub fn scen_mismatches(job: &crate::study::ScenJob, most: usize) -> String {
     s
 }
 
-/// The closing line of a scenario check.
+/// The closing line of a scenario check (jump point search's also counts
+/// the cells its jumps scanned).
 pub fn scen_summary(job: &crate::study::ScenJob, timing: bool) -> String {
     let expanded: u64 = job.outcomes.iter().map(|o| o.stats.expanded).sum();
+    let scanned = match job.algorithm {
+        crate::plan::Algorithm::AStar => String::new(),
+        crate::plan::Algorithm::Jps => format!(
+            " scanned={}",
+            job.outcomes.iter().map(|o| o.stats.scanned).sum::<u64>()
+        ),
+    };
     format!(
-        "queries={} mismatched={} expanded={} seconds={:.3}\n",
+        "queries={} mismatched={} expanded={}{scanned} seconds={:.3}\n",
         job.outcomes.len(),
         job.mismatched(),
         expanded,

@@ -13,7 +13,7 @@
 
 use super::{OnlineVariant, ReplanEvent, Replanner, RunLimits, Walk, visible_cells};
 use crate::grid::{Cell, CellState, OccupancyGrid, Truth};
-use crate::plan::{AStar, CostModel, DStarLite, Heuristic, Outcome, SearchStats};
+use crate::plan::{AStar, CostModel, DStarLite, Heuristic, OfflinePlanner, Outcome, SearchStats};
 
 /// Whether `c` is a cell of `grid` that `model` lets a path enter.
 fn passable(grid: &OccupancyGrid, model: CostModel, c: Cell) -> bool {
@@ -84,7 +84,7 @@ pub struct Pilot {
 
 enum Inner {
     Offline {
-        astar: Box<AStar>,
+        astar: Box<OfflinePlanner>,
         h: Heuristic,
         /// The rest of the plan, next cell last.
         path: Vec<Cell>,
@@ -114,11 +114,18 @@ pub(super) enum SensingPlanner {
 impl Pilot {
     /// A* with full knowledge of `grid` (a snapshot: the pilot never senses).
     pub fn offline(grid: &OccupancyGrid, model: CostModel, h: Heuristic, goal: Cell) -> Self {
+        let astar = OfflinePlanner::AStar(Box::new(AStar::new(grid, model)));
+        Pilot::searching(astar, model, h, goal)
+    }
+
+    /// An offline planner already built for a grid under `model` (A* or
+    /// jump point search: see [`OfflinePlanner`]), searching with `h`.
+    pub fn searching(planner: OfflinePlanner, model: CostModel, h: Heuristic, goal: Cell) -> Self {
         Pilot::with(
             model,
             goal,
             Inner::Offline {
-                astar: Box::new(AStar::new(grid, model)),
+                astar: Box::new(planner),
                 h,
                 path: Vec::new(),
                 searches: 0,
@@ -467,7 +474,7 @@ struct Moment {
 /// when the robot is off the plan (not where it was sent, nor further along
 /// it: `on_plan`) or the plan is used up.
 fn offline_decision(
-    astar: &mut AStar,
+    astar: &mut OfflinePlanner,
     h: Heuristic,
     path: &mut Vec<Cell>,
     (searches, expanded): (&mut usize, &mut u64),

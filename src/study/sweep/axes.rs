@@ -472,7 +472,7 @@ pub static KEYS: [Key; 17] = [
         Key {
             key: "planners",
             value_name: "P,P",
-            help: "Planners (default: offline)",
+            help: "Planners (default: offline; jps needs --cost-model octile)",
             form: Form::Names(','),
             get,
             put,
@@ -1002,6 +1002,16 @@ impl SweepSpec {
                     "at least one value",
                 ));
             }
+        }
+        if let Some(p) = self.planners.iter().find(|p| !p.supports(self.cost_model)) {
+            return Err(Error::argument(
+                "sweep planners (--planners, the spec's planners)",
+                format!("{p} with cost model {}", self.cost_model),
+                format!(
+                    "planners for the {} cost model, or cost model octile (--cost-model octile): {p}'s pruning rules assume octile costs (diagonals √2, no corner cutting)",
+                    self.cost_model
+                ),
+            ));
         }
         for c in &self.cases {
             world.case(c)?;

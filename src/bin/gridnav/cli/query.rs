@@ -69,7 +69,9 @@ pub struct QueryArgs {
     /// online A*: senses the 8 neighbours, never revisits), online-revisit
     /// (may revisit, learning as it goes; LRTA*), dstar-lite (senses within
     /// --sensor-range, assumes unknown cells free, repairs its plan with
-    /// D* Lite), replan-astar (the same, replanning from scratch with A*).
+    /// D* Lite), replan-astar (the same, replanning from scratch with A*),
+    /// jps (jump point search with full knowledge: A*'s optimal costs with
+    /// fewer expansions; --cost-model octile only).
     #[arg(long, value_name = "PLANNER", default_value = "offline")]
     pub planner: PlannerKind,
 
@@ -323,6 +325,11 @@ pub struct ScenArgs {
     /// Heuristic (default octile).
     #[arg(long, value_name = "H", default_value = "octile")]
     pub heuristic: Heuristic,
+
+    /// Planner: offline (A*) or jps (jump point search: the same optimal
+    /// costs, far fewer expansions; it searches with the octile heuristic).
+    #[arg(long, value_name = "PLANNER", default_value = "offline")]
+    pub planner: PlannerKind,
 
     /// Folder for scen.csv.
     #[arg(long, value_name = "DIR")]

@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use anyhow::{Result, bail};
 use gridnav::output::{self, Outputs};
-use gridnav::plan::CostModel;
+use gridnav::plan::{CostModel, Strategy};
 use gridnav::study::{self, PlanQuery};
 use gridnav::{OccupancyGrid, World};
 
@@ -264,13 +264,27 @@ fn plot(a: &PlotArgs, text: &mut String) -> Result<ExitCode> {
 }
 
 fn scen(a: &ScenArgs, timing: bool, text: &mut String) -> Result<ExitCode> {
-    warn_if_inadmissible(a.heuristic, CostModel::Octile);
+    let Strategy::Offline(algorithm) = a.planner.strategy() else {
+        bail!(
+            "--planner is {}, expected offline or jps: scen solves each query once with full knowledge of the map",
+            a.planner
+        );
+    };
+    if a.planner.fixes_heuristic() && a.heuristic != CostModel::Octile.default_heuristic() {
+        eprintln!(
+            "warning: --heuristic {} is ignored by {}: it plans with octile",
+            a.heuristic, a.planner
+        );
+    } else {
+        warn_if_inadmissible(a.heuristic, CostModel::Octile);
+    }
     let every = usize::try_from(a.every).unwrap_or(usize::MAX);
     let bar = progress(
         0,
         "scen: {pos}/{len} queries, {per_sec}, {eta} left {wide_bar}",
     )?;
-    let job = study::scen_job((&a.map, &a.scen), every, a.heuristic, &|done, total| {
+    let how = (every, a.heuristic, algorithm);
+    let job = study::scen_job((&a.map, &a.scen), how, &|done, total| {
         bar.set_length(total);
         bar.set_position(done);
     })?;

@@ -1,0 +1,186 @@
+//! Jump point search (`--planner jps`): its costs against a plain
+//! Dijkstra's and A*'s on seeded random grids, a sample of every shipped
+//! MovingAI scenario (all of them run in release from `.ci/run`), its path
+//! back in cells, and its refusal under the course cost model.
+
+use gridnav::grid::{CellState, MovingAiMap};
+use gridnav::plan::{AStar, Algorithm, CostModel, Jps, parse_scenarios, solve_scenarios_with};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+
+use crate::support::{Rules, brute_force_costs, data, random_cell, random_grid, scratch};
+use crate::sweep::gridnav;
+
+#[test]
+fn jps_costs_equal_dijkstra_and_astar_on_random_grids() {
+    let mut queries = 0;
+    let mut unreachable = 0;
+    for seed in 0..120u64 {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let (w, h) = (rng.random_range(1..48), rng.random_range(1..48));
+        let grid = random_grid(seed, w, h, [0.0, 0.1, 0.25, 0.4][seed as usize % 4]);
+        let mut jps = Jps::new(&grid);
+        let mut astar = AStar::new(&grid, CostModel::Octile);
+        for _ in 0..8 {
+            let s = random_cell(&mut rng, &grid);
+            if grid.state(s) != CellState::Free {
+                continue;
+            }
+            let truth = brute_force_costs(&grid, Rules::Octile, s);
+            for _ in 0..6 {
+                let t = random_cell(&mut rng, &grid);
+                let (cost, _) = jps.search(s, t);
+                let expected = truth[grid.index(t)];
+                let free = grid.state(t) == CellState::Free;
+                match cost {
+                    Some(c) => assert!(
+                        (c - expected).abs() < 1e-9,
+                        "seed {seed}: {s} -> {t}: jps {c}, Dijkstra {expected}"
+                    ),
+                    None => assert!(
+                        !expected.is_finite() || !free,
+                        "seed {seed}: {s} -> {t}: jps none, Dijkstra {expected}"
+                    ),
+                }
+                let a = astar.search(s, t, CostModel::Octile.default_heuristic()).0;
+                assert_eq!(cost, a, "seed {seed}: {s} -> {t}");
+                unreachable += usize::from(cost.is_none());
+                queries += 1;
+            }
+        }
+    }
+    assert!(
+        queries > 2_000 && unreachable > 100,
+        "{queries} {unreachable}"
+    );
+}
+
+#[test]
+fn jps_sample_of_every_shipped_scenario_matches_optimal_lengths() {
+    let mut total = 0;
+    for (map_path, scen_path) in crate::movingai::pairs() {
+        let map = MovingAiMap::load(&map_path).unwrap();
+        let label = scen_path.display().to_string();
+        let scen = parse_scenarios(&std::fs::read_to_string(&scen_path).unwrap(), &label).unwrap();
+        let every = if map.width() * map.height() > 100_000 {
+            29
+        } else {
+            5
+        };
+        let h = CostModel::Octile.default_heuristic();
+        let out = solve_scenarios_with(&map, &scen, (every, h, Algorithm::Jps), &label, &|_, _| ())
+            .unwrap();
+        crate::movingai::assert_all_matched(&label, &out);
+        total += out.len();
+    }
+    assert!(total > 1_000, "{total}");
+}
+
+#[test]
+fn cli_plan_jps_writes_a_connected_path_of_astars_cost() {
+    let dir = scratch("jps-plan");
+    let mut costs = Vec::new();
+    for planner in ["offline", "jps"] {
+        let out = format!("p-{planner}");
+        let o = gridnav(
+            &[
+                "plan",
+                "--case",
+                "fine-B",
+                "--cost-model",
+                "octile",
+                "--planner",
+                planner,
+                "--out",
+                &out,
+            ],
+            &dir,
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let summary = crate::support::csv_rows(&dir.join(&out).join("summary.csv"));
+        costs.push(summary[0]["cost"].clone());
+        let path = crate::support::csv_rows(&dir.join(&out).join("path.csv"));
+        let cells: Vec<(i64, i64)> = path
+            .iter()
+            .map(|r| (r["ix"].parse().unwrap(), r["iy"].parse().unwrap()))
+            .collect();
+        assert!(cells.len() > 2);
+        for w in cells.windows(2) {
+            let (dx, dy) = ((w[1].0 - w[0].0).abs(), (w[1].1 - w[0].1).abs());
+            assert!(dx <= 1 && dy <= 1 && dx + dy > 0, "{planner}: {w:?}");
+        }
+        let text = String::from_utf8_lossy(&o.stdout).into_owned();
+        if planner == "jps" {
+            assert!(text.contains(" jump points, scanned "), "{text}");
+        }
+    }
+    assert_eq!(costs[0], costs[1]);
+}
+
+#[test]
+fn cli_jps_under_course_costs_is_refused_naming_the_flag_or_axis() {
+    let dir = scratch("jps-course");
+    let o = gridnav(&["plan", "--case", "fine-A", "--planner", "jps"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(
+        e.contains("--planner is jps with --cost-model course"),
+        "{e}"
+    );
+    let o = gridnav(
+        &[
+            "run",
+            "--case",
+            "coarse-A",
+            "--planner",
+            "jps",
+            "--cost-model",
+            "course",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let o = gridnav(
+        &[
+            "sweep",
+            "--cases",
+            "coarse-A",
+            "--planners",
+            "offline,jps",
+            "--out",
+            "s",
+        ],
+        &dir,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert!(e.contains("sweep planners (--planners"), "{e}");
+    assert!(!dir.join("s/runs.csv").exists());
+}
+
+#[test]
+fn cli_scen_jps_counts_scanned_cells_and_refuses_walking_planners() {
+    let dir = scratch("jps-scen");
+    let m = data().join("movingai");
+    let (map, scen) = (
+        m.join("maps/dao/arena.map"),
+        m.join("scenarios/dao/arena.map.scen"),
+    );
+    let (map, scen) = (map.to_str().unwrap(), scen.to_str().unwrap());
+    let o = gridnav(&["scen", map, scen, "--planner", "jps", "--out", "s"], &dir);
+    assert!(o.status.success());
+    let last = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .last()
+        .unwrap()
+        .to_string();
+    assert!(
+        last.starts_with("queries=160 mismatched=0 expanded="),
+        "{last}"
+    );
+    assert!(last.contains(" scanned="), "{last}");
+    let rows = crate::support::csv_rows(&dir.join("s/scen.csv"));
+    assert!(rows.iter().any(|r| r["scanned"] != "0"));
+    let o = gridnav(&["scen", map, scen, "--planner", "online"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+}
