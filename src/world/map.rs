@@ -814,6 +814,14 @@ impl PixelMap {
 /// [`Error::Argument`] for a path that is no map file, or an image (its
 /// pixels' size is the world file's to give).
 pub fn wrapper(path: &Path, unknown: Unknown) -> Result<String> {
+    wrapper_at(path, unknown, None)
+}
+
+/// [`wrapper`], a MovingAI map's cells `resolution` m (`None`: 1 m).
+///
+/// # Errors
+/// As [`wrapper`].
+pub fn wrapper_at(path: &Path, unknown: Unknown, resolution: Option<f64>) -> Result<String> {
     if path.file_name().and_then(|s| s.to_str()).is_none() {
         return Err(Error::argument(
             "world",
@@ -823,7 +831,7 @@ pub fn wrapper(path: &Path, unknown: Unknown) -> Result<String> {
     }
     let resolution = match MapKind::of(path) {
         Some(MapKind::Ros) => "",
-        Some(MapKind::MovingAi) => "resolution = 1.0\n",
+        Some(MapKind::MovingAi) => &format!("resolution = {:?}\n", resolution.unwrap_or(1.0)),
         Some(MapKind::Image) => {
             return Err(Error::argument(
                 "world",

@@ -465,12 +465,7 @@ impl World {
     /// assert_eq!(w.cases.len(), 6);
     /// ```
     pub fn from_toml_str(text: &str, source: &str) -> Result<World> {
-        let mut load = file::Load {
-            reader: map::MapReader::new(map::MapFiles::Disk),
-            unknown: None,
-            by: Path::new(source).to_path_buf(),
-        };
-        file::parse(text, source, &mut load)
+        parse_at(text, Path::new(source), map::MapFiles::Disk, None).map(|(w, _)| w)
     }
 
     /// Reads and validates a world file (TOML), or a map file given as
@@ -498,12 +493,7 @@ impl World {
         } else {
             (map::read_file(path, map::MAX_WORLD_FILE_BYTES)?, unknown)
         };
-        let mut load = file::Load {
-            reader: map::MapReader::new(map::MapFiles::Disk),
-            unknown,
-            by: path.to_path_buf(),
-        };
-        let world = file::parse(utf8(&bytes, path)?, &path.display().to_string(), &mut load)?;
+        let (world, maps) = parse_at(utf8(&bytes, path)?, path, map::MapFiles::Disk, unknown)?;
         if let (Some(u), None) = (unknown, &world.map) {
             return Err(Error::argument(
                 "unknown",
@@ -514,10 +504,7 @@ impl World {
                 ),
             ));
         }
-        let files = WorldFiles {
-            world: bytes,
-            maps: load.reader.read,
-        };
+        let files = WorldFiles { world: bytes, maps };
         Ok((world, files))
     }
 
@@ -528,19 +515,11 @@ impl World {
     /// # Errors
     /// As [`World::load`], the copies' missing files as [`Error::Io`].
     pub fn from_files(files: &WorldFiles, path: &Path, dir: &Path) -> Result<World> {
-        let mut load = file::Load {
-            reader: map::MapReader::new(map::MapFiles::Carried {
-                dir,
-                files: &files.maps,
-            }),
-            unknown: None,
-            by: path.to_path_buf(),
+        let carried = map::MapFiles::Carried {
+            dir,
+            files: &files.maps,
         };
-        file::parse(
-            utf8(&files.world, path)?,
-            &path.display().to_string(),
-            &mut load,
-        )
+        parse_at(utf8(&files.world, path)?, path, carried, None).map(|(w, _)| w)
     }
 
     /// A world file's bytes read from `path` (named in errors), parsed
@@ -550,12 +529,7 @@ impl World {
     /// [`Error::Io`] for bytes that are not UTF-8, else as
     /// [`World::from_toml_str`].
     pub fn from_file_bytes(bytes: &[u8], path: &Path) -> Result<World> {
-        let mut load = file::Load {
-            reader: map::MapReader::new(map::MapFiles::Disk),
-            unknown: None,
-            by: path.to_path_buf(),
-        };
-        file::parse(utf8(bytes, path)?, &path.display().to_string(), &mut load)
+        parse_at(utf8(bytes, path)?, path, map::MapFiles::Disk, None).map(|(w, _)| w)
     }
 
     /// The embedded reference world (the ds1 landmarks).
@@ -637,6 +611,24 @@ impl World {
             ))
         }
     }
+}
+
+/// The world of the file text `text` read from `path` (named in
+/// messages; its `[map]`'s file read from `from`, relative to its folder),
+/// `unknown` over the file's `[map] unknown`; with the map files read.
+fn parse_at(
+    text: &str,
+    path: &Path,
+    from: map::MapFiles,
+    unknown: Option<map::Unknown>,
+) -> Result<(World, Vec<map::MapFile>)> {
+    let mut load = file::Load {
+        reader: map::MapReader::new(from),
+        unknown,
+        by: path.to_path_buf(),
+    };
+    let world = file::parse(text, &path.display().to_string(), &mut load)?;
+    Ok((world, load.reader.read))
 }
 
 /// `bytes` (read from `path`) as text.

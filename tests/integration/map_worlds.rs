@@ -8,25 +8,7 @@ use gridnav::grid::{CellState, MovingAiMap, OccupancyGrid};
 use gridnav::world::World;
 
 use crate::support::{csv_rows, data, scratch};
-
-fn gridnav(args: &[&str], dir: &Path) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_gridnav"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
-}
-
-/// `args` run in `dir`, which must succeed: its standard output.
-fn ok(args: &[&str], dir: &Path) -> String {
-    let o = gridnav(args, dir);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
+use crate::sweep::{gridnav, ok};
 
 /// `args` run in `dir`, which must be refused with exit 2 and a message
 /// holding each of `needles`; no folder `out` is left.

@@ -1,17 +1,9 @@
 //! `scen --drive`: a MovingAI map's queries driven on the physics body,
 //! beside the optimal-length check.
 
-use std::path::Path;
 
 use crate::support::{csv_rows, data, scratch};
-
-fn gridnav(args: &[&str], dir: &Path) -> std::process::Output {
-    std::process::Command::new(env!("CARGO_BIN_EXE_gridnav"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
-}
+use crate::sweep::gridnav;
 
 /// A folder holding arena.map and the first 20 queries of its scenario
 /// file (`first20.scen`).

@@ -368,15 +368,7 @@ fn scen_world(world: Option<&Path>, a: &ScenArgs) -> Result<World> {
     if !(cell.is_finite() && cell > 0.0 && cell <= 1000.0) {
         bail!("--cell is {cell}, expected a cell side > 0 m, at most 1000 m");
     }
-    let name = a
-        .map
-        .file_stem()
-        .map_or_else(|| "map".into(), |s| s.to_string_lossy().into_owned());
-    let file = a
-        .map
-        .file_name()
-        .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-    let text = format!("name = {name:?}\n[map]\nfile = {file:?}\nresolution = {cell:?}\n");
+    let text = gridnav::world::map::wrapper_at(&a.map, Unknown::default(), Some(cell))?;
     Ok(World::from_toml_str(&text, &a.map.display().to_string())?)
 }
 
