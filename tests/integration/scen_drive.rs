@@ -1,7 +1,6 @@
 //! `scen --drive`: a MovingAI map's queries driven on the physics body,
 //! beside the optimal-length check.
 
-
 use crate::support::{csv_rows, data, scratch};
 use crate::sweep::gridnav;
 
