@@ -272,8 +272,10 @@ pub struct SearchStats {
     pub expanded: u64,
     /// Entries pushed onto the open list (including the start).
     pub pushes: u64,
-    /// Cells the jumps of a jump point search looked at (0 for the other
-    /// searches, whose `expanded` counts every cell they look at from).
+    /// Cells the search looked at: the cells a jump point search's jumps
+    /// scanned; for the searches that go cell by cell (A*, D* Lite, the
+    /// walks), their expanded cells, so that effort compares like with
+    /// like across planners.
     pub scanned: u64,
     /// Wall time of the search.
     pub elapsed: Duration,

@@ -485,8 +485,8 @@ fn replanning(
     let stats = SearchStats {
         expanded: run.expanded(),
         pushes: run.pushes(),
+        scanned: run.expanded(),
         elapsed: t0.elapsed(),
-        ..SearchStats::default()
     };
     let expanded = if query.record_expanded {
         expanded_cells(run.walk.cumulative())
@@ -561,8 +561,8 @@ fn walk_online(
     let stats = SearchStats {
         expanded: expanded.len() as u64,
         pushes: walk.evaluated,
+        scanned: expanded.len() as u64,
         elapsed,
-        ..SearchStats::default()
     };
     if !query.record_expanded {
         expanded.clear();

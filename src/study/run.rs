@@ -212,6 +212,10 @@ pub struct RunReport {
     /// Planning effort: cells expanded, or neighbours evaluated by online
     /// A*; 0 for a given route.
     pub effort: u64,
+    /// Cells the planner looked at ([`crate::plan::SearchStats::scanned`]):
+    /// the cells jump point search's jumps scanned; `effort` for the
+    /// planners that go cell by cell.
+    pub scanned: u64,
     /// Bytes of the planner's search buffers, from their sizes (offline A*
     /// planning then driving, and every pilot planning while driving).
     pub search_bytes: Option<u64>,
@@ -276,6 +280,7 @@ struct ClosedLoop {
     drive: Drive,
     plans: usize,
     effort: u64,
+    scanned: u64,
     search_bytes: Option<u64>,
 }
 
@@ -343,6 +348,7 @@ pub fn run_query(world: &World, query: &RunQuery) -> Result<RunReport> {
         mismatch,
         plans: truth.plans,
         effort: truth.effort,
+        scanned: truth.scanned,
         search_bytes: truth.search_bytes,
         elapsed: t0.elapsed(),
     })
@@ -705,6 +711,7 @@ fn drive_on(setup: &Setup, body: &mut dyn Body) -> Result<ClosedLoop> {
             drive: drive_route(body, &mut truth, route, q.model, config),
             plans: 0,
             effort: 0,
+            scanned: 0,
             search_bytes: None,
         }
     } else if let Some(plan) = plan {
@@ -715,6 +722,7 @@ fn drive_on(setup: &Setup, body: &mut dyn Body) -> Result<ClosedLoop> {
             drive,
             plans,
             effort: plan.stats.expanded,
+            scanned: plan.stats.scanned,
             search_bytes: setup.search_bytes,
         }
     } else {
@@ -724,6 +732,7 @@ fn drive_on(setup: &Setup, body: &mut dyn Body) -> Result<ClosedLoop> {
             drive,
             plans: pilot.plans(),
             effort: pilot.effort(),
+            scanned: pilot.scanned(),
             search_bytes: Some(pilot.search_bytes()),
         }
     })

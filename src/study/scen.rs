@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::geometry::Point2;
 use crate::grid::MovingAiMap;
 use crate::plan::{
-    Algorithm, CostModel, Heuristic, Scenario, ScenarioOutcome, parse_scenarios,
+    Algorithm, CostModel, Heuristic, PlannerKind, Scenario, ScenarioOutcome, parse_scenarios,
     solve_scenarios_with,
 };
 use crate::world::{GridParams, World};
@@ -81,6 +81,8 @@ pub struct ScenDriveSetup<'w> {
     pub grid: (&'w str, GridParams),
     /// The planner's heuristic (the check's).
     pub heuristic: Heuristic,
+    /// The planner: the check's, `offline` (A*) or `jps`.
+    pub planner: PlannerKind,
     /// Seed of every run.
     pub seed: u64,
 }
@@ -139,6 +141,7 @@ pub fn scen_drives<T: Send>(
                 let mut query = RunQuery::between(world, (start, goal), setup.grid);
                 query.plan.model = CostModel::Octile;
                 query.plan.heuristic = setup.heuristic;
+                query.plan.set_planner(setup.planner);
                 query.seed = setup.seed;
                 run_query(world, &query)
             })();

@@ -142,7 +142,7 @@ fn cli_plan_writes_the_documented_schema() {
     assert!(stdout(&o).contains("outcome reached"));
     assert_eq!(
         header(&dir.join("res/summary.csv")),
-        "world,case,grid,resolution,inflation,inflation_shape,cost_model,heuristic,admissible,planner,outcome,start_x,start_y,goal_x,goal_y,start_ix,start_iy,goal_ix,goal_iy,cost,steps,length_m,blocked_cells,expanded,pushes,plan_ms,replans,path_switches,sensor_range_m"
+        "world,case,grid,resolution,inflation,inflation_shape,cost_model,heuristic,admissible,planner,outcome,start_x,start_y,goal_x,goal_y,start_ix,start_iy,goal_ix,goal_iy,cost,steps,length_m,blocked_cells,expanded,scanned,pushes,plan_ms,replans,path_switches,sensor_range_m"
     );
     assert_eq!(
         header(&dir.join("res/path.csv")),
@@ -972,7 +972,7 @@ fn cli_run_writes_trajectory_and_summary_with_the_documented_columns() {
     );
     assert_eq!(
         header(&dir.join("r/summary.csv")),
-        "world,case,grid,resolution,planner,cost_model,mode,controller,noise,seed,outcome,stuck_cause,success,time_to_goal,duration,path_length,planned_length,planned_cost,route_clearance,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,max_v_cmd,max_omega_cmd,plans,effort,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,localization,localization_error_final,localization_error_max,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms"
+        "world,case,grid,resolution,planner,cost_model,mode,controller,noise,seed,outcome,stuck_cause,success,time_to_goal,duration,path_length,planned_length,planned_cost,route_clearance,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,max_v_cmd,max_omega_cmd,plans,effort,scanned,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,localization,localization_error_final,localization_error_max,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms"
     );
     let s = &rows(&dir.join("r/summary.csv"))[0];
     assert_eq!(s["outcome"], "reached");

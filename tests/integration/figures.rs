@@ -515,8 +515,8 @@ fn plot_draws_extreme_numbers_in_range_without_panicking() {
         ),
         (
             "summary.csv",
-            "world,case,grid,resolution,inflation,inflation_shape,cost_model,heuristic,admissible,planner,outcome,start_x,start_y,goal_x,goal_y,start_ix,start_iy,goal_ix,goal_iy,cost,steps,length_m,blocked_cells,expanded,pushes,plan_ms,replans,path_switches,sensor_range_m\n\
-             huge,far,custom,1e299,0,square,course,zero,true,offline,reached,0,0,1e300,1e300,0,0,9,9,1e308,4000000000,1e308,0,18446744073709551615,0,,1,,\n",
+            "world,case,grid,resolution,inflation,inflation_shape,cost_model,heuristic,admissible,planner,outcome,start_x,start_y,goal_x,goal_y,start_ix,start_iy,goal_ix,goal_iy,cost,steps,length_m,blocked_cells,expanded,scanned,pushes,plan_ms,replans,path_switches,sensor_range_m\n\
+             huge,far,custom,1e299,0,square,course,zero,true,offline,reached,0,0,1e300,1e300,0,0,9,9,1e308,4000000000,1e308,0,18446744073709551615,18446744073709551615,0,,1,,\n",
         ),
         (
             "grid.csv",

@@ -99,6 +99,15 @@ fn cli_plan_jps_writes_a_connected_path_of_astars_cost() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let summary = crate::support::csv_rows(&dir.join(&out).join("summary.csv"));
         costs.push(summary[0]["cost"].clone());
+        let (expanded, scanned): (u64, u64) = (
+            summary[0]["expanded"].parse().unwrap(),
+            summary[0]["scanned"].parse().unwrap(),
+        );
+        if planner == "jps" {
+            assert!(scanned > expanded, "{:?}", summary[0]);
+        } else {
+            assert_eq!(scanned, expanded, "{:?}", summary[0]);
+        }
         let path = crate::support::csv_rows(&dir.join(&out).join("path.csv"));
         let cells: Vec<(i64, i64)> = path
             .iter()
@@ -183,4 +192,118 @@ fn cli_scen_jps_counts_scanned_cells_and_refuses_walking_planners() {
     assert!(rows.iter().any(|r| r["scanned"] != "0"));
     let o = gridnav(&["scen", map, scen, "--planner", "online"], &dir);
     assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn scanned_compares_jps_and_astar_effort_in_runs_sweeps_and_figures() {
+    let dir = scratch("jps-scanned");
+    // A sweep of both planners: runs.csv carries `scanned`, A*'s equal to
+    // its cells expanded, jps's the cells its jumps looked at.
+    let o = gridnav(
+        &[
+            "--no-timing",
+            "sweep",
+            "--cases",
+            "fine-A,fine-B",
+            "--planners",
+            "offline,jps",
+            "--cost-model",
+            "octile",
+            "--model",
+            "kinematic",
+            "--quiet",
+            "--out",
+            "s",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let runs = crate::support::csv_rows(&dir.join("s/runs.csv"));
+    assert_eq!(runs.len(), 4);
+    let n =
+        |r: &std::collections::HashMap<String, String>, k: &str| -> f64 { r[k].parse().unwrap() };
+    for case in ["fine-A", "fine-B"] {
+        let of = |p: &str| {
+            runs.iter()
+                .find(|r| r["case"] == case && r["planner"] == p)
+                .unwrap()
+        };
+        let (a, j) = (of("offline"), of("jps"));
+        assert_eq!(a["scanned"], a["expanded"], "{a:?}");
+        assert_eq!(a["path_cost"], j["path_cost"]);
+        // A jump point search expands a few jump points but looks at every
+        // cell of its path at least (each is on a jump).
+        // (path_cost is in cells: a move costs at most √2.)
+        let steps = n(j, "path_cost") / std::f64::consts::SQRT_2;
+        assert!(n(j, "expanded") < n(j, "scanned"), "{j:?}");
+        assert!(n(j, "scanned") >= steps, "{j:?}");
+        assert!(n(j, "expanded") < n(a, "expanded"), "{j:?} {a:?}");
+    }
+    // The aggregate summarizes it, and the effort figures draw it.
+    let agg = crate::support::csv_rows(&dir.join("s/aggregate.csv"));
+    assert!(agg.iter().all(|r| r.contains_key("scanned_median")));
+    let figures: String = (1..=12)
+        .filter_map(|i| std::fs::read_to_string(dir.join(format!("s/figure-{i}.svg"))).ok())
+        .collect();
+    assert!(
+        figures.contains("cells looked at"),
+        "no effort figure of scanned cells"
+    );
+    // A run's summary.csv carries it too.
+    let o = gridnav(
+        &[
+            "--no-timing",
+            "run",
+            "--case",
+            "fine-B",
+            "--planner",
+            "jps",
+            "--cost-model",
+            "octile",
+            "--model",
+            "kinematic",
+            "--out",
+            "r",
+        ],
+        &dir,
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s = crate::support::csv_rows(&dir.join("r/summary.csv"));
+    let b = runs
+        .iter()
+        .find(|r| r["case"] == "fine-B" && r["planner"] == "jps")
+        .unwrap();
+    assert_eq!(s[0]["effort"], b["expanded"]);
+    assert_eq!(s[0]["scanned"], b["scanned"]);
+}
+
+#[test]
+fn scanned_counts_the_cells_a_jump_looks_at_in_a_corridor() {
+    use gridnav::grid::{Cell, CellState};
+    use gridnav::plan::{Algorithm, CostModel, OfflinePlanner};
+    use gridnav::{OccupancyGrid, Point2};
+    // A corridor one cell high. From the start (expanded: 1) the jump east
+    // looks at 9 cells and reaches the goal (expanded: 2); west, north and
+    // south each look at the one cell they stop on, the wall (3 more);
+    // the diagonals cannot start (no corner cutting), looking at nothing.
+    let grid = OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, 10, 1, 1 << 20).unwrap();
+    let h = CostModel::Octile.default_heuristic();
+    let mut jps = OfflinePlanner::new(&grid, CostModel::Octile, Algorithm::Jps).unwrap();
+    let (cost, stats) = jps.search(Cell::new(0, 0), Cell::new(9, 0), h);
+    assert_eq!(cost, Some(9.0));
+    assert_eq!((stats.expanded, stats.scanned), (2, 12), "{stats:?}");
+    // A* expands the ten cells of the corridor, the goal last, and looks
+    // at each as it expands it.
+    let mut astar = OfflinePlanner::new(&grid, CostModel::Octile, Algorithm::AStar).unwrap();
+    let (_, a) = astar.search(Cell::new(0, 0), Cell::new(9, 0), h);
+    assert_eq!((a.expanded, a.scanned), (10, 10), "{a:?}");
+    // A wall across a 10 x 3 room but for one door cell: the jump from the
+    // start finds the door's forced neighbours.
+    let mut room = OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, 10, 3, 1 << 20).unwrap();
+    room.set(Cell::new(5, 0), CellState::Occupied);
+    room.set(Cell::new(5, 2), CellState::Occupied);
+    let mut jps = OfflinePlanner::new(&room, CostModel::Octile, Algorithm::Jps).unwrap();
+    let (cost, stats) = jps.search(Cell::new(0, 1), Cell::new(9, 1), h);
+    assert_eq!(cost, Some(9.0));
+    assert!(stats.scanned >= 9 && stats.expanded <= 3, "{stats:?}");
 }

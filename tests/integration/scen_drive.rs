@@ -77,6 +77,34 @@ fn a_movingai_map_drives_its_first_20_queries() {
         std::fs::read(dir.join("d/scen-drives.csv")).unwrap(),
         std::fs::read(dir.join("e/scen-drives.csv")).unwrap()
     );
+    assert!(rows.iter().all(|r| r["planner"] == "offline"));
+    // The check's planner plans the drives: jps, the same optimal costs.
+    let jps = [
+        "--no-timing",
+        "scen",
+        "arena.map",
+        "first20.scen",
+        "--planner",
+        "jps",
+        "--drive",
+        "--out",
+        "j",
+    ];
+    let o = gridnav(&jps, &dir);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{text}");
+    assert!(text.contains("20 reached"), "{text}");
+    let by_jps = csv_rows(&dir.join("j/scen-drives.csv"));
+    assert_eq!(by_jps.len(), 20);
+    for (j, a) in by_jps.iter().zip(&rows) {
+        assert_eq!(j["planner"], "jps", "{j:?}");
+        assert_eq!(j["outcome"], "reached", "{j:?}");
+        let (cj, ca): (f64, f64) = (
+            j["planned_cost"].parse().unwrap(),
+            a["planned_cost"].parse().unwrap(),
+        );
+        assert!((cj - ca).abs() < 1e-3, "{j:?} {a:?}");
+    }
 }
 
 #[test]

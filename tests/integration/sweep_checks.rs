@@ -189,6 +189,17 @@ fn every_row_and_each_manifest_field_is_checked() {
             "{err}"
         );
     }
+    // A folder of format 2 (runs.csv without `scanned`).
+    std::fs::write(
+        folder.join("sweep.toml"),
+        manifest.replace("format = 3", "format = 2"),
+    )
+    .unwrap();
+    let err = refused(&["sweep", "--resume", "s"], &dir);
+    assert!(
+        err.contains("format") && err.contains("earlier gridnav, whose runs.csv"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -255,7 +266,7 @@ fn what_a_reviewer_broke_is_refused_or_mended() {
         ("world_arg = \"\"", "world_arg = \"w.toml\"", "world_arg"),
         ("shard = \"1/1\"", "shard = \"1/2\"", "shard"),
         ("world = \"ds1\"", "world = \"door\"", "world"),
-        ("format = 2", "format = 3", "format"),
+        ("format = 3", "format = 4", "format"),
     ] {
         assert!(manifest.contains(from), "{manifest}");
         std::fs::write(folder.join("sweep.toml"), manifest.replace(from, to)).unwrap();

@@ -175,7 +175,10 @@ fn outcome_figure(agg: &[AggregateRow]) -> OutcomeFigure {
 /// outcomes, in order: (column, axis label).
 const METRIC_FIGURES: [(&str, &str); 8] = [
     ("time_to_goal", "time to goal, s"),
-    ("expanded", "planning effort, cells expanded"),
+    (
+        "scanned",
+        "planning effort, cells looked at (A*: expanded; jps: scanned)",
+    ),
     ("min_clearance", "smallest clearance, m"),
     ("cross_track_rms", "cross-track RMS, m"),
     ("collisions", "collision episodes"),
@@ -244,14 +247,14 @@ pub fn sweep_figures(agg: &[AggregateRow]) -> Result<Vec<Figure>> {
     }
     let scatter = ScatterFigure {
         title: "planning effort against time to goal (medians, a point per group)".into(),
-        x_label: "cells expanded".into(),
+        x_label: "cells looked at (A*: expanded; jps: scanned)".into(),
         y_label: "time to goal, s".into(),
         points: agg
             .iter()
             .filter_map(|a| {
                 Some(ScatterPoint {
                     label: series_label(a),
-                    x: a.stat("expanded_median")?,
+                    x: a.stat("scanned_median")?,
                     y: a.stat("time_to_goal_median")?,
                 })
             })

@@ -285,6 +285,9 @@ fn plan_summary(r: &Record<'_>, map: &Map) -> Result<SummaryRow> {
     )?;
     let cost_model = r.parsed("cost_model", str::parse::<CostModel>)?;
     let heuristic = r.parsed("heuristic", str::parse::<Heuristic>)?;
+    let planner = r.parsed("planner", str::parse::<PlannerKind>)?;
+    let expanded = r.whole("expanded")?;
+    let scanned = r.scanned(planner == PlannerKind::Jps.as_str(), ("expanded", expanded))?;
     Ok(SummaryRow {
         world,
         case: name(r, "case")?,
@@ -295,7 +298,7 @@ fn plan_summary(r: &Record<'_>, map: &Map) -> Result<SummaryRow> {
         admissible: admissible(r, &heuristic, &cost_model)?,
         cost_model,
         heuristic,
-        planner: r.parsed("planner", str::parse::<PlannerKind>)?,
+        planner,
         outcome: r.parsed("outcome", str::parse::<Outcome>)?,
         start_x,
         start_y,
@@ -309,7 +312,8 @@ fn plan_summary(r: &Record<'_>, map: &Map) -> Result<SummaryRow> {
         steps: r.optional("steps", Record::whole)?,
         length_m: r.optional("length_m", Record::non_negative)?,
         blocked_cells: r.optional("blocked_cells", Record::whole)?,
-        expanded: r.whole("expanded")?,
+        expanded,
+        scanned,
         pushes: r.whole("pushes")?,
         plan_ms: r.optional("plan_ms", Record::non_negative)?,
         replans: r.whole("replans")?,

@@ -442,12 +442,15 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
             format!("a cause (contact, free or planner) exactly when the outcome is stuck; the outcome is {outcome}"),
         ));
     }
+    let planner = planner(r)?;
+    let effort = r.whole("effort")?;
+    let scanned = r.scanned(planner == PlannerKind::Jps.as_str(), ("effort", effort))?;
     let mut row = RunSummaryRow {
         world,
         case: name(r, "case")?,
         grid: name(r, "grid")?,
         resolution,
-        planner: planner(r)?,
+        planner,
         cost_model: r.parsed("cost_model", str::parse::<crate::plan::CostModel>)?,
         mode: r.parsed("mode", str::parse::<DriveMode>)?,
         controller: r.parsed("controller", str::parse::<ControllerKind>)?,
@@ -474,7 +477,8 @@ fn run_summary(r: &Record<'_>, map: &Map) -> Result<RunSummaryRow> {
         max_v_cmd: command(r, "max_v_cmd", (0.0, map.row.max_speed), "max_speed")?,
         max_omega_cmd: command(r, "max_omega_cmd", (0.0, map.row.max_omega), "max_omega")?,
         plans: r.whole("plans")?,
-        effort: r.whole("effort")?,
+        effort,
+        scanned,
         off_cell: r.whole("off_cell")?,
         steps: r.whole("steps")?,
         model: r.parsed("model", str::parse::<Bodies>)?,

@@ -404,6 +404,25 @@ impl Record<'_> {
         self.raw(column).is_empty()
     }
 
+    /// `scanned`, the cells a planner looked at: any whole number for jump
+    /// point search (`jps`), the count of `expanded_column`, `expanded`,
+    /// for every other planner (which looks at the cells it expands).
+    ///
+    /// # Errors
+    /// [`Error::Field`] for another value.
+    pub fn scanned(&self, jps: bool, (expanded_column, expanded): (&str, u64)) -> Result<u64> {
+        let scanned: u64 = self.whole("scanned")?;
+        if !jps && scanned != expanded {
+            return Err(self.bad(
+                "scanned",
+                format!(
+                    "{expanded}, the row's `{expanded_column}`: a planner other than jps looks at the cells it expands"
+                ),
+            ));
+        }
+        Ok(scanned)
+    }
+
     /// The refusal of the field of `column`: file, line, column, the value
     /// as read and what was `expected`.
     pub fn bad(&self, column: &str, expected: impl Into<String>) -> Error {

@@ -61,8 +61,11 @@ pub struct SummaryRow {
     pub length_m: Option<f64>,
     /// Occupied or inflated cells the path enters.
     pub blocked_cells: Option<usize>,
-    /// Cells expanded.
+    /// Cells expanded (jump points for jps).
     pub expanded: u64,
+    /// Cells looked at: jps's jumps' cells; `expanded` for the planners
+    /// that go cell by cell.
+    pub scanned: u64,
     /// Open-list pushes.
     pub pushes: u64,
     /// Search wall time, ms (empty with `--no-timing`).
@@ -117,6 +120,7 @@ pub fn summary_row(world: &World, r: &PlanReport, timing: bool) -> SummaryRow {
         length_m: path.map(|p| round_m(p.length_m(r.grid.resolution()))),
         blocked_cells: r.blocked_cells(),
         expanded: r.stats.expanded,
+        scanned: r.stats.scanned,
         pushes: r.stats.pushes,
         plan_ms: timing.then_some(crate::output::write::millis(r.stats.elapsed)),
         replans: r.plans(),
@@ -383,7 +387,7 @@ pub struct ScenarioRow {
     pub expanded: u64,
     /// Open-list pushes.
     pub pushes: u64,
-    /// Cells the jumps looked at (jps; 0 for A*).
+    /// Cells looked at: the jumps' (jps); `expanded` for A*.
     pub scanned: u64,
     /// Search wall time, µs (empty with `--no-timing`).
     pub search_us: Option<f64>,

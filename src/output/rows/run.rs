@@ -188,8 +188,12 @@ pub struct RunSummaryRow {
     pub max_omega_cmd: f64,
     /// Plans made (see docs/outputs.md).
     pub plans: usize,
-    /// Planning effort: cells expanded, or neighbours evaluated by online A*.
+    /// Planning effort: cells expanded (jump points for jps), or
+    /// neighbours evaluated by online A*.
     pub effort: u64,
+    /// Cells the planner looked at: jps's jumps' cells; `effort` for the
+    /// planners that go cell by cell.
+    pub scanned: u64,
     /// Legs of plan-while-drive that ended in another cell than decided.
     pub off_cell: usize,
     /// Control periods.
@@ -335,6 +339,7 @@ pub fn run_summary_row(world: &World, r: &RunReport, timing: bool) -> RunSummary
         max_omega_cmd: round_m(m.max_omega_cmd),
         plans: r.plans,
         effort: r.effort,
+        scanned: r.scanned,
         off_cell: r.drive.off_cell,
         steps: r.drive.samples.len(),
         model: q.model.as_str().into(),
@@ -445,6 +450,8 @@ pub struct ScenDriveRow {
     /// Octile cost of the planned cells, in steps (1 straight, √2
     /// diagonal): the stored optimal length when the plan is optimal.
     pub planned_cost: f64,
+    /// The planner that planned the drive: `offline` (A*) or `jps`.
+    pub planner: String,
     /// `reached`, `timeout`, `stuck` or `no-path`.
     pub outcome: String,
     /// Reached without a collision of the physics body.
@@ -478,10 +485,11 @@ pub struct ScenDriveRow {
     pub refused: Option<String>,
 }
 
-/// The row of query `q` driven as `r` on `world` (or refused: its error).
+/// The row of query `q` driven as `r` on `world` (or refused: its error),
+/// planned by `planner`.
 pub fn scen_drive_row(
     world: &World,
-    q: &crate::plan::Scenario,
+    (q, planner): (&crate::plan::Scenario, crate::plan::PlannerKind),
     r: &crate::error::Result<RunReport>,
     timing: bool,
 ) -> ScenDriveRow {
@@ -495,6 +503,7 @@ pub fn scen_drive_row(
                 goal_x: q.goal_x,
                 goal_y: q.goal_y,
                 optimal: q.optimal,
+                planner: planner.to_string(),
                 outcome: "refused".into(),
                 refused: Some(e.to_string()),
                 ..ScenDriveRow::default()
@@ -513,6 +522,7 @@ pub fn scen_drive_row(
         goal_m: p(r.query.plan.goal),
         optimal: q.optimal,
         planned_cost: round_m(s.planned_cost),
+        planner: planner.to_string(),
         outcome: s.outcome,
         success: s.success,
         collisions: s.collisions,

@@ -55,8 +55,12 @@ pub struct SweepRow {
     pub success: Option<bool>,
     /// Planning time, ms (plan-then-drive; empty with `--no-timing`).
     pub plan_ms: Option<f64>,
-    /// Planning effort: cells expanded (or neighbours evaluated).
+    /// Planning effort: cells expanded (jump points for jps; neighbours
+    /// evaluated by the online A*).
     pub expanded: u64,
+    /// Cells the planner looked at: jps's jumps' cells; `expanded` for the
+    /// planners that go cell by cell (the effort the figures compare).
+    pub scanned: u64,
     /// Cells of the planning grid.
     pub cells: u64,
     /// Bytes of the planner's search buffers, from their sizes (empty for
@@ -215,6 +219,7 @@ pub fn sweep_row(
             .filter(|_| timing)
             .map(|p| crate::output::write::millis(p.stats.elapsed)),
         expanded: r.effort,
+        scanned: r.scanned,
         cells: r.grid.len() as u64,
         search_bytes: r.search_bytes,
         path_cost: s.planned_cost,
@@ -361,12 +366,13 @@ pub fn aggregate_columns() -> Vec<String> {
 pub type Metric = fn(&SweepRow) -> Option<f64>;
 
 /// The metrics `aggregate.csv` summarizes.
-pub const METRICS: [(&str, Metric); 16] = [
+pub const METRICS: [(&str, Metric); 17] = [
     ("time_to_goal", |r| r.time_to_goal),
     ("path_length", |r| Some(r.path_length)),
     ("planned_length", |r| Some(r.planned_length)),
     ("path_cost", |r| Some(r.path_cost)),
     ("expanded", |r| Some(r.expanded as f64)),
+    ("scanned", |r| Some(r.scanned as f64)),
     ("cells", |r| Some(r.cells as f64)),
     ("search_bytes", |r| r.search_bytes.map(|b| b as f64)),
     ("plan_ms", |r| r.plan_ms),

@@ -9,10 +9,11 @@ use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// The format of the sweep folders this gridnav writes: 2 (the world
-/// copied into the folder, every row checked). Format 1 (before) carried
-/// neither.
-pub const FORMAT: u32 = 2;
+/// The format of the sweep folders this gridnav writes: 3 (`runs.csv`
+/// has `scanned`, the cells each planner looked at). Format 2 (before)
+/// had the world copied into the folder and every row checked, without
+/// `scanned`; format 1 carried neither.
+pub const FORMAT: u32 = 3;
 
 /// The copy of the world a sweep folder carries, beside `sweep.toml`.
 pub const WORLD_FILE: &str = "world.toml";
@@ -343,6 +344,15 @@ impl Manifest {
                     "none (format 1)".to_string(),
                     "an earlier gridnav, whose folders carry no world and no row checks",
                 ),
+                Some(f)
+                    if f.as_integer()
+                        .is_some_and(|f| (1..i64::from(FORMAT)).contains(&f)) =>
+                {
+                    (
+                        f.to_string(),
+                        "an earlier gridnav, whose runs.csv has other columns",
+                    )
+                }
                 Some(f) => (f.to_string(), "another gridnav, or edited"),
             };
             return Err(Error::argument(

@@ -866,6 +866,8 @@ impl AStar {
             found = self.run_float(s, t, h, &mut stats);
         }
         self.reached = found.map(|_| t);
+        // A* looks at the cells it expands, one by one.
+        stats.scanned = stats.expanded;
         stats.elapsed = t0.elapsed();
         (found, stats)
     }

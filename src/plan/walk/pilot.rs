@@ -90,7 +90,9 @@ enum Inner {
         path: Vec<Cell>,
         /// Searches run (the first plan included).
         searches: usize,
-        expanded: u64,
+        /// Their effort summed: cells (jump points) expanded, cells
+        /// looked at.
+        effort: Effort,
     },
     Online(OnlineState),
     Sensing {
@@ -99,6 +101,13 @@ enum Inner {
         range_cells: f64,
         replans: Vec<ReplanEvent>,
     },
+}
+
+/// The summed effort of an offline pilot's searches.
+#[derive(Debug, Clone, Copy, Default)]
+struct Effort {
+    expanded: u64,
+    scanned: u64,
 }
 
 /// The replanner's state.
@@ -129,7 +138,7 @@ impl Pilot {
                 h,
                 path: Vec::new(),
                 searches: 0,
-                expanded: 0,
+                effort: Effort::default(),
             },
         )
     }
@@ -243,7 +252,7 @@ impl Pilot {
                 h,
                 path,
                 searches,
-                expanded,
+                effort,
             } => {
                 // A robot that ended further along the plan (it overshot
                 // the cell it was sent to) carries on from there: the cells
@@ -251,7 +260,7 @@ impl Pilot {
                 let skipped = skip_to(path, here);
                 let on_plan = skipped.is_some();
                 self.passed = skipped.unwrap_or_default();
-                offline_decision(astar, *h, path, (searches, expanded), at, on_plan)
+                offline_decision(astar, *h, path, (searches, effort), at, on_plan)
             }
             Inner::Online(state) => {
                 if here == at.goal {
@@ -322,13 +331,24 @@ impl Pilot {
         }
     }
 
-    /// Planning effort so far: cells expanded (offline and sensing pilots)
-    /// or neighbours evaluated (online pilots).
+    /// Planning effort so far: cells expanded (offline and sensing pilots;
+    /// jump points for jump point search) or neighbours evaluated (online
+    /// pilots).
     pub fn effort(&self) -> u64 {
         match &self.inner {
-            Inner::Offline { expanded, .. } => *expanded,
+            Inner::Offline { effort, .. } => effort.expanded,
             Inner::Online(state) => state.evaluated,
             Inner::Sensing { replans, .. } => replans.iter().map(|r| r.expanded).sum(),
+        }
+    }
+
+    /// Cells looked at so far ([`SearchStats::scanned`]): the cells jump
+    /// point search's jumps scanned; for the pilots that go cell by cell,
+    /// [`Pilot::effort`].
+    pub fn scanned(&self) -> u64 {
+        match &self.inner {
+            Inner::Offline { effort, .. } => effort.scanned,
+            _ => self.effort(),
         }
     }
 
@@ -470,14 +490,14 @@ struct Moment {
 }
 
 /// The offline pilot's decision `at`: arrived on the goal, else the plan's
-/// next cell, searched again (counted in `searches` and `expanded`) first,
+/// next cell, searched again (counted in `searches` and `effort`) first,
 /// when the robot is off the plan (not where it was sent, nor further along
 /// it: `on_plan`) or the plan is used up.
 fn offline_decision(
     astar: &mut OfflinePlanner,
     h: Heuristic,
     path: &mut Vec<Cell>,
-    (searches, expanded): (&mut usize, &mut u64),
+    (searches, effort): (&mut usize, &mut Effort),
     at: Moment,
     on_plan: bool,
 ) -> Decision {
@@ -487,7 +507,8 @@ fn offline_decision(
     if at.first || !(at.expected || on_plan) || path.is_empty() {
         let (cost, stats) = astar.search(at.here, at.goal, h);
         *searches += 1;
-        *expanded += stats.expanded;
+        effort.expanded += stats.expanded;
+        effort.scanned += stats.scanned;
         path.clear();
         if cost.is_some() {
             astar.write_path(path);
@@ -611,6 +632,7 @@ impl SensingPlanner {
                 let effort = SearchStats {
                     expanded: d.expanded() - expanded,
                     pushes: d.pushes() - pushes,
+                    scanned: d.expanded() - expanded,
                     ..SearchStats::default()
                 };
                 (effort, d.cost(), d.next())

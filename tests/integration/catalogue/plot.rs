@@ -20,8 +20,8 @@ const PLAN: [(&str, &str); 5] = [
     ),
     (
         "p/summary.csv",
-        "world,case,grid,resolution,inflation,inflation_shape,cost_model,heuristic,admissible,planner,outcome,start_x,start_y,goal_x,goal_y,start_ix,start_iy,goal_ix,goal_iy,cost,steps,length_m,blocked_cells,expanded,pushes,plan_ms,replans,path_switches,sensor_range_m\n\
-         ds1,fine-A,fine,0.1,0.3,square,course,chebyshev,true,offline,reached,2.45,-3.55,0.95,-1.55,44,24,29,44,23.0,23,2.797056275,0,93,224,,1,,\n",
+        "world,case,grid,resolution,inflation,inflation_shape,cost_model,heuristic,admissible,planner,outcome,start_x,start_y,goal_x,goal_y,start_ix,start_iy,goal_ix,goal_iy,cost,steps,length_m,blocked_cells,expanded,scanned,pushes,plan_ms,replans,path_switches,sensor_range_m\n\
+         ds1,fine-A,fine,0.1,0.3,square,course,chebyshev,true,offline,reached,2.45,-3.55,0.95,-1.55,44,24,29,44,23.0,23,2.797056275,0,93,93,224,,1,,\n",
     ),
     (
         "p/grid.csv",
@@ -57,8 +57,8 @@ const RUN: [(&str, &str); 6] = [
     ),
     (
         "r/summary.csv",
-        "world,case,grid,resolution,planner,cost_model,mode,controller,noise,seed,outcome,stuck_cause,success,time_to_goal,duration,path_length,planned_length,planned_cost,route_clearance,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,max_v_cmd,max_omega_cmd,plans,effort,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,localization,localization_error_final,localization_error_max,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms\n\
-         ds1,coarse-A,coarse,1.0,offline,course,plan-then-drive,pi,\"0.002,0.005,0,0\",1,stuck,contact,false,,16.0,1.658596489,3.828427125,3.0,0.0,1.594443091,0.031830416,0.080267345,0.297983323,5.638647079,0.288,5.579,0.499999986,2.0,0.499999986,2.0,1,4,0,161,both,0.02,cells:1,1.0,\"0.005,0.01,0.005,0.01,0.02\",rectangles:14,record,2,9.84,0.00002072,-0.00002071,5.9,truth,0.0,0.0,reached,11.8,3.869153624,1.583839452,0.004792392,0.044133238,3.477963198,10.426888265,5.113470466,5.113470466,,-2.210557134,\n",
+        "world,case,grid,resolution,planner,cost_model,mode,controller,noise,seed,outcome,stuck_cause,success,time_to_goal,duration,path_length,planned_length,planned_cost,route_clearance,final_distance,cross_track_rms,cross_track_max,max_dv_dt,max_domega_dt,max_dv_dt_cmd,max_domega_dt_cmd,max_v,max_omega,max_v_cmd,max_omega_cmd,plans,effort,scanned,off_cell,steps,model,physics_dt,truth,truth_resolution,physics_noise,colliders,collision_policy,collisions,contact_time,max_penetration,min_clearance,first_collision_t,localization,localization_error_final,localization_error_max,ref_outcome,ref_time_to_goal,ref_path_length,divergence_final,divergence_spatial_mean,divergence_spatial_max,divergence_lag_mean,divergence_lag_max,mismatch_final,mismatch_max,time_to_goal_diff,path_length_diff,run_ms\n\
+         ds1,coarse-A,coarse,1.0,offline,course,plan-then-drive,pi,\"0.002,0.005,0,0\",1,stuck,contact,false,,16.0,1.658596489,3.828427125,3.0,0.0,1.594443091,0.031830416,0.080267345,0.297983323,5.638647079,0.288,5.579,0.499999986,2.0,0.499999986,2.0,1,4,4,0,161,both,0.02,cells:1,1.0,\"0.005,0.01,0.005,0.01,0.02\",rectangles:14,record,2,9.84,0.00002072,-0.00002071,5.9,truth,0.0,0.0,reached,11.8,3.869153624,1.583839452,0.004792392,0.044133238,3.477963198,10.426888265,5.113470466,5.113470466,,-2.210557134,\n",
     ),
     (
         "r/grid.csv",
@@ -626,9 +626,21 @@ fn summary_rows() -> Vec<Bad> {
         plan(
             "a negative count",
             summary,
-            ",93,224,",
-            ",-93,224,",
+            ",0,93,93,224,",
+            ",0,-93,93,224,",
             &["p/summary.csv:2", "`expanded`", "-93", "a whole number"],
+        ),
+        plan(
+            "A*'s cells looked at other than its cells expanded",
+            summary,
+            ",0,93,93,224,",
+            ",0,93,94,224,",
+            &[
+                "p/summary.csv:2",
+                "`scanned`",
+                "94",
+                "93, the row's `expanded`",
+            ],
         ),
     ]
 }
@@ -703,6 +715,13 @@ fn trajectory_rows() -> Vec<Bad> {
 fn run_summary_rows() -> Vec<Bad> {
     let summary = "r/summary.csv";
     vec![
+        run(
+            "an A* run's cells looked at other than its effort",
+            summary,
+            ",1,4,4,0,161,",
+            ",1,4,40,0,161,",
+            &["r/summary.csv:2", "`scanned`", "40", "4, the row's `effort`"],
+        ),
         run(
             "an unknown mode",
             summary,

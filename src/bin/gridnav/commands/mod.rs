@@ -309,6 +309,10 @@ fn scen(world: Option<&Path>, a: &ScenArgs, timing: bool, text: &mut String) -> 
             world: w,
             grid: (grid.0.as_str(), grid.1),
             heuristic: a.heuristic,
+            planner: match algorithm {
+                gridnav::plan::Algorithm::AStar => gridnav::plan::PlannerKind::Offline,
+                gridnav::plan::Algorithm::Jps => gridnav::plan::PlannerKind::Jps,
+            },
             seed: a.seed,
         };
         let bar = progress(
@@ -318,7 +322,7 @@ fn scen(world: Option<&Path>, a: &ScenArgs, timing: bool, text: &mut String) -> 
         let rows = study::scen_drives(
             &job,
             &setup,
-            &|q, r| output::rows::scen_drive_row(w, q, &r, timing),
+            &|q, r| output::rows::scen_drive_row(w, (q, setup.planner), &r, timing),
             &|done, _| bar.set_position(done),
         );
         bar.finish_and_clear();
