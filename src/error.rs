@@ -48,7 +48,7 @@ pub enum Error {
     },
 
     /// A field holds a value outside its domain.
-    #[error("{file}:{line}: field `{field}` is {value}, expected {expected}")]
+    #[error("{}", field_words(file, *line, field, value, expected))]
     Field {
         /// The file.
         file: String,
@@ -177,5 +177,18 @@ impl Error {
             value: value_text(value),
             expected: expected.into(),
         }
+    }
+}
+
+/// An [`Error::Field`]'s words: `FILE:LINE: field ... is ..., expected
+/// ...`; a field at line 0 (not written in the file) is its default, said
+/// so without a line.
+fn field_words(file: &str, line: usize, field: &str, value: &str, expected: &str) -> String {
+    if line == 0 {
+        format!(
+            "{file}: field `{field}` (not set in the file: its default) is {value}, expected {expected}"
+        )
+    } else {
+        format!("{file}:{line}: field `{field}` is {value}, expected {expected}")
     }
 }

@@ -487,12 +487,8 @@ impl World {
     /// As [`World::load`]; [`Error::Argument`] naming `unknown` for a
     /// world without a map.
     pub fn load_files(path: &Path, unknown: Option<map::Unknown>) -> Result<(World, WorldFiles)> {
-        let (bytes, unknown) = if map::is_map_file(path) {
-            let text = map::wrapper(path, unknown.unwrap_or_default())?;
-            (text.into_bytes(), None)
-        } else {
-            (map::read_file(path, map::MAX_WORLD_FILE_BYTES)?, unknown)
-        };
+        let bytes = World::file_bytes(path, unknown)?;
+        let unknown = unknown.filter(|_| !map::is_map_file(path));
         let (world, maps) = parse_at(utf8(&bytes, path)?, path, map::MapFiles::Disk, unknown)?;
         if let (Some(u), None) = (unknown, &world.map) {
             return Err(Error::argument(
@@ -506,6 +502,21 @@ impl World {
         }
         let files = WorldFiles { world: bytes, maps };
         Ok((world, files))
+    }
+
+    /// The world file's own bytes at `path`, its map files not read: the
+    /// file (at most [`map::MAX_WORLD_FILE_BYTES`]), or for a bare map
+    /// file the `[map]` world that wraps it ([`map::wrapper`], with
+    /// `unknown`).
+    ///
+    /// # Errors
+    /// As [`map::read_file`] and [`map::wrapper`].
+    pub fn file_bytes(path: &Path, unknown: Option<map::Unknown>) -> Result<Vec<u8>> {
+        Ok(if map::is_map_file(path) {
+            map::wrapper(path, unknown.unwrap_or_default())?.into_bytes()
+        } else {
+            map::read_file(path, map::MAX_WORLD_FILE_BYTES)?
+        })
     }
 
     /// The world of a folder's copies `files` of a world file and its

@@ -294,12 +294,27 @@ fn a_sweep_folder_carries_its_map_and_runs_without_it() {
         ],
         &dir,
     );
-    // The map's files gone: the folders still resume and merge.
+    // The map's files gone: the folders still resume and merge, with the
+    // world file given (its bytes are the folder's: the folder's map
+    // copies serve) or without.
     std::fs::remove_dir_all(dir.join("maps")).unwrap();
+    ok(&["--world", "tb3.toml", "merge", "m0", "s1", "s2"], &dir);
+    std::fs::remove_file(dir.join("s/aggregate.csv")).unwrap();
+    ok(&["--world", "tb3.toml", "sweep", "--resume", "s"], &dir);
+    assert!(dir.join("s/aggregate.csv").exists());
+    // A world file of other bytes whose map is missing: its own error.
+    let other = std::fs::read_to_string(dir.join("tb3.toml")).unwrap() + "\n# edited\n";
+    std::fs::write(dir.join("other.toml"), other).unwrap();
+    refused(
+        &["--world", "other.toml", "sweep", "--resume", "s"],
+        &dir,
+        &["other.toml"],
+    );
     std::fs::remove_file(dir.join("tb3.toml")).unwrap();
     ok(&["merge", "m", "s1", "s2"], &dir);
     let runs = |d: &str| std::fs::read(dir.join(d).join("runs.csv")).unwrap();
     assert_eq!(runs("m"), runs("s"));
+    assert_eq!(runs("m0"), runs("s"));
     std::fs::remove_file(dir.join("s/aggregate.csv")).unwrap();
     ok(&["sweep", "--resume", "s"], &dir);
     assert!(dir.join("s/aggregate.csv").exists());
@@ -314,6 +329,13 @@ fn a_sweep_folder_carries_its_map_and_runs_without_it() {
         &dir,
         &["world.toml", "changed since the sweep began"],
     );
+    // The pack gone: named as missing.
+    std::fs::remove_file(&pack).unwrap();
+    refused(
+        &["sweep", "--resume", "s"],
+        &dir,
+        &["world-maps.pack", "missing", "[map]"],
+    );
 }
 
 #[test]
@@ -323,4 +345,33 @@ fn the_main_job_runs_on_a_map_world() {
     assert!(out.contains("wrote"), "{out}");
     let page = std::fs::read_to_string(dir.join("main/index.html")).unwrap();
     assert!(page.contains("tb3"));
+}
+
+#[test]
+fn a_default_too_big_for_a_tiny_map_is_named_as_the_default_without_a_line() {
+    let dir = scratch("map-world-tiny");
+    std::fs::write(
+        dir.join("t.map"),
+        "type octile\nheight 4\nwidth 4\nmap\n....\n....\n....\n....\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("w.toml"),
+        "name = \"tiny\"\n[map]\nfile = \"t.map\"\nresolution = 0.001\n",
+    )
+    .unwrap();
+    let args = [
+        "--world",
+        "w.toml",
+        "plan",
+        "--start",
+        "0.0005,0.0005",
+        "--goal",
+        "0.0035,0.0035",
+    ];
+    refused(
+        &args,
+        &dir,
+        &["w.toml: field `control.goal_tolerance` (not set in the file: its default) is 0.02"],
+    );
 }

@@ -295,6 +295,20 @@ impl Manifest {
         let maps = if maps_path.exists() {
             unpack(&read(MAPS_FILE)?, &maps_path)?
         } else {
+            // A world with a [map] reads its map files from the pack.
+            let has_map = std::str::from_utf8(&world)
+                .ok()
+                .and_then(|t| t.parse::<toml::Table>().ok())
+                .is_some_and(|t| t.contains_key("map"));
+            if has_map {
+                return Err(Error::argument(
+                    maps_path.display().to_string(),
+                    "missing",
+                    format!(
+                        "the copies of the map files of the world in {WORLD_FILE} (it has a [map] table): restore the file, or run the sweep again"
+                    ),
+                ));
+            }
             Vec::new()
         };
         let files = WorldFiles { world, maps };

@@ -80,6 +80,34 @@ fn refuse_unknown(path: Option<&Path>) -> Result<()> {
     Ok(())
 }
 
+/// The world `--world` gives beside a sweep folder `carried` (a resumed
+/// sweep's, a merge's first shard) that carries its own: the world and
+/// its files read from `path`, to be checked against the folder's; `None`
+/// when none is given, or when the given world file has the bytes of the
+/// folder's copy but its map files cannot be read beside it (moved, say:
+/// the folder's copies serve, as without --world).
+fn given_world(
+    path: Option<&Path>,
+    carried: &Path,
+) -> Result<Option<(World, gridnav::world::WorldFiles)>> {
+    let Some(p) = path else {
+        return Ok(None);
+    };
+    match world_file(Some(p)) {
+        Ok(w) => Ok(Some(w)),
+        Err(e) => {
+            let copy = std::fs::read(carried.join(gridnav::output::sweep::WORLD_FILE)).ok();
+            // (--unknown is refused beside a folder that carries its world.)
+            let own = World::file_bytes(p, None).ok();
+            if own.is_some() && own == copy {
+                Ok(None)
+            } else {
+                Err(e)
+            }
+        }
+    }
+}
+
 /// The folder a sweep writes, its manifest, world and world's files:
 /// `--resume`'s (from its sweep.toml and world copy) or a new sweep's
 /// (from the spec and flags).
@@ -110,7 +138,7 @@ fn folder_of(
         }
         // The world the folder carries; a --world given must be it.
         refuse_unknown(world_path)?;
-        let given = world_path.map(|p| world_file(Some(p))).transpose()?;
+        let given = given_world(world_path, dir)?;
         let (world, files) = m.world_of(dir, given.as_ref().map(|(w, f)| (w, f)))?;
         (dir.clone(), m, world, files)
     } else {
@@ -233,7 +261,10 @@ pub(super) fn merge(
     }
     // The shards carry their world; a --world given must be it.
     refuse_unknown(world_path)?;
-    let given = world_path.map(|p| world_file(Some(p))).transpose()?;
+    let given = match a.dirs.first() {
+        Some(first) => given_world(world_path, first)?,
+        None => None,
+    };
     let table = gridnav::output::sweep::merge(
         &a.out,
         &a.dirs,
