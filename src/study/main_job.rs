@@ -310,59 +310,8 @@ pub fn main_job(
     progress: &(dyn Fn() + Sync),
 ) -> Result<MainJob> {
     check_worlds(world, dynamic)?;
-    let model = CostModel::Course;
-    let mut queries = Vec::new();
-    for case in &world.cases {
-        let mut q = PlanQuery::for_case(world, &case.name, None, model)?;
-        q.record_expanded = true;
-        queries.push(q);
-    }
-    // The course's online A* on every case (questions 5 and 7).
-    let online: Vec<PlanQuery> = queries
-        .iter()
-        .map(|q| PlanQuery {
-            planner: PlannerKind::Online,
-            ..q.clone()
-        })
-        .collect();
-    let finest = world
-        .grids
-        .iter()
-        .min_by(|a, b| a.params.resolution.total_cmp(&b.params.resolution));
-    let mut extra = Vec::new();
-    if let Some(finest) = finest {
-        for q in &queries {
-            if q.params.resolution > finest.params.resolution {
-                let mut on_fine = PlanQuery::for_case(world, &q.case, Some(&finest.name), model)?;
-                on_fine.record_expanded = true;
-                extra.push(on_fine);
-            }
-        }
-    }
-    let heuristics = compare_heuristics(world, &queries, &default_heuristics())?;
-    queries.extend(online);
-    queries.extend(extra.iter().cloned());
-    let plans = queries
-        .iter()
-        .map(|q| plan_query(world, q))
-        .collect::<Result<Vec<_>>>()?;
-    let mut drives = Vec::new();
-    for case in &world.cases {
-        for planner in [PlannerKind::Offline, PlannerKind::Online] {
-            for mode in DriveMode::ALL {
-                let mut q = RunQuery::for_case(world, &case.name, None)?;
-                q.plan.planner = planner;
-                q.mode = mode;
-                drives.push(q);
-            }
-        }
-    }
-    for p in &extra {
-        let mut q = RunQuery::for_case(world, &p.case, Some(&p.grid))?;
-        q.mode = DriveMode::PlanWhileDrive;
-        q.plan.planner = PlannerKind::Online;
-        drives.push(q);
-    }
+    let (plans, heuristics, extra) = main_plans(world)?;
+    let mut drives = case_drives(world, &extra)?;
     // Every drive of the world at once, on every core; the reports come
     // back in the queries' order.
     let n_runs = drives.len();
@@ -406,6 +355,76 @@ pub fn main_job(
         dynamic: dynamic_study(world, dynamic)?,
         lessons: lessons(world)?,
     })
+}
+
+/// The main job's plans: every case offline (its expanded cells
+/// recorded) and by the course's online A*, then each case coarser than
+/// the finest grid again on it; the heuristics compared on the cases; and
+/// those re-plans on the finest grid.
+fn main_plans(
+    world: &World,
+) -> Result<(Vec<PlanReport>, Vec<HeuristicComparison>, Vec<PlanQuery>)> {
+    let model = CostModel::Course;
+    let mut queries = Vec::new();
+    for case in &world.cases {
+        let mut q = PlanQuery::for_case(world, &case.name, None, model)?;
+        q.record_expanded = true;
+        queries.push(q);
+    }
+    // The course's online A* on every case (questions 5 and 7).
+    let online: Vec<PlanQuery> = queries
+        .iter()
+        .map(|q| PlanQuery {
+            planner: PlannerKind::Online,
+            ..q.clone()
+        })
+        .collect();
+    let finest = world
+        .grids
+        .iter()
+        .min_by(|a, b| a.params.resolution.total_cmp(&b.params.resolution));
+    let mut extra = Vec::new();
+    if let Some(finest) = finest {
+        for q in &queries {
+            if q.params.resolution > finest.params.resolution {
+                let mut on_fine = PlanQuery::for_case(world, &q.case, Some(&finest.name), model)?;
+                on_fine.record_expanded = true;
+                extra.push(on_fine);
+            }
+        }
+    }
+    let heuristics = compare_heuristics(world, &queries, &default_heuristics())?;
+    queries.extend(online);
+    queries.extend(extra.iter().cloned());
+    let plans = queries
+        .iter()
+        .map(|q| plan_query(world, q))
+        .collect::<Result<Vec<_>>>()?;
+    Ok((plans, heuristics, extra))
+}
+
+/// The main job's drives of the cases: each case by the offline and the
+/// online planner in both modes, then the online A* planning while
+/// driving each of `on_finest`, the cases re-planned on the finest grid.
+fn case_drives(world: &World, on_finest: &[PlanQuery]) -> Result<Vec<RunQuery>> {
+    let mut drives = Vec::new();
+    for case in &world.cases {
+        for planner in [PlannerKind::Offline, PlannerKind::Online] {
+            for mode in DriveMode::ALL {
+                let mut q = RunQuery::for_case(world, &case.name, None)?;
+                q.plan.planner = planner;
+                q.mode = mode;
+                drives.push(q);
+            }
+        }
+    }
+    for p in on_finest {
+        let mut q = RunQuery::for_case(world, &p.case, Some(&p.grid))?;
+        q.mode = DriveMode::PlanWhileDrive;
+        q.plan.planner = PlannerKind::Online;
+        drives.push(q);
+    }
+    Ok(drives)
 }
 
 /// The main job's worlds: cases to drive, and events in `dynamic`.

@@ -44,12 +44,6 @@ pub fn aggregate(
     rows: impl Iterator<Item = Result<SweepRow>>,
     spec: &SweepSpec,
 ) -> Result<Vec<AggregateRow>> {
-    struct Acc {
-        head: AggregateRow,
-        values: Vec<Vec<f64>>,
-        /// Runs with a success judged (a physics body ran).
-        judged: usize,
-    }
     use crate::study::sweep::Group;
     // Each group column with the axes joined to it, and whether any of
     // them varies (else the column is `all`).
@@ -102,44 +96,60 @@ pub fn aggregate(
             values: vec![Vec::new(); METRICS.len()],
             judged: 0,
         });
-        g.head.runs += 1;
-        g.head.count(outcome);
-        g.head.inflation_min = g.head.inflation_min.min(r.inflation);
-        g.head.successes += usize::from(r.success == Some(true));
-        g.judged += usize::from(r.success.is_some());
-        for (k, (_, get)) in METRICS.iter().enumerate() {
-            if let Some(x) = get(&r).filter(|x| x.is_finite()) {
-                g.values[k].push(x);
-            }
-        }
+        g.add(&r, outcome);
     }
-    let mut out: Vec<AggregateRow> = groups
-        .into_values()
-        .map(|mut g| {
-            // Over the runs a physics body judged: none with the
-            // kinematic model alone.
-            let (n, k) = (g.judged, g.head.successes);
-            if n > 0 {
-                let (lo, hi) = wilson(k, n);
-                g.head.success_rate = Some(round_m(k as f64 / n as f64));
-                g.head.success_low = Some(round_m(lo));
-                g.head.success_high = Some(round_m(hi));
-            }
-            for ((name, _), v) in METRICS.iter().zip(&mut g.values) {
-                v.sort_by(f64::total_cmp);
-                for (q, label) in [(0.5, "median"), (0.1, "p10"), (0.9, "p90")] {
-                    g.head.stats.push((
-                        format!("{name}_{label}"),
-                        (!v.is_empty()).then(|| round_m(quantile(v, q))),
-                    ));
-                }
-            }
-            g.head
-        })
-        .collect();
+    let mut out: Vec<AggregateRow> = groups.into_values().map(Acc::summary).collect();
     // Coarse to fine.
     out.sort_by(|a, b| b.resolution.total_cmp(&a.resolution));
     Ok(out)
+}
+
+/// One group's runs as they are read: its row so far and each metric's
+/// values.
+struct Acc {
+    head: AggregateRow,
+    values: Vec<Vec<f64>>,
+    /// Runs with a success judged (a physics body ran).
+    judged: usize,
+}
+
+impl Acc {
+    /// Counts run `r`, which ended as `outcome`.
+    fn add(&mut self, r: &SweepRow, outcome: DriveOutcome) {
+        self.head.runs += 1;
+        self.head.count(outcome);
+        self.head.inflation_min = self.head.inflation_min.min(r.inflation);
+        self.head.successes += usize::from(r.success == Some(true));
+        self.judged += usize::from(r.success.is_some());
+        for (k, (_, get)) in METRICS.iter().enumerate() {
+            if let Some(x) = get(r).filter(|x| x.is_finite()) {
+                self.values[k].push(x);
+            }
+        }
+    }
+
+    /// The group's row: the success rate with its Wilson interval over the
+    /// runs a physics body judged (none with the kinematic model alone),
+    /// and each metric's median, p10 and p90.
+    fn summary(mut self) -> AggregateRow {
+        let (n, k) = (self.judged, self.head.successes);
+        if n > 0 {
+            let (lo, hi) = wilson(k, n);
+            self.head.success_rate = Some(round_m(k as f64 / n as f64));
+            self.head.success_low = Some(round_m(lo));
+            self.head.success_high = Some(round_m(hi));
+        }
+        for ((name, _), v) in METRICS.iter().zip(&mut self.values) {
+            v.sort_by(f64::total_cmp);
+            for (q, label) in [(0.5, "median"), (0.1, "p10"), (0.9, "p90")] {
+                self.head.stats.push((
+                    format!("{name}_{label}"),
+                    (!v.is_empty()).then(|| round_m(quantile(v, q))),
+                ));
+            }
+        }
+        self.head
+    }
 }
 
 /// `aggregate.csv`'s bytes.

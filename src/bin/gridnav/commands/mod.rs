@@ -72,11 +72,30 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
             std::sync::atomic::Ordering::Relaxed,
         );
     }
+    refuse_misplaced(cli)?;
     let timing = !cli.main.no_timing;
     // Only the subcommands that use a world load one.
     let world = || load_world(cli.main.world.as_deref());
     let mut text = String::new();
     let text_ref = &mut text;
+    let code = match &cli.command {
+        None => main_job_command(cli, timing, text_ref),
+        Some(Command::Plan(a)) => plan(&world()?, a, timing, text_ref),
+        Some(Command::Run(a)) => run_case(&world()?, a, timing, text_ref),
+        Some(Command::Heuristics(a)) => heuristics(&world()?, a, timing, text_ref),
+        Some(Command::Scen(a)) => scen(cli.main.world.as_deref(), a, timing, text_ref),
+        Some(Command::Grid(a)) => grid(&world()?, a, text_ref),
+        Some(Command::Plot(a)) => plot(a, text_ref),
+        Some(Command::Sweep(a)) => sweep(cli.main.world.as_deref(), a, timing, text_ref),
+        Some(Command::Merge(a)) => merge(cli.main.world.as_deref(), a, timing, text_ref),
+        Some(Command::Tune(a)) => tune(&world()?, a, text_ref),
+    }?;
+    Ok((code, text))
+}
+
+/// Refuses the main job's flags given beside a subcommand, and the
+/// flags a subcommand does not read, each with what to do instead.
+fn refuse_misplaced(cli: &Cli) -> Result<()> {
     if let (Some(out), Some(_)) = (&cli.main.out, &cli.command) {
         bail!(
             "--out {} comes before the subcommand, where it names the main job's folder: put it after the subcommand's name",
@@ -122,40 +141,28 @@ pub fn run(cli: &Cli) -> Result<(ExitCode, String)> {
             "--force lets the main job replace a folder that is not an earlier main job's; subcommands write only their own files: drop it"
         );
     }
-    let code = match &cli.command {
-        None => {
-            let dir = cli.main.out.as_deref().unwrap_or(Path::new("out"));
-            let inputs: Vec<&Path> = [cli.main.world.as_deref(), cli.main.dynamic.as_deref()]
-                .into_iter()
-                .flatten()
-                .collect();
-            gridnav::report::check_main_folder(dir, cli.main.force, &inputs)?;
-            let world = world()?;
-            let manifest = gridnav::report::main_manifest(
-                &world.name,
-                cli.main.world.as_deref(),
-                &command_line(),
-            );
-            main_job(
-                &world,
-                dynamic_world(cli.main.world.as_deref(), cli.main.dynamic.as_deref())?.as_ref(),
-                (dir, &manifest),
-                timing,
-                cli.main.png,
-                text_ref,
-            )
-        }
-        Some(Command::Plan(a)) => plan(&world()?, a, timing, text_ref),
-        Some(Command::Run(a)) => run_case(&world()?, a, timing, text_ref),
-        Some(Command::Heuristics(a)) => heuristics(&world()?, a, timing, text_ref),
-        Some(Command::Scen(a)) => scen(cli.main.world.as_deref(), a, timing, text_ref),
-        Some(Command::Grid(a)) => grid(&world()?, a, text_ref),
-        Some(Command::Plot(a)) => plot(a, text_ref),
-        Some(Command::Sweep(a)) => sweep(cli.main.world.as_deref(), a, timing, text_ref),
-        Some(Command::Merge(a)) => merge(cli.main.world.as_deref(), a, timing, text_ref),
-        Some(Command::Tune(a)) => tune(&world()?, a, text_ref),
-    }?;
-    Ok((code, text))
+    Ok(())
+}
+
+/// The main job (no subcommand): its folder checked, then written.
+fn main_job_command(cli: &Cli, timing: bool, text: &mut String) -> Result<ExitCode> {
+    let dir = cli.main.out.as_deref().unwrap_or(Path::new("out"));
+    let inputs: Vec<&Path> = [cli.main.world.as_deref(), cli.main.dynamic.as_deref()]
+        .into_iter()
+        .flatten()
+        .collect();
+    gridnav::report::check_main_folder(dir, cli.main.force, &inputs)?;
+    let world = load_world(cli.main.world.as_deref())?;
+    let manifest =
+        gridnav::report::main_manifest(&world.name, cli.main.world.as_deref(), &command_line());
+    main_job(
+        &world,
+        dynamic_world(cli.main.world.as_deref(), cli.main.dynamic.as_deref())?.as_ref(),
+        (dir, &manifest),
+        timing,
+        cli.main.png,
+        text,
+    )
 }
 
 /// The figures asked for: `--png` implies `--svg`; either needs `--out`.
