@@ -182,6 +182,12 @@ impl PlannerKind {
         }
     }
 
+    /// Whether the planner searches once with the whole grid known (A*,
+    /// jump point search): one path, no walk.
+    pub fn plans_offline(self) -> bool {
+        matches!(self.strategy(), Strategy::Offline(_))
+    }
+
     /// Whether the planner senses the obstacles around the robot (and so
     /// takes a sensor range and replans).
     pub fn senses(self) -> bool {

@@ -307,3 +307,92 @@ fn scanned_counts_the_cells_a_jump_looks_at_in_a_corridor() {
     assert_eq!(cost, Some(9.0));
     assert!(stats.scanned >= 9 && stats.expanded <= 3, "{stats:?}");
 }
+
+#[test]
+fn cli_jps_is_an_offline_planner_everywhere_and_its_misuse_is_refused() {
+    let dir = scratch("jps-offline");
+    let err = |args: &[&str]| {
+        let o = gridnav(args, &dir);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    // Its figure draws a path, as offline A*'s does (not a walk).
+    let o = gridnav(
+        &[
+            "plan",
+            "--case",
+            "fine-C",
+            "--planner",
+            "jps",
+            "--cost-model",
+            "octile",
+            "--out",
+            "p",
+            "--svg",
+        ],
+        &dir,
+    );
+    assert!(o.status.success());
+    let svg = std::fs::read_to_string(dir.join("p/plan.svg")).unwrap();
+    assert!(svg.lines().any(|l| l == "path"), "no path in the legend");
+    assert!(!svg.contains("visited"), "a walk's legend for jps");
+    // The walks' loop guard is refused, as for offline A*.
+    let e = err(&[
+        "plan",
+        "--case",
+        "fine-C",
+        "--planner",
+        "jps",
+        "--cost-model",
+        "octile",
+        "--max-steps",
+        "5",
+    ]);
+    assert!(
+        e.contains("--max-steps") && e.contains("the jps planner"),
+        "{e}"
+    );
+    // scen names its own two planners.
+    let e = err(&["scen", "a.map", "a.scen", "--planner", "jpss"]);
+    assert!(e.contains("expected offline or jps"), "{e}");
+    // A heuristics axis beside it would repeat its runs.
+    let e = err(&[
+        "sweep",
+        "--cases",
+        "coarse-A",
+        "--planners",
+        "jps,offline",
+        "--heuristics",
+        "octile,zero",
+        "--cost-model",
+        "octile",
+        "--out",
+        "s",
+    ]);
+    assert!(e.contains("sweep heuristics") && e.contains("jps"), "{e}");
+    assert!(!dir.join("s").exists());
+    // tune takes the cost model jps needs.
+    let tune = [
+        "tune",
+        "--cases",
+        "coarse-A",
+        "--seeds",
+        "1",
+        "--planners",
+        "jps",
+        "--cost-model",
+        "octile",
+        "--kp-v",
+        "1.5",
+        "--ki-v",
+        "0.2",
+        "--kp-omega",
+        "4",
+        "--ki-omega",
+        "0.2",
+    ];
+    let o = gridnav(&tune, &dir);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(text.contains("tuned 1 gain settings over 1 runs"), "{text}");
+}

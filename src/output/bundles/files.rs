@@ -43,7 +43,7 @@ fn sensed_along(
     online: bool,
 ) -> (Vec<(u32, u32)>, String) {
     match s.sensor_range_m {
-        Some(range) if s.planner_kind() != Some(PlannerKind::Offline) => {
+        Some(range) if !s.planner_kind().is_some_and(PlannerKind::plans_offline) => {
             let from = if s.outcome_kind() == Some(Outcome::Reached) {
                 &walk[..walk.len().saturating_sub(1)]
             } else {
@@ -108,13 +108,13 @@ impl PlanFiles {
             expanded,
             sensed,
             sensed_label,
-            visited: if s.planner_kind() == Some(PlannerKind::Offline) {
+            visited: if s.planner_kind().is_some_and(PlannerKind::plans_offline) {
                 Vec::new()
             } else {
                 walk
             },
             path,
-            path_label: if s.planner_kind() == Some(PlannerKind::Offline) {
+            path_label: if s.planner_kind().is_some_and(PlannerKind::plans_offline) {
                 "path".into()
             } else {
                 "visited".into()

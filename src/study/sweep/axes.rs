@@ -1025,6 +1025,21 @@ impl SweepSpec {
                 ),
             ));
         }
+        // Such a planner replaces the heuristic with the tight one: more
+        // than one would repeat its runs, and the aggregate count each.
+        if let (Some(p), true) = (
+            self.planners.iter().find(|p| p.fixes_heuristic()),
+            self.heuristics.len() > 1,
+        ) {
+            return Err(Error::argument(
+                "sweep heuristics (--heuristics, the spec's heuristics)",
+                format!("{} values with planner {p}", self.heuristics.len()),
+                format!(
+                    "one heuristic beside {p}, which always plans with the cost model's tight heuristic ({}): its runs would repeat, and the aggregate count them twice; sweep the heuristics over the other planners, {p} in a sweep of its own",
+                    self.cost_model.default_heuristic()
+                ),
+            ));
+        }
         for c in &self.cases {
             world.case(c)?;
         }

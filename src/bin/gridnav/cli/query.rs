@@ -344,7 +344,7 @@ pub struct ScenArgs {
 
     /// Planner: offline (A*) or jps (jump point search: the same optimal
     /// costs, far fewer expansions; it searches with the octile heuristic).
-    #[arg(long, value_name = "PLANNER", default_value = "offline")]
+    #[arg(value_parser = scen_planner, long, value_name = "PLANNER", default_value = "offline")]
     pub planner: PlannerKind,
 
     /// Folder for scen.csv (and scen-drives.csv with --drive).
@@ -390,4 +390,18 @@ pub struct GridArgs {
     /// size with the embedded DejaVu Sans; implies --svg.
     #[arg(long)]
     pub png: bool,
+}
+
+/// `scen --planner`: the planners that solve a query once with the whole
+/// map known.
+fn scen_planner(s: &str) -> Result<PlannerKind, String> {
+    match s.parse::<PlannerKind>() {
+        Ok(p) if p.plans_offline() => Ok(p),
+        Ok(_) => Err(format!(
+            "{s} walks or senses, expected offline or jps: scen solves each query once with full knowledge of the map"
+        )),
+        Err(_) => Err(format!(
+            "{s:?} is no planner scen takes, expected offline or jps"
+        )),
+    }
 }

@@ -66,9 +66,13 @@ pub struct TuneArgs {
         allow_negative_numbers = true
     )]
     pub resolutions: Option<Vec<f64>>,
-    /// Planners, the gains tuned over all of them (default: offline).
+    /// Planners, the gains tuned over all of them (default: offline; jps
+    /// needs --cost-model octile).
     #[arg(long, value_name = "P,P", value_delimiter = ',')]
     pub planners: Option<Vec<String>>,
+    /// Cost model: course (default) or octile.
+    #[arg(long, value_name = "MODEL")]
+    pub cost_model: Option<String>,
     /// Drive modes.
     #[arg(
         long,

@@ -125,9 +125,10 @@ pub(super) fn plan(
     text: &mut String,
 ) -> Result<ExitCode> {
     let mut q = plan_query_from(world, &a.query)?;
-    if q.max_steps.is_some() && q.planner == gridnav::plan::PlannerKind::Offline {
+    if q.max_steps.is_some() && q.planner.plans_offline() {
         bail!(
-            "--max-steps is the loop guard of the online planners: the offline planner walks its one path (drop --max-steps or give --planner)"
+            "--max-steps is the loop guard of the online planners: the {} planner searches its one path (drop --max-steps or give another --planner)",
+            q.planner
         );
     }
     q.record_expanded = a.out.is_some() || a.ascii;

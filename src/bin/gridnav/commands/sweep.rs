@@ -289,6 +289,7 @@ pub(super) fn tune(world: &World, a: &TuneArgs, text: &mut String) -> Result<Exi
         cases: a.cases.clone(),
         resolutions: a.resolutions.clone(),
         planners: a.planners.clone(),
+        cost_model: a.cost_model.clone(),
         modes: Some(a.modes.clone()),
         controllers: Some(a.controllers.clone()),
         kp_v: Some(a.gains.kp_v.clone()),
