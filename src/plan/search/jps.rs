@@ -19,14 +19,20 @@
 //!
 //! Straight jumps scan 64 cells at a time ([`BitRows`]: the blocked bits
 //! row by row, and a transposed copy for columns). Costs are exact
-//! integers (a straight step `UNIT`, a diagonal `DIAGONAL`, their ratio a
-//! convergent of √2 off by 5·10⁻¹⁴, so costs of up to a million diagonals
-//! compare as the real ones), and the path's cost is `a + b·√2` from its
-//! straight and diagonal step counts, the very `f64` that A* reports for
-//! the same optimal cost. The open list is a radix heap keyed by f (which
-//! never decreases: the octile heuristic is consistent in the integer
-//! units too), last in, first out among equal f. `expanded` counts jump points expanded; `scanned` the cells the
-//! jumps looked at.
+//! integers, a straight step and a diagonal one in the ratio of a
+//! convergent of √2: first in narrow units (13 860 and 19 601) with each
+//! cell's g, the direction it was reached by and its closed bit in one
+//! 4-byte word, exact for paths of up to [`NARROW_STEPS`] steps; a query
+//! that needs more runs again in wide units (2 744 210 and 3 880 899, off
+//! √2 by 5·10⁻¹⁴: exact for a million diagonals) in 8-byte words. No
+//! parent is stored: a jump point's predecessor is the first cell back
+//! along its direction whose g plus the steps between is its g. The
+//! path's cost is `a + b·√2` from its straight and diagonal step counts,
+//! the very `f64` that A* reports for the same optimal cost. The open list
+//! is a radix heap keyed by f (which never decreases: the octile heuristic
+//! is consistent in the integer units too), last in, first out among
+//! equal f. `expanded` counts jump points expanded; `scanned` the cells
+//! the jumps looked at.
 
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
@@ -36,12 +42,36 @@ use super::radix_heap::RadixHeap;
 use crate::grid::{Cell, MOVES, OccupancyGrid};
 use crate::plan::{CostModel, SearchStats};
 
-/// A straight step's cost in integer units.
+/// A straight step's cost in the wide integer units (a cell's word a
+/// `u64`).
 const UNIT: i64 = 2_744_210;
 /// A diagonal step's: `DIAGONAL / UNIT` is the convergent 3880899/2744210 of √2.
 const DIAGONAL: i64 = 3_880_899;
-/// The g of a cell this query has not reached.
-const UNSEEN: i64 = i64::MAX;
+
+/// A straight step's cost in the narrow integer units (a cell's word a
+/// `u32`): 19601/13860 is a convergent of √2 from above
+/// (19601² = 2·13860² + 1).
+const NARROW_UNIT: i64 = 13_860;
+/// A diagonal step's, narrow.
+const NARROW_DIAGONAL: i64 = 19_601;
+/// The most steps a path costed in the narrow units may have. A narrow g
+/// below `NARROW_STEPS · NARROW_UNIT` (< 2²⁸, the word's g bits) is the
+/// cost of a path of fewer steps (`D > U√2`, so a path's steps are at most
+/// its real cost, at most its integer cost over `U`). For two such paths
+/// the narrow costs order them as their real costs do:
+/// `a·U + b·D = U·(a + b√2) + b·(D − U√2)`, with `D − U√2 = 1/(D + U√2)`
+/// below 2.6·10⁻⁵, so a difference's second term is below
+/// `NARROW_STEPS · 2.6·10⁻⁵ < 0.49`, while `U·|Δa + Δb√2|` for
+/// `|Δa|, |Δb| < NARROW_STEPS` is at least `U/(|Δa| + |Δb|√2) > 0.51`
+/// (and a test checks the signs for every `Δb`). So the path the narrow
+/// search finds is optimal in real costs, its step counts A*'s. A search
+/// that would set a g at or above the bound skips it (such a cell is
+/// dearer than any goal it finds); if it then finds no path it runs again
+/// in the wide units.
+const NARROW_STEPS: i64 = 19_000;
+/// A narrow g at or above this is not stored.
+const NARROW_LIMIT: i64 = NARROW_STEPS * NARROW_UNIT;
+const _: () = assert!(NARROW_LIMIT < 1 << 28);
 
 /// The index in [`MOVES`] of the move `(dx, dy)`.
 const fn move_index(dx: isize, dy: isize) -> usize {
@@ -57,11 +87,12 @@ const fn move_index(dx: isize, dy: isize) -> usize {
     }
 }
 
-/// The octile distance between two padded cells, in integer units.
+/// The octile distance between two padded cells, in integer units
+/// (`unit` a straight step, `diagonal` a diagonal one).
 #[inline]
-fn octile(dx: usize, dy: usize) -> i64 {
+fn octile(dx: usize, dy: usize, (unit, diagonal): (i64, i64)) -> i64 {
     let (long, short) = (dx.max(dy) as i64, dx.min(dy) as i64);
-    long * UNIT + short * (DIAGONAL - UNIT)
+    long * unit + short * (diagonal - unit)
 }
 
 /// The jumps of one query: the bits, the goal and the cells looked at.
@@ -74,11 +105,21 @@ struct Jumps<'a> {
 }
 
 impl Jumps<'_> {
-    /// A straight jump from padded `(x, y)` along a row (`vertical`: a
-    /// column) toward larger (`up`) or smaller coordinates: the position
-    /// along the line of the next jump point, if any.
-    #[inline]
-    fn straight(&mut self, x: usize, y: usize, vertical: bool, up: bool) -> Option<usize> {
+    /// A straight jump from padded `(x, y)` along a row (`VERTICAL`: a
+    /// column) toward larger (`UP`) or smaller coordinates: the position
+    /// along the line of the next jump point, if any. The direction is a
+    /// constant of each copy: no branch on it (it was a tenth of the
+    /// branch mispredictions on random512-10-0 under cachegrind). Always
+    /// inlined: as a call (`#[inline]` left it one) each copy's constants
+    /// are lost.
+    #[allow(clippy::inline_always)]
+    #[inline(always)]
+    fn straight<const VERTICAL: bool, const UP: bool>(
+        &mut self,
+        x: usize,
+        y: usize,
+    ) -> Option<usize> {
+        let (vertical, up) = (VERTICAL, UP);
         let (bits, lane, from, goal_lane, goal_at) = if vertical {
             (self.cols, x, y, self.goal.0, self.goal.1)
         } else {
@@ -120,9 +161,8 @@ fn directions(rows: &BitRows, (x, y): (usize, usize), (dx, dy): (isize, isize)) 
             let mut m = bit(dx, 0);
             for s in [1, -1] {
                 let side = y.wrapping_add_signed(s);
-                if blocked(back, side) && !blocked(x, side) {
-                    m |= bit(0, s) | bit(dx, s);
-                }
+                let forced = blocked(back, side) & !blocked(x, side);
+                m |= (bit(0, s) | bit(dx, s)) * u8::from(forced);
             }
             m
         }
@@ -131,9 +171,8 @@ fn directions(rows: &BitRows, (x, y): (usize, usize), (dx, dy): (isize, isize)) 
             let mut m = bit(0, dy);
             for s in [1, -1] {
                 let side = x.wrapping_add_signed(s);
-                if blocked(side, back) && !blocked(side, y) {
-                    m |= bit(s, 0) | bit(s, dy);
-                }
+                let forced = blocked(side, back) & !blocked(side, y);
+                m |= (bit(s, 0) | bit(s, dy)) * u8::from(forced);
             }
             m
         }
@@ -141,11 +180,19 @@ fn directions(rows: &BitRows, (x, y): (usize, usize), (dx, dy): (isize, isize)) 
     }
 }
 
-/// The search state of one query: g and parents, the open list, the
-/// counts.
-struct Frontier<'a> {
-    g: &'a mut [i64],
-    parent: &'a mut [u32],
+/// The search state of one query: each cell's word, the open list, the
+/// counts. A cell's word holds its g, the direction it was reached by
+/// (the index in [`MOVES`]: a jump point's parent lies back along it, the
+/// first cell there whose g plus the steps between is its g) and whether
+/// it is closed: `NARROW`, in a `u32` (g in bits 0-27 in the narrow units,
+/// the direction in 28-30, closed bit 31); else in a `u64` (g in bits 0-59
+/// in the wide units, the direction in 60-62, closed bit 63). A cell not
+/// reached has all g bits set.
+struct Frontier<'a, const NARROW: bool> {
+    /// The narrow words.
+    narrow: &'a mut [u32],
+    /// The wide words (empty in a narrow search).
+    wide: &'a mut [u64],
     touched: &'a mut Vec<u32>,
     open: &'a mut RadixHeap,
     /// The expanded jump points, when recorded.
@@ -155,31 +202,91 @@ struct Frontier<'a> {
     pushes: u64,
     /// Jump points expanded.
     count: u64,
+    /// Whether a narrow g was skipped for reaching [`NARROW_LIMIT`].
+    overflow: bool,
 }
 
-impl Frontier<'_> {
-    /// Lowers padded cell `v`'s g to `g` through jump point `from`, when
-    /// that improves it; returns whether it did.
+/// A cell word's layout, narrow or wide.
+struct Word<const NARROW: bool>;
+
+impl<const NARROW: bool> Word<NARROW> {
+    /// The direction's shift.
+    const SHIFT: u32 = if NARROW { 28 } else { 60 };
+    /// The g bits, all set when not reached.
+    const G: u64 = (1 << Self::SHIFT) - 1;
+    /// The closed bit.
+    const CLOSED: u64 = 1 << (Self::SHIFT + 3);
+    /// The step costs.
+    const UNITS: (i64, i64) = if NARROW {
+        (NARROW_UNIT, NARROW_DIAGONAL)
+    } else {
+        (UNIT, DIAGONAL)
+    };
+
+    /// A word's g, direction and closed bit.
     #[inline]
-    fn lower(&mut self, v: usize, g: i64, from: usize) -> bool {
-        let old = self.g[v];
-        if g >= old {
+    fn split(w: u64) -> (i64, usize, bool) {
+        (
+            (w & Self::G) as i64,
+            ((w >> Self::SHIFT) & 7) as usize,
+            w & Self::CLOSED != 0,
+        )
+    }
+}
+
+impl<const NARROW: bool> Frontier<'_, NARROW> {
+    /// Padded cell `v`'s word.
+    #[inline]
+    fn word(&self, v: usize) -> u64 {
+        if NARROW {
+            u64::from(self.narrow[v])
+        } else {
+            self.wide[v]
+        }
+    }
+
+    #[inline]
+    fn set_word(&mut self, v: usize, w: u64) {
+        if NARROW {
+            self.narrow[v] = w as u32;
+        } else {
+            self.wide[v] = w;
+        }
+    }
+
+    /// Lowers padded cell `v`'s g to `g`, reached by move `dir`, when
+    /// that improves it and `v` is not closed; `old` is `v`'s word, read
+    /// beforehand (early, so that its cache miss overlaps other work).
+    /// Returns whether it did.
+    #[inline]
+    fn lower(&mut self, v: usize, old: u64, g: i64, dir: usize) -> bool {
+        // (Before the comparison: an unseen narrow g reads 2²⁸ − 1, below
+        // the dearest costs.)
+        if NARROW && g >= NARROW_LIMIT {
+            self.overflow = true;
             return false;
         }
-        if old == UNSEEN {
+        let old_g = old & Word::<NARROW>::G;
+        if g as u64 >= old_g || old & Word::<NARROW>::CLOSED != 0 {
+            return false;
+        }
+        if old_g == Word::<NARROW>::G {
             self.touched.push(v as u32);
         }
-        self.g[v] = g;
-        self.parent[v] = from as u32;
+        self.set_word(v, g as u64 | (dir as u64) << Word::<NARROW>::SHIFT);
         true
     }
 
-    /// [`Frontier::lower`], and on an improvement the open list entry.
+    /// [`Frontier::lower`], and on an improvement the open list entry;
+    /// `(x, y)` is `v`'s padded column and row.
     #[inline]
-    fn relax(&mut self, v: usize, g: i64, from: usize) {
-        if self.lower(v, g, from) {
-            let (x, y) = (v % self.stride, v / self.stride);
-            let h = octile(x.abs_diff(self.goal.0), y.abs_diff(self.goal.1));
+    fn relax(&mut self, v: usize, (x, y): (usize, usize), old: u64, g: i64, dir: usize) {
+        if self.lower(v, old, g, dir) {
+            let h = octile(
+                x.abs_diff(self.goal.0),
+                y.abs_diff(self.goal.1),
+                Word::<NARROW>::UNITS,
+            );
             self.open.push((g + h) as u64, v as u32);
             self.pushes += 1;
         }
@@ -194,21 +301,25 @@ impl Frontier<'_> {
         }
     }
 
-    /// The next jump point to expand, closed (its g's sign bit set).
+    /// The next jump point to expand, closed, with its g and the direction
+    /// it was reached by.
     #[inline]
-    fn pop(&mut self) -> Option<usize> {
+    fn pop(&mut self) -> Option<(usize, i64, usize)> {
         loop {
             let u = self.open.pop()?.1 as usize;
-            if self.g[u] >= 0 {
-                self.g[u] |= i64::MIN;
+            let w = self.word(u);
+            let (g, dir, closed) = Word::<NARROW>::split(w);
+            if !closed {
+                self.set_word(u, w | Word::<NARROW>::CLOSED);
                 self.expand(u);
-                return Some(u);
+                return Some((u, g, dir));
             }
         }
     }
 }
 
-/// The diagonal jump from jump point `u` (its g `gu`) by `(dx, dy)`. A
+/// The diagonal jump from jump point `u` (its g `gu`) toward larger
+/// columns (`EAST`) or smaller, larger rows (`NORTH`) or smaller. A
 /// cell on the diagonal whose straight parts find jump points is a jump
 /// point itself, but it is not queued: it is expanded on the spot (Harabor
 /// and Grastien 2014's pruning of intermediate jump points), its g set and
@@ -216,47 +327,58 @@ impl Frontier<'_> {
 /// runs on from it, unless an earlier path reached it no dearer (then that
 /// path's expansion covers what lies beyond). The goal on the diagonal is
 /// queued.
-#[inline]
-fn diagonal(
+#[allow(clippy::inline_always)]
+#[inline(always)]
+fn diagonal<const NARROW: bool, const EAST: bool, const NORTH: bool>(
     jumps: &mut Jumps,
-    open: &mut Frontier,
+    open: &mut Frontier<NARROW>,
     (u, gu): (usize, i64),
-    (dx, dy): (isize, isize),
 ) {
+    let (dx, dy): (isize, isize) = (if EAST { 1 } else { -1 }, if NORTH { 1 } else { -1 });
+    let dir = move_index(dx, dy);
+    let (across_dir, along_dir) = (move_index(dx, 0), move_index(0, dy));
+    let (unit, diag) = Word::<NARROW>::UNITS;
     let stride = open.stride;
     let (mut x, mut y) = (u % stride, u / stride);
-    let (mut from, mut g0, mut steps) = (u, gu, 0i64);
+    let (mut g0, mut steps) = (gu, 0i64);
     loop {
         let (nx, ny) = (x.wrapping_add_signed(dx), y.wrapping_add_signed(dy));
-        // No corner cutting: both side cells free.
-        if jumps.rows.blocked(nx, ny) || jumps.rows.blocked(nx, y) || jumps.rows.blocked(x, ny) {
+        // No corner cutting: both side cells free (one branch for the
+        // three).
+        if jumps.rows.blocked(nx, ny) | jumps.rows.blocked(nx, y) | jumps.rows.blocked(x, ny) {
             return;
         }
         (x, y) = (nx, ny);
         steps += 1;
         jumps.scanned += 1;
         let c = y * stride + x;
-        let gc = g0 + steps * DIAGONAL;
+        let gc = g0 + steps * diag;
+        // Each word read as soon as its cell is known: the reads' cache
+        // misses overlap the scans.
+        let old_c = open.word(c);
         if (x, y) == jumps.goal {
-            open.relax(c, gc, from);
+            open.relax(c, (x, y), old_c, gc, dir);
             return;
         }
-        let across = jumps.straight(x, y, false, dx > 0);
-        let along = jumps.straight(x, y, true, dy > 0);
+        let across = jumps.straight::<false, EAST>(x, y).map(|at| {
+            let v = y * stride + at;
+            (v, (at, y), open.word(v), at.abs_diff(x), across_dir)
+        });
+        let along = jumps.straight::<true, NORTH>(x, y).map(|at| {
+            let v = at * stride + x;
+            (v, (x, at), open.word(v), at.abs_diff(y), along_dir)
+        });
         if across.is_none() && along.is_none() {
             continue;
         }
-        if !open.lower(c, gc, from) {
+        if !open.lower(c, old_c, gc, dir) {
             return;
         }
         open.expand(c);
-        if let Some(at) = across {
-            open.relax(y * stride + at, gc + at.abs_diff(x) as i64 * UNIT, c);
+        for (v, xy, old, steps, d) in [across, along].into_iter().flatten() {
+            open.relax(v, xy, old, gc + steps as i64 * unit, d);
         }
-        if let Some(at) = along {
-            open.relax(at * stride + x, gc + at.abs_diff(y) as i64 * UNIT, c);
-        }
-        (from, g0, steps) = (c, gc, 0);
+        (g0, steps) = (gc, 0);
     }
 }
 
@@ -285,12 +407,15 @@ pub struct Jps {
     stride: usize,
     rows: BitRows,
     cols: BitRows,
-    /// Per padded cell: g in integer units; negative once closed (the sign
-    /// bit set on it), [`UNSEEN`] when not reached.
-    g: Vec<i64>,
-    /// Per padded cell: the padded index of the jump point it was reached
-    /// from (the start: itself).
-    parent: Vec<u32>,
+    /// Per padded cell: its narrow word (g, the direction it was reached
+    /// by, closed: see [`Frontier`]), 4 bytes, no parent stored.
+    cells: Vec<u32>,
+    /// Per padded cell, for the queries the narrow units cannot cost (a
+    /// path of [`NARROW_STEPS`] steps or more): its wide word; empty until
+    /// such a query.
+    wide: Vec<u64>,
+    /// Whether the last query ran in the wide units.
+    last_wide: bool,
     /// The cells whose g this query set.
     touched: Vec<u32>,
     open: RadixHeap,
@@ -314,8 +439,9 @@ impl Jps {
             stride: w + 2,
             rows: BitRows::new(w, h, blocked),
             cols: BitRows::new(h, w, |iy, ix| blocked(ix, iy)),
-            g: vec![UNSEEN; cells],
-            parent: vec![0; cells],
+            cells: vec![Word::<true>::G as u32; cells],
+            wide: Vec::new(),
+            last_wide: false,
             touched: Vec::new(),
             open: RadixHeap::default(),
             record: false,
@@ -329,14 +455,15 @@ impl Jps {
         self.record = record;
     }
 
-    /// Bytes of the per-cell buffers: g 8 and parent 4 a padded cell, the
-    /// bits (a row copy and a column copy, 2 bits a cell), and what the
-    /// touched list and the open list hold (O(jump points)).
+    /// Bytes of the per-cell buffers: the narrow words 4 a padded cell, the
+    /// wide words 8 more once a query needed them, the bits
+    /// (a row copy and a column copy, 2 bits a cell), and what the touched
+    /// list and the open list hold (O(jump points)).
     pub fn buffer_bytes(&self) -> usize {
         self.rows.bytes()
             + self.cols.bytes()
-            + self.g.len() * std::mem::size_of::<i64>()
-            + self.parent.len() * std::mem::size_of::<u32>()
+            + self.cells.len() * std::mem::size_of::<u32>()
+            + self.wide.capacity() * std::mem::size_of::<u64>()
             + self.touched.capacity() * std::mem::size_of::<u32>()
             + self.expanded.capacity() * std::mem::size_of::<u32>()
             + self.open.capacity() * std::mem::size_of::<(u64, u32)>()
@@ -361,9 +488,16 @@ impl Jps {
 
     /// Forgets the last query: O(cells it touched).
     fn begin(&mut self) {
-        for &c in &self.touched {
-            self.g[c as usize] = UNSEEN;
+        if self.last_wide {
+            for &c in &self.touched {
+                self.wide[c as usize] = Word::<false>::G;
+            }
+        } else {
+            for &c in &self.touched {
+                self.cells[c as usize] = Word::<true>::G as u32;
+            }
         }
+        self.last_wide = false;
         self.touched.clear();
         self.open.clear();
         self.expanded.clear();
@@ -388,68 +522,144 @@ impl Jps {
             stats.elapsed = t0.elapsed();
             return (None, stats);
         }
-        let mut jumps = Jumps {
-            rows: &self.rows,
-            cols: &self.cols,
-            goal: goal_xy,
-            scanned: 0,
-        };
-        let mut open = Frontier {
-            g: &mut self.g,
-            parent: &mut self.parent,
-            touched: &mut self.touched,
-            open: &mut self.open,
-            expanded: self.record.then_some(&mut self.expanded),
-            stride: self.stride,
-            goal: goal_xy,
-            pushes: 0,
-            count: 0,
-        };
-        open.relax(s, 0, s);
-        let mut found = false;
-        while let Some(u) = open.pop() {
-            if u == t {
-                found = true;
-                break;
+        let (mut found, overflow) = self.run::<true>(s, t, goal_xy, &mut stats);
+        if !found && overflow {
+            // Some path of the narrow units' length bound was cut off:
+            // again in the wide units.
+            self.begin();
+            self.last_wide = true;
+            if self.wide.is_empty() {
+                self.wide = vec![Word::<false>::G; self.cells.len()];
             }
-            let stride = open.stride;
-            let (ux, uy) = (u % stride, u / stride);
-            let p = open.parent[u] as usize;
-            let (px, py) = (p % stride, p / stride);
-            let from = (
-                (ux as isize - px as isize).signum(),
-                (uy as isize - py as isize).signum(),
-            );
-            let gu = open.g[u] & i64::MAX;
-            let mut dirs = directions(jumps.rows, (ux, uy), from);
-            while dirs != 0 {
-                let k = dirs.trailing_zeros() as usize;
-                dirs &= dirs - 1;
-                let (dx, dy) = (MOVES[k].0 as isize, MOVES[k].1 as isize);
-                if dx != 0 && dy != 0 {
-                    diagonal(&mut jumps, &mut open, (u, gu), (dx, dy));
-                    continue;
-                }
-                let vertical = dx == 0;
-                if let Some(at) = jumps.straight(ux, uy, vertical, dx + dy > 0) {
-                    let (v, steps) = if vertical {
-                        (at * stride + ux, at.abs_diff(uy))
-                    } else {
-                        (uy * stride + at, at.abs_diff(ux))
-                    };
-                    open.relax(v, gu + steps as i64 * UNIT, u);
-                }
-            }
+            (found, _) = self.run::<false>(s, t, goal_xy, &mut stats);
         }
-        stats.expanded = open.count;
-        stats.pushes = open.pushes;
-        stats.scanned = jumps.scanned;
         let cost = found.then(|| {
             self.reached = Some((s as u32, t as u32));
             self.path_cost()
         });
         stats.elapsed = t0.elapsed();
         (cost, stats)
+    }
+
+    /// One search from padded `s` to padded `t` (at `goal`) in the narrow
+    /// or the wide units, its counts into `stats`: whether it reached the
+    /// goal, and whether it skipped a narrow g for its bound.
+    fn run<const NARROW: bool>(
+        &mut self,
+        s: usize,
+        t: usize,
+        goal: (usize, usize),
+        stats: &mut SearchStats,
+    ) -> (bool, bool) {
+        let unit = Word::<NARROW>::UNITS.0;
+        let mut jumps = Jumps {
+            rows: &self.rows,
+            cols: &self.cols,
+            goal,
+            scanned: 0,
+        };
+        let mut open = Frontier::<NARROW> {
+            narrow: &mut self.cells,
+            wide: &mut self.wide,
+            touched: &mut self.touched,
+            open: &mut self.open,
+            expanded: self.record.then_some(&mut self.expanded),
+            stride: self.stride,
+            goal,
+            pushes: 0,
+            count: 0,
+            overflow: false,
+        };
+        let stride = self.stride;
+        open.relax(s, (s % stride, s / stride), open.word(s), 0, 0);
+        let mut found = false;
+        while let Some((u, gu, dir)) = open.pop() {
+            if u == t {
+                found = true;
+                break;
+            }
+            let (ux, uy) = (u % stride, u / stride);
+            let from = if u == s {
+                (0, 0)
+            } else {
+                (MOVES[dir].0 as isize, MOVES[dir].1 as isize)
+            };
+            let mut dirs = directions(jumps.rows, (ux, uy), from);
+            while dirs != 0 {
+                let k = dirs.trailing_zeros() as usize;
+                dirs &= dirs - 1;
+                let at = match MOVES[k] {
+                    (1, 0) => jumps.straight::<false, true>(ux, uy),
+                    (-1, 0) => jumps.straight::<false, false>(ux, uy),
+                    (0, 1) => jumps.straight::<true, true>(ux, uy),
+                    (0, -1) => jumps.straight::<true, false>(ux, uy),
+                    (1, 1) => {
+                        diagonal::<NARROW, true, true>(&mut jumps, &mut open, (u, gu));
+                        continue;
+                    }
+                    (-1, 1) => {
+                        diagonal::<NARROW, false, true>(&mut jumps, &mut open, (u, gu));
+                        continue;
+                    }
+                    (1, -1) => {
+                        diagonal::<NARROW, true, false>(&mut jumps, &mut open, (u, gu));
+                        continue;
+                    }
+                    _ => {
+                        diagonal::<NARROW, false, false>(&mut jumps, &mut open, (u, gu));
+                        continue;
+                    }
+                };
+                if let Some(at) = at {
+                    let (v, xy, steps) = if MOVES[k].0 == 0 {
+                        (at * stride + ux, (ux, at), at.abs_diff(uy))
+                    } else {
+                        (uy * stride + at, (at, uy), at.abs_diff(ux))
+                    };
+                    open.relax(v, xy, open.word(v), gu + steps as i64 * unit, k);
+                }
+            }
+        }
+        stats.expanded += open.count;
+        stats.pushes += open.pushes;
+        stats.scanned += jumps.scanned;
+        (found, open.overflow)
+    }
+
+    /// Padded cell `p`'s g (in the last query's units), the direction it
+    /// was reached by, and that direction's step cost.
+    fn word(&self, p: usize) -> (i64, usize, i64) {
+        let (g, dir, (unit, diagonal)) = if self.last_wide {
+            let (g, dir, _) = Word::<false>::split(self.wide[p]);
+            (g, dir, Word::<false>::UNITS)
+        } else {
+            let (g, dir, _) = Word::<true>::split(u64::from(self.cells[p]));
+            (g, dir, Word::<true>::UNITS)
+        };
+        let step = if dir >= 4 { diagonal } else { unit };
+        (g, dir, step)
+    }
+
+    /// The leg into padded jump point `p` (not the start) of the last
+    /// path: its move in [`MOVES`], its steps, and the jump point before.
+    /// The one before lies back along the move `p` was reached by: the
+    /// first cell there whose g plus the steps between is `p`'s g (on an
+    /// optimal path every jump point's g is optimal, so its
+    /// predecessor's g stayed as it was when it reached it; any such cell
+    /// begins an optimal path to `p`).
+    fn leg(&self, p: usize) -> (usize, usize, usize) {
+        let (g, dir, step) = self.word(p);
+        let (dx, dy) = (MOVES[dir].0 as isize, MOVES[dir].1 as isize);
+        let (mut x, mut y) = self.xy(p);
+        let mut steps = 0;
+        loop {
+            (x, y) = (x.wrapping_add_signed(-dx), y.wrapping_add_signed(-dy));
+            steps += 1;
+            let q = y * self.stride + x;
+            if self.word(q).0 + steps as i64 * step == g {
+                return (dir, steps, q);
+            }
+        }
     }
 
     /// The reached goal's cost `a + b·√2` from the straight and diagonal
@@ -461,13 +671,11 @@ impl Jps {
         let (mut straight, mut diagonal) = (0u64, 0u64);
         let mut p = t as usize;
         while p != s as usize {
-            let q = self.parent[p] as usize;
-            let ((px, py), (qx, qy)) = (self.xy(p), self.xy(q));
-            let (dx, dy) = (px.abs_diff(qx) as u64, py.abs_diff(qy) as u64);
-            if dx == 0 || dy == 0 {
-                straight += dx + dy;
+            let (dir, steps, q) = self.leg(p);
+            if dir >= 4 {
+                diagonal += steps as u64;
             } else {
-                diagonal += dx;
+                straight += steps as u64;
             }
             p = q;
         }
@@ -485,14 +693,11 @@ impl Jps {
         let mut p = t as usize;
         out.push(self.unpadded(p));
         while p != s as usize {
-            let q = self.parent[p] as usize;
-            let ((mut x, mut y), (qx, qy)) = (self.xy(p), self.xy(q));
-            let (dx, dy) = (
-                (qx as isize - x as isize).signum(),
-                (qy as isize - y as isize).signum(),
-            );
-            while (x, y) != (qx, qy) {
-                (x, y) = (x.wrapping_add_signed(dx), y.wrapping_add_signed(dy));
+            let (dir, steps, q) = self.leg(p);
+            let (dx, dy) = (MOVES[dir].0 as isize, MOVES[dir].1 as isize);
+            let (mut x, mut y) = self.xy(p);
+            for _ in 0..steps {
+                (x, y) = (x.wrapping_add_signed(-dx), y.wrapping_add_signed(-dy));
                 out.push(self.unpadded(y * self.stride + x));
             }
             p = q;
@@ -504,9 +709,10 @@ impl Jps {
     /// The jump points the last search expanded, in order, with their g
     /// (cost from the start), when recording was on.
     pub fn expanded(&self) -> impl ExactSizeIterator<Item = (Cell, f64)> + '_ {
+        let unit = if self.last_wide { UNIT } else { NARROW_UNIT };
         self.expanded.iter().map(move |&p| {
-            let g = (self.g[p as usize] & i64::MAX) as f64 / UNIT as f64;
-            (self.unpadded(p as usize), g)
+            let p = p as usize;
+            (self.unpadded(p), self.word(p).0 as f64 / unit as f64)
         })
     }
 }
@@ -610,6 +816,65 @@ mod tests {
         }
         assert_eq!(queries, 12_000);
         assert!(solved > 4_000, "{solved}");
+    }
+
+    #[test]
+    fn jps_narrow_units_order_paths_as_their_real_costs() {
+        // 19601/13860 is a convergent of √2 from above (the bound's g fits
+        // the word's g bits: a constant assertion beside it).
+        let (u, d) = (i128::from(NARROW_UNIT), i128::from(NARROW_DIAGONAL));
+        assert_eq!(d * d, 2 * u * u + 1);
+        // For two paths of fewer than NARROW_STEPS steps (a, b each below
+        // it) the difference Δa + Δb·√2 and its integer image Δa·U + Δb·D
+        // have the same sign, and the image is never 0: checked for every
+        // Δb > 0 at the Δa nearest −Δb·√2 on either side (a Δa further off
+        // only widens the real gap, as each unit of Δa adds U to the
+        // image).
+        let n = i128::from(NARROW_STEPS);
+        for db in 1..n {
+            let r = (2 * db * db).isqrt();
+            for da in [-r, -r - 1] {
+                if da.abs() >= n {
+                    continue;
+                }
+                // da < 0: da + db·√2 > 0 exactly when 2·db² > da².
+                let real_positive = 2 * db * db > da * da;
+                let image = da * u + db * d;
+                assert!(image != 0 && (image > 0) == real_positive, "{da} {db}");
+            }
+        }
+    }
+
+    #[test]
+    fn jps_paths_past_the_narrow_bound_are_costed_in_the_wide_units() {
+        // A corridor longer than NARROW_STEPS: the narrow search skips the
+        // far cells and runs again in the wide units, for a path found
+        // and for none.
+        let n = NARROW_STEPS as u32 + 500;
+        let mut grid = OccupancyGrid::new(Point2::new(0.0, 0.0), 1.0, n, 2, 1 << 20).unwrap();
+        grid.set(Cell::new(n - 3, 0), CellState::Occupied);
+        let mut astar = AStar::new(&grid, CostModel::Octile);
+        let mut jps = Jps::new(&grid);
+        let heuristic = CostModel::Octile.default_heuristic();
+        for (s, t) in [
+            (Cell::new(0, 0), Cell::new(n - 1, 0)),
+            (Cell::new(0, 1), Cell::new(n - 1, 1)),
+            (Cell::new(3, 0), Cell::new(5, 1)),
+        ] {
+            let (expected, _) = astar.search(s, t, heuristic);
+            let (got, _) = jps.search(s, t);
+            assert_eq!(got, expected, "{s} -> {t}");
+            check_path(&grid, &jps, s, t, got.unwrap());
+        }
+        assert!(!jps.wide.is_empty());
+        // Cut the corridor: no path, after a search past the bound (a
+        // jump point beyond it, by the cell blocked 200 before the end).
+        grid.set(Cell::new(n - 3, 1), CellState::Occupied);
+        grid.set(Cell::new(n - 200, 0), CellState::Occupied);
+        let mut jps = Jps::new(&grid);
+        assert_eq!(jps.search(Cell::new(0, 0), Cell::new(n - 1, 0)).0, None);
+        assert!(!jps.wide.is_empty());
+        assert!(jps.search(Cell::new(0, 0), Cell::new(n - 4, 1)).0.is_some());
     }
 
     #[test]
