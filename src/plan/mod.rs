@@ -157,13 +157,15 @@ impl PlannerKind {
     /// RSS of `plan` and `run`, with a margin): offline and online A* 14
     /// and 14, online-revisit 21 (its learned costs), replan-astar 25 (the
     /// known map and a second A*), D* Lite 116 (g, rhs, the queued keys);
-    /// jps 24 by its buffers (g 8, parent 4, the bits of the grid and of
-    /// its transposed copy 0.25, the touched list and the open list up to
-    /// 4 and more a jump point) over the grid and the report's copies.
+    /// jps 11.6 (`plan` and `run` on that grid: its 4-byte words a cell,
+    /// the bits of the grid and of its transposed copy), and 19.6 when a
+    /// query's path passes 19 000 steps and its 8-byte wide words are
+    /// allocated (`plan` on a 4800 x 4800 serpentine map, 187 358 steps).
     pub fn bytes_per_cell(self) -> u64 {
         match self {
             PlannerKind::Offline | PlannerKind::Online => 16,
-            PlannerKind::OnlineRevisit | PlannerKind::Jps => 24,
+            PlannerKind::OnlineRevisit => 24,
+            PlannerKind::Jps => 22,
             PlannerKind::ReplanAStar => 32,
             PlannerKind::DStarLite => 128,
         }
