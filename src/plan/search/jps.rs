@@ -61,13 +61,15 @@ const NARROW_DIAGONAL: i64 = 19_601;
 /// the narrow costs order them as their real costs do:
 /// `a·U + b·D = U·(a + b√2) + b·(D − U√2)`, with `D − U√2 = 1/(D + U√2)`
 /// below 2.6·10⁻⁵, so a difference's second term is below
-/// `NARROW_STEPS · 2.6·10⁻⁵ < 0.49`, while `U·|Δa + Δb√2|` for
-/// `|Δa|, |Δb| < NARROW_STEPS` is at least `U/(|Δa| + |Δb|√2) > 0.51`
-/// (and a test checks the signs for every `Δb`). So the path the narrow
-/// search finds is optimal in real costs, its step counts A*'s. A search
-/// that would set a g at or above the bound skips it (such a cell is
-/// dearer than any goal it finds); if it then finds no path it runs again
-/// in the wide units.
+/// `NARROW_STEPS · 2.6·10⁻⁵ < 0.49` in size; the signs of
+/// `Δa·U + Δb·D` and `Δa + Δb√2` could differ (or the first be 0) only
+/// where `U·|Δa + Δb√2| < 0.49`, at the two `Δa` nearest `−Δb√2` (any
+/// other is `U` further off), and a test checks those for every `Δb`
+/// below the bound (the first `Δb` where they fail is 19 601). So the
+/// path the narrow search finds is optimal in real costs, its step counts
+/// A*'s. A search that would set a g at or above the bound skips it (such
+/// a cell is dearer than any goal it finds); if it then finds no path it
+/// runs again in the wide units.
 const NARROW_STEPS: i64 = 19_000;
 /// A narrow g at or above this is not stored.
 const NARROW_LIMIT: i64 = NARROW_STEPS * NARROW_UNIT;
