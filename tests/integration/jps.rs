@@ -396,3 +396,54 @@ fn cli_jps_is_an_offline_planner_everywhere_and_its_misuse_is_refused() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(text.contains("tuned 1 gain settings over 1 runs"), "{text}");
 }
+
+#[test]
+fn jps_expands_each_jump_point_once_a_cost_and_records_the_g_it_had() {
+    let (mut queries, mut reopened) = (0, 0);
+    for seed in 0..30u64 {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let grid = random_grid(seed, 128, 100, [0.1, 0.25, 0.35][seed as usize % 3]);
+        let mut jps = Jps::new(&grid);
+        jps.set_record_expanded(true);
+        for _ in 0..4 {
+            let s = random_cell(&mut rng, &grid);
+            if grid.state(s) != CellState::Free {
+                continue;
+            }
+            let truth = brute_force_costs(&grid, Rules::Octile, s);
+            let t = random_cell(&mut rng, &grid);
+            let (cost, stats) = jps.search(s, t);
+            let rows: Vec<(gridnav::grid::Cell, f64)> = jps.expanded().collect();
+            assert_eq!(rows.len() as u64, stats.expanded);
+            let mut seen = std::collections::HashMap::new();
+            for &(c, g) in &rows {
+                // A path's cost: never below the cell's distance.
+                let d = truth[grid.index(c)];
+                assert!(
+                    g >= d - 1e-9,
+                    "seed {seed}: {c} expanded at {g}, below its distance {d}"
+                );
+                // Again only when a cheaper path reached it since.
+                if let Some(&before) = seen.get(&c) {
+                    assert!(g < before - 1e-9, "seed {seed}: {c} expanded twice at {g}");
+                    reopened += 1;
+                }
+                seen.insert(c, g);
+            }
+            if let Some(c) = cost {
+                assert!((c - truth[grid.index(t)]).abs() < 1e-9);
+                let (goal, g) = rows.last().copied().unwrap();
+                assert_eq!(goal, t);
+                assert!(
+                    (g - c).abs() < 1e-9,
+                    "seed {seed}: the goal's g {g}, the cost {c}"
+                );
+            }
+            queries += 1;
+        }
+    }
+    assert!(queries > 60, "{queries}");
+    // On clutter a diagonal's jump point expanded on the spot is reached
+    // cheaper later now and then, and expanded again (its g lower).
+    assert!(reopened > 0, "{reopened}");
+}

@@ -197,8 +197,8 @@ struct Frontier<'a, const NARROW: bool> {
     wide: &'a mut [u64],
     touched: &'a mut Vec<u32>,
     open: &'a mut RadixHeap,
-    /// The expanded jump points, when recorded.
-    expanded: Option<&'a mut Vec<u32>>,
+    /// The expanded jump points with their g then, when recorded.
+    expanded: Option<&'a mut Vec<(u32, i64)>>,
     stride: usize,
     goal: (usize, usize),
     pushes: u64,
@@ -257,9 +257,12 @@ impl<const NARROW: bool> Frontier<'_, NARROW> {
     }
 
     /// Lowers padded cell `v`'s g to `g`, reached by move `dir`, when
-    /// that improves it and `v` is not closed; `old` is `v`'s word, read
-    /// beforehand (early, so that its cache miss overlaps other work).
-    /// Returns whether it did.
+    /// that improves it; `old` is `v`'s word, read beforehand (early, so
+    /// that its cache miss overlaps other work). Returns whether it did.
+    /// A closed cell so lowered opens again: one expanded on the spot in
+    /// a diagonal jump, out of f order, before a cheaper path reached it
+    /// (a cell popped in f order is never lowered: the heuristic is
+    /// consistent).
     #[inline]
     fn lower(&mut self, v: usize, old: u64, g: i64, dir: usize) -> bool {
         // (Before the comparison: an unseen narrow g reads 2²⁸ − 1, below
@@ -269,7 +272,7 @@ impl<const NARROW: bool> Frontier<'_, NARROW> {
             return false;
         }
         let old_g = old & Word::<NARROW>::G;
-        if g as u64 >= old_g || old & Word::<NARROW>::CLOSED != 0 {
+        if g as u64 >= old_g {
             return false;
         }
         if old_g == Word::<NARROW>::G {
@@ -294,12 +297,16 @@ impl<const NARROW: bool> Frontier<'_, NARROW> {
         }
     }
 
-    /// Counts (and records) jump point `u` expanded.
+    /// Closes jump point `u`, expanded at g `g`, and counts (and records)
+    /// it: an entry of `u` still queued from a dearer path is then passed
+    /// over.
     #[inline]
-    fn expand(&mut self, u: usize) {
+    fn expand(&mut self, u: usize, g: i64) {
+        let w = self.word(u);
+        self.set_word(u, w | Word::<NARROW>::CLOSED);
         self.count += 1;
         if let Some(r) = self.expanded.as_deref_mut() {
-            r.push(u as u32);
+            r.push((u as u32, g));
         }
     }
 
@@ -312,8 +319,7 @@ impl<const NARROW: bool> Frontier<'_, NARROW> {
             let w = self.word(u);
             let (g, dir, closed) = Word::<NARROW>::split(w);
             if !closed {
-                self.set_word(u, w | Word::<NARROW>::CLOSED);
-                self.expand(u);
+                self.expand(u, g);
                 return Some((u, g, dir));
             }
         }
@@ -376,7 +382,7 @@ fn diagonal<const NARROW: bool, const EAST: bool, const NORTH: bool>(
         if !open.lower(c, old_c, gc, dir) {
             return;
         }
-        open.expand(c);
+        open.expand(c, gc);
         for (v, xy, old, steps, d) in [across, along].into_iter().flatten() {
             open.relax(v, xy, old, gc + steps as i64 * unit, d);
         }
@@ -422,7 +428,8 @@ pub struct Jps {
     touched: Vec<u32>,
     open: RadixHeap,
     record: bool,
-    expanded: Vec<u32>,
+    /// The expanded jump points, padded, with their g then.
+    expanded: Vec<(u32, i64)>,
     /// The last query's start and goal when the goal was reached.
     reached: Option<(u32, u32)>,
 }
@@ -467,7 +474,7 @@ impl Jps {
             + self.cells.len() * std::mem::size_of::<u32>()
             + self.wide.capacity() * std::mem::size_of::<u64>()
             + self.touched.capacity() * std::mem::size_of::<u32>()
-            + self.expanded.capacity() * std::mem::size_of::<u32>()
+            + self.expanded.capacity() * std::mem::size_of::<(u32, i64)>()
             + self.open.capacity() * std::mem::size_of::<(u64, u32)>()
     }
 
@@ -709,14 +716,53 @@ impl Jps {
     }
 
     /// The jump points the last search expanded, in order, with their g
-    /// (cost from the start), when recording was on.
+    /// (cost from the start) when expanded, when recording was on: the
+    /// `a + b·√2` of the straight and diagonal steps the integer g counts,
+    /// the f64 A* reports for the same cost.
     pub fn expanded(&self) -> impl ExactSizeIterator<Item = (Cell, f64)> + '_ {
-        let unit = if self.last_wide { UNIT } else { NARROW_UNIT };
-        self.expanded.iter().map(move |&p| {
-            let p = p as usize;
-            (self.unpadded(p), self.word(p).0 as f64 / unit as f64)
+        let units = if self.last_wide {
+            (UNIT, DIAGONAL)
+        } else {
+            (NARROW_UNIT, NARROW_DIAGONAL)
+        };
+        let inverse = inverse_mod(units.1 % units.0, units.0);
+        self.expanded.iter().map(move |&(p, g)| {
+            let cost = steps_of(g, units, inverse).map_or(g as f64 / units.0 as f64, |(a, b)| {
+                a as f64 + b as f64 * SQRT_2
+            });
+            (self.unpadded(p as usize), cost)
         })
     }
+}
+
+/// The inverse of `x` modulo `m` (coprime).
+fn inverse_mod(x: i64, m: i64) -> i64 {
+    // Extended Euclid on (x, m).
+    let (mut r0, mut r1, mut t0, mut t1) = (x, m, 1i64, 0i64);
+    while r1 != 0 {
+        let q = r0 / r1;
+        (r0, r1) = (r1, r0 - q * r1);
+        (t0, t1) = (t1, t0 - q * t1);
+    }
+    t0.rem_euclid(m)
+}
+
+/// The straight and diagonal step counts `(a, b)` whose cost is `g` in
+/// `units` (a straight step, a diagonal one; coprime), `inverse` the
+/// diagonal unit's inverse modulo the straight one: of the counts that
+/// make `g` (they differ by a diagonal unit of straight steps for a
+/// straight unit of diagonals), the one with the most diagonals, the
+/// fewest steps; exact while `a` stays below the diagonal unit (every
+/// narrow g, whose paths have fewer steps; a wide one up to 3.8 million
+/// straight steps); `None` for a g no such sum makes.
+fn steps_of(g: i64, (unit, diagonal): (i64, i64), inverse: i64) -> Option<(i64, i64)> {
+    let b = (i128::from(g % unit) * i128::from(inverse) % i128::from(unit)) as i64;
+    let a = (g - diagonal * b) / unit;
+    if a < 0 {
+        return None;
+    }
+    let k = a / diagonal;
+    Some((a - k * diagonal, b + k * unit))
 }
 
 #[cfg(test)]
@@ -818,6 +864,21 @@ mod tests {
         }
         assert_eq!(queries, 12_000);
         assert!(solved > 4_000, "{solved}");
+    }
+
+    #[test]
+    fn jps_integer_g_gives_back_its_step_counts() {
+        for units in [(NARROW_UNIT, NARROW_DIAGONAL), (UNIT, DIAGONAL)] {
+            let inverse = inverse_mod(units.1 % units.0, units.0);
+            assert_eq!(inverse * (units.1 % units.0) % units.0, 1);
+            let mut rng = Lcg(units.0 as u64);
+            for _ in 0..20_000 {
+                let b = i64::from(rng.below(NARROW_STEPS as u32));
+                let a = i64::from(rng.below((NARROW_STEPS - b) as u32 + 1));
+                let g = a * units.0 + b * units.1;
+                assert_eq!(steps_of(g, units, inverse), Some((a, b)), "{units:?}");
+            }
+        }
     }
 
     #[test]
