@@ -154,17 +154,19 @@ named_enum! {
 impl PlannerKind {
     /// The memory a query of this planner needs per grid cell, bytes, over
     /// its grids and buffers, measured on a 23-million-cell ds1 grid (peak
-    /// RSS of `plan` and `run`, with a margin): offline and online A* 14
-    /// and 14, online-revisit 21 (its learned costs), replan-astar 25 (the
-    /// known map and a second A*), D* Lite 116 (g, rhs, the queued keys);
-    /// jps 11.6 (`plan` and `run` on that grid: its 4-byte words a cell,
-    /// the bits of the grid and of its transposed copy), and 19.6 when a
-    /// query's path passes 19 000 steps and its 8-byte wide words are
-    /// allocated (`plan` on a 4800 x 4800 serpentine map, 187 358 steps).
+    /// RSS of `plan`, release, the grid inflated by the robot's radius,
+    /// whose build adds about 4 bytes a cell; with a margin): offline A*
+    /// 18.3, online A* 17.3, online-revisit 21.5 (its learned costs),
+    /// replan-astar 25.3 (the known map and a second A*), D* Lite 116
+    /// uninflated (g, rhs, the queued keys); jps 15.6 (its 4-byte words a
+    /// cell, the bits of the grid and of its transposed copy), and 19.6
+    /// uninflated when a query's path passes 19 000 steps and its 8-byte
+    /// wide words are allocated (`plan` on a 4800 x 4800 serpentine map,
+    /// 187 358 steps).
     pub fn bytes_per_cell(self) -> u64 {
         match self {
-            PlannerKind::Offline | PlannerKind::Online => 16,
-            PlannerKind::OnlineRevisit => 24,
+            PlannerKind::Offline | PlannerKind::Online => 20,
+            PlannerKind::OnlineRevisit => 26,
             PlannerKind::Jps => 22,
             PlannerKind::ReplanAStar => 32,
             PlannerKind::DStarLite => 128,
