@@ -363,7 +363,7 @@ pub(super) fn check_events(world: &World, query: &PlanQuery, interval: f64) -> R
 pub(super) fn plan_on(
     world: &World,
     grid: &OccupancyGrid,
-    astar: &mut OfflinePlanner,
+    planner: &mut OfflinePlanner,
     query: &PlanQuery,
 ) -> Result<PlanReport> {
     let start = endpoint(world, grid, query.model, "start", query.start)
@@ -386,8 +386,8 @@ pub(super) fn plan_on(
             return replanning(world, grid, query, (start, goal), replanner, &limits);
         }
     }
-    astar.set_record_expanded(query.record_expanded);
-    let (path, stats) = astar.plan(start, goal, query.heuristic);
+    planner.set_record_expanded(query.record_expanded);
+    let (path, stats) = planner.plan(start, goal, query.heuristic);
     let mut report = PlanReport {
         query: query.clone(),
         grid: grid.clone(),
@@ -400,7 +400,7 @@ pub(super) fn plan_on(
         },
         path,
         stats,
-        expanded: expanded_cells(astar.expanded()),
+        expanded: expanded_cells(planner.expanded()),
         replans: Vec::new(),
         sensor_range: None,
         times: Vec::new(),

@@ -473,7 +473,9 @@ fn plan_first(
         DriveMode::PlanThenDrive => {
             let mut planner = offline_planner(grid, q)?;
             let plan = plan_on(world, grid, &mut planner, q)?;
-            let bytes = matches!(q.planner.strategy(), Strategy::Offline(_))
+            let bytes = q
+                .planner
+                .plans_offline()
                 .then(|| planner.buffer_bytes() as u64);
             Ok((Some(plan), bytes))
         }

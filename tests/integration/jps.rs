@@ -9,7 +9,7 @@ use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 
 use crate::support::{Rules, brute_force_costs, data, random_cell, random_grid, scratch};
-use crate::sweep::gridnav;
+use crate::sweep::{gridnav, ok};
 
 #[test]
 fn jps_costs_equal_dijkstra_and_astar_on_random_grids() {
@@ -199,7 +199,7 @@ fn scanned_compares_jps_and_astar_effort_in_runs_sweeps_and_figures() {
     let dir = scratch("jps-scanned");
     // A sweep of both planners: runs.csv carries `scanned`, A*'s equal to
     // its cells expanded, jps's the cells its jumps looked at.
-    let o = gridnav(
+    ok(
         &[
             "--no-timing",
             "sweep",
@@ -217,7 +217,6 @@ fn scanned_compares_jps_and_astar_effort_in_runs_sweeps_and_figures() {
         ],
         &dir,
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let runs = crate::support::csv_rows(&dir.join("s/runs.csv"));
     assert_eq!(runs.len(), 4);
     let n =
@@ -250,7 +249,7 @@ fn scanned_compares_jps_and_astar_effort_in_runs_sweeps_and_figures() {
         "no effort figure of scanned cells"
     );
     // A run's summary.csv carries it too.
-    let o = gridnav(
+    ok(
         &[
             "--no-timing",
             "run",
@@ -267,7 +266,6 @@ fn scanned_compares_jps_and_astar_effort_in_runs_sweeps_and_figures() {
         ],
         &dir,
     );
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let s = crate::support::csv_rows(&dir.join("r/summary.csv"));
     let b = runs
         .iter()
@@ -391,9 +389,7 @@ fn cli_jps_is_an_offline_planner_everywhere_and_its_misuse_is_refused() {
         "--ki-omega",
         "0.2",
     ];
-    let o = gridnav(&tune, &dir);
-    let text = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = ok(&tune, &dir);
     assert!(text.contains("tuned 1 gain settings over 1 runs"), "{text}");
 }
 

@@ -84,7 +84,7 @@ pub struct Pilot {
 
 enum Inner {
     Offline {
-        astar: Box<OfflinePlanner>,
+        planner: Box<OfflinePlanner>,
         h: Heuristic,
         /// The rest of the plan, next cell last.
         path: Vec<Cell>,
@@ -134,7 +134,7 @@ impl Pilot {
             model,
             goal,
             Inner::Offline {
-                astar: Box::new(planner),
+                planner: Box::new(planner),
                 h,
                 path: Vec::new(),
                 searches: 0,
@@ -248,7 +248,7 @@ impl Pilot {
         let model = self.model;
         let decision = match &mut self.inner {
             Inner::Offline {
-                astar,
+                planner,
                 h,
                 path,
                 searches,
@@ -260,7 +260,7 @@ impl Pilot {
                 let skipped = skip_to(path, here);
                 let on_plan = skipped.is_some();
                 self.passed = skipped.unwrap_or_default();
-                offline_decision(astar, *h, path, (searches, effort), at, on_plan)
+                offline_decision(planner, *h, path, (searches, effort), at, on_plan)
             }
             Inner::Online(state) => {
                 if here == at.goal {
@@ -359,8 +359,8 @@ impl Pilot {
     pub fn search_bytes(&self) -> u64 {
         use std::mem::size_of;
         let bytes = match &self.inner {
-            Inner::Offline { astar, path, .. } => {
-                astar.buffer_bytes() + path.capacity() * size_of::<Cell>()
+            Inner::Offline { planner, path, .. } => {
+                planner.buffer_bytes() + path.capacity() * size_of::<Cell>()
             }
             Inner::Online(state) => {
                 state.visited.capacity() + state.learned.capacity() * size_of::<f64>()
@@ -494,7 +494,7 @@ struct Moment {
 /// when the robot is off the plan (not where it was sent, nor further along
 /// it: `on_plan`) or the plan is used up.
 fn offline_decision(
-    astar: &mut OfflinePlanner,
+    planner: &mut OfflinePlanner,
     h: Heuristic,
     path: &mut Vec<Cell>,
     (searches, effort): (&mut usize, &mut Effort),
@@ -505,13 +505,13 @@ fn offline_decision(
         return Decision::Arrived;
     }
     if at.first || !(at.expected || on_plan) || path.is_empty() {
-        let (cost, stats) = astar.search(at.here, at.goal, h);
+        let (cost, stats) = planner.search(at.here, at.goal, h);
         *searches += 1;
         effort.expanded += stats.expanded;
         effort.scanned += stats.scanned;
         path.clear();
         if cost.is_some() {
-            astar.write_path(path);
+            planner.write_path(path);
             path.reverse();
             path.pop();
         }

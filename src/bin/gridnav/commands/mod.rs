@@ -316,10 +316,7 @@ fn scen(world: Option<&Path>, a: &ScenArgs, timing: bool, text: &mut String) -> 
             world: w,
             grid: (grid.0.as_str(), grid.1),
             heuristic: a.heuristic,
-            planner: match algorithm {
-                gridnav::plan::Algorithm::AStar => gridnav::plan::PlannerKind::Offline,
-                gridnav::plan::Algorithm::Jps => gridnav::plan::PlannerKind::Jps,
-            },
+            planner: a.planner,
             seed: a.seed,
         };
         let bar = progress(
